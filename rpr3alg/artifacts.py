@@ -1,0 +1,104 @@
+"""Artifacts: human-readable files written atomically, each with a JSON sidecar.
+
+Every file is written to a temporary name in its directory and renamed into place, so a killed
+job never leaves a partly written artifact that a later run would trust. Sidecars record the
+stage, its parameters, the package versions and the checksums of inputs and outputs; they hold
+no time stamps, so the same config gives byte-identical sidecars.
+"""
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import platform
+import tempfile
+from importlib import metadata
+from pathlib import Path
+from typing import Iterable, Mapping
+
+import flint
+
+from .polys import VARIABLE_MEANING, degrees, from_text, to_text
+
+# Sidecar fields that may differ between two runs of the same config (none at present; the
+# benchmark files written by Snakemake hold the timings).
+VOLATILE_FIELDS: tuple[str, ...] = ()
+
+
+def write_atomic(path: str | Path, data: str | bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and an atomic rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    mode = "wb" if isinstance(data, bytes) else "w"
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": "\n"})) as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_table(path: str | Path, frame) -> None:
+    """A pandas DataFrame as CSV (exact values as text columns)."""
+    buf = io.StringIO()
+    frame.to_csv(buf, index=False, lineterminator="\n")
+    write_atomic(path, buf.getvalue())
+
+
+def poly_header(name: str, p: flint.fmpq_mpoly, description: str) -> str:
+    names = p.context().names()
+    lines = [f"# rpr3alg polynomial: {name}", f"# {description}",
+             "# variables: " + ", ".join(f"{n} = {VARIABLE_MEANING.get(n, n)}" for n in names),
+             "# degrees: " + ", ".join(f"{n} {d}" for n, d in degrees(p).items()),
+             f"# terms: {len(p)}",
+             "# exact rational coefficients, one term per line"]
+    return "\n".join(lines) + "\n"
+
+
+def write_poly(path: str | Path, name: str, p: flint.fmpq_mpoly, description: str) -> None:
+    write_atomic(path, poly_header(name, p, description) + to_text(p) + "\n")
+
+
+def read_poly(path: str | Path, ctx: flint.fmpq_mpoly_ctx) -> flint.fmpq_mpoly:
+    return from_text(Path(path).read_text(encoding="utf-8"), ctx)
+
+
+def sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def versions() -> dict[str, str]:
+    """Versions of the interpreter and of the packages that shape the results."""
+    out = {"python": platform.python_version()}
+    for pkg in ("rpr3alg", "sympy", "python-flint", "pandas"):
+        try:
+            out[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            out[pkg] = "not installed"
+    out["sympy_ground_types"] = os.environ.get("SYMPY_GROUND_TYPES", "")
+    return out
+
+
+def write_sidecar(path: str | Path, stage: str, parameters: Mapping, inputs: Iterable = (),
+                  outputs: Iterable = (), summary: Mapping | None = None) -> None:
+    """The JSON sidecar of a stage: what made its outputs and what they hold."""
+    doc = {
+        "stage": stage,
+        "parameters": dict(parameters),
+        "versions": versions(),
+        "inputs": {str(p): sha256(p) for p in inputs},
+        "outputs": {str(p): sha256(p) for p in outputs},
+        "summary": dict(summary or {}),
+        "volatile_fields": list(VOLATILE_FIELDS),
+    }
+    write_atomic(path, json.dumps(doc, indent=2, sort_keys=True) + "\n")
+
+
+def read_sidecar(path: str | Path) -> dict:
+    return json.loads(Path(path).read_text(encoding="utf-8"))

@@ -1,0 +1,119 @@
+"""Stage ``backsub``: steps 5'-6' of the paper, back-substitution for ``alpha`` and the E1 test.
+
+For each real root ``t_i`` of ``Q``, the quartic ``F1(a, t_i, h)`` (16) has its four complex roots
+isolated in balls, and ``E1`` (17) is evaluated on each. Why the verdict is a proof: ``t_i`` is an
+exact root of ``Q``, which divides ``Res_a(F1, E1)``, so (with the leading coefficient of ``F1``
+nonzero at ``t_i``) ``E1`` vanishes at one of the four roots at least. When exactly one root has
+an ``E1`` enclosure containing 0 and the three others exclude 0, that root is the common root of
+``F1`` and ``E1``, certified; it is a couple ``(alpha, theta1)`` when it is real.
+
+When ``F1(., t_i)`` is squareful (its roots cannot be isolated), the common root is taken from the
+first subresultant ``S1 = s11 a + s10`` of ``F1`` and ``E1`` at ``t_i``: if ``s11`` excludes 0,
+the gcd has degree 1 and its root ``-s10/s11`` is the unique common root.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import flint
+
+from .balls import evaluate, is_real_root, specialize
+from .errors import CertificationError
+from .polys import SLICE
+
+
+@dataclass
+class Candidate:
+    """A root ``a`` of ``F1(., t_i)`` and the verdict of the E1 test."""
+
+    root: int                  # index of t_i in roots
+    a: flint.acb
+    real: bool
+    E1: flint.acb
+    verdict: str               # "couple", "E1 != 0", "common root not real", ...
+    method: str = "roots of F1"
+
+
+@dataclass
+class Backsub:
+    candidates: list[Candidate] = field(default_factory=list)
+
+    @property
+    def couples(self) -> list[Candidate]:
+        return [c for c in self.candidates if c.verdict == "couple"]
+
+
+def _values(t: flint.arb, h: flint.arb, rho1: flint.arb) -> dict:
+    return {"t": t, "h": h, "r": rho1}
+
+
+def _roots(f: flint.acb_poly, digits: int) -> list[flint.acb]:
+    return f.roots(tol=flint.arb(10) ** (-digits), maxprec=flint.ctx.prec * 4)
+
+
+def first_subresultant(f: flint.acb_poly, g: flint.acb_poly) -> tuple[flint.acb, flint.acb]:
+    """Coefficients ``(s11, s10)`` of the first subresultant of ``f`` and ``g`` (degrees ``m``,
+    ``n``), from the determinants of the Sylvester submatrices."""
+    m, n = f.degree(), g.degree()
+    fc = list(reversed(f.coeffs()))  # leading coefficient first
+    gc = list(reversed(g.coeffs()))
+    width = m + n - 1
+    rows = []
+    for i in range(n - 1):
+        rows.append([flint.acb(0)] * i + fc + [flint.acb(0)] * (width - i - m - 1))
+    for i in range(m - 1):
+        rows.append([flint.acb(0)] * i + gc + [flint.acb(0)] * (width - i - n - 1))
+    size = m + n - 2
+
+    def det_with(last_col: int) -> flint.acb:
+        cols = list(range(size - 1)) + [last_col]
+        return flint.acb_mat([[row[c] for c in cols] for row in rows]).det()
+
+    return det_with(size - 1), det_with(size)
+
+
+def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
+                   h: flint.arb, rho1: flint.arb, digits: int) -> Backsub:
+    """Steps 5'-6' for every real root ``t_i`` of ``Q`` (``roots``: list of arb or None for
+    ``t = infinity``, which this stage does not handle yet and reports)."""
+    out = Backsub()
+    for i, t in enumerate(roots):
+        if t is None:
+            raise CertificationError(
+                "Q has a root at theta1 = 180 degrees (t = infinity); back-substitution at "
+                "infinity is not implemented")
+        vals = _values(t, h, rho1)
+        f = specialize(F1, "a", vals)
+        if f.coeffs()[-1].contains(0):
+            raise CertificationError(
+                f"leading coefficient of F1 in tan(alpha/2) vanishes at root {i} "
+                "(alpha = 180 degrees candidate); not handled")
+        try:
+            zs = _roots(f, digits)
+        except ValueError:
+            zs = None
+        if zs is not None:
+            found = []
+            for z in zs:
+                e = evaluate(E1, [z, t, h, rho1])
+                real = is_real_root(z, zs)
+                found.append(Candidate(i, z, real, e, "E1 != 0" if not e.contains(0) else "?"))
+            zero = [c for c in found if c.verdict == "?"]
+            if len(zero) != 1:
+                raise CertificationError(
+                    f"root {i} of Q: {len(zero)} roots of F1 have an E1 enclosure containing 0 "
+                    f"at {digits} digits; raise precision_digits")
+            zero[0].verdict = "couple" if zero[0].real else "common root not real"
+            out.candidates.extend(found)
+            continue
+        # squareful F1(., t_i): the common root from the first subresultant
+        g = specialize(E1, "a", vals)
+        s11, s10 = first_subresultant(f, g)
+        if s11.contains(0):
+            raise CertificationError(
+                f"root {i} of Q: F1 is squareful and the first subresultant degenerates")
+        z = -s10 / s11
+        z = flint.acb(z.real)  # real data: the unique common root is real
+        e = evaluate(E1, [z, t, h, rho1])
+        out.candidates.append(Candidate(i, z, True, e, "couple", method="first subresultant"))
+    return out

@@ -1,0 +1,162 @@
+"""Ball arithmetic (python-flint ``arb``/``acb``): precision, evaluation, text round trip.
+
+Every reported number is a ball that provably contains the true value; its text form
+``[mid +/- rad]`` (arb's own, rigorous) is what artifacts store and read back.
+
+>>> with working_digits(30):
+...     x = ball_from_text(ball_text(flint.arb(2).sqrt()))
+...     x.contains(flint.arb(2).sqrt())
+True
+"""
+from __future__ import annotations
+
+import math
+from contextlib import contextmanager
+from fractions import Fraction
+from typing import Iterator, Sequence
+
+import flint
+
+GUARD_BITS = 64
+
+
+def bits_for_digits(digits: int) -> int:
+    """Working precision in bits for ``digits`` decimal digits plus guard bits."""
+    return int(math.ceil(digits * math.log2(10))) + GUARD_BITS
+
+
+@contextmanager
+def working_digits(digits: int) -> Iterator[int]:
+    """Set flint's working precision for the block (restored afterwards)."""
+    old = flint.ctx.prec
+    flint.ctx.prec = bits_for_digits(digits)
+    try:
+        yield flint.ctx.prec
+    finally:
+        flint.ctx.prec = old
+
+
+def arb_q(x: Fraction | int | flint.fmpq) -> flint.arb:
+    """An exact rational as a ball (exact when it is dyadic, else a tight enclosure)."""
+    if not isinstance(x, flint.fmpq):
+        x = Fraction(x)
+        x = flint.fmpq(x.numerator, x.denominator)
+    return flint.arb(x)
+
+
+def h_ball(h2: Fraction) -> flint.arb:
+    """The altitude ``h = +sqrt(h2) >= 0`` as a ball."""
+    return arb_q(h2).sqrt() if h2 != 0 else flint.arb(0)
+
+
+def ball_text(x: flint.arb | flint.acb, digits: int | None = None) -> str:
+    """Rigorous text form of a ball; for a complex ball, ``re|im``."""
+    n = digits or max(20, int(flint.ctx.prec / math.log2(10)))
+    if isinstance(x, flint.acb):
+        return ball_text(x.real, n) + "|" + ball_text(x.imag, n)
+    return x.str(n, radius=True)
+
+
+def ball_from_text(s: str) -> flint.arb | flint.acb:
+    """Inverse of :func:`ball_text`."""
+    if "|" in s:
+        re, im = s.split("|")
+        return flint.acb(flint.arb(re), flint.arb(im))
+    return flint.arb(s)
+
+
+def display(x: flint.arb, digits: int = 17) -> str:
+    """Midpoint as decimal text for display columns."""
+    return x.mid().str(digits, radius=False)
+
+
+def radius(x: flint.arb | flint.acb) -> float:
+    """Upper bound of a ball's radius (a display figure)."""
+    if isinstance(x, flint.acb):
+        return max(float(x.real.rad()), float(x.imag.rad()))
+    return float(x.rad())
+
+
+def evaluate(p: flint.fmpq_mpoly, values: Sequence) -> flint.acb:
+    """Evaluate a polynomial at ball values (one per variable of its ring)."""
+    degs = p.degrees()
+    powers = []
+    for v, d in zip(values, degs):
+        v = flint.acb(v)
+        pw = [flint.acb(1)]
+        for _ in range(int(d)):
+            pw.append(pw[-1] * v)
+        powers.append(pw)
+    total = flint.acb(0)
+    for exps, c in p.terms():
+        term = flint.acb(c)
+        for pw, e in zip(powers, exps):
+            if e:
+                term *= pw[e]
+        total += term
+    return total
+
+
+def specialize(p: flint.fmpq_mpoly, var: str, values: dict[str, object]) -> flint.acb_poly:
+    """``p`` as a univariate ball polynomial in ``var``, the other variables set to balls."""
+    ctx = p.context()
+    names = ctx.names()
+    iv = ctx.variable_to_index(var)
+    degs = p.degrees()
+    powers = []
+    for i, name in enumerate(names):
+        if i == iv:
+            powers.append(None)
+            continue
+        v = flint.acb(values.get(name, 0))
+        pw = [flint.acb(1)]
+        for _ in range(int(degs[i])):
+            pw.append(pw[-1] * v)
+        powers.append(pw)
+    coeffs = [flint.acb(0) for _ in range(int(degs[iv]) + 1)]
+    for exps, c in p.terms():
+        term = flint.acb(c)
+        for i, e in enumerate(exps):
+            if i != iv and e:
+                term *= powers[i][e]
+        coeffs[exps[iv]] += term
+    return flint.acb_poly(coeffs)
+
+
+def is_real_root(z: flint.acb, others: Sequence[flint.acb]) -> bool:
+    """For an isolated root ``z`` of a real polynomial: its conjugate is a root too, so if the
+    conjugate ball meets ``z``'s ball and no other, the root is real."""
+    zc = z.conjugate()
+    if not zc.overlaps(z):
+        return False
+    return not any(zc.overlaps(w) for w in others if w is not z)
+
+
+def refine_real_root(p: flint.fmpq_poly, x: flint.arb, digits: int) -> flint.arb:
+    """Refine a ball ``x`` around a simple real root of the exact polynomial ``p`` by interval
+    Newton steps ``N(X) = m - p(m) / p'(X)``, intersected with ``X`` (rigorous: the root stays
+    inside), until the radius is below ``10^-digits``."""
+    P = flint.arb_poly([arb_q(c) for c in p.coeffs()])
+    dP = P.derivative()
+    target = flint.arb(10) ** (-digits)
+    for _ in range(200):
+        if x.rad() < target:
+            return x
+        d = dP(x)
+        if d.contains(0):
+            raise ValueError("root is not simple on this ball (p' contains 0)")
+        m = flint.arb(x.mid())
+        nx = m - P(m) / d
+        if not nx.overlaps(x):
+            raise ValueError("interval Newton step left the ball: no root inside")
+        new = nx.intersection(x)
+        if new.rad() >= x.rad():  # no progress at this precision
+            return new
+        x = new
+    return x
+
+
+def squarefree_part(p: flint.fmpq_poly) -> flint.fmpq_poly:
+    """``p / gcd(p, p')``: the same roots, each simple."""
+    g = p.gcd(p.derivative())
+    return p / g if g.degree() > 0 else p

@@ -1,0 +1,340 @@
+"""Stage ``derive``: the paper's equations, derived with sympy from the constraint equations (1).
+
+sympy does the calculus on small expressions: the constraint equations (1), the Jacobian
+``dGamma/dtheta`` (5), the singularity equation (7) from the concurrency of the leg axes (6), the
+adjugate (11)-(12) and the Hessians (14). Each small piece is then written in the slice
+coordinates (``B1 = rho1 (cos theta1, sin theta1)``, ``B2``, ``B3`` from ``alpha``, with ``h``
+symbolic, step 3) and turned into a polynomial of the tan-half parameters ``a = tan(alpha/2)``,
+``t = tan(theta1/2)`` by python-flint, which also expands the large products of McAree's
+condition (13). The results are ``F1`` (16) and ``E1`` (17) in ``Q[a, t, h, rho1]``.
+
+Every trigonometric quantity is made polynomial through the leg vectors:
+``rho_i cos(theta_i) = X_i``, ``rho_i sin(theta_i) = Y_i``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import flint
+import sympy as sp
+
+from .geometry import Geometry
+from .polys import DK, SLICE, fmpq, normalize, strip_factor
+
+# --- symbols of the paper -------------------------------------------------------------------
+rho = sp.symbols("rho1:4", positive=True)
+theta = sp.symbols("theta1:4", real=True)
+A2x, A3x, A3y, d1, d2, d3 = sp.symbols("A2x A3x A3y d1 d2 d3", real=True)
+# leg vectors L_i = B_i - A_i = rho_i (cos theta_i, sin theta_i)
+X = sp.symbols("X1:4", real=True)
+Y = sp.symbols("Y1:4", real=True)
+# slice coordinates
+c1, s1, ca, sa, h, r = sp.symbols("c1 s1 ca sa h r", real=True)
+p_ = sp.Symbol("p", real=True)
+GEOMETRY_SYMBOLS = {"A2x": A2x, "A3x": A3x, "A3y": A3y, "d1": d1, "d2": d2, "d3": d3}
+
+
+def _b() -> list[sp.Matrix]:
+    """Platform vertices from the leg coordinates, as in the paper's equation before (5)."""
+    return [
+        sp.Matrix([rho[0] * sp.cos(theta[0]), rho[0] * sp.sin(theta[0])]),
+        sp.Matrix([A2x + rho[1] * sp.cos(theta[1]), rho[1] * sp.sin(theta[1])]),
+        sp.Matrix([A3x + rho[2] * sp.cos(theta[2]), A3y + rho[2] * sp.sin(theta[2])]),
+    ]
+
+
+@lru_cache(maxsize=None)
+def constraint_equations() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """Equation (1): ``Gamma_i = |b_{i+1} - b_i|^2 - d_i^2``."""
+    b1, b2, b3 = _b()
+    return ((b2 - b1).dot(b2 - b1) - d1**2,
+            (b3 - b2).dot(b3 - b2) - d2**2,
+            (b1 - b3).dot(b1 - b3) - d3**2)
+
+
+@lru_cache(maxsize=None)
+def jacobian() -> sp.Matrix:
+    """Equation (5): the constraint Jacobian ``dGamma/dtheta``."""
+    return sp.Matrix(constraint_equations()).jacobian(sp.Matrix(theta))
+
+
+@lru_cache(maxsize=None)
+def hessians() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    """Equation (14): ``d^2 Gamma_i / dtheta^2``."""
+    return tuple(sp.hessian(G, theta) for G in constraint_equations())
+
+
+@lru_cache(maxsize=None)
+def adjugate() -> sp.Matrix:
+    """Equation (11): the adjugate of the Jacobian (its rows span the left kernel at a
+    singularity, its columns the right kernel)."""
+    return jacobian().adjugate()
+
+
+@lru_cache(maxsize=None)
+def singularity_equation() -> sp.Expr:
+    """Equation (7) from (6): the three leg axes are concurrent (or parallel) iff the 3x3
+    determinant of their line coefficients vanishes.
+
+    Axis i is ``y cos(theta_i) - x sin(theta_i) - (A_iy cos(theta_i) - A_ix sin(theta_i)) = 0``.
+    """
+    base = [(0, 0), (A2x, 0), (A3x, A3y)]
+    rows = []
+    for (ax, ay), th in zip(base, theta):
+        rows.append([-sp.sin(th), sp.cos(th), -(ay * sp.cos(th) - ax * sp.sin(th))])
+    return sp.expand(sp.Matrix(rows).det())
+
+
+@lru_cache(maxsize=None)
+def mcaree_condition_symbolic() -> sp.Expr:
+    """Equation (10)/(13) with ``u`` the first row and ``v`` the first column of (11), left
+    unexpanded (it is expanded by python-flint)."""
+    adj = adjugate()
+    u = adj[0, :]
+    v = adj[:, 0]
+    H = hessians()
+    M = u[0] * H[0] + u[1] * H[1] + u[2] * H[2]
+    return (v.T * M * v)[0, 0]
+
+
+def to_leg_coordinates(expr: sp.Expr) -> sp.Expr:
+    """Rewrite ``rho_i cos(theta_i) -> X_i``, ``rho_i sin(theta_i) -> Y_i``.
+
+    Raises ``ValueError`` if some ``rho_i`` is left over: every quantity derived from (1) by
+    differentiating in ``theta`` is a polynomial in the leg vectors.
+    """
+    e = sp.expand(sp.expand_trig(expr))
+    subs = {}
+    for i in range(3):
+        subs[sp.cos(theta[i])] = X[i] / rho[i]
+        subs[sp.sin(theta[i])] = Y[i] / rho[i]
+    e = sp.expand(e.xreplace(subs))
+    if e.free_symbols & set(rho) or e.free_symbols & set(theta):
+        raise ValueError(f"not a polynomial in the leg vectors: {e}")
+    return e
+
+
+def slice_substitution(g: Geometry | None = None) -> dict[sp.Symbol, sp.Expr]:
+    """Leg vectors in the slice coordinates: ``B1 = r (c1, s1)``, ``B2 = B1 + d1 (ca, sa)``,
+    ``B3 = B1 + R(alpha) (p, h)`` (the paper's (8)-(9) with ``d3 cos(beta) = p``,
+    ``d3 sin(beta) = h``). With a geometry, its rationals replace the symbols; ``h`` and ``r``
+    stay symbolic."""
+    if g is None:
+        a2x, a3x, a3y, dd1, pp = A2x, A3x, A3y, d1, p_
+    else:
+        a2x, a3x, a3y, dd1, pp = (sp.Rational(v.numerator, v.denominator)
+                                  for v in (g.A2x, g.A3x, g.A3y, g.d1, g.p))
+    b1 = (r * c1, r * s1)
+    return {
+        X[0]: b1[0], Y[0]: b1[1],
+        X[1]: b1[0] + dd1 * ca - a2x, Y[1]: b1[1] + dd1 * sa,
+        X[2]: b1[0] + pp * ca - h * sa - a3x, Y[2]: b1[1] + pp * sa + h * ca - a3y,
+    }
+
+
+def _geometry_subs(g: Geometry) -> dict[sp.Symbol, sp.Rational]:
+    return {s: sp.Rational(getattr(g, k).numerator, getattr(g, k).denominator)
+            for k, s in GEOMETRY_SYMBOLS.items()}
+
+
+# --- tan-half substitution, in python-flint ----------------------------------------------------
+
+@lru_cache(maxsize=None)
+def _half_angle_powers(var: str, n: int):
+    """Powers of ``1 - u^2``, ``2u`` and ``1 + u^2`` for ``cos = (1-u^2)/(1+u^2)``,
+    ``sin = 2u/(1+u^2)``."""
+    u = SLICE.gens()[SLICE.variable_to_index(var)]
+    C, S, W = [SLICE.constant(1)], [SLICE.constant(1)], [SLICE.constant(1)]
+    for _ in range(n):
+        C.append(C[-1] * (1 - u**2))
+        S.append(S[-1] * (2 * u))
+        W.append(W[-1] * (1 + u**2))
+    return C, S, W
+
+
+def tan_half(expr: sp.Expr, n_theta: int, n_alpha: int) -> flint.fmpq_mpoly:
+    """Numerator of ``expr(c1, s1, ca, sa, h, r)`` after the tan-half substitution, with the
+    denominators ``(1+t^2)^n_theta (1+a^2)^n_alpha`` cleared.
+
+    Using the same ``(n_theta, n_alpha)`` for every piece of a product keeps the denominators
+    of all its terms equal, so products of numerators are numerators of products.
+    """
+    poly = sp.Poly(expr, c1, s1, ca, sa, h, r, domain="QQ")
+    Ct, St, Wt = _half_angle_powers("t", n_theta)
+    Ca, Sa, Wa = _half_angle_powers("a", n_alpha)
+    hh, rr = SLICE.gens()[2], SLICE.gens()[3]
+    out = SLICE.constant(0)
+    for (i, j, k, l, m, n), c in poly.terms():
+        if i + j > n_theta or k + l > n_alpha:
+            raise ValueError(f"block degree ({i + j}, {k + l}) exceeds ({n_theta}, {n_alpha})")
+        q = sp.Rational(c)
+        out += (flint.fmpq(int(q.p), int(q.q)) * Ct[i] * St[j] * Wt[n_theta - i - j]
+                * Ca[k] * Sa[l] * Wa[n_alpha - k - l] * hh**m * rr**n)
+    return out
+
+
+def strip_half_angle(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
+    """Remove the factors ``1 + a^2`` and ``1 + t^2`` (no real zeros), the monomial factors
+    ``rho1^k`` (the slice ``rho1 = 0`` is no slice) and ``h^k`` (a nonzero constant, except for a
+    flat platform, where the polynomial without them is the limit ``h -> 0``), and normalise."""
+    a, t, hh, rr = SLICE.gens()
+    p, ka = strip_factor(p, 1 + a**2)
+    p, kt = strip_factor(p, 1 + t**2)
+    p, kh = strip_factor(p, hh)
+    p, kr = strip_factor(p, rr)
+    return normalize(p), {"1+a^2": ka, "1+t^2": kt, "h": kh, "rho1": kr}
+
+
+def _slice_piece(expr_leg: sp.Expr, g: Geometry) -> sp.Expr:
+    """A leg-coordinate polynomial written in the slice coordinates of geometry ``g``."""
+    e = expr_leg.xreplace(_geometry_subs(g)).xreplace(slice_substitution(g))
+    return sp.expand(e)
+
+
+# --- the derived polynomials ------------------------------------------------------------------
+
+@dataclass
+class Derived:
+    """The polynomials of one geometry, ``h`` and ``rho1`` (``r``) symbolic."""
+
+    F1: flint.fmpq_mpoly   # (16): singularity equation (7) times rho1 rho2 rho3
+    E1: flint.fmpq_mpoly   # (17): McAree's condition (13)
+    J: flint.fmpq_mpoly    # kernel route: det of d(rho2^2, rho3^2)/d(theta1, alpha)
+    K: flint.fmpq_mpoly    # kernel route: the kernel vector tangent to the singular curve
+    DK: flint.fmpq_mpoly   # direct kinematics sextic in tan(alpha/2)
+    stripped: dict[str, dict[str, int]]
+
+
+def singular_curve(g: Geometry) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
+    """``F1(a, t, h, rho1)`` (16): (7) times ``rho1 rho2 rho3`` in the slice coordinates."""
+    leg = to_leg_coordinates(singularity_equation() * rho[0] * rho[1] * rho[2])
+    return strip_half_angle(tan_half(_slice_piece(leg, g), 3, 3))
+
+
+def _cofactor_adjugate(m: list[list[flint.fmpq_mpoly]]) -> list[list[flint.fmpq_mpoly]]:
+    """adj(M)[i][j] = (-1)^(i+j) minor(M)[j][i] for a 3x3 matrix of polynomials."""
+    def minor(i, j):
+        rows = [k for k in range(3) if k != i]
+        cols = [k for k in range(3) if k != j]
+        return (m[rows[0]][cols[0]] * m[rows[1]][cols[1]]
+                - m[rows[0]][cols[1]] * m[rows[1]][cols[0]])
+    return [[(-1) ** (i + j) * minor(j, i) for j in range(3)] for i in range(3)]
+
+
+def slice_jacobian(g: Geometry) -> list[list[flint.fmpq_mpoly]]:
+    """Numerators of the entries of (5) in the slice, all over ``(1+t^2)^2 (1+a^2)^2``."""
+    Jm = jacobian()
+    return [[tan_half(_slice_piece(to_leg_coordinates(Jm[i, j]), g), 2, 2) for j in range(3)]
+            for i in range(3)]
+
+
+def cusp_condition(g: Geometry) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
+    """``E1(a, t, h, rho1)`` (17): McAree's condition (13), ``v^T (sum u_i H_i) v`` with ``u``
+    the first row and ``v`` the first column of the adjugate (11)."""
+    Jn = slice_jacobian(g)
+    adj = _cofactor_adjugate(Jn)
+    u = adj[0]
+    v = [adj[i][0] for i in range(3)]
+    Hn = [[[tan_half(_slice_piece(to_leg_coordinates(Hk[i, j]), g), 2, 2) for j in range(3)]
+           for i in range(3)] for Hk in hessians()]
+    M = [[u[0] * Hn[0][i][j] + u[1] * Hn[1][i][j] + u[2] * Hn[2][i][j] for j in range(3)]
+         for i in range(3)]
+    Mv = [M[i][0] * v[0] + M[i][1] * v[1] + M[i][2] * v[2] for i in range(3)]
+    E = v[0] * Mv[0] + v[1] * Mv[1] + v[2] * Mv[2]
+    return strip_half_angle(E)
+
+
+def jacobian_determinant(g: Geometry) -> flint.fmpq_mpoly:
+    """Numerator of ``det(dGamma/dtheta)`` in the slice (before stripping), for checks."""
+    Jn = slice_jacobian(g)
+    adj = _cofactor_adjugate(Jn)
+    return Jn[0][0] * adj[0][0] + Jn[0][1] * adj[1][0] + Jn[0][2] * adj[2][0]
+
+
+def _d_theta1(e: sp.Expr) -> sp.Expr:
+    return sp.expand(-s1 * sp.diff(e, c1) + c1 * sp.diff(e, s1))
+
+
+def _d_alpha(e: sp.Expr) -> sp.Expr:
+    return sp.expand(-sa * sp.diff(e, ca) + ca * sp.diff(e, sa))
+
+
+def kernel_condition(g: Geometry) -> tuple[tuple[flint.fmpq_mpoly, dict], tuple[flint.fmpq_mpoly, dict]]:
+    """The kernel-tangency route: ``J = det d(f2, f3)/d(theta1, alpha)`` with ``f_i = rho_i^2``,
+    and ``K = grad J . (df2/dalpha, -df2/dtheta1)``, the condition for the kernel of the map
+    ``(theta1, alpha) -> (rho2^2, rho3^2)`` to be tangent to its singular curve (a cusp of a
+    map between planes)."""
+    sub = slice_substitution(g)
+    f2 = sp.expand(sub[X[1]] ** 2 + sub[Y[1]] ** 2)
+    f3 = sp.expand(sub[X[2]] ** 2 + sub[Y[2]] ** 2)
+    Jk = sp.expand(_d_theta1(f2) * _d_alpha(f3) - _d_alpha(f2) * _d_theta1(f3))
+    Kk = sp.expand(_d_theta1(Jk) * _d_alpha(f2) - _d_alpha(Jk) * _d_theta1(f2))
+    return strip_half_angle(tan_half(Jk, 2, 2)), strip_half_angle(tan_half(Kk, 3, 3))
+
+
+@lru_cache(maxsize=None)
+def direct_kinematics_symbolic() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """The linear system for ``B1 = (x, y)`` from the differences of the three circle equations
+    ``|B_i - A_i|^2 = R_i`` (``R_i = rho_i^2``), solved by Cramer's rule: returns ``(Dx, Dy, D)``
+    with ``x = Dx / D``, ``y = Dy / D``, in ``ca, sa, h, R1, R2, R3`` and the geometry."""
+    x, y = sp.symbols("x y", real=True)
+    R1, R2, R3 = sp.symbols("R1 R2 R3", positive=True)
+    B1 = sp.Matrix([x, y])
+    B2 = B1 + d1 * sp.Matrix([ca, sa])
+    B3 = B1 + sp.Matrix([p_ * ca - h * sa, p_ * sa + h * ca])
+    A = [sp.Matrix([0, 0]), sp.Matrix([A2x, 0]), sp.Matrix([A3x, A3y])]
+    circles = [(B - Ai).dot(B - Ai) - Ri for B, Ai, Ri in zip((B1, B2, B3), A, (R1, R2, R3))]
+    lin = [sp.expand(circles[k] - circles[0]).subs(sa**2, 1 - ca**2) for k in (1, 2)]
+    lin = [sp.expand(e) for e in lin]
+    M = sp.Matrix([[sp.diff(e, x), sp.diff(e, y)] for e in lin])
+    rhs = sp.Matrix([-(e.subs({x: 0, y: 0})) for e in lin])
+    D = sp.expand(M.det())
+    Dx = sp.expand(sp.Matrix.hstack(rhs, M[:, 1]).det())
+    Dy = sp.expand(sp.Matrix.hstack(M[:, 0], rhs).det())
+    return Dx, Dy, D
+
+
+def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
+    """The direct kinematics polynomial of degree 6 in ``a = tan(alpha/2)``, in the ring
+    ``Q[a, h, R1, R2, R3]``: ``Dx^2 + Dy^2 - R1 D^2`` after tan-half, ``(1+a^2)^3`` removed.
+
+    Its real roots are the assembly modes for the squared leg lengths ``R1, R2, R3`` (a root at
+    infinity, ``alpha = 180`` degrees, shows as a drop of degree)."""
+    Dx, Dy, D = direct_kinematics_symbolic()
+    R1 = sp.Symbol("R1", positive=True)
+    subs = _geometry_subs(g)
+    subs[p_] = sp.Rational(g.p.numerator, g.p.denominator)
+    sextic = sp.expand((Dx**2 + Dy**2 - R1 * D**2).xreplace(subs))
+    gens = sp.symbols("R1 R2 R3", positive=True)
+    poly = sp.Poly(sextic, ca, sa, h, *gens, domain="QQ")
+    n = max(i + j for (i, j, *_), _c in poly.terms())
+    a = DK.gens()[0]
+    C, S, W = [DK.constant(1)], [DK.constant(1)], [DK.constant(1)]
+    for _ in range(n):
+        C.append(C[-1] * (1 - a**2))
+        S.append(S[-1] * (2 * a))
+        W.append(W[-1] * (1 + a**2))
+    hh, Rs = DK.gens()[1], DK.gens()[2:]
+    out = DK.constant(0)
+    for (i, j, m, e1, e2, e3), c in poly.terms():
+        q = sp.Rational(c)
+        out += (flint.fmpq(int(q.p), int(q.q)) * C[i] * S[j] * W[n - i - j] * hh**m
+                * Rs[0]**e1 * Rs[1]**e2 * Rs[2]**e3)
+    out, k = strip_factor(out, 1 + a**2)
+    # The sextic has harmonics up to 3 only (the degree-2 harmonic of D cancels), so the
+    # degree-12 numerator carries exactly (1+a^2)^(n-3).
+    if k < n - 3:
+        raise ValueError(f"direct kinematics: expected (1+a^2)^{n - 3}, found (1+a^2)^{k}")
+    if k > n - 3:  # a factor 1+a^2 of the sextic itself (non-generic): keep degree 6
+        out = out * (1 + a**2) ** (k - (n - 3))
+    return normalize(out)
+
+
+def derive(g: Geometry) -> Derived:
+    """All polynomials of geometry ``g`` (``h`` and ``rho1`` symbolic)."""
+    F1, sF = singular_curve(g)
+    E1, sE = cusp_condition(g)
+    (J, sJ), (K, sK) = kernel_condition(g)
+    return Derived(F1=F1, E1=E1, J=J, K=K, DK=direct_kinematics(g),
+                   stripped={"F1": sF, "E1": sE, "J": sJ, "K": sK})

@@ -1,0 +1,174 @@
+"""Direct kinematics of the 3-RPR: all assembly modes for given leg lengths.
+
+``B1 = (x, y)`` is eliminated linearly from the differences of the three circle equations
+``|B_i - A_i|^2 = rho_i^2`` and substituted into ``|B1|^2 = rho1^2``: a polynomial of degree 6 in
+``a = tan(alpha/2)`` (:func:`rpr3alg.derive.direct_kinematics`). Its real roots are the assembly
+modes; a drop of degree is a mode with ``alpha = 180`` degrees.
+
+Roots are isolated with ball arithmetic, real ones recognised by the conjugate test; Pellet's
+test counts the roots in a small disk (the triple-solution check of the paper's step 7).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+
+import flint
+import sympy as sp
+
+from .balls import arb_q, evaluate, h_ball, is_real_root, specialize, working_digits
+from .errors import CertificationError
+from .geometry import Geometry
+
+LINEAR = flint.fmpq_mpoly_ctx.get(("ca", "sa", "h", "R1", "R2", "R3"), "lex")
+
+
+@dataclass
+class Pose:
+    """One assembly mode: platform orientation ``alpha``, leg-1 direction ``theta1`` and
+    ``B1``, all balls (radians)."""
+
+    alpha: flint.arb
+    theta1: flint.arb
+    x: flint.arb
+    y: flint.arb
+
+
+@lru_cache(maxsize=None)
+def _sextic(g: Geometry) -> flint.fmpq_mpoly:
+    from .derive import direct_kinematics
+    return direct_kinematics(g)
+
+
+@lru_cache(maxsize=None)
+def _cramer(g: Geometry) -> tuple[flint.fmpq_mpoly, flint.fmpq_mpoly, flint.fmpq_mpoly]:
+    """``(Dx, Dy, D)`` of the linear system for ``B1``, geometry substituted."""
+    from .derive import GEOMETRY_SYMBOLS, ca, direct_kinematics_symbolic, h, p_, sa
+    subs = {s: sp.Rational(getattr(g, k).numerator, getattr(g, k).denominator)
+            for k, s in GEOMETRY_SYMBOLS.items()}
+    subs[p_] = sp.Rational(g.p.numerator, g.p.denominator)
+    Rs = sp.symbols("R1 R2 R3", positive=True)
+    out = []
+    for e in direct_kinematics_symbolic():
+        poly = sp.Poly(sp.expand(e.xreplace(subs)), ca, sa, h, *Rs, domain="QQ")
+        d = {}
+        for exps, c in poly.terms():
+            q = sp.Rational(c)
+            d[exps] = flint.fmpq(int(q.p), int(q.q))
+        out.append(LINEAR.from_dict(d))
+    return tuple(out)
+
+
+def sextic_at(g: Geometry, h: flint.arb, R1, R2, R3) -> flint.acb_poly:
+    """The direct-kinematics polynomial in ``a`` with ``h`` and ``R_i = rho_i^2`` set to balls."""
+    return specialize(_sextic(g), "a", {"h": h, "R1": R1, "R2": R2, "R3": R3})
+
+
+def exact_sextic(g: Geometry, R1: Fraction, R2: Fraction, R3: Fraction
+                 ) -> tuple[flint.fmpq_poly, flint.fmpq_poly]:
+    """The sextic for rational squared leg lengths, exactly, as ``e(a) + h o(a)`` modulo
+    ``h^2 = h2``."""
+    P = _sextic(g)
+    sub = P.subs({"R1": flint.fmpq(R1.numerator, R1.denominator),
+                  "R2": flint.fmpq(R2.numerator, R2.denominator),
+                  "R3": flint.fmpq(R3.numerator, R3.denominator)})
+    h2 = flint.fmpq(g.h2.numerator, g.h2.denominator)
+    e = [flint.fmpq(0)] * 7
+    o = [flint.fmpq(0)] * 7
+    for (ka, kh, *_), c in sub.terms():
+        if kh % 2 == 0:
+            e[ka] += c * h2 ** (kh // 2)
+        else:
+            o[ka] += c * h2 ** (kh // 2)
+    return flint.fmpq_poly(e), flint.fmpq_poly(o)
+
+
+def leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
+                ) -> tuple[flint.arb, flint.arb]:
+    """Inverse kinematics in the slice, equation (9): ``(rho2, rho3)`` of ``(alpha, theta1)``."""
+    h = h_ball(g.h2)
+    r = flint.arb(rho1) if not isinstance(rho1, Fraction) else arb_q(rho1)
+    c1, s1, ca, sa = theta1.cos(), theta1.sin(), alpha.cos(), alpha.sin()
+    x2 = r * c1 + arb_q(g.d1) * ca - arb_q(g.A2x)
+    y2 = r * s1 + arb_q(g.d1) * sa
+    p = arb_q(g.p)
+    x3 = r * c1 + p * ca - h * sa - arb_q(g.A3x)
+    y3 = r * s1 + p * sa + h * ca - arb_q(g.A3y)
+    return (x2 * x2 + y2 * y2).sqrt(), (x3 * x3 + y3 * y3).sqrt()
+
+
+def _pose(g: Geometry, alpha: flint.arb, h, R1, R2, R3) -> Pose:
+    Dx, Dy, D = _cramer(g)
+    vals = [alpha.cos(), alpha.sin(), h, R1, R2, R3]
+    dd = evaluate(D, vals).real
+    if dd.contains(0):
+        raise CertificationError("direct kinematics: the linear system for B1 is singular")
+    x = evaluate(Dx, vals).real / dd
+    y = evaluate(Dy, vals).real / dd
+    return Pose(alpha=alpha, theta1=flint.arb.atan2(y, x), x=x, y=y)
+
+
+def assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
+                   digits: int = 30) -> list[Pose]:
+    """All real direct-kinematic solutions for exact leg lengths, certified.
+
+    Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide.
+    """
+    with working_digits(digits):
+        R1, R2, R3 = (Fraction(x) ** 2 for x in (rho1, rho2, rho3))
+        h = h_ball(g.h2)
+        e, o = exact_sextic(g, R1, R2, R3)
+        lead_zero = e.coeffs()[6:7] in ([], [0]) and (o.degree() < 6)
+        f = flint.acb_poly([flint.acb(arb_q(Fraction(int(c.p), int(c.q))))
+                            for c in e.coeffs()]) + h * flint.acb_poly(
+            [flint.acb(arb_q(Fraction(int(c.p), int(c.q)))) for c in o.coeffs()])
+        if f.degree() < 0:
+            raise CertificationError("direct kinematics polynomial vanishes identically")
+        if f.coeffs()[-1].contains(0):
+            raise CertificationError("direct kinematics: leading coefficient not decided")
+        try:
+            zs = f.roots(tol=flint.arb(10) ** (-digits // 2), maxprec=flint.ctx.prec * 8)
+        except ValueError as exc:
+            raise CertificationError(f"direct kinematics: roots not isolated ({exc}); the leg "
+                                     "lengths are at or too near a singularity") from exc
+        poses = []
+        for z in zs:
+            if is_real_root(z, zs):
+                poses.append(_pose(g, 2 * z.real.atan(), h, arb_q(R1), arb_q(R2), arb_q(R3)))
+        if lead_zero or f.degree() < 6:
+            poses.append(_pose(g, flint.arb.pi(), h, arb_q(R1), arb_q(R2), arb_q(R3)))
+        poses.sort(key=lambda q: float(q.alpha.mid()))
+        return poses
+
+
+def count_assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
+                         digits: int = 30) -> int:
+    """Number of real direct-kinematic solutions (0, 2, 4 or 6)."""
+    return len(assembly_modes(g, rho1, rho2, rho3, digits))
+
+
+def taylor_coefficients(f: flint.acb_poly, center: flint.acb) -> list[flint.acb]:
+    """Coefficients of ``f(center + z)`` in ``z``."""
+    out = []
+    d = f
+    fact = flint.acb(1)
+    for k in range(f.degree() + 1):
+        if k:
+            fact *= k
+        out.append(d(center) / fact)
+        d = d.derivative()
+    return out
+
+
+def pellet_count(f: flint.acb_poly, center: flint.acb, radius: flint.arb) -> int | None:
+    """Pellet's test: if ``|c_k| r^k > sum_{j != k} |c_j| r^j`` for the Taylor coefficients at
+    ``center``, exactly ``k`` roots (with multiplicity) lie in the disk of radius ``r``.
+    Returns that ``k``, or None when no ``k`` passes."""
+    c = taylor_coefficients(f, center)
+    mags = [abs(cj) * radius ** j for j, cj in enumerate(c)]
+    total = sum(mags, flint.arb(0))
+    for k, mk in enumerate(mags):
+        if mk > total - mk:
+            return k
+    return None

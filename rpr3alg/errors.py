@@ -1,0 +1,26 @@
+"""The errors the pipeline raises on purpose, each saying what to change."""
+from __future__ import annotations
+
+
+class Rpr3algError(Exception):
+    """Base class: an error whose message is meant for the user, printed without traceback."""
+
+
+class ConfigError(Rpr3algError):
+    """A config entry breaks a rule; the message names the key, the value and the rule."""
+
+    def __init__(self, key: str, value: object, rule: str):
+        self.key, self.value, self.rule = key, value, rule
+        super().__init__(f"config key '{key}' = {value!r} {rule}")
+
+
+class GeometryError(ConfigError):
+    """The geometry cannot be a 3-RPR manipulator (triangle cannot close, collinear base ...)."""
+
+
+class DegenerateError(Rpr3algError):
+    """A stage met a case it cannot decide (no degree-24 factor Q, a vanishing resultant ...)."""
+
+
+class CertificationError(Rpr3algError):
+    """Ball arithmetic could not decide a question even at the highest precision tried."""

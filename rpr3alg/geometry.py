@@ -1,0 +1,96 @@
+"""The 3-RPR manipulator: base joints, platform triangle, and the slice parametrisation.
+
+Base joints ``A1 = (0, 0)``, ``A2 = (A2x, 0)``, ``A3 = (A3x, A3y)``; platform sides
+``d1 = |B1B2|``, ``d2 = |B2B3|``, ``d3 = |B3B1|``. In a slice of fixed ``rho1`` a configuration
+is ``(alpha, theta1)``: ``B1 = rho1 (cos theta1, sin theta1)``, ``B2 = B1 + d1 (cos a, sin a)``,
+``B3 = B1 + R(alpha) (p, h)`` with ``p = (d1^2 + d3^2 - d2^2) / (2 d1)`` and ``h >= 0`` the
+altitude of the platform from ``B3`` (the paper's intermediate parameter, step 3).
+
+>>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
+...                                  "d1": "17.04", "d2": "16.54", "d3": "20.84"})
+>>> g.p
+Fraction(375913, 28400)
+>>> g.is_flat
+False
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Mapping
+
+from .errors import GeometryError
+from .exact import fraction_text, parse_decimal
+
+PARAMETERS = ("A2x", "A3x", "A3y", "d1", "d2", "d3")
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """A 3-RPR geometry with exact rational parameters."""
+
+    name: str
+    A2x: Fraction
+    A3x: Fraction
+    A3y: Fraction
+    d1: Fraction
+    d2: Fraction
+    d3: Fraction
+
+    @classmethod
+    def from_text(cls, name: str, values: Mapping[str, object]) -> "Geometry":
+        """Build and check a geometry from decimal text; errors name ``geometries.<name>.<key>``."""
+        missing = [k for k in PARAMETERS if k not in values]
+        if missing:
+            raise GeometryError(f"geometries.{name}", dict(values),
+                                f"lacks the parameter(s) {', '.join(missing)}")
+        unknown = sorted(set(values) - set(PARAMETERS))
+        if unknown:
+            raise GeometryError(f"geometries.{name}.{unknown[0]}", values[unknown[0]],
+                                f"is not a geometry parameter (expected {', '.join(PARAMETERS)})")
+        nums = {k: parse_decimal(values[k], f"geometries.{name}.{k}") for k in PARAMETERS}
+        g = cls(name=name, **nums)
+        g.check()
+        return g
+
+    def check(self) -> None:
+        """Raise :class:`GeometryError` unless this is a manipulator that can be assembled."""
+        key = f"geometries.{self.name}"
+        for k in ("d1", "d2", "d3"):
+            if getattr(self, k) <= 0:
+                raise GeometryError(f"{key}.{k}", getattr(self, k).__str__(),
+                                    "must be a positive length")
+        sides = {"d1": self.d1, "d2": self.d2, "d3": self.d3}
+        for k, v in sides.items():
+            others = sum(sides.values()) - v
+            if v > others:
+                raise GeometryError(f"{key}.{k}", str(v), "violates the triangle inequality: the "
+                                    f"platform side is longer than the other two together ({others})"
+                                    ", so the platform cannot close")
+        if self.A2x == 0:
+            raise GeometryError(f"{key}.A2x", "0", "makes the base points A1 and A2 coincide")
+        if self.A3y == 0:
+            raise GeometryError(f"{key}.A3y", "0", "makes the base collinear (A1, A2, A3 on the "
+                                "x-axis); give A3 off the line A1A2")
+
+    @property
+    def p(self) -> Fraction:
+        """Abscissa of ``B3`` along ``B1B2`` in the platform frame."""
+        return (self.d1 ** 2 + self.d3 ** 2 - self.d2 ** 2) / (2 * self.d1)
+
+    @property
+    def h2(self) -> Fraction:
+        """Square of the altitude ``h`` (rational; ``h`` itself is not)."""
+        return self.d3 ** 2 - self.p ** 2
+
+    @property
+    def is_flat(self) -> bool:
+        """True when the platform is a segment (``h = 0``), like the paper's second geometry."""
+        return self.h2 == 0
+
+    def as_text(self) -> dict[str, str]:
+        """Exact parameters as ``p/q`` text, for sidecars."""
+        return {k: fraction_text(getattr(self, k)) for k in PARAMETERS}
+
+    def values(self) -> dict[str, Fraction]:
+        return {k: getattr(self, k) for k in PARAMETERS}

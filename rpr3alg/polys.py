@@ -1,0 +1,109 @@
+"""Exact multivariate polynomials (python-flint ``fmpq_mpoly``): rings, normal forms, text form.
+
+The slice ring has the variables of the paper's equations (16)-(17): ``a = tan(alpha/2)``,
+``t = tan(theta1/2)``, the altitude ``h`` and ``r = rho1``. The direct-kinematics ring has
+``a``, ``h`` and the squared leg lengths ``R1, R2, R3``.
+
+>>> a, t, h, r = SLICE.gens()
+>>> normalize(-6 * a * t + 4 * h)
+3*a*t - 2*h
+>>> strip_factor((1 + a**2)**2 * (t - 1), 1 + a**2)
+(t - 1, 2)
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import flint
+
+SLICE = flint.fmpq_mpoly_ctx.get(("a", "t", "h", "r"), "lex")
+DK = flint.fmpq_mpoly_ctx.get(("a", "h", "R1", "R2", "R3"), "lex")
+VARIABLE_MEANING = {
+    "a": "tan(alpha/2)",
+    "t": "tan(theta1/2)",
+    "h": "altitude of the platform from B3",
+    "r": "rho1",
+    "R1": "rho1^2",
+    "R2": "rho2^2",
+    "R3": "rho3^2",
+}
+
+
+def fmpq(x: Fraction | int) -> flint.fmpq:
+    """A Fraction (or int) as flint's exact rational."""
+    x = Fraction(x)
+    return flint.fmpq(x.numerator, x.denominator)
+
+
+def normalize(p: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
+    """The unique associate of ``p`` with coprime integer coefficients and positive leading term."""
+    if p.is_zero():
+        return p
+    coeffs = p.coeffs()
+    den = math.lcm(*(int(c.q) for c in coeffs))
+    num = math.gcd(*(int(c.p) for c in coeffs))
+    sign = -1 if coeffs[0] < 0 else 1
+    return p * flint.fmpq(sign * den, num)
+
+
+def strip_factor(p: flint.fmpq_mpoly, f: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, int]:
+    """Divide ``p`` by ``f`` as often as it divides exactly; return the quotient and the count."""
+    k = 0
+    while not p.is_zero():
+        q, rem = divmod(p, f)
+        if not rem.is_zero():
+            break
+        p, k = q, k + 1
+    return p, k
+
+
+def degree(p: flint.fmpq_mpoly, var: str) -> int:
+    """Degree of ``p`` in the variable named ``var`` (-1 for the zero polynomial)."""
+    if p.is_zero():
+        return -1
+    return int(p.degrees()[p.context().variable_to_index(var)])
+
+
+def degrees(p: flint.fmpq_mpoly) -> dict[str, int]:
+    """Degrees in every variable of ``p``'s ring, by name."""
+    names = p.context().names()
+    if p.is_zero():
+        return {n: -1 for n in names}
+    return {n: int(d) for n, d in zip(names, p.degrees())}
+
+
+def to_text(p: flint.fmpq_mpoly) -> str:
+    """One term per line, exact rational coefficients, in flint's (deterministic) term order."""
+    names = p.context().names()
+    lines = []
+    for exps, c in p.terms():
+        mono = "*".join(n if e == 1 else f"{n}^{e}" for n, e in zip(names, exps) if e)
+        cs = str(c)
+        sign = "-" if cs.startswith("-") else "+"
+        cs = cs.lstrip("-")
+        lines.append(f"{sign} {cs}*{mono}" if mono else f"{sign} {cs}")
+    return "\n".join(lines) if lines else "0"
+
+
+def from_text(text: str, ctx: flint.fmpq_mpoly_ctx) -> flint.fmpq_mpoly:
+    """Inverse of :func:`to_text` (also reads any polynomial flint can parse)."""
+    body = " ".join(line for line in text.splitlines() if line and not line.startswith("#"))
+    body = body.strip()
+    if body.startswith("+"):
+        body = body[1:]
+    return flint.fmpq_mpoly(body, ctx)
+
+
+def univariate(p: flint.fmpq_mpoly, var: str) -> list[flint.fmpq_mpoly]:
+    """Coefficients of ``p`` as a polynomial in ``var`` (index = power), in ``p``'s ring."""
+    ctx = p.context()
+    i = ctx.variable_to_index(var)
+    n = degree(p, var)
+    buckets: list[dict] = [dict() for _ in range(n + 1)]
+    for exps, c in p.terms():
+        e = list(exps)
+        k = e[i]
+        e[i] = 0
+        buckets[k][tuple(e)] = c
+    return [ctx.from_dict(b) if b else ctx.from_dict({}) for b in buckets]

@@ -14,6 +14,7 @@ the gcd has degree 1 and its root ``-s10/s11`` is the unique common root.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import flint
 
@@ -117,3 +118,39 @@ def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
         e = evaluate(E1, [z, t, h, rho1])
         out.candidates.append(Candidate(i, z, True, e, "couple", method="first subresultant"))
     return out
+
+
+COLUMNS = ["root", "candidate", "real", "alpha_deg", "E1_contains_0", "verdict", "method", "a",
+           "E1"]
+
+
+def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, out: str) -> dict:
+    import pandas as pd
+
+    from .artifacts import read_poly, write_sidecar, write_table
+    from .balls import arb_q, ball_text, display, h_ball, half_angle_to_degrees, working_digits
+    from .exact import canonical_decimal
+    from .resultant import ROUTES
+    from .roots import read_roots
+    f_name, g_name = ROUTES[method]
+    ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly", Path(roots_path)]
+    f, g = (read_poly(p, SLICE) for p in ins[:2])
+    with working_digits(digits):
+        roots = read_roots(roots_path)
+        res = backsubstitute(f, g, roots, h_ball(h2), arb_q(rho1), digits)
+        rows = []
+        per_root: dict[int, int] = {}
+        for c in res.candidates:
+            per_root[c.root] = per_root.get(c.root, 0) + 1
+            rows.append({
+                "root": c.root + 1, "candidate": per_root[c.root], "real": c.real,
+                "alpha_deg": display(half_angle_to_degrees(c.a.real)) if c.real else "",
+                "E1_contains_0": bool(c.E1.contains(0)), "verdict": c.verdict, "method": c.method,
+                "a": ball_text(c.a.real if c.real else c.a, digits + 5),
+                "E1": ball_text(c.E1, 10)})
+    write_table(out, pd.DataFrame(rows, columns=COLUMNS))
+    summary = {"candidates": len(res.candidates), "couples": len(res.couples)}
+    write_sidecar(Path(out).with_suffix(".json"), "backsub",
+                  {"rho1": canonical_decimal(rho1), "method": method, "precision_digits": digits},
+                  inputs=ins, outputs=[out], summary=summary)
+    return summary

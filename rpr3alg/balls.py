@@ -160,3 +160,13 @@ def squarefree_part(p: flint.fmpq_poly) -> flint.fmpq_poly:
     """``p / gcd(p, p')``: the same roots, each simple."""
     g = p.gcd(p.derivative())
     return p / g if g.degree() > 0 else p
+
+
+def to_degrees(x: flint.arb) -> flint.arb:
+    """Radians to degrees at the current working precision."""
+    return x * 180 / flint.arb.pi()
+
+
+def half_angle_to_degrees(u: flint.arb) -> flint.arb:
+    """The angle ``2 atan(u)`` in degrees, for a tan-half parameter ``u``."""
+    return to_degrees(2 * u.atan())

@@ -12,11 +12,9 @@ from dataclasses import dataclass
 
 import flint
 
-from .balls import arb_q, h_ball
+from .balls import arb_q, h_ball, half_angle_to_degrees, to_degrees
 from .direct_kinematics import leg_lengths, pellet_count, sextic_at
 from .geometry import Geometry
-
-DEG = 180 / flint.arb.pi()
 
 
 @dataclass
@@ -44,15 +42,88 @@ def disk_radius(digits: int) -> flint.arb:
 
 
 def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb,
-                          digits: int) -> CuspCheck:
+                          digits: int, sextic: flint.fmpq_mpoly | None = None) -> CuspCheck:
     """Run Pellet's test on the sextic at the joint values of the couple ``(a, t)``."""
     h = h_ball(g.h2)
     alpha = 2 * a.atan()
     theta1 = 2 * t.atan()
     rho2, rho3 = leg_lengths(g, rho1, alpha, theta1)
     r1 = arb_q(rho1)
-    f = sextic_at(g, h, r1 * r1, rho2 * rho2, rho3 * rho3)
+    f = sextic_at(g, h, r1 * r1, rho2 * rho2, rho3 * rho3, sextic)
     radius = disk_radius(digits)
     k = pellet_count(f, flint.acb(a), radius)
-    return CuspCheck(a=a, t=t, alpha_deg=alpha * DEG, theta1_deg=theta1 * DEG, rho2=rho2,
+    return CuspCheck(a=a, t=t, alpha_deg=to_degrees(alpha), theta1_deg=to_degrees(theta1), rho2=rho2,
                      rho3=rho3, multiplicity=k, disk_radius=radius)
+
+
+CUSP_COLUMNS = ["cusp", "alpha_deg", "theta1_deg", "rho2", "rho3", "radius", "multiplicity",
+                "disk_radius", "alpha_ball", "theta1_ball", "rho2_ball", "rho3_ball"]
+REJECTED_COLUMNS = ["root", "candidate", "alpha_deg", "theta1_deg", "stage", "reason"]
+
+
+def cusp_label(i: int) -> str:
+    """A, B, ..., Z, AA, AB, ..."""
+    s = ""
+    i += 1
+    while i:
+        i, r = divmod(i - 1, 26)
+        s = chr(65 + r) + s
+    return s
+
+
+def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_path: str,
+        out_cusps: str, out_rejected: str) -> dict:
+    """Check every couple; write ``cusps.csv`` (ordered by theta1) and ``rejected.csv``."""
+    from pathlib import Path
+
+    import pandas as pd
+
+    from .artifacts import read_poly, write_sidecar, write_table
+    from .balls import ball_from_text, ball_text, display, radius, working_digits
+    from .exact import canonical_decimal
+    from .polys import DK
+    from .roots import read_roots
+    couples = pd.read_csv(couples_path, dtype=str, keep_default_na=False)
+    sextic = read_poly(dk_path, DK)
+    cusps, rejected = [], []
+    with working_digits(digits):
+        roots = read_roots(roots_path)
+        for row in couples.itertuples(index=False):
+            t = roots[int(row.root) - 1]
+            theta = display(half_angle_to_degrees(t)) if t is not None else "180"
+            if row.verdict != "couple":
+                rejected.append({"root": row.root, "candidate": row.candidate,
+                                 "alpha_deg": row.alpha_deg, "theta1_deg": theta,
+                                 "stage": "backsub", "reason": row.verdict})
+                continue
+            chk = triple_solution_check(g, rho1, ball_from_text(row.a), t, digits, sextic)
+            if chk.is_cusp:
+                cusps.append(chk)
+            else:
+                found = ("no root count decided" if chk.multiplicity is None else
+                         f"{chk.multiplicity} direct-kinematic solution(s) in the disk, not 3")
+                rejected.append({"root": row.root, "candidate": row.candidate,
+                                 "alpha_deg": display(chk.alpha_deg), "theta1_deg": theta,
+                                 "stage": "cusps", "reason": found})
+        cusps.sort(key=lambda c: float(c.theta1_deg.mid()))
+        rows = []
+        for i, c in enumerate(cusps):
+            vals = (c.alpha_deg, c.theta1_deg, c.rho2, c.rho3)
+            rows.append({"cusp": cusp_label(i), "alpha_deg": display(c.alpha_deg),
+                         "theta1_deg": display(c.theta1_deg), "rho2": display(c.rho2),
+                         "rho3": display(c.rho3),
+                         "radius": f"{max(radius(v) for v in vals):.3e}",
+                         "multiplicity": c.multiplicity,
+                         "disk_radius": f"{float(c.disk_radius.mid()):.1e}",
+                         "alpha_ball": ball_text(c.alpha_deg, 30),
+                         "theta1_ball": ball_text(c.theta1_deg, 30),
+                         "rho2_ball": ball_text(c.rho2, 30), "rho3_ball": ball_text(c.rho3, 30)})
+    write_table(out_cusps, pd.DataFrame(rows, columns=CUSP_COLUMNS))
+    write_table(out_rejected, pd.DataFrame(rejected, columns=REJECTED_COLUMNS))
+    summary = {"cusps": len(rows), "rejected": len(rejected)}
+    write_sidecar(Path(out_cusps).with_suffix(".json"), "cusps",
+                  {"geometry": g.as_text(), "rho1": canonical_decimal(rho1),
+                   "precision_digits": digits},
+                  inputs=[couples_path, roots_path, dk_path], outputs=[out_cusps, out_rejected],
+                  summary=summary)
+    return summary

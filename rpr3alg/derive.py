@@ -338,3 +338,79 @@ def derive(g: Geometry) -> Derived:
     (J, sJ), (K, sK) = kernel_condition(g)
     return Derived(F1=F1, E1=E1, J=J, K=K, DK=direct_kinematics(g),
                    stripped={"F1": sF, "E1": sE, "J": sJ, "K": sK})
+
+
+# --- the stage ----------------------------------------------------------------------------------
+
+DESCRIPTIONS = {
+    "F1": "(16): the singularity equation (7) times rho1 rho2 rho3, tan-half in alpha and theta1",
+    "E1": "(17): McAree's cusp condition (13), u = first row, v = first column of (11)",
+    "J": "kernel route: det d(rho2^2, rho3^2)/d(theta1, alpha) (the singular curve)",
+    "K": "kernel route: grad J . (d rho2^2/d alpha, -d rho2^2/d theta1) (kernel tangent to J = 0)",
+    "DK": "direct kinematics: degree-6 polynomial in tan(alpha/2) for squared leg lengths R1..R3",
+}
+
+
+def equations_text(g: Geometry) -> str:
+    """The symbolic derivation, printed (a person's view of where F1 and E1 come from)."""
+    G = constraint_equations()
+    Jm = jacobian()
+    H = hessians()
+    adj = adjugate()
+    lines = [f"# Symbolic derivation for geometry {g.name}: "
+             + ", ".join(f"{k} = {v}" for k, v in g.as_text().items()),
+             f"# p = {g.p}, h^2 = {g.h2} (h kept symbolic)", ""]
+    lines.append("## (1) constraint equations")
+    lines += [f"Gamma{i + 1} = {sp.sstr(G[i])}" for i in range(3)]
+    lines.append("\n## (5) Jacobian dGamma/dtheta, in leg coordinates X_i = rho_i cos theta_i, "
+                 "Y_i = rho_i sin theta_i")
+    for i in range(3):
+        for j in range(3):
+            lines.append(f"J[{i + 1},{j + 1}] = {sp.sstr(sp.factor(to_leg_coordinates(Jm[i, j])))}")
+    lines.append("\n## (7) singularity equation (concurrent leg axes (6))")
+    lines.append(f"{sp.sstr(sp.simplify(singularity_equation()))} = 0")
+    lines.append("rho1 rho2 rho3 (7) = "
+                 + sp.sstr(to_leg_coordinates(singularity_equation() * rho[0] * rho[1] * rho[2])))
+    lines.append("\n## (11)-(12) adjugate of the Jacobian, in leg coordinates")
+    for i in range(3):
+        for j in range(3):
+            lines.append(f"adj[{i + 1},{j + 1}] = {sp.sstr(sp.factor(to_leg_coordinates(adj[i, j])))}")
+    lines.append("\n## (14) Hessians d^2 Gamma_k / dtheta^2, in leg coordinates")
+    for k in range(3):
+        for i in range(3):
+            for j in range(i, 3):
+                e = to_leg_coordinates(H[k][i, j])
+                if e != 0:
+                    lines.append(f"H{k + 1}[{i + 1},{j + 1}] = {sp.sstr(sp.factor(e))}")
+    lines.append("\n## (13) McAree's condition")
+    lines.append("E = v^T (u1 H1 + u2 H2 + u3 H3) v, u = adj[1,:], v = adj[:,1]; expanded by "
+                 "python-flint after the slice substitution below")
+    lines.append("\n## slice coordinates (8)-(9), step 3: c1 = cos theta1, s1 = sin theta1, "
+                 "ca = cos alpha, sa = sin alpha, r = rho1")
+    for k, v in slice_substitution(g).items():
+        lines.append(f"{k} = {sp.sstr(v)}")
+    return "\n".join(lines) + "\n"
+
+
+def run(g: Geometry, outdir: str) -> dict:
+    """Write ``F1``, ``E1``, ``J``, ``K``, ``DK`` and ``equations.txt`` under ``outdir``."""
+    from pathlib import Path
+
+    from .artifacts import write_atomic, write_poly, write_sidecar
+    from .polys import degrees as degs
+    out = Path(outdir)
+    d = derive(g)
+    paths = []
+    for name in ("F1", "E1", "J", "K", "DK"):
+        path = out / f"{name}.poly"
+        write_poly(path, name, getattr(d, name), DESCRIPTIONS[name])
+        paths.append(path)
+    eq = out / "equations.txt"
+    write_atomic(eq, equations_text(g))
+    paths.append(eq)
+    summary = {n: {"degrees": degs(getattr(d, n)), "terms": len(getattr(d, n))}
+               for n in ("F1", "E1", "J", "K", "DK")}
+    summary["stripped_factors"] = d.stripped
+    write_sidecar(out / "derive.json", "derive", {"geometry": g.as_text(), "name": g.name,
+                  "p": str(g.p), "h2": str(g.h2)}, outputs=paths, summary=summary)
+    return summary

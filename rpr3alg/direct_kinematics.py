@@ -60,9 +60,12 @@ def _cramer(g: Geometry) -> tuple[flint.fmpq_mpoly, flint.fmpq_mpoly, flint.fmpq
     return tuple(out)
 
 
-def sextic_at(g: Geometry, h: flint.arb, R1, R2, R3) -> flint.acb_poly:
-    """The direct-kinematics polynomial in ``a`` with ``h`` and ``R_i = rho_i^2`` set to balls."""
-    return specialize(_sextic(g), "a", {"h": h, "R1": R1, "R2": R2, "R3": R3})
+def sextic_at(g: Geometry, h: flint.arb, R1, R2, R3,
+              poly: flint.fmpq_mpoly | None = None) -> flint.acb_poly:
+    """The direct-kinematics polynomial in ``a`` with ``h`` and ``R_i = rho_i^2`` set to balls
+    (``poly``: the sextic of ``g`` if already at hand, e.g. read from the derive artifact)."""
+    return specialize(poly if poly is not None else _sextic(g), "a",
+                      {"h": h, "R1": R1, "R2": R2, "R3": R3})
 
 
 def exact_sextic(g: Geometry, R1: Fraction, R2: Fraction, R3: Fraction

@@ -13,11 +13,12 @@ A drop of the degree of ``Q(t, h)`` in ``t`` means a root at ``t = infinity``
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from fractions import Fraction
 
 import flint
 
-from .balls import arb_q, h_ball, refine_real_root, squarefree_part, working_digits
+from .balls import arb_q, h_ball, half_angle_to_degrees, refine_real_root, squarefree_part, working_digits
 from .errors import CertificationError
 from .polys import SLICE, fmpq, univariate
 
@@ -33,7 +34,7 @@ class RealRoot:
     def theta1_deg(self) -> flint.arb:
         if self.t is None:
             return flint.arb(180)
-        return 2 * self.t.atan() * 180 / flint.arb.pi()
+        return half_angle_to_degrees(self.t)
 
 
 def split_in_h(Q: flint.fmpq_mpoly, h2: Fraction) -> tuple[flint.fmpq_poly, flint.fmpq_poly]:
@@ -122,3 +123,33 @@ def _rational_sqrt(x: Fraction) -> Fraction | None:
 
 def _eval_poly(p: flint.fmpq_poly, x: flint.arb) -> flint.arb:
     return flint.arb_poly([arb_q(c) for c in p.coeffs()])(x) if p.degree() >= 0 else flint.arb(0)
+
+
+def run(Q_path: str, h2: Fraction, digits: int, out: str) -> dict:
+    import pandas as pd
+
+    from .artifacts import read_poly, write_sidecar, write_table
+    from .balls import ball_text, display, radius
+    Q = read_poly(Q_path, SLICE)
+    roots = real_roots_of_Q(Q, h2, digits)
+    with working_digits(digits):
+        rows = []
+        for i, rt in enumerate(roots, 1):
+            th = rt.theta1_deg
+            rows.append({"root": i, "theta1_deg": display(th), "theta1_radius": f"{radius(th):.3e}",
+                         "multiplicity": rt.multiplicity,
+                         "t": "inf" if rt.t is None else ball_text(rt.t, digits + 5)})
+    frame = pd.DataFrame(rows, columns=["root", "theta1_deg", "theta1_radius", "multiplicity", "t"])
+    write_table(out, frame)
+    write_sidecar(Path(out).with_suffix(".json"), "roots",
+                  {"h2": str(h2), "precision_digits": digits}, inputs=[Q_path], outputs=[out],
+                  summary={"real_roots": len(roots)})
+    return {"real_roots": len(roots)}
+
+
+def read_roots(path: str) -> list[flint.arb | None]:
+    """The root balls of a ``roots.csv`` (None for ``t = infinity``)."""
+    import pandas as pd
+    from .balls import ball_from_text
+    frame = pd.read_csv(path, dtype=str, keep_default_na=False)
+    return [None if t == "inf" else ball_from_text(t) for t in frame["t"]]

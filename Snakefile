@@ -1,0 +1,26 @@
+# rpr3alg: the cusp pipeline of Zein, Wenger and Chablat (Section 4.2, steps 1-7), one rule per
+# stage: derive -> resultant -> factor -> roots -> backsub -> cusps.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "rules/common.smk"
+include: "rules/derive.smk"
+include: "rules/resultant.smk"
+include: "rules/factor.smk"
+include: "rules/roots.smk"
+include: "rules/backsub.smk"
+include: "rules/cusps.smk"
+
+
+localrules:
+    all,
+
+
+rule all:
+    input:
+        all_targets(),

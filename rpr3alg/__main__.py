@@ -1,0 +1,118 @@
+"""Command line: ``python -m rpr3alg <stage> ...`` runs one stage (the Snakemake rules call
+these), ``python -m rpr3alg inspect PATH`` summarises any artifact."""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from fractions import Fraction
+
+from .errors import Rpr3algError
+
+
+def _geometry(text: str):
+    from .config import geometry_from_json
+    return geometry_from_json(text)
+
+
+def _rho1(text: str) -> Fraction:
+    from .exact import parse_decimal
+    return parse_decimal(text, "rho1")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m rpr3alg", description=__doc__)
+    sub = ap.add_subparsers(dest="stage", required=True)
+
+    p = sub.add_parser("derive", help="derive F1, E1, J, K and the direct kinematics")
+    p.add_argument("--geometry", required=True, help="geometry as JSON of decimal text")
+    p.add_argument("--outdir", required=True)
+
+    p = sub.add_parser("resultant", help="Res_a of the route's pair at rho1")
+    p.add_argument("--derive-dir", required=True)
+    p.add_argument("--rho1", required=True)
+    p.add_argument("--method", choices=("paper", "kernel"), default="paper")
+    p.add_argument("--out", required=True)
+
+    p = sub.add_parser("factor", help="factorisation (18) and Q")
+    p.add_argument("--resultant", required=True)
+    p.add_argument("--out-table", required=True)
+    p.add_argument("--out-Q", required=True)
+
+    p = sub.add_parser("roots", help="certified real roots of Q at the exact h")
+    p.add_argument("--Q", required=True)
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--digits", type=int, default=90)
+    p.add_argument("--out", required=True)
+
+    p = sub.add_parser("backsub", help="alpha for each root, E1 test (steps 5'-6')")
+    p.add_argument("--derive-dir", required=True)
+    p.add_argument("--roots", required=True)
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--rho1", required=True)
+    p.add_argument("--digits", type=int, default=90)
+    p.add_argument("--method", choices=("paper", "kernel"), default="paper")
+    p.add_argument("--out", required=True)
+
+    p = sub.add_parser("cusps", help="triple-solution check (step 7)")
+    p.add_argument("--couples", required=True)
+    p.add_argument("--roots", required=True)
+    p.add_argument("--dk", required=True)
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--rho1", required=True)
+    p.add_argument("--digits", type=int, default=90)
+    p.add_argument("--out", required=True)
+    p.add_argument("--out-rejected", required=True)
+
+    p = sub.add_parser("inspect", help="print a short summary of an artifact")
+    p.add_argument("path")
+    return ap
+
+
+def run(args: argparse.Namespace) -> object:
+    s = args.stage
+    if s == "derive":
+        from . import derive
+        return derive.run(_geometry(args.geometry), args.outdir)
+    if s == "resultant":
+        from . import resultant
+        return resultant.run(args.derive_dir, _rho1(args.rho1), args.method, args.out)
+    if s == "factor":
+        from . import factor
+        return factor.run(args.resultant, args.out_table, args.out_Q)
+    if s == "roots":
+        from . import roots
+        return roots.run(args.Q, _geometry(args.geometry).h2, args.digits, args.out)
+    if s == "backsub":
+        from . import backsub
+        return backsub.run(args.derive_dir, args.roots, _rho1(args.rho1),
+                           _geometry(args.geometry).h2, args.digits, args.method, args.out)
+    if s == "cusps":
+        from . import cusps
+        return cusps.run(_geometry(args.geometry), _rho1(args.rho1), args.digits, args.couples,
+                         args.roots, args.dk, args.out, args.out_rejected)
+    if s == "inspect":
+        from . import inspection
+        print(inspection.summary(args.path))
+        return None
+    raise AssertionError(s)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    t0 = time.perf_counter()
+    if args.stage != "inspect":
+        print(f"rpr3alg {args.stage}: started", file=sys.stderr, flush=True)
+    try:
+        result = run(args)
+    except Rpr3algError as exc:
+        print(f"rpr3alg {args.stage}: error: {exc}", file=sys.stderr)
+        return 2
+    if args.stage != "inspect":
+        print(f"rpr3alg {args.stage}: done in {time.perf_counter() - t0:.2f} s: {result}",
+              file=sys.stderr, flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

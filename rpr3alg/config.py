@@ -1,0 +1,185 @@
+"""The config contract: geometries, slices, precision, route; read as decimal text.
+
+YAML numbers are kept as the text the user wrote (a loader whose int and float constructors
+return the scalar's text), so ``14.98`` becomes ``Fraction(749, 50)`` exactly and ``17``,
+``17.0`` and ``"17.00"`` name one slice, written ``17`` in paths.
+
+>>> s = settings({"geometries": {"paper": {"A2x": "15.91", "A3x": "0", "A3y": "10",
+...               "d1": "17.04", "d2": "16.54", "d3": "20.84"}},
+...               "slices": [{"geometry": "paper", "rho1": "17.0"}]})
+>>> [(sl.geometry, sl.rho1_text) for sl in s.slices]
+[('paper', '17')]
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import yaml
+
+from .errors import ConfigError
+from .exact import canonical_decimal, parse_decimal
+from .geometry import Geometry
+
+TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method")
+METHODS = ("paper", "kernel")
+PRECISION_RANGE = (20, 2000)
+DEFAULTS = {"precision_digits": 90, "method": "paper"}
+
+
+class _TextLoader(yaml.SafeLoader):
+    """SafeLoader that keeps numbers as their text."""
+
+
+def _as_text(loader: yaml.SafeLoader, node: yaml.Node) -> str:
+    return loader.construct_scalar(node)
+
+
+_TextLoader.add_constructor("tag:yaml.org,2002:float", _as_text)
+_TextLoader.add_constructor("tag:yaml.org,2002:int", _as_text)
+
+
+def load_text_yaml(path: str | Path) -> dict:
+    """Load a YAML (or JSON) config file, numbers kept as text."""
+    with open(path, encoding="utf-8") as f:
+        data = yaml.load(f, Loader=_TextLoader)
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(str(path), type(data).__name__, "must be a mapping of config keys")
+    return data
+
+
+def merge(base: dict, update: Mapping) -> dict:
+    """Snakemake's merge rule: mappings merge recursively, anything else (lists) is replaced."""
+    out = dict(base)
+    for k, v in update.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = merge(dict(out[k]), v)
+        else:
+            out[k] = v
+    return out
+
+
+def load_config(paths: Iterable[str | Path], overrides: Mapping | None = None) -> dict:
+    """Merge config files in order (later ones win), then ``overrides``."""
+    cfg: dict = {}
+    for p in paths:
+        cfg = merge(cfg, load_text_yaml(p))
+    if overrides:
+        cfg = merge(cfg, {k: _textify(v) for k, v in overrides.items()})
+    return cfg
+
+
+def _textify(v: Any) -> Any:
+    """Values given on the command line (``--config``) arrive parsed; bring numbers to text."""
+    if isinstance(v, bool):
+        return v
+    if isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, Mapping):
+        return {k: _textify(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_textify(x) for x in v]
+    return v
+
+
+@dataclass(frozen=True)
+class Slice:
+    """A slice of the joint space: a geometry and a value of ``rho1``."""
+
+    geometry: str
+    rho1: Fraction
+
+    @property
+    def rho1_text(self) -> str:
+        return canonical_decimal(self.rho1)
+
+
+@dataclass
+class Settings:
+    geometries: dict[str, Geometry]
+    slices: list[Slice]
+    precision_digits: int = 90
+    method: str = "paper"
+    raw_geometries: dict[str, dict[str, str]] = field(default_factory=dict)
+
+    def geometry_json(self, name: str) -> str:
+        """A geometry as JSON of its exact decimal text, for a rule's params."""
+        return json.dumps({"name": name, **self.raw_geometries[name]}, sort_keys=True)
+
+
+def _int_setting(cfg: Mapping, key: str, lo: int, hi: int) -> int:
+    v = cfg.get(key, DEFAULTS[key])
+    text = str(v).strip()
+    if isinstance(v, bool) or not text.lstrip("+").isdigit():
+        raise ConfigError(key, v, f"must be a whole number of decimal digits in [{lo}, {hi}]")
+    n = int(text)
+    if not lo <= n <= hi:
+        raise ConfigError(key, v, f"is out of range: give a value in [{lo}, {hi}]")
+    return n
+
+
+def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
+    """Check a config (numbers as text) and return its exact settings.
+
+    ``extra_keys`` are further top-level keys allowed (used by other stages of the workflow).
+    Raises :class:`ConfigError` naming the key at fault.
+    """
+    allowed = set(TOP_LEVEL_KEYS) | set(extra_keys)
+    for k in cfg:
+        if k not in allowed:
+            raise ConfigError(k, cfg[k], f"is not a config key (known keys: {', '.join(sorted(allowed))})")
+    geos = cfg.get("geometries") or {}
+    if not isinstance(geos, Mapping) or not geos:
+        raise ConfigError("geometries", geos, "must map geometry names to their parameters")
+    geometries: dict[str, Geometry] = {}
+    raw: dict[str, dict[str, str]] = {}
+    for name, values in geos.items():
+        if not isinstance(name, str) or not name.replace("_", "").replace("-", "").isalnum():
+            raise ConfigError(f"geometries.{name}", name, "must be a name of letters, digits, "
+                              "'-' and '_' (it is used in paths)")
+        if not isinstance(values, Mapping):
+            raise ConfigError(f"geometries.{name}", values, "must map A2x, A3x, A3y, d1, d2, d3 "
+                              "to numbers")
+        geometries[name] = Geometry.from_text(name, values)
+        raw[name] = {k: str(values[k]).strip() for k in values}
+    slices_cfg = cfg.get("slices", [])
+    if not isinstance(slices_cfg, list):
+        raise ConfigError("slices", slices_cfg, "must be a list of {geometry, rho1}")
+    slices: list[Slice] = []
+    for i, s in enumerate(slices_cfg):
+        key = f"slices[{i}]"
+        if not isinstance(s, Mapping):
+            raise ConfigError(key, s, "must be a mapping {geometry: NAME, rho1: NUMBER}")
+        for k in s:
+            if k not in ("geometry", "rho1"):
+                raise ConfigError(f"{key}.{k}", s[k], "is not a slice key (expected geometry, rho1)")
+        if "geometry" not in s or "rho1" not in s:
+            raise ConfigError(key, dict(s), "needs both geometry and rho1")
+        if s["geometry"] not in geometries:
+            raise ConfigError(f"{key}.geometry", s["geometry"],
+                              f"names no geometry (defined: {', '.join(geometries)})")
+        rho1 = parse_decimal(s["rho1"], f"{key}.rho1")
+        if rho1 <= 0:
+            raise ConfigError(f"{key}.rho1", s["rho1"], "must be a positive leg length")
+        sl = Slice(s["geometry"], rho1)
+        if sl not in slices:
+            slices.append(sl)
+    method = cfg.get("method", DEFAULTS["method"])
+    if method not in METHODS:
+        raise ConfigError("method", method, f"must be one of {', '.join(METHODS)}")
+    st = Settings(geometries=geometries, slices=slices,
+                  precision_digits=_int_setting(cfg, "precision_digits", *PRECISION_RANGE),
+                  method=method, raw_geometries=raw)
+    return st
+
+
+def geometry_from_json(text: str) -> Geometry:
+    """The geometry a rule passes as JSON text (see :meth:`Settings.geometry_json`)."""
+    d = json.loads(text)
+    name = d.pop("name")
+    return Geometry.from_text(name, d)

@@ -1,0 +1,83 @@
+"""Stage ``factor``: the factorisation (18) of the resultant over ``Q[t, h]``, and ``Q``.
+
+``Q`` is the factor of degree 24 in ``t`` (for a generic geometry it is unique and simple);
+where no single such factor exists, the stage says so plainly rather than guessing.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import flint
+
+from .errors import DegenerateError
+from .polys import degree, normalize
+
+Q_DEGREE = 24
+
+
+@dataclass
+class Factor:
+    poly: flint.fmpq_mpoly
+    multiplicity: int
+
+    @property
+    def degree_t(self) -> int:
+        return degree(self.poly, "t")
+
+    @property
+    def degree_h(self) -> int:
+        return degree(self.poly, "h")
+
+
+def factorisation(R: flint.fmpq_mpoly) -> tuple[flint.fmpq, list[Factor]]:
+    """Irreducible factors of ``R``, normalised, in a deterministic order (by degree in ``t``,
+    degree in ``h``, multiplicity, then text)."""
+    c, fs = R.factor()
+    out = []
+    for f, m in fs:
+        g = normalize(f)
+        c = c * (f / g).coeffs()[0] ** m if len(f) else c
+        out.append(Factor(g, int(m)))
+    out.sort(key=lambda f: (-f.degree_t, -f.degree_h, f.multiplicity, str(f.poly)))
+    return c, out
+
+
+def find_Q(factors: list[Factor]) -> int:
+    """Index of ``Q``: the single factor of degree 24 in ``t``, of multiplicity 1."""
+    cands = [i for i, f in enumerate(factors) if f.degree_t == Q_DEGREE]
+    if len(cands) != 1 or factors[cands[0]].multiplicity != 1:
+        found = ", ".join(f"(deg_t {f.degree_t}, deg_h {f.degree_h}, mult {f.multiplicity})"
+                          for f in factors)
+        raise DegenerateError(
+            f"no single simple factor of degree {Q_DEGREE} in tan(theta1/2): the factorisation of "
+            f"this geometry is not the paper's form (18); factors found: {found}")
+    return cands[0]
+
+
+def run(resultant_path: str, out_table: str, out_Q: str) -> dict:
+    import pandas as pd
+
+    from .artifacts import read_poly, write_poly, write_sidecar, write_table
+    from .polys import SLICE
+    R = read_poly(resultant_path, SLICE)
+    c, factors = factorisation(R)
+    iq = find_Q(factors)
+    frame = pd.DataFrame({
+        "factor": list(range(1, len(factors) + 1)),
+        "degree_t": [f.degree_t for f in factors],
+        "degree_h": [f.degree_h for f in factors],
+        "multiplicity": [f.multiplicity for f in factors],
+        "terms": [len(f.poly) for f in factors],
+        "is_Q": [i == iq for i in range(len(factors))],
+        "polynomial": [str(f.poly) for f in factors],
+    })
+    write_table(out_table, frame)
+    summary = {"factors": len(factors), "content": str(c),
+               "degree_check": sum(f.degree_t * f.multiplicity for f in factors),
+               "Q": {"factor": iq + 1, "degree_t": factors[iq].degree_t,
+                     "degree_h": factors[iq].degree_h}}
+    write_poly(out_Q, "Q", factors[iq].poly, "the degree-24 factor Q of (18)")
+    write_sidecar(Path(out_table).with_suffix(".json"), "factor", {}, inputs=[resultant_path],
+                  outputs=[out_table, out_Q], summary=summary)
+    return summary

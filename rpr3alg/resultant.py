@@ -1,0 +1,48 @@
+"""Stage ``resultant``: step 4, eliminate ``a = tan(alpha/2)`` from the pair of the route.
+
+Route ``paper``: ``Res_a(F1, E1)`` (degree 96 in ``t`` for a generic geometry); route
+``kernel``: ``Res_a(J, K)`` (degree 46, the same degree-24 factor ``Q``). ``rho1`` is set to the
+slice's exact value, ``h`` stays symbolic (the factor form needs it, step 3).
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from pathlib import Path
+
+import flint
+
+from .errors import DegenerateError
+from .polys import fmpq
+
+ROUTES = {"paper": ("F1", "E1"), "kernel": ("J", "K")}
+
+
+def at_slice(p: flint.fmpq_mpoly, rho1: Fraction) -> flint.fmpq_mpoly:
+    """``p`` with ``rho1`` set to its exact value."""
+    return p.subs({"r": fmpq(rho1)})
+
+
+def resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, rho1: Fraction) -> flint.fmpq_mpoly:
+    """``Res_a(f, g)`` at ``rho1``: a polynomial in ``t`` and ``h``."""
+    R = at_slice(f, rho1).resultant(at_slice(g, rho1), "a")
+    if R.is_zero():
+        raise DegenerateError(f"the resultant vanishes identically at rho1 = {rho1}: the two "
+                              "polynomials share a factor (a non-generic geometry)")
+    return R
+
+
+def run(derive_dir: str, rho1: Fraction, method: str, out: str) -> dict:
+    from .artifacts import read_poly, write_poly, write_sidecar
+    from .exact import canonical_decimal
+    from .polys import SLICE, degrees, normalize
+    f_name, g_name = ROUTES[method]
+    ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly"]
+    f, g = (read_poly(p, SLICE) for p in ins)
+    R = normalize(resultant(f, g, rho1))
+    write_poly(out, "resultant", R, f"Res_a({f_name}, {g_name}) at rho1 = "
+               f"{canonical_decimal(rho1)} (route {method})")
+    summary = {"degrees": degrees(R), "terms": len(R)}
+    write_sidecar(Path(out).with_suffix(".json"), "resultant",
+                  {"rho1": canonical_decimal(rho1), "method": method}, inputs=ins,
+                  outputs=[out], summary=summary)
+    return summary

@@ -1,0 +1,70 @@
+# Config validation and the small helpers the rules share.
+#
+# Snakemake has already parsed the config files, turning numbers into binary floats; the exact
+# decimal text is recovered by reading the same files again, numbers kept as text, merged in
+# Snakemake's order (workflow config, then --configfile files, then --config values).
+import os
+import sys
+from pathlib import Path
+
+from snakemake.utils import validate
+
+BASEDIR = Path(workflow.basedir)
+# The rules run the package of this working tree, whatever is installed.
+sys.path.insert(0, str(BASEDIR))
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [str(BASEDIR)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
+os.environ.setdefault("SYMPY_GROUND_TYPES", "python")
+
+from rpr3alg.config import load_config, settings  # noqa: E402
+from rpr3alg.errors import ConfigError  # noqa: E402
+from rpr3alg.provenance import source_hash  # noqa: E402
+
+PYTHON = sys.executable
+
+
+def _config_files():
+    """Config files in merge order: the workflow's own, then those given by --configfile."""
+    cli = [Path(p).absolute() for p in workflow.config_settings.configfiles]
+    own = [Path(p).absolute() for p in workflow.configfiles if Path(p).absolute() not in cli]
+    if workflow.config_settings.replace_workflow_config:
+        own = []
+    return [p for p in own if p.exists()] + cli
+
+
+try:
+    TEXT_CONFIG = load_config(_config_files(), dict(workflow.config_settings.config))
+    SETTINGS = settings(TEXT_CONFIG)
+    validate(TEXT_CONFIG, schema="schemas/config.schema.yaml")
+except ConfigError as exc:
+    raise WorkflowError(f"invalid config: {exc}") from None
+
+GEOMETRY_NAMES = sorted(SETTINGS.geometries)
+
+
+wildcard_constraints:
+    geometry="|".join(GEOMETRY_NAMES),
+    rho1=r"(0|[1-9][0-9]*)(\.[0-9]*[1-9])?",
+
+
+def slice_dir(geometry, rho1_text):
+    return f"results/{geometry}/rho1_{rho1_text}"
+
+
+def geometry_json(wildcards):
+    """The geometry of a job as JSON of its exact decimal text."""
+    return SETTINGS.geometry_json(wildcards.geometry)
+
+
+def stage_hash(stage):
+    """Hash of the code a stage runs: a change of it reruns the stage (and what follows)."""
+    return source_hash(stage)
+
+
+def all_targets():
+    """What the default target builds: the cusps of every slice of the config."""
+    out = []
+    for s in SETTINGS.slices:
+        d = slice_dir(s.geometry, s.rho1_text)
+        out += [f"{d}/cusps.csv", f"{d}/rejected.csv"]
+    return out

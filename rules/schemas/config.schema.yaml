@@ -1,0 +1,36 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: rpr3alg config (numbers are validated as decimal text by rpr3alg.config)
+type: object
+additionalProperties: false
+properties:
+  geometries:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [A2x, A3x, A3y, d1, d2, d3]
+      properties:
+        A2x: {type: [string, number]}
+        A3x: {type: [string, number]}
+        A3y: {type: [string, number]}
+        d1: {type: [string, number]}
+        d2: {type: [string, number]}
+        d3: {type: [string, number]}
+  slices:
+    type: array
+    items:
+      type: object
+      additionalProperties: false
+      required: [geometry, rho1]
+      properties:
+        geometry: {type: string}
+        rho1: {type: [string, number]}
+  precision_digits:
+    type: [string, integer]
+    default: "90"
+  method:
+    type: string
+    enum: [paper, kernel]
+    default: paper
+required: [geometries]

@@ -20,11 +20,13 @@ rule backsub:
         "results/{geometry}/logs/rho1_{rho1}/backsub.log",
     benchmark:
         "results/{geometry}/benchmarks/rho1_{rho1}/backsub.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
     shell:
-        "{PYTHON} -m rpr3alg backsub --derive-dir {params.derive_dir} --roots {input.roots}"
+        "python -m rpr3alg backsub --derive-dir {params.derive_dir} --roots {input.roots}"
         " --geometry '{params.geometry}' --rho1 {wildcards.rho1} --digits {params.digits}"
         " --method {params.method} --out {output.table} 2> {log}"

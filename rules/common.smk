@@ -3,24 +3,25 @@
 # Snakemake has already parsed the config files, turning numbers into binary floats; the exact
 # decimal text is recovered by reading the same files again, numbers kept as text, merged in
 # Snakemake's order (workflow config, then --configfile files, then --config values).
-import os
 import sys
 from pathlib import Path
 
 from snakemake.utils import validate
 
 BASEDIR = Path(workflow.basedir)
-# The rules run the package of this working tree, whatever is installed.
 sys.path.insert(0, str(BASEDIR))
-os.environ["PYTHONPATH"] = os.pathsep.join(
-    [str(BASEDIR)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
-os.environ.setdefault("SYMPY_GROUND_TYPES", "python")
+# The jobs run the package of this working tree (whatever is installed) with the Python that
+# runs Snakemake (its virtual environment need not be activated). Snakemake formats the prefix:
+# braces are doubled twice.
+shell.prefix(
+    "set -euo pipefail; "
+    f"export PATH='{Path(sys.executable).parent}':\"$PATH\"; "
+    f"export PYTHONPATH='{BASEDIR}'\"${{{{PYTHONPATH:+:$PYTHONPATH}}}}\"; "
+)
 
 from rpr3alg.config import load_config, settings  # noqa: E402
 from rpr3alg.errors import ConfigError  # noqa: E402
 from rpr3alg.provenance import source_hash  # noqa: E402
-
-PYTHON = sys.executable
 
 
 def _config_files():

@@ -17,11 +17,13 @@ rule cusps:
         "results/{geometry}/logs/rho1_{rho1}/cusps.log",
     benchmark:
         "results/{geometry}/benchmarks/rho1_{rho1}/cusps.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
     shell:
-        "{PYTHON} -m rpr3alg cusps --couples {input.couples} --roots {input.roots} --dk {input.dk}"
+        "python -m rpr3alg cusps --couples {input.couples} --roots {input.roots} --dk {input.dk}"
         " --geometry '{params.geometry}' --rho1 {wildcards.rho1} --digits {params.digits}"
         " --out {output.cusps} --out-rejected {output.rejected} 2> {log}"

@@ -17,9 +17,11 @@ rule derive:
         "results/{geometry}/logs/derive.log",
     benchmark:
         "results/{geometry}/benchmarks/derive.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
     shell:
-        "{PYTHON} -m rpr3alg derive --geometry '{params.geometry}' --outdir {params.outdir} 2> {log}"
+        "python -m rpr3alg derive --geometry '{params.geometry}' --outdir {params.outdir} 2> {log}"

@@ -13,10 +13,12 @@ rule factor:
         "results/{geometry}/logs/rho1_{rho1}/factor.log",
     benchmark:
         "results/{geometry}/benchmarks/rho1_{rho1}/factor.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
     shell:
-        "{PYTHON} -m rpr3alg factor --resultant {input} --out-table {output.table}"
+        "python -m rpr3alg factor --resultant {input} --out-table {output.table}"
         " --out-Q {output.Q} 2> {log}"

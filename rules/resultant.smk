@@ -17,10 +17,12 @@ rule resultant:
         "results/{geometry}/logs/rho1_{rho1}/resultant.log",
     benchmark:
         "results/{geometry}/benchmarks/rho1_{rho1}/resultant.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
     shell:
-        "{PYTHON} -m rpr3alg resultant --derive-dir {params.derive_dir} --rho1 {wildcards.rho1}"
+        "python -m rpr3alg resultant --derive-dir {params.derive_dir} --rho1 {wildcards.rho1}"
         " --method {params.method} --out {output.poly} 2> {log}"

@@ -14,10 +14,12 @@ rule roots:
         "results/{geometry}/logs/rho1_{rho1}/roots.log",
     benchmark:
         "results/{geometry}/benchmarks/rho1_{rho1}/roots.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
     shell:
-        "{PYTHON} -m rpr3alg roots --Q {input} --geometry '{params.geometry}'"
+        "python -m rpr3alg roots --Q {input} --geometry '{params.geometry}'"
         " --digits {params.digits} --out {output.table} 2> {log}"

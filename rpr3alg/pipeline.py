@@ -1,0 +1,62 @@
+"""The whole algorithm for one slice in memory, without Snakemake or files.
+
+>>> from rpr3alg.geometry import Geometry
+>>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
+...                                  "d1": "17.04", "d2": "16.54", "d3": "20.84"})
+>>> res = analyse_slice(g, Fraction("14.98"), method="kernel", digits=40)
+>>> len(res.cusps)
+6
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+
+import flint
+
+from .backsub import Backsub, backsubstitute
+from .balls import arb_q, h_ball, working_digits
+from .cusps import CuspCheck, triple_solution_check
+from .derive import Derived, derive
+from .factor import Factor, factorisation, find_Q
+from .geometry import Geometry
+from .resultant import ROUTES, resultant
+from .roots import RealRoot, real_roots_of_Q
+
+
+@dataclass
+class SliceResult:
+    resultant: flint.fmpq_mpoly
+    factors: list[Factor]
+    Q: flint.fmpq_mpoly
+    roots: list[RealRoot]
+    backsub: Backsub
+    checks: list[CuspCheck]
+
+    @property
+    def cusps(self) -> list[CuspCheck]:
+        return sorted((c for c in self.checks if c.is_cusp),
+                      key=lambda c: float(c.theta1_deg.mid()))
+
+
+@lru_cache(maxsize=32)
+def derived(g: Geometry) -> Derived:
+    """The ``derive`` stage, cached per geometry."""
+    return derive(g)
+
+
+def analyse_slice(g: Geometry, rho1: Fraction, method: str = "paper",
+                  digits: int = 90) -> SliceResult:
+    """Steps 1-7 for the slice ``rho1`` of geometry ``g``."""
+    d = derived(g)
+    f, e = (getattr(d, n) for n in ROUTES[method])
+    R = resultant(f, e, rho1)
+    _, factors = factorisation(R)
+    Q = factors[find_Q(factors)].poly
+    roots = real_roots_of_Q(Q, g.h2, digits)
+    with working_digits(digits):
+        bs = backsubstitute(f, e, [r.t for r in roots], h_ball(g.h2), arb_q(rho1), digits)
+        checks = [triple_solution_check(g, rho1, c.a.real, roots[c.root].t, digits, d.DK)
+                  for c in bs.couples]
+    return SliceResult(R, factors, Q, roots, bs, checks)

@@ -1,0 +1,45 @@
+from fractions import Fraction
+
+import pytest
+
+from rpr3alg.errors import ConfigError, GeometryError
+from rpr3alg.geometry import Geometry
+
+from .conftest import PAPER, SECOND
+
+
+def test_paper_geometry_parameters(paper):
+    # beta = atan2(h, p) = 50.5694... degrees (ALGORITHM.md)
+    import math
+    beta = math.degrees(math.atan2(math.sqrt(paper.h2), paper.p))
+    assert abs(beta - 50.5694) < 1e-4
+    assert paper.p ** 2 + paper.h2 == paper.d3 ** 2
+    assert not paper.is_flat
+
+
+def test_second_geometry_is_flat(second):
+    assert second.is_flat and second.h2 == 0
+    assert second.d2 + second.d3 == second.d1
+
+
+@pytest.mark.parametrize("key,value,message", [
+    ("d1", "0", "positive length"), ("d2", "-1", "positive length"),
+    ("d3", "40", "triangle inequality"), ("A3y", "0", "collinear"),
+    ("A2x", "0", "coincide"), ("d1", "abc", "not a decimal"),
+])
+def test_bad_geometry_names_key_and_rule(key, value, message):
+    vals = dict(PAPER, **{key: value})
+    with pytest.raises(ConfigError, match=f"geometries.paper.{key}.*{message}"):
+        Geometry.from_text("paper", vals)
+
+
+def test_missing_and_unknown_parameters():
+    with pytest.raises(GeometryError, match="lacks the parameter"):
+        Geometry.from_text("g", {k: v for k, v in PAPER.items() if k != "d3"})
+    with pytest.raises(GeometryError, match="geometries.g.rho_1.*not a geometry parameter"):
+        Geometry.from_text("g", dict(PAPER, rho_1="3"))
+
+
+def test_exact_rationals_from_text():
+    g = Geometry.from_text("s", SECOND)
+    assert g.A3x == Fraction(11, 10) and g.d3 == Fraction(2, 5)

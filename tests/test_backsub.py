@@ -1,0 +1,77 @@
+"""Steps 5'-6': back-substitution for alpha and the E1 test."""
+import random
+from fractions import Fraction
+
+import flint
+import sympy as sp
+
+from rpr3alg.backsub import backsubstitute, first_subresultant
+from rpr3alg.balls import evaluate, working_digits
+from rpr3alg.polys import SLICE
+
+
+def test_one_couple_per_root_of_Q(analysed, paper):
+    """ALGORITHM.md: at rho1 = 14.98, for each of the 6 real roots of Q exactly one real root
+    alpha of F1 also satisfies E1."""
+    res = analysed(paper, "14.98")
+    couples = res.backsub.couples
+    assert sorted(c.root for c in couples) == list(range(6))
+    assert len(res.backsub.candidates) == 24  # four roots of the quartic F1 per root of Q
+
+
+def test_couples_are_common_real_roots(analysed, paper, paper_derived):
+    res = analysed(paper, "14.98")
+    with working_digits(90):
+        h = flint.arb(flint.fmpq(paper.h2.numerator, paper.h2.denominator)).sqrt()
+        r = flint.arb(flint.fmpq(749, 50))
+        for c in res.backsub.couples:
+            t = res.roots[c.root].t
+            assert c.real
+            F1 = evaluate(paper_derived.F1, [c.a, t, h, r])
+            assert F1.contains(0) and abs(F1) < flint.arb(10) ** -60
+            assert c.E1.contains(0)
+        for c in res.backsub.candidates:
+            if c.verdict != "couple":
+                assert not c.E1.contains(0) or not c.real
+
+
+def test_first_subresultant_matches_sympy():
+    """Second route: sympy's subresultant PRS on random integer polynomials."""
+    rng = random.Random(7)
+    a = sp.Symbol("a")
+    for _ in range(5):
+        f = [rng.randint(-9, 9) for _ in range(5)] + [rng.randint(1, 9)]
+        g = [rng.randint(-9, 9) for _ in range(7)] + [rng.randint(1, 9)]
+        fs = sp.Poly(list(reversed(f)), a)
+        gs = sp.Poly(list(reversed(g)), a)
+        s11, s10 = first_subresultant(flint.acb_poly(f), flint.acb_poly(g))
+        S1 = [p for p in sp.subresultants(gs, fs, a) if sp.degree(p, a) == 1]
+        if not S1:
+            continue
+        # subresultants are defined up to sign conventions: compare the root of S1
+        lin = sp.Poly(S1[0], a)
+        root = -lin.coeffs()[1] / lin.coeffs()[0]
+        assert abs(complex(-s10 / s11).real - float(root)) < 1e-9
+
+
+def test_squareful_quartic_uses_the_subresultant():
+    """F1(., t_i) with a double root cannot have its roots isolated: the common root comes from
+    the first subresultant (the pitfall seen at rho1 = 27 and 29)."""
+    a, t, h, r = SLICE.gens()
+    F = (a - 1) ** 2 * (a - 3 - t) * (a + 2)
+    E = (a - 3) * (a + 5) + t * a
+    with working_digits(40):
+        res = backsubstitute(F, E, [flint.arb(0)], flint.arb(1), flint.arb(1), 40)
+    assert len(res.couples) == 1
+    c = res.couples[0]
+    assert c.method == "first subresultant"
+    assert abs(float(c.a.real.mid()) - 3.0) < 1e-30
+
+
+def test_double_common_root_also_found():
+    a, t, h, r = SLICE.gens()
+    F = (a - 1) ** 2 * (a - 3) * (a - 4 - t)
+    E = (a - 1) * (a + 5) + t
+    with working_digits(40):
+        res = backsubstitute(F, E, [flint.arb(0)], flint.arb(1), flint.arb(1), 40)
+    assert abs(float(res.couples[0].a.real.mid()) - 1.0) < 1e-30

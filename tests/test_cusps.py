@@ -1,0 +1,86 @@
+"""Step 7, the triple-solution check, and the paper's Table 1 and Section 5 counts."""
+import math
+from fractions import Fraction
+
+import flint
+import mpmath
+import pandas as pd
+import pytest
+
+from rpr3alg.balls import arb_q, h_ball, specialize, working_digits
+from rpr3alg.cusps import cusp_label, triple_solution_check
+from rpr3alg.direct_kinematics import pellet_count, sextic_at
+
+from .conftest import DATA
+
+
+def _truncates_to(value: float, printed: float) -> bool:
+    """The paper truncates toward zero to two decimals."""
+    return abs(value - printed) <= 0.01 and math.trunc(value * 100) / 100 == printed
+
+
+def test_table_1(analysed, paper):
+    table = pd.read_csv(DATA / "paper_table1.csv")
+    cusps = analysed(paper, "14.98").cusps
+    assert len(cusps) == 6
+    found = [(float(c.alpha_deg.mid()), float(c.theta1_deg.mid()), float(c.rho2.mid()),
+              float(c.rho3.mid())) for c in cusps]
+    for row in table.itertuples():
+        printed = (row.alpha_deg, row.theta1_deg, row.rho2, row.rho3)
+        matches = [f for f in found if all(_truncates_to(v, p) for v, p in zip(f, printed))]
+        assert len(matches) == 1, f"cusp {row.cusp} of Table 1 not reproduced"
+
+
+# Section 5 of the paper (and Fig. 3 for 17).
+SECTION_5 = [("0.05", 0), ("2", 2), ("2.8", 4), ("6", 6), ("17", 6), ("27", 8), ("31", 4)]
+
+
+@pytest.mark.parametrize("rho1,count", SECTION_5)
+def test_section_5_cusp_counts(analysed, paper, rho1, count):
+    assert len(analysed(paper, rho1).cusps) == count
+
+
+@pytest.mark.parametrize("rho1", ["14.98", "27"])
+def test_cusps_are_triple_roots_by_a_second_route(analysed, paper, rho1):
+    """mpmath's roots of the direct kinematics sextic at the cusp's leg lengths: three of them
+    within a tiny cluster around the cusp's tan(alpha/2)."""
+    mpmath.mp.dps = 80
+    with working_digits(90):
+        for c in analysed(paper, rho1).cusps:
+            r1 = arb_q(Fraction(rho1))
+            f = sextic_at(paper, h_ball(paper.h2), r1 * r1, c.rho2 * c.rho2, c.rho3 * c.rho3)
+            coeffs = [mpmath.mpf(x.real.mid().str(85, radius=False)) for x in f.coeffs()]
+            roots = mpmath.polyroots(list(reversed(coeffs)), maxsteps=400, extraprec=600)
+            a = mpmath.mpf(c.a.mid().str(85, radius=False))
+            near = [z for z in roots if abs(z - a) < mpmath.mpf(10) ** -20]
+            assert len(near) == 3
+
+
+def test_pellet_counts_multiplicities():
+    with working_digits(40):
+        x = flint.acb(flint.fmpq(1, 3))
+        f = flint.acb_poly.from_roots([x, x, x, 2, -1, 5])
+        r = flint.arb(10) ** -5
+        assert pellet_count(f, x, r) == 3
+        g = flint.acb_poly.from_roots([x, x, 2, -1, 5, 7])
+        assert pellet_count(g, x, r) == 2
+        assert pellet_count(g, flint.acb(10), r) == 0
+
+
+def test_fold_point_is_not_a_cusp(paper, paper_derived):
+    """A point of the singular curve that is not a cusp is a double direct-kinematic root:
+    the check reports multiplicity 2 (a rejection, with the reason)."""
+    rho1 = Fraction("14.98")
+    with working_digits(60):
+        t = flint.arb(flint.fmpq(1, 3))
+        f = specialize(paper_derived.F1, "a",
+                       {"t": t, "h": h_ball(paper.h2), "r": arb_q(rho1)})
+        roots = [z for z in f.roots(tol=flint.arb(10) ** -60) if abs(z.imag) < 1e-40]
+        assert roots
+        for z in roots:
+            chk = triple_solution_check(paper, rho1, z.real, t, 60, paper_derived.DK)
+            assert chk.multiplicity == 2 and not chk.is_cusp
+
+
+def test_cusp_labels():
+    assert [cusp_label(i) for i in (0, 1, 25, 26, 27)] == ["A", "B", "Z", "AA", "AB"]

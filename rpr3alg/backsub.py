@@ -23,6 +23,22 @@ from .errors import CertificationError
 from .polys import SLICE
 
 
+def test_pair(method: str, flat: bool) -> tuple[str, str, str]:
+    """The pair ``(curve, condition)`` back-substitution uses, and a note on the choice.
+
+    For a flat platform (``h = 0``) the constraint Jacobian is singular everywhere and McAree's
+    ``E1`` contains ``F1^2`` at ``h = 0``: it vanishes on the whole singular curve and cannot
+    tell cusps apart. ``Q`` (computed with ``h`` symbolic) is still right, so the couples are then
+    decided by the kernel-tangency condition ``K``, which stays meaningful at ``h = 0``.
+    """
+    from .resultant import ROUTES
+    if method == "paper" and flat:
+        return "F1", "K", ("flat platform: E1 vanishes on the whole singular curve at h = 0, "
+                           "couples decided by the kernel condition K")
+    f, g = ROUTES[method]
+    return f, g, ""
+
+
 @dataclass
 class Candidate:
     """A root ``a`` of ``F1(., t_i)`` and the verdict of the E1 test."""
@@ -130,9 +146,8 @@ def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, ou
     from .artifacts import read_poly, write_sidecar, write_table
     from .balls import arb_q, ball_text, display, h_ball, half_angle_to_degrees, working_digits
     from .exact import canonical_decimal
-    from .resultant import ROUTES
     from .roots import read_roots
-    f_name, g_name = ROUTES[method]
+    f_name, g_name, note = test_pair(method, h2 == 0)
     ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly", Path(roots_path)]
     f, g = (read_poly(p, SLICE) for p in ins[:2])
     with working_digits(digits):
@@ -149,7 +164,8 @@ def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, ou
                 "a": ball_text(c.a.real if c.real else c.a, digits + 5),
                 "E1": ball_text(c.E1, 10)})
     write_table(out, pd.DataFrame(rows, columns=COLUMNS))
-    summary = {"candidates": len(res.candidates), "couples": len(res.couples)}
+    summary = {"candidates": len(res.candidates), "couples": len(res.couples),
+               "test": f"{f_name} = 0 and {g_name} = 0", "note": note}
     write_sidecar(Path(out).with_suffix(".json"), "backsub",
                   {"rho1": canonical_decimal(rho1), "method": method, "precision_digits": digits},
                   inputs=ins, outputs=[out], summary=summary)

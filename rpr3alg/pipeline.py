@@ -15,7 +15,7 @@ from functools import lru_cache
 
 import flint
 
-from .backsub import Backsub, backsubstitute
+from .backsub import Backsub, backsubstitute, test_pair
 from .balls import arb_q, h_ball, working_digits
 from .cusps import CuspCheck, triple_solution_check
 from .derive import Derived, derive
@@ -52,6 +52,7 @@ def analyse_slice(g: Geometry, rho1: Fraction, method: str = "paper",
     d = derived(g)
     f, e = (getattr(d, n) for n in ROUTES[method])
     R = resultant(f, e, rho1)
+    f, e = (getattr(d, n) for n in test_pair(method, g.is_flat)[:2])
     _, factors = factorisation(R)
     Q = factors[find_Q(factors)].poly
     roots = real_roots_of_Q(Q, g.h2, digits)

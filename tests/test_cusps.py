@@ -84,3 +84,21 @@ def test_fold_point_is_not_a_cusp(paper, paper_derived):
 
 def test_cusp_labels():
     assert [cusp_label(i) for i in (0, 1, 25, 26, 27)] == ["A", "B", "Z", "AA", "AB"]
+
+
+@pytest.mark.parametrize("method", ["paper", "kernel"])
+def test_flat_platform_second_geometry(analysed, second, method):
+    """The paper's second manipulator (flat platform, h = 0): 4 cusps at rho1 = 5 (Fig. 7,
+    ALGORITHM.md), by both routes, each a certified triple root."""
+    res = analysed(second, "5", method, 60)
+    assert len(res.cusps) == 4 and all(c.multiplicity == 3 for c in res.cusps)
+
+
+def test_flat_platform_E1_is_degenerate(second, paper_derived):
+    """Why the paper route needs K for a flat platform: at h = 0, E1 contains F1^2."""
+    from rpr3alg.pipeline import derived
+    d = derived(second)
+    E0 = d.E1.subs({"h": flint.fmpq(0)})
+    F0 = d.F1.subs({"h": flint.fmpq(0)})
+    q, r = divmod(E0, F0 * F0)
+    assert r.is_zero() and not E0.is_zero()

@@ -22,9 +22,54 @@ def at_slice(p: flint.fmpq_mpoly, rho1: Fraction) -> flint.fmpq_mpoly:
     return p.subs({"r": fmpq(rho1)})
 
 
-def resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, rho1: Fraction) -> flint.fmpq_mpoly:
+def resultant_direct(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
+    """``Res_a(f, g)`` by python-flint's multivariate resultant (the straightforward route)."""
+    return f.resultant(g, "a")
+
+
+def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
+                           param: str = "h") -> flint.fmpq_mpoly:
+    """``Res_a(f, g)`` by evaluation at integer values of ``param`` and interpolation.
+
+    The Sylvester determinant bounds the degree in ``param``:
+    ``deg_a(f) deg_p(g) + deg_a(g) deg_p(f)``. At each of that many plus one points where the
+    leading coefficients in ``a`` do not vanish identically (so the specialised resultant is the
+    specialisation of the resultant), a bivariate resultant is taken; Newton interpolation then
+    gives the exact result, identical to :func:`resultant_direct`.
+    """
+    ctx = f.context()
+    ia = ctx.variable_to_index("a")
+    ip = ctx.variable_to_index(param)
+    m, n = f.degrees()[ia], g.degrees()[ia]
+    bound = int(m * g.degrees()[ip] + n * f.degrees()[ip])
+    points, values = [], []
+    k = 0
+    while len(points) <= bound:
+        # 0, 1, -1, 2, -2, ...: small points keep the numbers small
+        x = (k + 1) // 2 * (1 if k % 2 else -1)
+        k += 1
+        fx, gx = f.subs({param: flint.fmpq(x)}), g.subs({param: flint.fmpq(x)})
+        if fx.degrees()[ia] != m or gx.degrees()[ia] != n:
+            continue
+        points.append(x)
+        values.append(fx.resultant(gx, "a"))
+    # Newton divided differences, then the Newton form expanded by Horner's rule
+    coef = list(values)
+    for j in range(1, len(points)):
+        for i in range(len(points) - 1, j - 1, -1):
+            coef[i] = (coef[i] - coef[i - 1]) * flint.fmpq(1, points[i] - points[i - j])
+    p = ctx.gens()[ip]
+    out = coef[-1]
+    for i in range(len(points) - 2, -1, -1):
+        out = out * (p - points[i]) + coef[i]
+    return out
+
+
+def resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, rho1: Fraction,
+              algorithm: str = "interpolate") -> flint.fmpq_mpoly:
     """``Res_a(f, g)`` at ``rho1``: a polynomial in ``t`` and ``h``."""
-    R = at_slice(f, rho1).resultant(at_slice(g, rho1), "a")
+    fs, gs = at_slice(f, rho1), at_slice(g, rho1)
+    R = resultant_interpolated(fs, gs) if algorithm == "interpolate" else resultant_direct(fs, gs)
     if R.is_zero():
         raise DegenerateError(f"the resultant vanishes identically at rho1 = {rho1}: the two "
                               "polynomials share a factor (a non-generic geometry)")

@@ -48,3 +48,41 @@ def test_identically_vanishing_resultant_is_reported():
     f = (a - t) * (a + h)
     with pytest.raises(DegenerateError, match="vanishes identically"):
         resultant(f, f * (a + 1), Fraction(1))
+
+
+def _random_geometry(seed: int):
+    import random
+
+    from rpr3alg.geometry import Geometry
+    rng = random.Random(seed)
+    while True:
+        vals = {"A2x": str(rng.randint(5, 200) / 10), "A3x": str(rng.randint(-100, 100) / 10),
+                "A3y": str(rng.randint(5, 200) / 10), "d1": str(rng.randint(5, 200) / 10),
+                "d2": str(rng.randint(5, 200) / 10), "d3": str(rng.randint(5, 200) / 10)}
+        try:
+            return Geometry.from_text(f"random{seed}", vals)
+        except Exception:
+            continue
+
+
+@pytest.mark.parametrize("route,which,rho1", [
+    ("paper", "paper", "14.98"), ("paper", "random", "7.5"), ("kernel", "paper", "14.98"),
+    ("kernel", "second", "5"), ("kernel", "random", "7.5")])
+def test_interpolated_resultant_is_identical_to_direct(paper, second, route, which, rho1):
+    """The fast elimination (evaluation in h, interpolation) gives exactly flint's direct
+    multivariate resultant."""
+    from rpr3alg.pipeline import derived
+    from rpr3alg.resultant import ROUTES
+    g = {"paper": paper, "second": second, "random": _random_geometry(1)}[which]
+    d = derived(g)
+    f, k = (getattr(d, n) for n in ROUTES[route])
+    assert resultant(f, k, Fraction(rho1), "interpolate") == resultant(f, k, Fraction(rho1), "direct")
+
+
+@pytest.mark.parametrize("seed", range(2, 8))
+def test_interpolation_on_random_geometries_kernel_route(seed):
+    from rpr3alg.pipeline import derived
+    g = _random_geometry(seed)
+    d = derived(g)
+    rho1 = Fraction(seed * 3 + 1, 2)
+    assert resultant(d.J, d.K, rho1, "interpolate") == resultant(d.J, d.K, rho1, "direct")

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import flint
 
-from .balls import evaluate, is_real_root, specialize
+from .balls import BivariateBalls, is_real_root
 from .errors import CertificationError
 from .polys import SLICE
 
@@ -60,10 +60,6 @@ class Backsub:
         return [c for c in self.candidates if c.verdict == "couple"]
 
 
-def _values(t: flint.arb, h: flint.arb, rho1: flint.arb) -> dict:
-    return {"t": t, "h": h, "r": rho1}
-
-
 def _roots(f: flint.acb_poly, digits: int) -> list[flint.acb]:
     return f.roots(tol=flint.arb(10) ** (-digits), maxprec=flint.ctx.prec * 4)
 
@@ -94,13 +90,15 @@ def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
     """Steps 5'-6' for every real root ``t_i`` of ``Q`` (``roots``: list of arb or None for
     ``t = infinity``, which this stage does not handle yet and reports)."""
     out = Backsub()
+    others = {"h": h, "r": rho1}
+    F_tab = BivariateBalls(F1, "a", "t", others)
+    E_tab = BivariateBalls(E1, "a", "t", others)
     for i, t in enumerate(roots):
         if t is None:
             raise CertificationError(
                 "Q has a root at theta1 = 180 degrees (t = infinity); back-substitution at "
                 "infinity is not implemented")
-        vals = _values(t, h, rho1)
-        f = specialize(F1, "a", vals)
+        f = F_tab.at(t)
         if f.coeffs()[-1].contains(0):
             raise CertificationError(
                 f"leading coefficient of F1 in tan(alpha/2) vanishes at root {i} "
@@ -109,10 +107,11 @@ def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
             zs = _roots(f, digits)
         except ValueError:
             zs = None
+        g = E_tab.at(t)
         if zs is not None:
             found = []
             for z in zs:
-                e = evaluate(E1, [z, t, h, rho1])
+                e = g(z)
                 real = is_real_root(z, zs)
                 found.append(Candidate(i, z, real, e, "E1 != 0" if not e.contains(0) else "?"))
             zero = [c for c in found if c.verdict == "?"]
@@ -124,14 +123,13 @@ def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
             out.candidates.extend(found)
             continue
         # squareful F1(., t_i): the common root from the first subresultant
-        g = specialize(E1, "a", vals)
         s11, s10 = first_subresultant(f, g)
         if s11.contains(0):
             raise CertificationError(
                 f"root {i} of Q: F1 is squareful and the first subresultant degenerates")
         z = -s10 / s11
         z = flint.acb(z.real)  # real data: the unique common root is real
-        e = evaluate(E1, [z, t, h, rho1])
+        e = g(z)
         out.candidates.append(Candidate(i, z, True, e, "couple", method="first subresultant"))
     return out
 

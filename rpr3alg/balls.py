@@ -170,3 +170,44 @@ def to_degrees(x: flint.arb) -> flint.arb:
 def half_angle_to_degrees(u: flint.arb) -> flint.arb:
     """The angle ``2 atan(u)`` in degrees, for a tan-half parameter ``u``."""
     return to_degrees(2 * u.atan())
+
+
+class BivariateBalls:
+    """A polynomial of the slice ring with all variables but two set to balls, stored as the
+    table of its coefficients in ``outer^k inner^j``: specialising ``inner`` then costs a few
+    ball-polynomial evaluations instead of a pass over all terms.
+
+    >>> import flint
+    >>> from rpr3alg.polys import SLICE
+    >>> a, t, h, r = SLICE.gens()
+    >>> B = BivariateBalls(a**2 * t + h * a - r, "a", "t", {"h": 2, "r": 3})
+    >>> B.at(flint.arb(5)).coeffs()
+    [-3.00000000000000, 2.00000000000000, 5.00000000000000]
+    """
+
+    def __init__(self, p: flint.fmpq_mpoly, outer: str, inner: str, values: dict):
+        ctx = p.context()
+        io, ii = ctx.variable_to_index(outer), ctx.variable_to_index(inner)
+        degs = p.degrees()
+        others = {}
+        for i, name in enumerate(ctx.names()):
+            if i in (io, ii):
+                continue
+            v = flint.acb(values.get(name, 0))
+            pw = [flint.acb(1)]
+            for _ in range(int(degs[i])):
+                pw.append(pw[-1] * v)
+            others[i] = pw
+        table = [[flint.acb(0)] * (int(degs[ii]) + 1) for _ in range(int(degs[io]) + 1)]
+        for exps, c in p.terms():
+            term = flint.acb(c)
+            for i, pw in others.items():
+                if exps[i]:
+                    term *= pw[exps[i]]
+            table[exps[io]][exps[ii]] += term
+        self.rows = [flint.acb_poly(row) for row in table]
+
+    def at(self, x) -> flint.acb_poly:
+        """The polynomial in ``outer`` at ``inner = x``."""
+        x = flint.acb(x)
+        return flint.acb_poly([row(x) for row in self.rows])

@@ -1,0 +1,175 @@
+"""Benchmark: ``python -m rpr3alg.bench`` prints the figures of the speed targets.
+
+For the paper's manipulator: the time of each stage for one slice (median of several runs), the
+same resultant by PARI/GP's ``polresultant`` on the same input in the same run (when ``gp`` is
+installed; Debian package ``pari-gp``), the time of a whole certified slice by each route, the
+throughput of a certified sweep, and the peak memory.
+"""
+from __future__ import annotations
+
+import argparse
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from fractions import Fraction
+from pathlib import Path
+
+import flint
+
+from .backsub import backsubstitute, test_pair
+from .balls import arb_q, h_ball, working_digits
+from .cusps import triple_solution_check
+from .derive import derive
+from .factor import factorisation, find_Q
+from .geometry import Geometry
+from .pipeline import analyse_slice
+from .polys import degrees
+from .resultant import ROUTES, at_slice, resultant, resultant_direct
+from .roots import real_roots_of_Q
+
+PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
+TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
+           "peak_memory_mb": 1024.0, "pari_ratio": 2.0}
+
+
+def _median_time(fn, repeat: int) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def _verdict(value: float, target: float, larger_is_better: bool = False) -> str:
+    ok = value >= target if larger_is_better else value <= target
+    if ok:
+        return "target met"
+    factor = target / value if larger_is_better else value / target
+    return f"TARGET MISSED by a factor {factor:.2f}"
+
+
+def pari_resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, repeat: int,
+                   check_at: tuple[int, int]) -> tuple[float, str] | None:
+    """Time of ``polresultant(f, g, a)`` inside gp (median over ``repeat``), and the value of the
+    result at ``(t, h) = check_at`` (to compare with ours exactly). None without ``gp``."""
+    gp = shutil.which("gp")
+    if gp is None:
+        return None
+    t0, h0 = check_at
+    script = "\n".join([
+        "default(parisize, 1000000000);",
+        "a; t; h; r;",  # variable priority: a first, as in flint's ring
+        f"F = {f};",
+        f"E = {g};",
+        "T = vector(%d);" % repeat,
+        "for(i = 1, %d, s = getabstime(); R = polresultant(F, E, a); T[i] = getabstime() - s);"
+        % repeat,
+        "print(vecsort(T)[(%d + 1) \\ 2]);" % repeat,
+        f"print(substvec(R, [t, h], [{t0}, {h0}]));",
+        "quit;",
+    ])
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "res.gp"
+        path.write_text(script)
+        out = subprocess.run([gp, "-q", "-f", str(path)], capture_output=True, text=True,
+                             timeout=3600)
+    lines = [line for line in out.stdout.split("\n") if line.strip()]
+    if out.returncode != 0 or len(lines) < 2:
+        raise RuntimeError(f"gp failed: {out.stderr or out.stdout}")
+    return int(lines[0]) / 1000.0, lines[1].strip()
+
+
+def _value_at(R: flint.fmpq_mpoly, t0: int, h0: int) -> str:
+    v = R.subs({"t": flint.fmpq(t0), "h": flint.fmpq(h0)})
+    return str(v.coeffs()[0]) if not v.is_zero() else "0"
+
+
+def sweep_throughput(g: Geometry, rho1s: list[Fraction], digits: int) -> float:
+    """Certified slices per second by the kernel route (each slice: resultant, Q, roots,
+    back-substitution, triple-solution check of every cusp)."""
+    t0 = time.perf_counter()
+    for r in rho1s:
+        analyse_slice(g, r, "kernel", digits)
+    return len(rho1s) / (time.perf_counter() - t0)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m rpr3alg.bench", description=__doc__)
+    ap.add_argument("--rho1", default="14.98")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per figure (median)")
+    ap.add_argument("--digits", type=int, default=90)
+    ap.add_argument("--sweep", type=int, default=40, help="slices in the throughput sweep")
+    ap.add_argument("--no-pari", action="store_true")
+    args = ap.parse_args(argv)
+    rho1 = Fraction(args.rho1)
+    g = Geometry.from_text("paper", PAPER)
+    rep = max(1, args.repeat)
+    print(f"rpr3alg benchmark: paper manipulator, rho1 = {args.rho1}, {args.digits} digits, "
+          f"median of {rep} run(s); python-flint {flint.__version__}")
+
+    t_derive, d = _median_time(lambda: derive(g), rep)
+    print(f"  derive (once per geometry)            {t_derive:8.3f} s")
+    f, e = at_slice(d.F1, rho1), at_slice(d.E1, rho1)
+    t_res, R = _median_time(lambda: resultant(d.F1, d.E1, rho1), rep)
+    print(f"  resultant (paper, interpolation in h) {t_res:8.3f} s   degree {degrees(R)['t']} in t,"
+          f" {degrees(R)['h']} in h")
+    t_direct, Rd = _median_time(lambda: resultant_direct(f, e), rep)
+    same = "identical" if Rd == R else "DIFFERENT"
+    print(f"  resultant (flint fmpq_mpoly, direct)  {t_direct:8.3f} s   {same} result")
+    t_fac, (c, factors) = _median_time(lambda: factorisation(R), rep)
+    Q = factors[find_Q(factors)].poly
+    print(f"  factor                                {t_fac:8.3f} s   Q of degree {degrees(Q)['t']}")
+    t_roots, roots = _median_time(lambda: real_roots_of_Q(Q, g.h2, args.digits), rep)
+    print(f"  roots                                 {t_roots:8.3f} s   {len(roots)} real roots")
+    fn, gn, _ = test_pair("paper", g.is_flat)
+
+    def _backsub():
+        with working_digits(args.digits):
+            return backsubstitute(getattr(d, fn), getattr(d, gn), [x.t for x in roots],
+                                  h_ball(g.h2), arb_q(rho1), args.digits)
+    t_back, bs = _median_time(_backsub, rep)
+    print(f"  backsub                               {t_back:8.3f} s   {len(bs.couples)} couples")
+
+    def _cusps():
+        with working_digits(args.digits):
+            return [triple_solution_check(g, rho1, cc.a.real, roots[cc.root].t, args.digits, d.DK)
+                    for cc in bs.couples]
+    t_cusps, checks = _median_time(_cusps, rep)
+    print(f"  cusps                                 {t_cusps:8.3f} s   "
+          f"{sum(ch.is_cusp for ch in checks)} cusps")
+
+    if not args.no_pari:
+        pari = pari_resultant(f, e, rep, (2, 3))
+        if pari is None:
+            print("  PARI/GP: gp not found (install Debian's pari-gp to compare); skipped")
+        else:
+            t_pari, val = pari
+            agree = "same value at (t, h) = (2, 3)" if val == _value_at(R, 2, 3) else "VALUES DIFFER"
+            ratio = t_pari / t_res
+            print(f"  PARI/GP polresultant, same input      {t_pari:8.3f} s   {agree}")
+            print(f"  speed-up over PARI/GP                 {ratio:8.2f} x   "
+                  f"(target >= {TARGETS['pari_ratio']}: {_verdict(ratio, TARGETS['pari_ratio'], True)})")
+
+    for route, key in (("kernel", "slice_kernel_s"), ("paper", "slice_paper_s")):
+        t, res = _median_time(lambda: analyse_slice(g, rho1, route, args.digits), rep)
+        print(f"  whole certified slice, {route:6s} route  {t:8.3f} s   {len(res.cusps)} cusps "
+              f"(target <= {TARGETS[key]} s: {_verdict(t, TARGETS[key])})")
+
+    rho1s = [Fraction(k, 2) for k in range(1, args.sweep + 1)]
+    rate = sweep_throughput(g, rho1s, 30)
+    print(f"  certified sweep, kernel route, 30 digits {rate:6.1f} slices/s over {len(rho1s)} "
+          f"slices (target >= {TARGETS['sweep_slices_per_s']}: "
+          f"{_verdict(rate, TARGETS['sweep_slices_per_s'], True)})")
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    print(f"  peak memory of this process           {peak:8.1f} MB  "
+          f"(target < {TARGETS['peak_memory_mb']:.0f} MB: {_verdict(peak, TARGETS['peak_memory_mb'])})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

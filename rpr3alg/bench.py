@@ -30,6 +30,7 @@ from .pipeline import analyse_slice
 from .polys import degrees
 from .resultant import ROUTES, at_slice, resultant, resultant_direct
 from .roots import real_roots_of_Q
+from .sweep import symbolic_Q, sweep_counts
 
 PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
@@ -89,12 +90,12 @@ def _value_at(R: flint.fmpq_mpoly, t0: int, h0: int) -> str:
     return str(v.coeffs()[0]) if not v.is_zero() else "0"
 
 
-def sweep_throughput(g: Geometry, rho1s: list[Fraction], digits: int) -> float:
-    """Certified slices per second by the kernel route (each slice: resultant, Q, roots,
-    back-substitution, triple-solution check of every cusp)."""
+def sweep_throughput(g: Geometry, rho1s: list[Fraction], digits: int, workers: int) -> float:
+    """Certified slices per second of :func:`rpr3alg.sweep.sweep_counts` (symbolic ``Q``
+    computed beforehand; every cusp through the triple-solution check)."""
+    symbolic_Q(g)
     t0 = time.perf_counter()
-    for r in rho1s:
-        analyse_slice(g, r, "kernel", digits)
+    sweep_counts(g, rho1s, digits, workers)
     return len(rho1s) / (time.perf_counter() - t0)
 
 
@@ -103,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rho1", default="14.98")
     ap.add_argument("--repeat", type=int, default=3, help="runs per figure (median)")
     ap.add_argument("--digits", type=int, default=90)
-    ap.add_argument("--sweep", type=int, default=40, help="slices in the throughput sweep")
+    ap.add_argument("--sweep", type=int, default=1000, help="slices in the throughput sweep")
     ap.add_argument("--no-pari", action="store_true")
     args = ap.parse_args(argv)
     rho1 = Fraction(args.rho1)
@@ -160,11 +161,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  whole certified slice, {route:6s} route  {t:8.3f} s   {len(res.cusps)} cusps "
               f"(target <= {TARGETS[key]} s: {_verdict(t, TARGETS[key])})")
 
-    rho1s = [Fraction(k, 2) for k in range(1, args.sweep + 1)]
-    rate = sweep_throughput(g, rho1s, 30)
-    print(f"  certified sweep, kernel route, 30 digits {rate:6.1f} slices/s over {len(rho1s)} "
-          f"slices (target >= {TARGETS['sweep_slices_per_s']}: "
-          f"{_verdict(rate, TARGETS['sweep_slices_per_s'], True)})")
+    t_sym, _ = _median_time(lambda: (symbolic_Q.cache_clear(), symbolic_Q(g)), 1)
+    print(f"  symbolic Q(t, h, rho1), once per geometry {t_sym:6.3f} s")
+    rho1s = [Fraction(k, 20) for k in range(1, args.sweep + 1)]  # 0.05, 0.10, ..., 50
+    for workers in (1, 2):
+        rate = sweep_throughput(g, rho1s, 30, workers)
+        print(f"  certified sweep, {workers} process(es), 30 digits {rate:7.1f} slices/s over "
+              f"{len(rho1s)} slices (target >= {TARGETS['sweep_slices_per_s']:.0f} on 2 cores: "
+              f"{_verdict(rate, TARGETS['sweep_slices_per_s'], True)})")
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"  peak memory of this process           {peak:8.1f} MB  "
           f"(target < {TARGETS['peak_memory_mb']:.0f} MB: {_verdict(peak, TARGETS['peak_memory_mb'])})")

@@ -14,6 +14,7 @@ import flint
 
 from .balls import arb_q, h_ball, half_angle_to_degrees, to_degrees
 from .direct_kinematics import leg_lengths, pellet_count, sextic_at
+from .errors import CertificationError
 from .geometry import Geometry
 
 
@@ -27,7 +28,7 @@ class CuspCheck:
     theta1_deg: flint.arb
     rho2: flint.arb
     rho3: flint.arb
-    multiplicity: int | None     # roots of the sextic in the disk (3 for a cusp)
+    multiplicity: int            # roots of the sextic in the disk (3 for a cusp)
     disk_radius: flint.arb
 
     @property
@@ -35,25 +36,35 @@ class CuspCheck:
         return self.multiplicity == 3
 
 
-def disk_radius(digits: int) -> flint.arb:
-    """Radius of the inclusion disk: far above the cluster radius ``~10^(-digits/3)`` of a
-    triple root known to ``10^-digits``, far below the distance to the other roots."""
-    return flint.arb(10) ** (-max(digits // 6, 4))
+def disk_radii(digits: int, a: flint.arb) -> list[flint.arb]:
+    """Radii of the inclusion disks to try, relative to ``max(1, |a|)``: far above the cluster
+    radius ``~10^(-digits/3)`` of a triple root known to ``10^-digits``, far below the distance
+    to the other roots. The first, ``10^(-digits/6)``, decides in the cases met so far."""
+    scale = max(flint.arb(1), abs(a).upper())
+    return [flint.arb(10) ** (-max(digits // k, 2)) * scale for k in (6, 5, 8, 12)]
 
 
 def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb,
                           digits: int, sextic: flint.fmpq_mpoly | None = None) -> CuspCheck:
-    """Run Pellet's test on the sextic at the joint values of the couple ``(a, t)``."""
+    """Run Pellet's test on the sextic at the joint values of the couple ``(a, t)``.
+
+    Raises :class:`CertificationError` when no disk radius decides the number of roots (the
+    balls are too wide: raise ``precision_digits``)."""
     h = h_ball(g.h2)
     alpha = 2 * a.atan()
     theta1 = 2 * t.atan()
     rho2, rho3 = leg_lengths(g, rho1, alpha, theta1)
     r1 = arb_q(rho1)
     f = sextic_at(g, h, r1 * r1, rho2 * rho2, rho3 * rho3, sextic)
-    radius = disk_radius(digits)
-    k = pellet_count(f, flint.acb(a), radius)
-    return CuspCheck(a=a, t=t, alpha_deg=to_degrees(alpha), theta1_deg=to_degrees(theta1), rho2=rho2,
-                     rho3=rho3, multiplicity=k, disk_radius=radius)
+    for radius in disk_radii(digits, a):
+        k = pellet_count(f, flint.acb(a), radius)
+        if k is not None:
+            return CuspCheck(a=a, t=t, alpha_deg=to_degrees(alpha), theta1_deg=to_degrees(theta1),
+                             rho2=rho2, rho3=rho3, multiplicity=k, disk_radius=radius)
+    raise CertificationError(
+        f"triple-solution check undecided at alpha = {float(to_degrees(alpha).mid()):.6f} deg, "
+        f"theta1 = {float(to_degrees(theta1).mid()):.6f} deg with {digits} digits; raise "
+        "precision_digits")
 
 
 CUSP_COLUMNS = ["cusp", "alpha_deg", "theta1_deg", "rho2", "rho3", "radius", "multiplicity",
@@ -100,8 +111,7 @@ def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_p
             if chk.is_cusp:
                 cusps.append(chk)
             else:
-                found = ("no root count decided" if chk.multiplicity is None else
-                         f"{chk.multiplicity} direct-kinematic solution(s) in the disk, not 3")
+                found = f"{chk.multiplicity} direct-kinematic solution(s) in the disk, not 3"
                 rejected.append({"root": row.root, "candidate": row.candidate,
                                  "alpha_deg": display(chk.alpha_deg), "theta1_deg": theta,
                                  "stage": "cusps", "reason": found})

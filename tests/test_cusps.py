@@ -40,7 +40,7 @@ def test_section_5_cusp_counts(analysed, paper, rho1, count):
     assert len(analysed(paper, rho1).cusps) == count
 
 
-@pytest.mark.parametrize("rho1", ["14.98", "27"])
+@pytest.mark.parametrize("rho1", ["14.98", "27", "28.1"])
 def test_cusps_are_triple_roots_by_a_second_route(analysed, paper, rho1):
     """mpmath's roots of the direct kinematics sextic at the cusp's leg lengths: three of them
     within a tiny cluster around the cusp's tan(alpha/2)."""

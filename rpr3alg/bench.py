@@ -23,7 +23,7 @@ import flint
 from .backsub import backsubstitute, test_pair
 from .balls import arb_q, h_ball, working_digits
 from .cusps import triple_solution_check
-from .derive import derive
+from .derive import clear_caches, derive
 from .factor import factorisation, find_Q
 from .geometry import Geometry
 from .pipeline import analyse_slice
@@ -113,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"rpr3alg benchmark: paper manipulator, rho1 = {args.rho1}, {args.digits} digits, "
           f"median of {rep} run(s); python-flint {flint.__version__}")
 
-    t_derive, d = _median_time(lambda: derive(g), rep)
+    t_derive, d = _median_time(lambda: (clear_caches(), derive(g))[1], rep)
     print(f"  derive (once per geometry)            {t_derive:8.3f} s")
     f, e = at_slice(d.F1, rho1), at_slice(d.E1, rho1)
     t_res, R = _median_time(lambda: resultant(d.F1, d.E1, rho1), rep)
@@ -166,9 +166,10 @@ def main(argv: list[str] | None = None) -> int:
     rho1s = [Fraction(k, 20) for k in range(1, args.sweep + 1)]  # 0.05, 0.10, ..., 50
     for workers in (1, 2):
         rate = sweep_throughput(g, rho1s, 30, workers)
+        verdict = ("" if workers == 1 else f" (target >= {TARGETS['sweep_slices_per_s']:.0f} on "
+                   f"2 cores: {_verdict(rate, TARGETS['sweep_slices_per_s'], True)})")
         print(f"  certified sweep, {workers} process(es), 30 digits {rate:7.1f} slices/s over "
-              f"{len(rho1s)} slices (target >= {TARGETS['sweep_slices_per_s']:.0f} on 2 cores: "
-              f"{_verdict(rate, TARGETS['sweep_slices_per_s'], True)})")
+              f"{len(rho1s)} slices{verdict}")
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"  peak memory of this process           {peak:8.1f} MB  "
           f"(target < {TARGETS['peak_memory_mb']:.0f} MB: {_verdict(peak, TARGETS['peak_memory_mb'])})")

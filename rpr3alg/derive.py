@@ -331,6 +331,13 @@ def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
     return normalize(out)
 
 
+def clear_caches() -> None:
+    """Forget the cached symbolic derivation (for honest timings)."""
+    for fn in (constraint_equations, jacobian, hessians, adjugate, singularity_equation,
+               mcaree_condition_symbolic, direct_kinematics_symbolic, _half_angle_powers):
+        fn.cache_clear()
+
+
 def derive(g: Geometry) -> Derived:
     """All polynomials of geometry ``g`` (``h`` and ``rho1`` symbolic)."""
     F1, sF = singular_curve(g)

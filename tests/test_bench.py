@@ -1,0 +1,16 @@
+"""The benchmark script runs and prints every figure (its timings are not asserted)."""
+import subprocess
+import sys
+
+
+def test_benchmark_prints_all_figures():
+    p = subprocess.run([sys.executable, "-m", "rpr3alg.bench", "--repeat", "1", "--sweep", "20",
+                        "--no-pari"], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    out = p.stdout
+    for label in ("derive", "resultant (paper, interpolation in h)", "identical result",
+                  "factor", "roots", "backsub", "cusps", "whole certified slice, kernel",
+                  "whole certified slice, paper", "symbolic Q", "certified sweep, 2 process",
+                  "peak memory"):
+        assert label in out, label
+    assert "6 cusps" in out and "degree 96 in t" in out

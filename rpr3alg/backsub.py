@@ -18,9 +18,9 @@ from pathlib import Path
 
 import flint
 
-from .balls import BivariateBalls, is_real_root
+from .balls import BivariateBalls, chart_angle, is_real_root, padded, reversed_poly
 from .errors import CertificationError
-from .polys import SLICE
+from .polys import SLICE, degree, reverse_in
 
 
 def test_pair(method: str, flat: bool) -> tuple[str, str, str]:
@@ -49,6 +49,12 @@ class Candidate:
     E1: flint.acb
     verdict: str               # "couple", "E1 != 0", "common root not real", ...
     method: str = "roots of F1"
+    chart: str = "a"           # "a": a = tan(alpha/2); "1/a": a holds cot(alpha/2)
+
+    @property
+    def alpha(self) -> flint.arb:
+        """The angle alpha (radians) of a real candidate."""
+        return chart_angle(self.a.real, self.chart)
 
 
 @dataclass
@@ -87,33 +93,44 @@ def first_subresultant(f: flint.acb_poly, g: flint.acb_poly) -> tuple[flint.acb,
 
 def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
                    h: flint.arb, rho1: flint.arb, digits: int) -> Backsub:
-    """Steps 5'-6' for every real root ``t_i`` of ``Q`` (``roots``: list of arb or None for
-    ``t = infinity``, which this stage does not handle yet and reports)."""
+    """Steps 5'-6' for every real root ``t_i`` of ``Q`` (``roots``: arb balls, or None for
+    ``t = infinity``, i.e. ``theta1 = 180`` degrees, handled in the chart ``1/t``).
+
+    Where the leading coefficient of ``F1(., t_i)`` in ``a`` cannot be shown nonzero (a root
+    ``alpha = 180`` degrees), the roots are taken in the chart ``1/a``: the resultant with formal
+    degrees is the same up to sign, so the argument of the module docstring holds there."""
     out = Backsub()
     others = {"h": h, "r": rho1}
-    F_tab = BivariateBalls(F1, "a", "t", others)
-    E_tab = BivariateBalls(E1, "a", "t", others)
+    m, n = degree(F1, "a"), degree(E1, "a")
+    tables = {}
     for i, t in enumerate(roots):
-        if t is None:
-            raise CertificationError(
-                "Q has a root at theta1 = 180 degrees (t = infinity); back-substitution at "
-                "infinity is not implemented")
-        f = F_tab.at(t)
-        if f.coeffs()[-1].contains(0):
-            raise CertificationError(
-                f"leading coefficient of F1 in tan(alpha/2) vanishes at root {i} "
-                "(alpha = 180 degrees candidate); not handled")
+        at_inf = t is None
+        if at_inf not in tables:
+            F, E = (reverse_in(F1, "t"), reverse_in(E1, "t")) if at_inf else (F1, E1)
+            tables[at_inf] = (BivariateBalls(F, "a", "t", others), BivariateBalls(E, "a", "t", others))
+        F_tab, E_tab = tables[at_inf]
+        tv = flint.arb(0) if at_inf else t
+        f, g = F_tab.at(tv), E_tab.at(tv)
+        fc = padded(f, m)
+        if not fc[m].contains(0):
+            chart = "a"
+        elif not fc[0].contains(0):
+            chart = "1/a"
+            f, g = reversed_poly(f, m), reversed_poly(g, n)
+        else:
+            raise CertificationError(f"root {i} of Q: F1(., t) has neither its leading nor its "
+                                     "constant coefficient provably nonzero; raise precision_digits")
         try:
             zs = _roots(f, digits)
         except ValueError:
             zs = None
-        g = E_tab.at(t)
         if zs is not None:
             found = []
             for z in zs:
                 e = g(z)
                 real = is_real_root(z, zs)
-                found.append(Candidate(i, z, real, e, "E1 != 0" if not e.contains(0) else "?"))
+                found.append(Candidate(i, z, real, e, "E1 != 0" if not e.contains(0) else "?",
+                                       chart=chart))
             zero = [c for c in found if c.verdict == "?"]
             if len(zero) != 1:
                 raise CertificationError(
@@ -129,20 +146,20 @@ def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
                 f"root {i} of Q: F1 is squareful and the first subresultant degenerates")
         z = -s10 / s11
         z = flint.acb(z.real)  # real data: the unique common root is real
-        e = g(z)
-        out.candidates.append(Candidate(i, z, True, e, "couple", method="first subresultant"))
+        out.candidates.append(Candidate(i, z, True, g(z), "couple", method="first subresultant",
+                                        chart=chart))
     return out
 
 
-COLUMNS = ["root", "candidate", "real", "alpha_deg", "E1_contains_0", "verdict", "method", "a",
-           "E1"]
+COLUMNS = ["root", "candidate", "real", "alpha_deg", "E1_contains_0", "verdict", "method",
+           "chart", "a", "E1"]
 
 
 def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, out: str) -> dict:
     import pandas as pd
 
     from .artifacts import read_poly, write_sidecar, write_table
-    from .balls import arb_q, ball_text, display, h_ball, half_angle_to_degrees, working_digits
+    from .balls import arb_q, ball_text, display, h_ball, to_degrees, working_digits
     from .exact import canonical_decimal
     from .roots import read_roots
     f_name, g_name, note = test_pair(method, h2 == 0)
@@ -157,8 +174,9 @@ def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, ou
             per_root[c.root] = per_root.get(c.root, 0) + 1
             rows.append({
                 "root": c.root + 1, "candidate": per_root[c.root], "real": c.real,
-                "alpha_deg": display(half_angle_to_degrees(c.a.real)) if c.real else "",
+                "alpha_deg": display(to_degrees(c.alpha)) if c.real else "",
                 "E1_contains_0": bool(c.E1.contains(0)), "verdict": c.verdict, "method": c.method,
+                "chart": c.chart,
                 "a": ball_text(c.a.real if c.real else c.a, digits + 5),
                 "E1": ball_text(c.E1, 10)})
     write_table(out, pd.DataFrame(rows, columns=COLUMNS))

@@ -211,3 +211,23 @@ class BivariateBalls:
         """The polynomial in ``outer`` at ``inner = x``."""
         x = flint.acb(x)
         return flint.acb_poly([row(x) for row in self.rows])
+
+
+def reversed_poly(f: flint.acb_poly, formal_degree: int) -> flint.acb_poly:
+    """``x^n f(1/x)`` for the formal degree ``n`` of ``f`` (its chart at infinity)."""
+    c = list(f.coeffs()) + [flint.acb(0)] * (formal_degree + 1 - len(f.coeffs()))
+    return flint.acb_poly(list(reversed(c[:formal_degree + 1])))
+
+
+def padded(f: flint.acb_poly, formal_degree: int) -> list[flint.acb]:
+    """Coefficients of ``f`` up to its formal degree (exact zeros kept)."""
+    c = list(f.coeffs())
+    return c + [flint.acb(0)] * (formal_degree + 1 - len(c))
+
+
+def chart_angle(u: flint.arb, chart: str) -> flint.arb:
+    """The angle (radians) of a tan-half parameter: ``2 atan(u)`` in the chart ``"a"`` (or
+    ``"t"``), ``pi - 2 atan(u)`` in the chart at infinity ``"1/a"`` (``u = cot(x/2)``)."""
+    if chart.startswith("1/"):
+        return flint.arb.pi() - 2 * u.atan()
+    return 2 * u.atan()

@@ -138,8 +138,8 @@ def main(argv: list[str] | None = None) -> int:
 
     def _cusps():
         with working_digits(args.digits):
-            return [triple_solution_check(g, rho1, cc.a.real, roots[cc.root].t, args.digits, d.DK)
-                    for cc in bs.couples]
+            return [triple_solution_check(g, rho1, cc.a.real, roots[cc.root].t, args.digits, d.DK,
+                                          cc.chart) for cc in bs.couples]
     t_cusps, checks = _median_time(_cusps, rep)
     print(f"  cusps                                 {t_cusps:8.3f} s   "
           f"{sum(ch.is_cusp for ch in checks)} cusps")

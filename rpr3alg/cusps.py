@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import flint
 
-from .balls import arb_q, h_ball, half_angle_to_degrees, to_degrees
+from .balls import arb_q, chart_angle, h_ball, half_angle_to_degrees, reversed_poly, to_degrees
 from .direct_kinematics import leg_lengths, pellet_count, sextic_at
 from .errors import CertificationError
 from .geometry import Geometry
@@ -23,7 +23,7 @@ class CuspCheck:
     """The verdict of the triple-solution check on one couple."""
 
     a: flint.arb
-    t: flint.arb
+    t: flint.arb | None
     alpha_deg: flint.arb
     theta1_deg: flint.arb
     rho2: flint.arb
@@ -44,18 +44,23 @@ def disk_radii(digits: int, a: flint.arb) -> list[flint.arb]:
     return [flint.arb(10) ** (-max(digits // k, 2)) * scale for k in (6, 5, 8, 12)]
 
 
-def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb,
-                          digits: int, sextic: flint.fmpq_mpoly | None = None) -> CuspCheck:
+def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb | None,
+                          digits: int, sextic: flint.fmpq_mpoly | None = None,
+                          chart: str = "a") -> CuspCheck:
     """Run Pellet's test on the sextic at the joint values of the couple ``(a, t)``.
 
-    Raises :class:`CertificationError` when no disk radius decides the number of roots (the
-    balls are too wide: raise ``precision_digits``)."""
+    ``chart = "1/a"`` when ``a`` holds ``cot(alpha/2)`` (alpha near 180 degrees): the test then
+    runs on the reversed sextic; ``t = None`` is ``theta1 = 180`` degrees. Raises
+    :class:`CertificationError` when no disk radius decides the number of roots (the balls are
+    too wide: raise ``precision_digits``)."""
     h = h_ball(g.h2)
-    alpha = 2 * a.atan()
-    theta1 = 2 * t.atan()
+    alpha = chart_angle(a, chart)
+    theta1 = flint.arb.pi() if t is None else 2 * t.atan()
     rho2, rho3 = leg_lengths(g, rho1, alpha, theta1)
     r1 = arb_q(rho1)
     f = sextic_at(g, h, r1 * r1, rho2 * rho2, rho3 * rho3, sextic)
+    if chart == "1/a":
+        f = reversed_poly(f, 6)
     for radius in disk_radii(digits, a):
         k = pellet_count(f, flint.acb(a), radius)
         if k is not None:
@@ -107,7 +112,8 @@ def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_p
                                  "alpha_deg": row.alpha_deg, "theta1_deg": theta,
                                  "stage": "backsub", "reason": row.verdict})
                 continue
-            chk = triple_solution_check(g, rho1, ball_from_text(row.a), t, digits, sextic)
+            chk = triple_solution_check(g, rho1, ball_from_text(row.a), t, digits, sextic,
+                                        row.chart)
             if chk.is_cusp:
                 cusps.append(chk)
             else:

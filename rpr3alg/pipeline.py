@@ -58,6 +58,6 @@ def analyse_slice(g: Geometry, rho1: Fraction, method: str = "paper",
     roots = real_roots_of_Q(Q, g.h2, digits)
     with working_digits(digits):
         bs = backsubstitute(f, e, [r.t for r in roots], h_ball(g.h2), arb_q(rho1), digits)
-        checks = [triple_solution_check(g, rho1, c.a.real, roots[c.root].t, digits, d.DK)
-                  for c in bs.couples]
+        checks = [triple_solution_check(g, rho1, c.a.real, roots[c.root].t, digits, d.DK,
+                                        c.chart) for c in bs.couples]
     return SliceResult(R, factors, Q, roots, bs, checks)

@@ -107,3 +107,22 @@ def univariate(p: flint.fmpq_mpoly, var: str) -> list[flint.fmpq_mpoly]:
         e[i] = 0
         buckets[k][tuple(e)] = c
     return [ctx.from_dict(b) if b else ctx.from_dict({}) for b in buckets]
+
+
+def reverse_in(p: flint.fmpq_mpoly, var: str, formal_degree: int | None = None) -> flint.fmpq_mpoly:
+    """``var^d p(1/var)`` with ``d`` the (formal) degree in ``var``: the chart at infinity of a
+    tan-half parameter (``1/tan(x/2) = cot(x/2)``, zero at ``x = 180`` degrees).
+
+    >>> a, t, h, r = SLICE.gens()
+    >>> reverse_in(a**2 * t + 3 * t**2, "t")
+    a^2*t + 3
+    """
+    ctx = p.context()
+    i = ctx.variable_to_index(var)
+    d = degree(p, var) if formal_degree is None else formal_degree
+    out = {}
+    for exps, c in p.terms():
+        e = list(exps)
+        e[i] = d - e[i]
+        out[tuple(e)] = c
+    return ctx.from_dict(out)

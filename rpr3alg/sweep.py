@@ -87,7 +87,7 @@ class Sweeper:
         ts = [z.real for z in zs if is_real_root(z, zs)]
         bs = backsubstitute(self.d.J, self.d.K, ts, self.h, r, self.digits)
         checks = [triple_solution_check(self.g, rho1, c.a.real, ts[c.root], self.digits,
-                                        self.d.DK) for c in bs.couples]
+                                        self.d.DK, c.chart) for c in bs.couples]
         return sorted((c for c in checks if c.is_cusp), key=lambda c: float(c.theta1_deg.mid()))
 
 

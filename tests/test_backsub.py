@@ -75,3 +75,27 @@ def test_double_common_root_also_found():
     with working_digits(40):
         res = backsubstitute(F, E, [flint.arb(0)], flint.arb(1), flint.arb(1), 40)
     assert abs(float(res.couples[0].a.real.mid()) - 1.0) < 1e-30
+
+
+def test_couple_at_alpha_180_is_found_in_the_chart_at_infinity():
+    """The leading coefficient of F1 in a vanishes at t_i: the common root a = infinity
+    (alpha = 180 degrees) is found in the chart 1/a, not lost."""
+    import math
+    a, t, h, r = SLICE.gens()
+    F = t * a**2 + (a - 2)          # at t = 0: roots a = 2 and a = infinity
+    E = t * a**2 + 5 * a + 1        # at t = 0: roots a = -1/5 and a = infinity
+    with working_digits(40):
+        res = backsubstitute(F, E, [flint.arb(0)], flint.arb(1), flint.arb(1), 40)
+    (c,) = res.couples
+    assert c.chart == "1/a"
+    assert abs(float(c.alpha.mid()) - math.pi) < 1e-30
+
+
+def test_couple_at_theta1_180_uses_the_chart_1_over_t():
+    a, t, h, r = SLICE.gens()
+    F = (a - 1) * t + (a - 3)
+    E = (a - 1) * t**2 + a + 7
+    with working_digits(40):
+        res = backsubstitute(F, E, [None], flint.arb(1), flint.arb(1), 40)
+    (c,) = res.couples
+    assert abs(float(c.a.real.mid()) - 1.0) < 1e-30 and c.chart == "a"

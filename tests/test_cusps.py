@@ -102,3 +102,13 @@ def test_flat_platform_E1_is_degenerate(second, paper_derived):
     F0 = d.F1.subs({"h": flint.fmpq(0)})
     q, r = divmod(E0, F0 * F0)
     assert r.is_zero() and not E0.is_zero()
+
+
+def test_triple_check_in_the_chart_at_infinity(analysed, paper):
+    """The same cusp checked through cot(alpha/2) (the chart used near alpha = 180 degrees)."""
+    with working_digits(90):
+        for c in analysed(paper, "14.98").cusps[:2]:
+            b = 1 / c.a
+            chk = triple_solution_check(paper, Fraction("14.98"), b, c.t, 90, chart="1/a")
+            assert chk.multiplicity == 3
+            assert abs(float(chk.alpha_deg.mid()) % 360 - float(c.alpha_deg.mid()) % 360) < 1e-12

@@ -19,7 +19,7 @@ from pathlib import Path
 import flint
 
 from .balls import BivariateBalls, chart_angle, is_real_root, padded, reversed_poly
-from .errors import CertificationError
+from .errors import CertificationError, DegenerateError
 from .polys import SLICE, degree, reverse_in
 
 
@@ -89,6 +89,31 @@ def first_subresultant(f: flint.acb_poly, g: flint.acb_poly) -> tuple[flint.acb,
         return flint.acb_mat([[row[c] for c in cols] for row in rows]).det()
 
     return det_with(size - 1), det_with(size)
+
+
+def check_irreducible_curve(F1: flint.fmpq_mpoly, h2, rho1) -> None:
+    """Raise :class:`DegenerateError` when the singular curve ``F1 = 0`` of the slice splits.
+
+    With ``h`` rational (always so for similar base and platform, the paper's references 9-10),
+    ``F1(a, t, h, rho1)`` is a rational polynomial of ``(a, t)`` and is factored exactly. A split
+    curve (e.g. the whole line ``alpha = 0`` singular, the platform homothetic to the base) makes
+    the cusp conditions degenerate on its common points: the slice is reported, not guessed."""
+    import math
+    n, d = h2.numerator, h2.denominator
+    if math.isqrt(n) ** 2 != n or math.isqrt(d) ** 2 != d:
+        return  # h irrational: F1 is irreducible in Q[a, t, h] (checked by the factor stage)
+    hq = flint.fmpq(math.isqrt(n), math.isqrt(d))
+    c, fs = F1.subs({"h": hq, "r": flint.fmpq(rho1.numerator, rho1.denominator)}).factor()
+    a, t = SLICE.gens()[:2]
+    fs = [(f, m) for f, m in fs if f not in (1 + a**2, 1 + t**2)]  # no real points
+    if len(fs) > 1 or any(m > 1 for _, m in fs):
+        parts = " * ".join(f"({f})^{m}" if m > 1 else f"({f})" for f, m in fs)
+        raise DegenerateError(
+            f"the singular curve splits at h = {hq}, rho1 = {rho1}: F1 = {parts}. Whole curves "
+            "of the slice are singular (as for similar base and platform triangles, the paper's "
+            "references 9-10, where no assembly-mode change avoids a singularity), and the cusp "
+            "conditions degenerate where the pieces meet; rpr3alg does not report cusps for such "
+            "a geometry")
 
 
 def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
@@ -165,6 +190,7 @@ def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, ou
     f_name, g_name, note = test_pair(method, h2 == 0)
     ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly", Path(roots_path)]
     f, g = (read_poly(p, SLICE) for p in ins[:2])
+    check_irreducible_curve(f, h2, rho1)
     with working_digits(digits):
         roots = read_roots(roots_path)
         res = backsubstitute(f, g, roots, h_ball(h2), arb_q(rho1), digits)

@@ -138,6 +138,49 @@ def _geometry_subs(g: Geometry) -> dict[sp.Symbol, sp.Rational]:
             for k, s in GEOMETRY_SYMBOLS.items()}
 
 
+# --- small pieces as flint polynomials, geometry symbolic, cached ------------------------------
+
+# Ring of the pieces: slice coordinates, then the geometry (substituted per geometry by flint).
+PIECES = flint.fmpq_mpoly_ctx.get(("c1", "s1", "ca", "sa", "h", "r", "A2x", "A3x", "A3y", "d1",
+                                   "p"), "lex")
+_PIECE_GENS = (c1, s1, ca, sa, h, r, A2x, A3x, A3y, d1, p_)
+
+
+def to_pieces(expr: sp.Expr) -> flint.fmpq_mpoly:
+    """A sympy polynomial of the slice coordinates and the geometry as a flint polynomial."""
+    poly = sp.Poly(sp.expand(expr), *_PIECE_GENS, domain="QQ")
+    d = {}
+    for exps, c in poly.terms():
+        q = sp.Rational(c)
+        d[exps] = flint.fmpq(int(q.p), int(q.q))
+    return PIECES.from_dict(d)
+
+
+def geometry_values(g: Geometry) -> dict[str, flint.fmpq]:
+    """The geometry as values of the geometry variables of :data:`PIECES`."""
+    vals = {k: fmpq(getattr(g, k)) for k in ("A2x", "A3x", "A3y", "d1")}
+    vals["p"] = fmpq(g.p)
+    return vals
+
+
+@lru_cache(maxsize=None)
+def _leg_piece(kind: str, k: int = 0, i: int = 0, j: int = 0) -> flint.fmpq_mpoly:
+    """A small piece of the derivation in slice coordinates, geometry symbolic: ``F1`` (the
+    singularity equation (7) times rho1 rho2 rho3), ``J`` (an entry of (5)) or ``H`` (an entry of
+    a Hessian (14))."""
+    if kind == "F1":
+        leg = to_leg_coordinates(singularity_equation() * rho[0] * rho[1] * rho[2])
+    elif kind == "J":
+        leg = to_leg_coordinates(jacobian()[i, j])
+    else:
+        leg = to_leg_coordinates(hessians()[k][i, j])
+    return to_pieces(leg.xreplace(slice_substitution(None)))
+
+
+def _piece(kind: str, g: Geometry, k: int = 0, i: int = 0, j: int = 0) -> flint.fmpq_mpoly:
+    return _leg_piece(kind, k, i, j).subs(geometry_values(g))
+
+
 # --- tan-half substitution, in python-flint ----------------------------------------------------
 
 @lru_cache(maxsize=None)
@@ -153,23 +196,25 @@ def _half_angle_powers(var: str, n: int):
     return C, S, W
 
 
-def tan_half(expr: sp.Expr, n_theta: int, n_alpha: int) -> flint.fmpq_mpoly:
-    """Numerator of ``expr(c1, s1, ca, sa, h, r)`` after the tan-half substitution, with the
-    denominators ``(1+t^2)^n_theta (1+a^2)^n_alpha`` cleared.
+def tan_half(expr: sp.Expr | flint.fmpq_mpoly, n_theta: int, n_alpha: int) -> flint.fmpq_mpoly:
+    """Numerator of ``expr(c1, s1, ca, sa, h, r)`` (geometry substituted) after the tan-half
+    substitution, with the denominators ``(1+t^2)^n_theta (1+a^2)^n_alpha`` cleared.
 
     Using the same ``(n_theta, n_alpha)`` for every piece of a product keeps the denominators
     of all its terms equal, so products of numerators are numerators of products.
     """
-    poly = sp.Poly(expr, c1, s1, ca, sa, h, r, domain="QQ")
+    p = expr if isinstance(expr, flint.fmpq_mpoly) else to_pieces(expr)
     Ct, St, Wt = _half_angle_powers("t", n_theta)
     Ca, Sa, Wa = _half_angle_powers("a", n_alpha)
     hh, rr = SLICE.gens()[2], SLICE.gens()[3]
     out = SLICE.constant(0)
-    for (i, j, k, l, m, n), c in poly.terms():
+    for exps, c in p.terms():
+        i, j, k, l, m, n = (int(e) for e in exps[:6])
+        if any(exps[6:]):
+            raise ValueError("substitute the geometry before the tan-half substitution")
         if i + j > n_theta or k + l > n_alpha:
             raise ValueError(f"block degree ({i + j}, {k + l}) exceeds ({n_theta}, {n_alpha})")
-        q = sp.Rational(c)
-        out += (flint.fmpq(int(q.p), int(q.q)) * Ct[i] * St[j] * Wt[n_theta - i - j]
+        out += (c * Ct[i] * St[j] * Wt[n_theta - i - j]
                 * Ca[k] * Sa[l] * Wa[n_alpha - k - l] * hh**m * rr**n)
     return out
 
@@ -184,12 +229,6 @@ def strip_half_angle(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, i
     p, kh = strip_factor(p, hh)
     p, kr = strip_factor(p, rr)
     return normalize(p), {"1+a^2": ka, "1+t^2": kt, "h": kh, "rho1": kr}
-
-
-def _slice_piece(expr_leg: sp.Expr, g: Geometry) -> sp.Expr:
-    """A leg-coordinate polynomial written in the slice coordinates of geometry ``g``."""
-    e = expr_leg.xreplace(_geometry_subs(g)).xreplace(slice_substitution(g))
-    return sp.expand(e)
 
 
 # --- the derived polynomials ------------------------------------------------------------------
@@ -208,8 +247,7 @@ class Derived:
 
 def singular_curve(g: Geometry) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
     """``F1(a, t, h, rho1)`` (16): (7) times ``rho1 rho2 rho3`` in the slice coordinates."""
-    leg = to_leg_coordinates(singularity_equation() * rho[0] * rho[1] * rho[2])
-    return strip_half_angle(tan_half(_slice_piece(leg, g), 3, 3))
+    return strip_half_angle(tan_half(_piece("F1", g), 3, 3))
 
 
 def _cofactor_adjugate(m: list[list[flint.fmpq_mpoly]]) -> list[list[flint.fmpq_mpoly]]:
@@ -224,9 +262,7 @@ def _cofactor_adjugate(m: list[list[flint.fmpq_mpoly]]) -> list[list[flint.fmpq_
 
 def slice_jacobian(g: Geometry) -> list[list[flint.fmpq_mpoly]]:
     """Numerators of the entries of (5) in the slice, all over ``(1+t^2)^2 (1+a^2)^2``."""
-    Jm = jacobian()
-    return [[tan_half(_slice_piece(to_leg_coordinates(Jm[i, j]), g), 2, 2) for j in range(3)]
-            for i in range(3)]
+    return [[tan_half(_piece("J", g, 0, i, j), 2, 2) for j in range(3)] for i in range(3)]
 
 
 def cusp_condition(g: Geometry) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
@@ -236,8 +272,8 @@ def cusp_condition(g: Geometry) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
     adj = _cofactor_adjugate(Jn)
     u = adj[0]
     v = [adj[i][0] for i in range(3)]
-    Hn = [[[tan_half(_slice_piece(to_leg_coordinates(Hk[i, j]), g), 2, 2) for j in range(3)]
-           for i in range(3)] for Hk in hessians()]
+    Hn = [[[tan_half(_piece("H", g, k, i, j), 2, 2) for j in range(3)] for i in range(3)]
+          for k in range(3)]
     M = [[u[0] * Hn[0][i][j] + u[1] * Hn[1][i][j] + u[2] * Hn[2][i][j] for j in range(3)]
          for i in range(3)]
     Mv = [M[i][0] * v[0] + M[i][1] * v[1] + M[i][2] * v[2] for i in range(3)]
@@ -252,12 +288,26 @@ def jacobian_determinant(g: Geometry) -> flint.fmpq_mpoly:
     return Jn[0][0] * adj[0][0] + Jn[0][1] * adj[1][0] + Jn[0][2] * adj[2][0]
 
 
-def _d_theta1(e: sp.Expr) -> sp.Expr:
-    return sp.expand(-s1 * sp.diff(e, c1) + c1 * sp.diff(e, s1))
+def _d_theta1(e: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
+    """d/dtheta1 of a polynomial in (c1, s1, ...): ``-s1 d/dc1 + c1 d/ds1``."""
+    C1, S1 = PIECES.gens()[0], PIECES.gens()[1]
+    return -S1 * e.derivative("c1") + C1 * e.derivative("s1")
 
 
-def _d_alpha(e: sp.Expr) -> sp.Expr:
-    return sp.expand(-sa * sp.diff(e, ca) + ca * sp.diff(e, sa))
+def _d_alpha(e: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
+    CA, SA = PIECES.gens()[2], PIECES.gens()[3]
+    return -SA * e.derivative("ca") + CA * e.derivative("sa")
+
+
+@lru_cache(maxsize=None)
+def _kernel_pieces() -> tuple[flint.fmpq_mpoly, flint.fmpq_mpoly]:
+    """``J`` and ``K`` of the kernel route in slice coordinates, geometry symbolic."""
+    sub = slice_substitution(None)
+    f2 = to_pieces(sub[X[1]] ** 2 + sub[Y[1]] ** 2)
+    f3 = to_pieces(sub[X[2]] ** 2 + sub[Y[2]] ** 2)
+    Jk = _d_theta1(f2) * _d_alpha(f3) - _d_alpha(f2) * _d_theta1(f3)
+    Kk = _d_theta1(Jk) * _d_alpha(f2) - _d_alpha(Jk) * _d_theta1(f2)
+    return Jk, Kk
 
 
 def kernel_condition(g: Geometry) -> tuple[tuple[flint.fmpq_mpoly, dict], tuple[flint.fmpq_mpoly, dict]]:
@@ -265,11 +315,7 @@ def kernel_condition(g: Geometry) -> tuple[tuple[flint.fmpq_mpoly, dict], tuple[
     and ``K = grad J . (df2/dalpha, -df2/dtheta1)``, the condition for the kernel of the map
     ``(theta1, alpha) -> (rho2^2, rho3^2)`` to be tangent to its singular curve (a cusp of a
     map between planes)."""
-    sub = slice_substitution(g)
-    f2 = sp.expand(sub[X[1]] ** 2 + sub[Y[1]] ** 2)
-    f3 = sp.expand(sub[X[2]] ** 2 + sub[Y[2]] ** 2)
-    Jk = sp.expand(_d_theta1(f2) * _d_alpha(f3) - _d_alpha(f2) * _d_theta1(f3))
-    Kk = sp.expand(_d_theta1(Jk) * _d_alpha(f2) - _d_alpha(Jk) * _d_theta1(f2))
+    Jk, Kk = (p.subs(geometry_values(g)) for p in _kernel_pieces())
     return strip_half_angle(tan_half(Jk, 2, 2)), strip_half_angle(tan_half(Kk, 3, 3))
 
 
@@ -295,20 +341,32 @@ def direct_kinematics_symbolic() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     return Dx, Dy, D
 
 
+DK_PIECES = flint.fmpq_mpoly_ctx.get(("ca", "sa", "h", "R1", "R2", "R3", "A2x", "A3x", "A3y",
+                                      "d1", "p"), "lex")
+
+
+@lru_cache(maxsize=None)
+def _sextic_piece() -> flint.fmpq_mpoly:
+    """``Dx^2 + Dy^2 - R1 D^2`` in ``(ca, sa, h, R1, R2, R3)``, geometry symbolic."""
+    Rs = sp.symbols("R1 R2 R3", positive=True)
+    gens = (ca, sa, h, *Rs, A2x, A3x, A3y, d1, p_)
+
+    def conv(e):
+        poly = sp.Poly(e, *gens, domain="QQ")
+        return DK_PIECES.from_dict({ex: flint.fmpq(int(sp.Rational(c).p), int(sp.Rational(c).q))
+                                    for ex, c in poly.terms()})
+    Dx, Dy, D = (conv(e) for e in direct_kinematics_symbolic())
+    return Dx * Dx + Dy * Dy - DK_PIECES.gens()[3] * D * D
+
+
 def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
     """The direct kinematics polynomial of degree 6 in ``a = tan(alpha/2)``, in the ring
     ``Q[a, h, R1, R2, R3]``: ``Dx^2 + Dy^2 - R1 D^2`` after tan-half, ``(1+a^2)^3`` removed.
 
     Its real roots are the assembly modes for the squared leg lengths ``R1, R2, R3`` (a root at
     infinity, ``alpha = 180`` degrees, shows as a drop of degree)."""
-    Dx, Dy, D = direct_kinematics_symbolic()
-    R1 = sp.Symbol("R1", positive=True)
-    subs = _geometry_subs(g)
-    subs[p_] = sp.Rational(g.p.numerator, g.p.denominator)
-    sextic = sp.expand((Dx**2 + Dy**2 - R1 * D**2).xreplace(subs))
-    gens = sp.symbols("R1 R2 R3", positive=True)
-    poly = sp.Poly(sextic, ca, sa, h, *gens, domain="QQ")
-    n = max(i + j for (i, j, *_), _c in poly.terms())
+    sextic = _sextic_piece().subs(geometry_values(g))
+    n = max(int(e[0] + e[1]) for e, _c in sextic.terms())
     a = DK.gens()[0]
     C, S, W = [DK.constant(1)], [DK.constant(1)], [DK.constant(1)]
     for _ in range(n):
@@ -317,10 +375,9 @@ def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
         W.append(W[-1] * (1 + a**2))
     hh, Rs = DK.gens()[1], DK.gens()[2:]
     out = DK.constant(0)
-    for (i, j, m, e1, e2, e3), c in poly.terms():
-        q = sp.Rational(c)
-        out += (flint.fmpq(int(q.p), int(q.q)) * C[i] * S[j] * W[n - i - j] * hh**m
-                * Rs[0]**e1 * Rs[1]**e2 * Rs[2]**e3)
+    for exps, c in sextic.terms():
+        i, j, m, e1, e2, e3 = (int(e) for e in exps[:6])
+        out += c * C[i] * S[j] * W[n - i - j] * hh**m * Rs[0]**e1 * Rs[1]**e2 * Rs[2]**e3
     out, k = strip_factor(out, 1 + a**2)
     # The sextic has harmonics up to 3 only (the degree-2 harmonic of D cancels), so the
     # degree-12 numerator carries exactly (1+a^2)^(n-3).
@@ -334,7 +391,8 @@ def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
 def clear_caches() -> None:
     """Forget the cached symbolic derivation (for honest timings)."""
     for fn in (constraint_equations, jacobian, hessians, adjugate, singularity_equation,
-               mcaree_condition_symbolic, direct_kinematics_symbolic, _half_angle_powers):
+               mcaree_condition_symbolic, direct_kinematics_symbolic, _half_angle_powers,
+               _leg_piece, _kernel_pieces, _sextic_piece):
         fn.cache_clear()
 
 

@@ -15,7 +15,7 @@ from functools import lru_cache
 
 import flint
 
-from .backsub import Backsub, backsubstitute, test_pair
+from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
 from .balls import arb_q, h_ball, working_digits
 from .cusps import CuspCheck, triple_solution_check
 from .derive import Derived, derive
@@ -55,6 +55,7 @@ def analyse_slice(g: Geometry, rho1: Fraction, method: str = "paper",
     f, e = (getattr(d, n) for n in test_pair(method, g.is_flat)[:2])
     _, factors = factorisation(R)
     Q = factors[find_Q(factors)].poly
+    check_irreducible_curve(d.F1, g.h2, rho1)
     roots = real_roots_of_Q(Q, g.h2, digits)
     with working_digits(digits):
         bs = backsubstitute(f, e, [r.t for r in roots], h_ball(g.h2), arb_q(rho1), digits)

@@ -20,9 +20,17 @@ from fractions import Fraction
 from typing import Mapping
 
 from .errors import GeometryError
-from .exact import fraction_text, parse_decimal
+from .exact import canonical_decimal, fraction_text, parse_decimal
 
 PARAMETERS = ("A2x", "A3x", "A3y", "d1", "d2", "d3")
+
+
+def _text(x: Fraction) -> str:
+    """A rational as the decimal a user wrote (or p/q if it has none)."""
+    try:
+        return canonical_decimal(x)
+    except ValueError:
+        return fraction_text(x)
 
 
 @dataclass(frozen=True)
@@ -58,15 +66,15 @@ class Geometry:
         key = f"geometries.{self.name}"
         for k in ("d1", "d2", "d3"):
             if getattr(self, k) <= 0:
-                raise GeometryError(f"{key}.{k}", getattr(self, k).__str__(),
+                raise GeometryError(f"{key}.{k}", _text(getattr(self, k)),
                                     "must be a positive length")
         sides = {"d1": self.d1, "d2": self.d2, "d3": self.d3}
         for k, v in sides.items():
             others = sum(sides.values()) - v
             if v > others:
-                raise GeometryError(f"{key}.{k}", str(v), "violates the triangle inequality: the "
-                                    f"platform side is longer than the other two together ({others})"
-                                    ", so the platform cannot close")
+                raise GeometryError(f"{key}.{k}", _text(v), "violates the triangle inequality: "
+                                    "the platform side is longer than the other two together "
+                                    f"({_text(others)}), so the platform cannot close")
         if self.A2x == 0:
             raise GeometryError(f"{key}.A2x", "0", "makes the base points A1 and A2 coincide")
         if self.A3y == 0:

@@ -21,7 +21,7 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 def _workdir(tmp_path: Path) -> Path:
     w = tmp_path / "wf"
     w.mkdir(parents=True)
-    for name in ("Snakefile", "rules", "config", "envs", "rpr3alg"):
+    for name in ("Snakefile", "rules", "config", "envs", "profiles", "rpr3alg"):
         src = ROOT / name
         if src.is_dir():
             shutil.copytree(src, w / name, ignore=shutil.ignore_patterns("__pycache__"))
@@ -119,3 +119,84 @@ def test_code_change_reruns_the_stages_it_affects(tmp_path):
     jobs = {w[0]: int(w[1]) for w in (line.split() for line in stats.splitlines())
             if len(w) == 2 and w[1].isdigit()}
     assert jobs == {"cusps": 1, "all": 1, "total": 2}
+
+
+def test_killed_run_restarts_and_completes(tmp_path):
+    """SIGKILL in the middle of a run (Snakemake cannot clean up: its lock stays, as after a
+    power loss), ``--unlock``, then the same command again: it completes, rerunning the jobs left
+    incomplete, and every artifact is byte-identical to that of an uninterrupted run."""
+    import signal
+    import time
+    cfg_text = ("geometries:\n" + PAPER_LINE + "method: kernel\nprecision_digits: 30\nslices:\n"
+                + "".join(f"  - {{geometry: paper, rho1: {r}}}\n" for r in (2, 6, 17, 27, 31)))
+    w = _workdir(tmp_path / "killed")
+    cfg = _write(w, "my.yaml", cfg_text)
+    proc = subprocess.Popen(SNAKEMAKE + ["--cores", "1", "--configfile", cfg], cwd=w,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not list((w / "results").rglob("resultant.poly")):
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (w / "results/paper/rho1_31/cusps.csv").exists()  # it was stopped midway
+    assert _run(w, "--unlock", "--configfile", cfg).returncode == 0
+    again = _run(w, "--cores", "2", "--configfile", cfg)
+    assert again.returncode == 0, again.stderr
+    clean = _workdir(tmp_path / "clean")
+    _write(clean, "my.yaml", cfg_text)
+    assert _run(clean, "--cores", "2", "--configfile", "my.yaml").returncode == 0
+    got = {k: v for k, v in _artifacts(w).items()}
+    assert got == _artifacts(clean)
+
+
+GOOD = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
+
+
+def _geometry_line(name="paper", **over):
+    vals = dict(GOOD, **over)
+    return f"  {name}: {{" + ", ".join(f"{k}: {v}" for k, v in vals.items()) + "}\n"
+
+
+BAD_INPUTS = {
+    "non-numeric": ("geometries:\n" + _geometry_line(d1="abc") + "slices: []\n",
+                    "geometries.paper.d1", "not a decimal"),
+    "nan": ("geometries:\n" + _geometry_line(A2x=".nan") + "slices: []\n",
+            "geometries.paper.A2x", "not a decimal"),
+    "inf": ("geometries:\n" + _geometry_line(d2=".inf") + "slices: []\n",
+            "geometries.paper.d2", "not a decimal"),
+    "negative length": ("geometries:\n" + _geometry_line(d2="-16.54") + "slices: []\n",
+                        "geometries.paper.d2", "positive length"),
+    "zero length": ("geometries:\n" + _geometry_line(d3="0") + "slices: []\n",
+                    "geometries.paper.d3", "positive length"),
+    "triangle inequality": ("geometries:\n" + _geometry_line(d1="40") + "slices: []\n",
+                            "geometries.paper.d1", "triangle inequality"),
+    "collinear base": ("geometries:\n" + _geometry_line(A3y="0") + "slices: []\n",
+                       "geometries.paper.A3y", "collinear"),
+    "coincident base points": ("geometries:\n" + _geometry_line(A2x="0") + "slices: []\n",
+                               "geometries.paper.A2x", "coincide"),
+    "rho1 zero": ("slices:\n  - {geometry: paper, rho1: 0}\n", "slices[0].rho1", "positive"),
+    "rho1 negative": ("slices:\n  - {geometry: paper, rho1: -3}\n", "slices[0].rho1", "positive"),
+    "unknown geometry": ("slices:\n  - {geometry: papr, rho1: 3}\n", "slices[0].geometry",
+                         "names no geometry"),
+    "precision too low": ("precision_digits: 3\n", "precision_digits", "out of range"),
+    "precision too high": ("precision_digits: 100000\n", "precision_digits", "out of range"),
+    "unknown key": ("rho_1: 3\n", "rho_1", "not a config key"),
+    "unknown slice key": ("slices:\n  - {geometry: paper, rho_1: 3}\n", "slices[0].rho_1",
+                          "not a slice key"),
+    "unknown method": ("method: fastest\n", "method", "one of paper, kernel"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_INPUTS))
+def test_bad_input_stops_before_any_job(tmp_path, case):
+    text, key, rule = BAD_INPUTS[case]
+    w = _workdir(tmp_path)
+    (w / "results").mkdir()
+    (w / "results" / "keep.txt").write_text("untouched")
+    cfg = _write(w, "bad.yaml", text)
+    p = _run(w, "--cores", "2", "--configfile", cfg)
+    assert p.returncode != 0
+    assert f"config key '{key}'" in p.stderr and rule in p.stderr, p.stderr[-2000:]
+    assert "Traceback" not in p.stderr
+    assert [x.name for x in (w / "results").iterdir()] == ["keep.txt"]

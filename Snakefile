@@ -1,5 +1,6 @@
 # rpr3alg: the cusp pipeline of Zein, Wenger and Chablat (Section 4.2, steps 1-7), one rule per
-# stage: derive -> resultant -> factor -> roots -> backsub -> cusps.
+# stage: derive -> resultant -> factor -> roots -> backsub -> cusps; then, per slice, the
+# singular curves, the assembly modes over the slice and the figures.
 from snakemake.utils import min_version
 
 min_version("9.0")
@@ -15,6 +16,9 @@ include: "rules/factor.smk"
 include: "rules/roots.smk"
 include: "rules/backsub.smk"
 include: "rules/cusps.smk"
+include: "rules/curves.smk"
+include: "rules/modes.smk"
+include: "rules/figures.smk"
 
 
 localrules:

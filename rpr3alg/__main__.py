@@ -64,6 +64,35 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True)
     p.add_argument("--out-rejected", required=True)
 
+    p = sub.add_parser("curves", help="trace the whole singular curve of a slice")
+    p.add_argument("--derive-dir", required=True)
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--rho1", required=True)
+    p.add_argument("--tolerance", default="0.05")
+    p.add_argument("--out", required=True)
+
+    p = sub.add_parser("modes", help="assembly modes over the slice, per region and raster")
+    p.add_argument("--dk", required=True)
+    p.add_argument("--curves", required=True)
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--rho1", required=True)
+    p.add_argument("--raster", required=True, help="JSON: box, resolution, config_resolution")
+    p.add_argument("--out", required=True)
+    p.add_argument("--out-regions", required=True)
+    p.add_argument("--out-config", required=True)
+    p.add_argument("--out-config-modes", required=True)
+
+    p = sub.add_parser("figures", help="joint and config figures of a slice")
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--rho1", required=True)
+    p.add_argument("--modes", required=True)
+    p.add_argument("--config-regions", required=True)
+    p.add_argument("--config-modes", required=True)
+    p.add_argument("--curves", required=True)
+    p.add_argument("--cusps", required=True)
+    p.add_argument("--dk", required=True)
+    p.add_argument("--outdir", required=True)
+
     p = sub.add_parser("inspect", help="print a short summary of an artifact")
     p.add_argument("path")
     return ap
@@ -91,6 +120,24 @@ def run(args: argparse.Namespace) -> object:
         from . import cusps
         return cusps.run(_geometry(args.geometry), _rho1(args.rho1), args.digits, args.couples,
                          args.roots, args.dk, args.out, args.out_rejected)
+    if s == "curves":
+        from . import curves
+        return curves.run(args.derive_dir, _geometry(args.geometry), _rho1(args.rho1),
+                          float(Fraction(args.tolerance)), args.out)
+    if s == "modes":
+        import json
+
+        from . import modes
+        raster = json.loads(args.raster)
+        return modes.run(args.dk, args.curves, _geometry(args.geometry), _rho1(args.rho1),
+                         tuple(Fraction(x) for x in raster["box"]), int(raster["resolution"]),
+                         int(raster["config_resolution"]), args.out, args.out_regions,
+                         args.out_config, args.out_config_modes)
+    if s == "figures":
+        from . import figures
+        return figures.run(_geometry(args.geometry), _rho1(args.rho1), args.modes,
+                           args.config_regions, args.config_modes, args.curves, args.cusps,
+                           args.dk, args.outdir)
     if s == "inspect":
         from . import inspection
         print(inspection.summary(args.path))

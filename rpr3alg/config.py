@@ -24,7 +24,10 @@ from .errors import ConfigError
 from .exact import canonical_decimal, parse_decimal
 from .geometry import Geometry
 
-TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method")
+TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes")
+CURVES_DEFAULTS = {"tolerance": "0.05"}
+MODES_DEFAULTS = {"box": ["0", "50", "0", "50"], "resolution": "201",
+                  "config_resolution": "181"}
 METHODS = ("paper", "kernel")
 PRECISION_RANGE = (20, 2000)
 DEFAULTS = {"precision_digits": 90, "method": "paper"}
@@ -106,6 +109,17 @@ class Settings:
     precision_digits: int = 90
     method: str = "paper"
     raw_geometries: dict[str, dict[str, str]] = field(default_factory=dict)
+    curve_tolerance: Fraction = Fraction(1, 20)
+    modes_box: tuple[Fraction, Fraction, Fraction, Fraction] = (Fraction(0), Fraction(50),
+                                                               Fraction(0), Fraction(50))
+    modes_resolution: int = 201
+    config_resolution: int = 181
+
+    def modes_json(self) -> str:
+        """The raster settings as JSON text, for a rule's params."""
+        return json.dumps({"box": [str(x) for x in self.modes_box],
+                           "resolution": self.modes_resolution,
+                           "config_resolution": self.config_resolution})
 
     def geometry_json(self, name: str) -> str:
         """A geometry as JSON of its exact decimal text, for a rule's params."""
@@ -113,7 +127,7 @@ class Settings:
 
 
 def _int_setting(cfg: Mapping, key: str, lo: int, hi: int) -> int:
-    v = cfg.get(key, DEFAULTS[key])
+    v = cfg.get(key, DEFAULTS.get(key))
     text = str(v).strip()
     if isinstance(v, bool) or not text.lstrip("+").isdigit():
         raise ConfigError(key, v, f"must be a whole number of decimal digits in [{lo}, {hi}]")
@@ -172,10 +186,40 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
     method = cfg.get("method", DEFAULTS["method"])
     if method not in METHODS:
         raise ConfigError("method", method, f"must be one of {', '.join(METHODS)}")
+    tol, box, res, cres = _curves_and_modes(cfg)
     st = Settings(geometries=geometries, slices=slices,
                   precision_digits=_int_setting(cfg, "precision_digits", *PRECISION_RANGE),
-                  method=method, raw_geometries=raw)
+                  method=method, raw_geometries=raw, curve_tolerance=tol, modes_box=box,
+                  modes_resolution=res, config_resolution=cres)
     return st
+
+
+def _sub_mapping(cfg: Mapping, key: str, defaults: Mapping) -> dict:
+    sub = cfg.get(key) or {}
+    if not isinstance(sub, Mapping):
+        raise ConfigError(key, sub, f"must be a mapping with keys {', '.join(defaults)}")
+    for k in sub:
+        if k not in defaults:
+            raise ConfigError(f"{key}.{k}", sub[k], f"is not a key of {key} (expected "
+                              f"{', '.join(defaults)})")
+    return {**defaults, **sub}
+
+
+def _curves_and_modes(cfg: Mapping):
+    c = _sub_mapping(cfg, "curves", CURVES_DEFAULTS)
+    tol = parse_decimal(c["tolerance"], "curves.tolerance")
+    if not 0 < tol <= 5:
+        raise ConfigError("curves.tolerance", c["tolerance"], "must be a gap in (0, 5] length units")
+    m = _sub_mapping(cfg, "modes", MODES_DEFAULTS)
+    if not isinstance(m["box"], list) or len(m["box"]) != 4:
+        raise ConfigError("modes.box", m["box"], "must be [rho2_min, rho2_max, rho3_min, rho3_max]")
+    box = tuple(parse_decimal(x, f"modes.box[{i}]") for i, x in enumerate(m["box"]))
+    if not (0 <= box[0] < box[1] and 0 <= box[2] < box[3]):
+        raise ConfigError("modes.box", m["box"], "must give 0 <= min < max for rho2 and rho3")
+    res = _int_setting({"modes.resolution": m["resolution"]}, "modes.resolution", 11, 2001)
+    cres = _int_setting({"modes.config_resolution": m["config_resolution"]},
+                        "modes.config_resolution", 11, 2001)
+    return tol, box, res, cres
 
 
 def geometry_from_json(text: str) -> Geometry:

@@ -63,9 +63,9 @@ def stage_hash(stage):
 
 
 def all_targets():
-    """What the default target builds: the cusps of every slice of the config."""
+    """What the default target builds: cusps and figures of every slice of the config."""
     out = []
     for s in SETTINGS.slices:
         d = slice_dir(s.geometry, s.rho1_text)
-        out += [f"{d}/cusps.csv", f"{d}/rejected.csv"]
+        out += [f"{d}/cusps.csv", f"{d}/rejected.csv", f"{d}/joint.png", f"{d}/config.png"]
     return out

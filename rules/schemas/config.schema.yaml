@@ -33,4 +33,16 @@ properties:
     type: string
     enum: [paper, kernel]
     default: paper
+  curves:
+    type: object
+    additionalProperties: false
+    properties:
+      tolerance: {type: [string, number]}
+  modes:
+    type: object
+    additionalProperties: false
+    properties:
+      box: {type: array, minItems: 4, maxItems: 4, items: {type: [string, number]}}
+      resolution: {type: [string, integer]}
+      config_resolution: {type: [string, integer]}
 required: [geometries]

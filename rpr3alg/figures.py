@@ -1,0 +1,194 @@
+"""Stage ``figures``: the slice as the paper draws it (Figs. 3 and 4), PNG and SVG.
+
+``joint``: the singular curves in ``(rho2, rho3)``, regions filled by the number of assembly modes
+(0 white, 2 light grey, 4 dark grey, 6 black, as in the paper), cusps circled and labelled as in
+``cusps.csv``, and a zoomed inset around a cusp whose neighbourhood is too crowded to read at full
+scale (cusp A of ``rho1 = 14.98``, as in Fig. 4). ``config``: the curves in ``(alpha, theta1)``
+with the number of assembly modes written in each region (Fig. 3).
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+
+GREYS = {0: "#ffffff", 2: "#d0d0d0", 4: "#7a7a7a", 6: "#101010"}
+CURVE_COLOUR = "#c0392b"
+CUSP_COLOUR = "#1f4e9c"
+
+
+def _mpl():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    matplotlib.rcParams.update({"svg.hashsalt": "rpr3alg", "font.size": 10,
+                                "savefig.dpi": 150})
+    return plt
+
+
+def _mode_image(modes: np.ndarray):
+    from matplotlib.colors import ListedColormap
+    cmap = ListedColormap([GREYS[k] for k in (0, 2, 4, 6)])
+    return np.clip(modes // 2, 0, 3), cmap
+
+
+def cusp_clearance(cusp, curves, arc: float) -> float:
+    """Distance from the cusp to the nearest point of the traced curve that is not on its own
+    two arms (farther than ``arc`` along the curve, or on another branch)."""
+    pts = curves[["rho2", "rho3"]].to_numpy()
+    branch = curves["branch"].to_numpy()
+    d = np.hypot(pts[:, 0] - cusp.rho2, pts[:, 1] - cusp.rho3)
+    k = int(np.argmin(d))
+    idx = np.where(branch == branch[k])[0]
+    arm = pts[idx]
+    pos = int(np.where(idx == k)[0][0])
+    seg = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(arm, axis=0).T))])
+    along = np.abs(seg - seg[pos])
+    if bool(curves["closed"].to_numpy()[k]):
+        along = np.minimum(along, seg[-1] - along)
+    far = np.ones(len(pts), dtype=bool)
+    far[idx] = along > arc
+    return float(d[far].min()) if far.any() else math.inf
+
+
+def crowded_cusps(cusps, curves, span: float) -> list[int]:
+    """Cusps too crowded to read at full scale: another piece of the curve passes within 1% of
+    the span (a cusp like A of rho1 = 14.98, which McAree's study missed)."""
+    return [k for k, c in enumerate(cusps.itertuples())
+            if cusp_clearance(c, curves, 0.06 * span) < 0.01 * span]
+
+
+def _save(fig, stem: Path) -> list[Path]:
+    from .artifacts import write_atomic
+    import io
+    paths = []
+    for ext in ("png", "svg"):
+        buf = io.BytesIO()
+        fig.savefig(buf, format=ext, bbox_inches="tight",
+                    metadata={"Date": None} if ext == "svg" else {"Software": None})
+        path = stem.with_suffix(f".{ext}")
+        write_atomic(path, buf.getvalue())
+        paths.append(path)
+    return paths
+
+
+def _plot_joint_curves(ax, curves, lw=0.7):
+    for _, grp in curves.groupby("branch"):
+        ax.plot(grp["rho2"], grp["rho3"], color=CURVE_COLOUR, lw=lw)
+
+
+def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) -> list[Path]:
+    plt = _mpl()
+    from .modes import count_modes_float
+    r2 = np.sort(modes["rho2"].unique())
+    r3 = np.sort(modes["rho3"].unique())
+    grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
+    img, cmap = _mode_image(grid)
+    span = r2[-1] - r2[0]
+    zoom = crowded_cusps(cusps, curves, span)[:2]
+    fig = plt.figure(figsize=(6.4 + 3.2 * bool(zoom), 6.0))
+    ax = fig.add_axes([0.08, 0.1, 0.8 / (1.5 if zoom else 1.0), 0.8])
+    ax.imshow(img, origin="lower", extent=(r2[0], r2[-1], r3[0], r3[-1]), cmap=cmap,
+              vmin=0, vmax=3, interpolation="nearest")
+    _plot_joint_curves(ax, curves)
+    ax.scatter(cusps["rho2"], cusps["rho3"], s=90, facecolors="none", edgecolors=CUSP_COLOUR,
+               linewidths=1.5, zorder=5)
+    for c in cusps.itertuples():
+        ax.annotate(c.cusp, (c.rho2, c.rho3), xytext=(6, 6), textcoords="offset points",
+                    color=CUSP_COLOUR, fontweight="bold")
+    ax.set_xlim(r2[0], r2[-1])
+    ax.set_ylim(r3[0], r3[-1])
+    ax.set_xlabel(r"$\rho_2$ (length units)")
+    ax.set_ylabel(r"$\rho_3$ (length units)")
+    ax.set_title(f"Singular curves and cusps, $\\rho_1 = {float(rho1):g}$ "
+                 f"({len(cusps)} cusps)")
+    from matplotlib.patches import Patch
+    ax.legend(handles=[Patch(facecolor=GREYS[k], edgecolor="k", label=f"{k} modes")
+                       for k in (0, 2, 4, 6)], loc="upper left", fontsize=8, framealpha=0.9)
+    for n, k in enumerate(zoom):
+        c = cusps.iloc[k]
+        w = 0.012 * span
+        ins = ax.inset_axes([1.08, 0.52 - 0.52 * n, 0.46, 0.46])
+        lr2 = np.linspace(c.rho2 - w, c.rho2 + w, 121)
+        lr3 = np.linspace(c.rho3 - w, c.rho3 + w, 121)
+        L2, L3 = np.meshgrid(lr2, lr3)
+        limg, _ = _mode_image(count_modes_float(DKpoly, g, rho1, L2, L3))
+        ins.imshow(limg, origin="lower", extent=(lr2[0], lr2[-1], lr3[0], lr3[-1]), cmap=cmap,
+                   vmin=0, vmax=3, interpolation="nearest")
+        _plot_joint_curves(ins, curves, lw=1.0)
+        ins.scatter([c.rho2], [c.rho3], s=120, facecolors="none", edgecolors=CUSP_COLOUR,
+                    linewidths=2, zorder=5)
+        ins.set_xlim(lr2[0], lr2[-1])
+        ins.set_ylim(lr3[0], lr3[-1])
+        ins.set_title(f"cusp {c.cusp} (zoom)", fontsize=8)
+        ins.tick_params(labelsize=6)
+        from matplotlib.patches import Rectangle
+        ax.add_patch(Rectangle((lr2[0], lr3[0]), 2 * w, 2 * w, fill=False,
+                               edgecolor=CUSP_COLOUR, lw=1.0, zorder=6))
+        ax.annotate(f"zoom on {c.cusp}", (lr2[-1], lr3[-1]), xytext=(4, -2),
+                    textcoords="offset points", fontsize=7, color=CUSP_COLOUR)
+    paths = _save(fig, stem)
+    plt.close(fig)
+    return paths
+
+
+def config_figure(rho1: Fraction, curves, config_modes, config_regions, cusps,
+                  stem: Path) -> list[Path]:
+    plt = _mpl()
+    fig, ax = plt.subplots(figsize=(6.4, 6.0))
+    grid = config_modes.pivot(index="theta1_deg", columns="alpha_deg", values="modes").to_numpy()
+    img, cmap = _mode_image(grid)
+    ax.imshow(img, origin="lower", extent=(-180, 180, -180, 180), cmap=cmap, vmin=0, vmax=3,
+              interpolation="nearest", alpha=0.55)
+    for _, grp in curves.groupby("branch"):
+        a = grp["alpha_deg"].to_numpy()
+        t = grp["theta1_deg"].to_numpy()
+        cut = np.where((np.abs(np.diff(a)) > 180) | (np.abs(np.diff(t)) > 180))[0] + 1
+        for sa, st in zip(np.split(a, cut), np.split(t, cut)):
+            ax.plot(sa, st, color=CURVE_COLOUR, lw=0.8)
+    for r in config_regions.itertuples():
+        if r.pixels >= 40:
+            ax.text(r.alpha_deg, r.theta1_deg, str(r.modes), ha="center", va="center",
+                    fontsize=10, fontweight="bold", color="white" if r.modes == 6 else "black")
+    ax.scatter(cusps["alpha_deg"], cusps["theta1_deg"], s=70, facecolors="none",
+               edgecolors=CUSP_COLOUR, linewidths=1.5, zorder=5)
+    for c in cusps.itertuples():
+        ax.annotate(c.cusp, (c.alpha_deg, c.theta1_deg), xytext=(5, 5),
+                    textcoords="offset points", color=CUSP_COLOUR, fontweight="bold")
+    ax.set_xlim(-180, 180)
+    ax.set_ylim(-180, 180)
+    ax.set_xticks(range(-180, 181, 60))
+    ax.set_yticks(range(-180, 181, 60))
+    ax.set_xlabel(r"$\alpha$ (degrees)")
+    ax.set_ylabel(r"$\theta_1$ (degrees)")
+    ax.set_title(f"Singular curves (red) in $(\\alpha, \\theta_1)$, $\\rho_1 = {float(rho1):g}$;\n"
+                 "shading and numbers: assembly modes of the configuration's leg lengths",
+                 fontsize=9)
+    paths = _save(fig, stem)
+    plt.close(fig)
+    return paths
+
+
+def run(g, rho1: Fraction, modes_path: str, config_path: str, config_modes_path: str,
+        curves_path: str, cusps_path: str, dk_path: str, outdir: str) -> dict:
+    import pandas as pd
+
+    from .artifacts import read_poly, write_sidecar
+    from .exact import canonical_decimal
+    from .polys import DK
+    modes = pd.read_csv(modes_path)
+    curves = pd.read_csv(curves_path)
+    cusps = pd.read_csv(cusps_path)
+    config_regions = pd.read_csv(config_path)
+    config_modes = pd.read_csv(config_modes_path)
+    DKpoly = read_poly(dk_path, DK)
+    out = Path(outdir)
+    paths = joint_figure(g, rho1, modes, curves, cusps, DKpoly, out / "joint")
+    paths += config_figure(rho1, curves, config_modes, config_regions, cusps, out / "config")
+    write_sidecar(out / "figures.json", "figures", {"rho1": canonical_decimal(rho1)},
+                  inputs=[modes_path, config_path, config_modes_path, curves_path, cusps_path,
+                          dk_path],
+                  outputs=paths, summary={"files": [p.name for p in paths]})
+    return {"files": [str(p) for p in paths]}

@@ -34,7 +34,7 @@ from .sweep import symbolic_Q, sweep_counts
 
 PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
-           "peak_memory_mb": 1024.0, "pari_ratio": 2.0}
+           "peak_memory_mb": 1024.0, "pari_ratio": 2.0, "pictures_s": 10.0}
 
 
 def _median_time(fn, repeat: int) -> tuple[float, object]:
@@ -97,6 +97,35 @@ def sweep_throughput(g: Geometry, rho1s: list[Fraction], digits: int, workers: i
     t0 = time.perf_counter()
     sweep_counts(g, rho1s, digits, workers)
     return len(rho1s) / (time.perf_counter() - t0)
+
+
+def slice_pictures_time(g: Geometry, rho1: Fraction, d, roots_cusps) -> float:
+    """Seconds for the stages curves, modes and figures of one slice (files in a temporary
+    folder), default tolerance and rasters."""
+    import pandas as pd
+
+    from . import curves, figures, modes
+    from .artifacts import write_poly
+    from .cusps import cusp_label
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        t = Path(tmp)
+        write_poly(t / "F1.poly", "F1", d.F1, "")
+        write_poly(t / "DK.poly", "DK", d.DK, "")
+        curves.run(tmp, g, rho1, 0.05, str(t / "curves.csv"))
+        modes.run(str(t / "DK.poly"), str(t / "curves.csv"), g, rho1, (0, 50, 0, 50), 201, 181,
+                  str(t / "modes.csv"), str(t / "regions.csv"), str(t / "config_regions.csv"),
+                  str(t / "config_modes.csv"))
+        rows = [{"cusp": cusp_label(i), "alpha_deg": float(c.alpha_deg.mid()),
+                 "theta1_deg": float(c.theta1_deg.mid()), "rho2": float(c.rho2.mid()),
+                 "rho3": float(c.rho3.mid())}
+                for i, c in enumerate(sorted((c for c in roots_cusps if c.is_cusp),
+                                             key=lambda c: float(c.theta1_deg.mid())))]
+        pd.DataFrame(rows).to_csv(t / "cusps.csv", index=False)
+        figures.run(g, rho1, str(t / "modes.csv"), str(t / "config_regions.csv"),
+                    str(t / "config_modes.csv"), str(t / "curves.csv"), str(t / "cusps.csv"),
+                    str(t / "DK.poly"), tmp)
+    return time.perf_counter() - t0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -170,6 +199,9 @@ def main(argv: list[str] | None = None) -> int:
                    f"2 cores: {_verdict(rate, TARGETS['sweep_slices_per_s'], True)})")
         print(f"  certified sweep, {workers} process(es), 30 digits {rate:7.1f} slices/s over "
               f"{len(rho1s)} slices{verdict}")
+    t_fig = slice_pictures_time(g, rho1, d, roots_cusps=checks)
+    print(f"  curves + modes + figures (default raster) {t_fig:5.2f} s (target <= "
+          f"{TARGETS['pictures_s']} s: {_verdict(t_fig, TARGETS['pictures_s'])})")
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"  peak memory of this process           {peak:8.1f} MB  "
           f"(target < {TARGETS['peak_memory_mb']:.0f} MB: {_verdict(peak, TARGETS['peak_memory_mb'])})")

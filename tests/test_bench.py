@@ -11,6 +11,6 @@ def test_benchmark_prints_all_figures():
     for label in ("derive", "resultant (paper, interpolation in h)", "identical result",
                   "factor", "roots", "backsub", "cusps", "whole certified slice, kernel",
                   "whole certified slice, paper", "symbolic Q", "certified sweep, 2 process",
-                  "peak memory"):
+                  "curves + modes + figures", "peak memory"):
         assert label in out, label
     assert "6 cusps" in out and "degree 96 in t" in out

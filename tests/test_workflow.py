@@ -118,7 +118,9 @@ def test_code_change_reruns_the_stages_it_affects(tmp_path):
     stats = (p.stdout + p.stderr).split("Job stats:")[1].split("\n\n")[0]
     jobs = {w[0]: int(w[1]) for w in (line.split() for line in stats.splitlines())
             if len(w) == 2 and w[1].isdigit()}
-    assert jobs == {"cusps": 1, "all": 1, "total": 2}
+    # cusps reruns, and figures, which reads cusps.csv; derive, resultant, ..., curves and modes
+    # do not
+    assert jobs == {"cusps": 1, "figures": 1, "all": 1, "total": 3}
 
 
 def test_killed_run_restarts_and_completes(tmp_path):

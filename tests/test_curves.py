@@ -1,0 +1,86 @@
+"""The traced singular curve: complete, without gaps, through every cusp."""
+from fractions import Fraction
+
+import flint
+import numpy as np
+import pytest
+
+from rpr3alg.balls import arb_q, h_ball, specialize, working_digits
+from rpr3alg.curves import curves_table, trace_singular_curve
+
+TOL = 0.05
+_cache = {}
+
+
+def traced(g, rho1):
+    key = (g.name, rho1)
+    if key not in _cache:
+        from rpr3alg.pipeline import derived
+        _cache[key] = curves_table(trace_singular_curve(derived(g).F1, g, Fraction(rho1), TOL),
+                                   g, Fraction(rho1))
+    return _cache[key]
+
+
+@pytest.mark.parametrize("rho1", ["14.98", "0.05", "27"])
+def test_no_gap_along_a_branch(paper, rho1):
+    tab = traced(paper, rho1)
+    for _, grp in tab.groupby("branch"):
+        xy = grp[["rho2", "rho3"]].to_numpy()
+        assert np.hypot(*np.diff(xy, axis=0).T).max() <= TOL
+        if grp["closed"].iloc[0]:
+            assert np.hypot(*(xy[-1] - xy[0])) <= TOL
+
+
+@pytest.mark.parametrize("rho1", ["14.98", "27"])
+def test_no_piece_missing(paper, paper_derived, rho1):
+    """Independent check: every certified real root alpha of F1 on a grid of theta1 values
+    (not the seed grid) lies on the traced curve."""
+    tab = traced(paper, rho1)
+    pts = np.radians(tab[["alpha_deg", "theta1_deg"]].to_numpy())
+    with working_digits(30):
+        for th in np.linspace(-3.1, 3.1, 53):
+            t = arb_q(Fraction(np.tan(th / 2)).limit_denominator(10**9))
+            f = specialize(paper_derived.F1, "a",
+                           {"t": t, "h": h_ball(paper.h2), "r": arb_q(Fraction(rho1))})
+            thq = 2 * np.arctan(float(t.mid()))
+            for z in f.roots(tol=flint.arb(10) ** -20):
+                if abs(float(z.imag.mid())) > 1e-12:
+                    continue
+                al = 2 * np.arctan(float(z.real.mid()))
+                da = (pts[:, 0] - al + np.pi) % (2 * np.pi) - np.pi
+                dt = (pts[:, 1] - thq + np.pi) % (2 * np.pi) - np.pi
+                assert np.hypot(da, dt).min() < 0.03, (th, al)
+
+
+@pytest.mark.parametrize("rho1", ["14.98", "27"])
+def test_cusps_lie_on_the_curve_where_it_turns_back(analysed, paper, rho1):
+    tab = traced(paper, rho1)
+    xy = tab[["rho2", "rho3"]].to_numpy()
+    for c in analysed(paper, rho1, "kernel", 30).cusps:
+        p = np.array([float(c.rho2.mid()), float(c.rho3.mid())])
+        d = np.hypot(*(xy - p).T)
+        k = int(np.argmin(d))
+        assert d[k] < TOL
+        branch = tab.iloc[k]["branch"]
+        idx = np.where(tab["branch"].to_numpy() == branch)[0]
+        pos = int(np.where(idx == k)[0][0])
+        arm = xy[idx]
+        # points 0.4 length units away along the curve on either side
+        steps = max(1, int(0.4 / TOL * 1.2))
+        v1 = arm[(pos + steps) % len(arm)] - arm[pos]
+        v2 = arm[(pos - steps) % len(arm)] - arm[pos]
+        cos = v1 @ v2 / np.linalg.norm(v1) / np.linalg.norm(v2)
+        assert cos > 0.8, (float(c.theta1_deg.mid()), cos)   # both arms leave the same way
+
+
+def test_a_regular_point_does_not_turn_back(paper):
+    tab = traced(paper, "14.98")
+    xy = tab[["rho2", "rho3"]].to_numpy()
+    k = len(xy) // 3
+    v1, v2 = xy[k + 8] - xy[k], xy[k - 8] - xy[k]
+    assert v1 @ v2 / np.linalg.norm(v1) / np.linalg.norm(v2) < -0.8
+
+
+def test_flat_platform_curves(second):
+    tab = traced(second, "5")
+    assert tab["branch"].nunique() >= 1 and len(tab) > 100

@@ -1,0 +1,55 @@
+"""Figures: files written, readable, deterministic; the zoom on cusp A of rho1 = 14.98."""
+from fractions import Fraction
+
+import pandas as pd
+
+from rpr3alg import cusps as cusps_stage
+from rpr3alg.artifacts import write_poly, write_table
+from rpr3alg.figures import crowded_cusps
+from rpr3alg.modes import run as modes_run
+
+from .test_curves import traced
+
+
+def _slice_files(tmp_path, paper, paper_derived, analysed, rho1):
+    d = tmp_path / rho1
+    d.mkdir()
+    write_table(d / "curves.csv", traced(paper, rho1))
+    write_poly(d / "DK.poly", "DK", paper_derived.DK, "direct kinematics")
+    modes_run(str(d / "DK.poly"), str(d / "curves.csv"), paper, Fraction(rho1), (0, 50, 0, 50),
+              101, 91, str(d / "modes.csv"), str(d / "regions.csv"),
+              str(d / "config_regions.csv"), str(d / "config_modes.csv"))
+    rows = [{"cusp": cusps_stage.cusp_label(i), "alpha_deg": float(c.alpha_deg.mid()),
+             "theta1_deg": float(c.theta1_deg.mid()), "rho2": float(c.rho2.mid()),
+             "rho3": float(c.rho3.mid())} for i, c in enumerate(analysed(paper, rho1).cusps)]
+    pd.DataFrame(rows).to_csv(d / "cusps.csv", index=False)
+    return d
+
+
+def test_figures_written_and_deterministic(tmp_path, paper, paper_derived, analysed):
+    import matplotlib.image as mpimg
+
+    from rpr3alg.figures import run
+    d = _slice_files(tmp_path, paper, paper_derived, analysed, "14.98")
+    args = (paper, Fraction("14.98"), str(d / "modes.csv"), str(d / "config_regions.csv"),
+            str(d / "config_modes.csv"), str(d / "curves.csv"), str(d / "cusps.csv"),
+            str(d / "DK.poly"))
+    run(*args, str(d))
+    first = {p.name: p.read_bytes() for p in d.glob("*.png")} | \
+            {p.name: p.read_bytes() for p in d.glob("*.svg")}
+    assert set(first) == {"joint.png", "joint.svg", "config.png", "config.svg"}
+    assert mpimg.imread(d / "joint.png").shape[0] > 500
+    assert b"<svg" in first["config.svg"] and "cusp A (zoom)" in first["joint.svg"].decode()
+    run(*args, str(d))
+    again = {p.name: p.read_bytes() for p in list(d.glob("*.png")) + list(d.glob("*.svg"))}
+    assert again == first
+
+
+def test_zoom_only_where_the_cusp_is_crowded(paper, analysed):
+    tab = traced(paper, "14.98")
+    rows = pd.DataFrame([{"cusp": cusps_stage.cusp_label(i), "rho2": float(c.rho2.mid()),
+                          "rho3": float(c.rho3.mid())}
+                         for i, c in enumerate(analysed(paper, "14.98").cusps)])
+    zoomed = [rows.iloc[k]["cusp"] for k in crowded_cusps(rows, tab, 50.0)]
+    # cusp A of Table 1 (0.84, 3.77) is the first by theta1; the others are readable
+    assert zoomed == ["A"]

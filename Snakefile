@@ -19,6 +19,7 @@ include: "rules/cusps.smk"
 include: "rules/curves.smk"
 include: "rules/modes.smk"
 include: "rules/figures.smk"
+include: "rules/sweep.smk"
 
 
 localrules:

@@ -93,6 +93,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dk", required=True)
     p.add_argument("--outdir", required=True)
 
+    p = sub.add_parser("sweep-Q", help="Q(t, h, rho1) with rho1 symbolic, once per geometry")
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--out", required=True)
+
+    p = sub.add_parser("sweep-batch", help="one batch of certified slices of a sweep")
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--Q", required=True)
+    p.add_argument("--range", required=True, help="from:to:step as decimal text")
+    p.add_argument("--batch", type=int, required=True)
+    p.add_argument("--batches", type=int, required=True)
+    p.add_argument("--digits", type=int, default=30)
+    p.add_argument("--out", required=True)
+    p.add_argument("--out-cusps", required=True)
+
+    p = sub.add_parser("sweep-merge", help="merge the batches of a sweep, draw the counts")
+    p.add_argument("--batches", nargs="+", required=True)
+    p.add_argument("--cusps", nargs="+", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--out-cusps", required=True)
+
     p = sub.add_parser("inspect", help="print a short summary of an artifact")
     p.add_argument("path")
     return ap
@@ -138,6 +158,17 @@ def run(args: argparse.Namespace) -> object:
         return figures.run(_geometry(args.geometry), _rho1(args.rho1), args.modes,
                            args.config_regions, args.config_modes, args.curves, args.cusps,
                            args.dk, args.outdir)
+    if s == "sweep-Q":
+        from . import sweep
+        return sweep.run_symbolic_Q(_geometry(args.geometry), args.out)
+    if s == "sweep-batch":
+        from . import sweep
+        start, stop, step = (Fraction(x) for x in args.range.split(":"))
+        return sweep.run_batch(_geometry(args.geometry), args.Q, start, stop, step, args.batch,
+                               args.batches, args.digits, args.out, args.out_cusps)
+    if s == "sweep-merge":
+        from . import sweep
+        return sweep.run_merge(args.batches, args.cusps, args.out, args.out_cusps)
     if s == "inspect":
         from . import inspection
         print(inspection.summary(args.path))

@@ -212,6 +212,31 @@ class BivariateBalls:
         x = flint.acb(x)
         return flint.acb_poly([row(x) for row in self.rows])
 
+    def over(self, lo, hi) -> flint.acb_poly:
+        """The family for ``inner`` in the real interval ``[lo, hi]``, in centred (Taylor) form:
+        each coefficient is ``c(m)`` widened by ``sum_k |c^(k)(m)/k!| delta^k``, far tighter than
+        evaluating at a wide ball when the coefficients cancel."""
+        lo, hi = arb_q(lo), arb_q(hi)
+        m = (lo + hi) / 2
+        delta = ((hi - lo) / 2).abs_upper() + (hi - lo).rad() + m.rad()
+        m = flint.arb(m.mid())
+        shift = flint.acb_poly([flint.acb(m), flint.acb(1)])
+        out = []
+        for row in self.rows:
+            b = row(shift).coeffs() if row.degree() > 0 else row.coeffs()
+            if not b:
+                out.append(flint.acb(0))
+                continue
+            err = flint.arb(0)
+            dk = flint.arb(1)
+            for bk in b[1:]:
+                dk = dk * delta
+                err += abs(bk).upper() * dk
+            e = err.upper()
+            wide = flint.arb(-e).union(flint.arb(e))
+            out.append(b[0] + flint.acb(wide, wide))
+        return flint.acb_poly(out)
+
 
 def reversed_poly(f: flint.acb_poly, formal_degree: int) -> flint.acb_poly:
     """``x^n f(1/x)`` for the formal degree ``n`` of ``f`` (its chart at infinity)."""

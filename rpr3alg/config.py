@@ -24,7 +24,9 @@ from .errors import ConfigError
 from .exact import canonical_decimal, parse_decimal
 from .geometry import Geometry
 
-TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes")
+TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes",
+                  "sweeps", "sweep_batches")
+MAX_SWEEP_SLICES = 1_000_000
 CURVES_DEFAULTS = {"tolerance": "0.05"}
 MODES_DEFAULTS = {"box": ["0", "50", "0", "50"], "resolution": "201",
                   "config_resolution": "181"}
@@ -102,6 +104,21 @@ class Slice:
         return canonical_decimal(self.rho1)
 
 
+@dataclass(frozen=True)
+class Sweep:
+    """A sweep of ``rho1`` over ``from, from + step, ..., <= to`` for one geometry."""
+
+    geometry: str
+    start: Fraction
+    stop: Fraction
+    step: Fraction
+    digits: int = 30
+
+    @property
+    def count(self) -> int:
+        return int((self.stop - self.start) // self.step) + 1
+
+
 @dataclass
 class Settings:
     geometries: dict[str, Geometry]
@@ -114,6 +131,8 @@ class Settings:
                                                                Fraction(0), Fraction(50))
     modes_resolution: int = 201
     config_resolution: int = 181
+    sweeps: list[Sweep] = field(default_factory=list)
+    sweep_batches: int = 4
 
     def modes_json(self) -> str:
         """The raster settings as JSON text, for a rule's params."""
@@ -190,8 +209,52 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
     st = Settings(geometries=geometries, slices=slices,
                   precision_digits=_int_setting(cfg, "precision_digits", *PRECISION_RANGE),
                   method=method, raw_geometries=raw, curve_tolerance=tol, modes_box=box,
-                  modes_resolution=res, config_resolution=cres)
+                  modes_resolution=res, config_resolution=cres,
+                  sweeps=_sweeps(cfg, geometries),
+                  sweep_batches=_int_setting({"sweep_batches": cfg.get("sweep_batches", "4")},
+                                             "sweep_batches", 1, 64))
     return st
+
+
+def _sweeps(cfg: Mapping, geometries: Mapping) -> list[Sweep]:
+    items = cfg.get("sweeps") or []
+    if not isinstance(items, list):
+        raise ConfigError("sweeps", items, "must be a list of {geometry, rho1: {from, to, step}}")
+    out: list[Sweep] = []
+    for i, sw in enumerate(items):
+        key = f"sweeps[{i}]"
+        if not isinstance(sw, Mapping):
+            raise ConfigError(key, sw, "must be a mapping {geometry, rho1: {from, to, step}}")
+        for k in sw:
+            if k not in ("geometry", "rho1", "digits"):
+                raise ConfigError(f"{key}.{k}", sw[k], "is not a sweep key (expected geometry, "
+                                  "rho1, digits)")
+        if sw.get("geometry") not in geometries:
+            raise ConfigError(f"{key}.geometry", sw.get("geometry"),
+                              f"names no geometry (defined: {', '.join(geometries)})")
+        rng = sw.get("rho1")
+        if not isinstance(rng, Mapping) or set(rng) != {"from", "to", "step"}:
+            raise ConfigError(f"{key}.rho1", rng, "must be {from: NUMBER, to: NUMBER, step: NUMBER}")
+        start = parse_decimal(rng["from"], f"{key}.rho1.from")
+        stop = parse_decimal(rng["to"], f"{key}.rho1.to")
+        step = parse_decimal(rng["step"], f"{key}.rho1.step")
+        if step <= 0:
+            raise ConfigError(f"{key}.rho1.step", rng["step"], "must be positive")
+        if start <= 0:
+            raise ConfigError(f"{key}.rho1.from", rng["from"], "must be a positive leg length")
+        if start > stop:
+            raise ConfigError(f"{key}.rho1.from", rng["from"], f"must not exceed to ({rng['to']})")
+        digits = _int_setting({f"{key}.digits": sw.get("digits", "30")}, f"{key}.digits", 20,
+                              PRECISION_RANGE[1])
+        s = Sweep(sw["geometry"], start, stop, step, digits)
+        if s.count > MAX_SWEEP_SLICES:
+            raise ConfigError(f"{key}.rho1.step", rng["step"],
+                              f"gives {s.count} slices; at most {MAX_SWEEP_SLICES}")
+        if any(o.geometry == s.geometry for o in out):
+            raise ConfigError(f"{key}.geometry", s.geometry, "has a sweep already (one sweep "
+                              "per geometry: widen its range instead)")
+        out.append(s)
+    return out
 
 
 def _sub_mapping(cfg: Mapping, key: str, defaults: Mapping) -> dict:

@@ -56,14 +56,15 @@ class SweepSlice:
 
 
 class Sweeper:
-    """Per-geometry precomputation for fast certified slices."""
+    """Per-geometry precomputation for fast certified slices (``Q``: the symbolic ``Q`` if
+    already at hand, e.g. read from its artifact)."""
 
-    def __init__(self, g: Geometry, digits: int = 30):
+    def __init__(self, g: Geometry, digits: int = 30, Q: flint.fmpq_mpoly | None = None):
         from .pipeline import derived
         self.g = g
         self.digits = digits
         self.d = derived(g)
-        self.Q = symbolic_Q(g)
+        self.Q = symbolic_Q(g) if Q is None else Q
         with working_digits(digits):
             self.h = h_ball(g.h2)
             self.Q_table = BivariateBalls(self.Q, "t", "r", {"h": self.h})
@@ -94,9 +95,9 @@ class Sweeper:
 _WORKER: Sweeper | None = None
 
 
-def _init_worker(g: Geometry, digits: int) -> None:
+def _init_worker(g: Geometry, digits: int, Q: flint.fmpq_mpoly | None = None) -> None:
     global _WORKER
-    _WORKER = Sweeper(g, digits)
+    _WORKER = Sweeper(g, digits, Q)
 
 
 def _count(rho1: Fraction) -> tuple[Fraction, int, str]:
@@ -115,3 +116,109 @@ def sweep_counts(g: Geometry, rho1s: list[Fraction], digits: int = 30,
     ctx = mp.get_context("fork")
     with ctx.Pool(workers, initializer=_init_worker, initargs=(g, digits)) as pool:
         return pool.map(_count, rho1s, chunksize=max(1, len(rho1s) // (4 * workers)))
+
+
+# --- the stages ---------------------------------------------------------------------------------
+
+def sweep_values(start: Fraction, stop: Fraction, step: Fraction) -> list[Fraction]:
+    """``start, start + step, ..., <= stop``, exactly."""
+    n = int((stop - start) // step)
+    return [start + k * step for k in range(n + 1)]
+
+
+def run_symbolic_Q(g: Geometry, out: str) -> dict:
+    from pathlib import Path
+
+    from .artifacts import write_poly, write_sidecar
+    from .polys import degrees
+    Q = symbolic_Q(g)
+    write_poly(out, "Q(t, h, rho1)", Q, "the degree-24 factor of Res_a(J, K) with rho1 symbolic")
+    write_sidecar(Path(out).with_suffix(".json"), "symbolic_Q", {"geometry": g.as_text()},
+                  outputs=[out], summary={"degrees": degrees(Q), "terms": len(Q)})
+    return {"degrees": degrees(Q)}
+
+
+SWEEP_COLUMNS = ["rho1", "cusps", "route"]
+CUSP_COLUMNS = ["rho1", "cusp", "alpha_deg", "theta1_deg", "rho2", "rho3", "radius"]
+
+
+def run_batch(g: Geometry, Q_path: str, start: Fraction, stop: Fraction, step: Fraction,
+              batch: int, batches: int, digits: int, out: str, out_cusps: str) -> dict:
+    """One batch of a sweep: every ``batches``-th slice, starting with the ``batch``-th."""
+    import sys
+    from pathlib import Path
+
+    import pandas as pd
+
+    from .artifacts import read_poly, write_sidecar, write_table
+    from .balls import display, radius, working_digits
+    from .cusps import cusp_label
+    from .exact import canonical_decimal
+    from .polys import SLICE
+    values = sweep_values(start, stop, step)[batch::batches]
+    sw = Sweeper(g, digits, read_poly(Q_path, SLICE))
+    rows, cusp_rows = [], []
+    for k, r in enumerate(values):
+        s = sw.slice(r)
+        text = canonical_decimal(r)
+        rows.append({"rho1": text, "cusps": len(s.cusps), "route": s.route})
+        with working_digits(digits):
+            for i, c in enumerate(s.cusps):
+                vals = (c.alpha_deg, c.theta1_deg, c.rho2, c.rho3)
+                cusp_rows.append({"rho1": text, "cusp": cusp_label(i),
+                                  "alpha_deg": display(c.alpha_deg),
+                                  "theta1_deg": display(c.theta1_deg), "rho2": display(c.rho2),
+                                  "rho3": display(c.rho3),
+                                  "radius": f"{max(radius(v) for v in vals):.3e}"})
+        if (k + 1) % 200 == 0:
+            print(f"sweep batch {batch}: {k + 1}/{len(values)} slices", file=sys.stderr,
+                  flush=True)
+    write_table(out, pd.DataFrame(rows, columns=SWEEP_COLUMNS))
+    write_table(out_cusps, pd.DataFrame(cusp_rows, columns=CUSP_COLUMNS))
+    write_sidecar(Path(out).with_suffix(".json"), "sweep_batch",
+                  {"geometry": g.as_text(), "from": str(start), "to": str(stop),
+                   "step": str(step), "batch": batch, "batches": batches, "digits": digits},
+                  inputs=[Q_path], outputs=[out, out_cusps], summary={"slices": len(rows)})
+    return {"slices": len(rows)}
+
+
+def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps: str) -> dict:
+    """Concatenate the batches in the order of ``rho1``."""
+    from pathlib import Path
+
+    import pandas as pd
+
+    from .artifacts import write_sidecar, write_table
+    key = lambda col: col.map(Fraction)  # noqa: E731  exact order of the decimal text
+    sweep = pd.concat([pd.read_csv(p, dtype=str) for p in batch_paths], ignore_index=True)
+    sweep = sweep.sort_values("rho1", key=key, kind="stable").reset_index(drop=True)
+    cusps = pd.concat([pd.read_csv(p, dtype=str) for p in cusp_paths], ignore_index=True)
+    cusps = cusps.sort_values("rho1", key=key, kind="stable").reset_index(drop=True)
+    write_table(out, sweep)
+    write_table(out_cusps, cusps)
+    counts = sweep["cusps"].astype(int)
+    figure = sweep_figure(sweep, Path(out).with_name("sweep_counts"))
+    write_sidecar(Path(out).with_suffix(".json"), "sweep", {}, inputs=batch_paths + cusp_paths,
+                  outputs=[out, out_cusps] + figure,
+                  summary={"slices": len(sweep), "max_cusps": int(counts.max()),
+                           "fallbacks": int((sweep["route"] != "symbolic Q").sum())})
+    return {"slices": len(sweep)}
+
+
+def sweep_figure(sweep, stem) -> list:
+    """The certified number of cusps per slice as a step function of ``rho1`` (PNG and SVG)."""
+    from .figures import _mpl, _save
+    plt = _mpl()
+    r = sweep["rho1"].map(lambda x: float(Fraction(x))).to_numpy()
+    n = sweep["cusps"].astype(int).to_numpy()
+    fig, ax = plt.subplots(figsize=(7.0, 3.2))
+    ax.step(r, n, where="mid", color="#1f4e9c", lw=1.2)
+    ax.set_xlabel(r"$\rho_1$ (length units)")
+    ax.set_ylabel("number of cusps")
+    ax.set_yticks(range(0, int(n.max()) + 3, 2))
+    ax.set_title(f"Certified cusp count of {len(n)} slices (each slice certified; changes "
+                 "between grid points are not)", fontsize=9)
+    ax.grid(alpha=0.3)
+    paths = _save(fig, stem)
+    plt.close(fig)
+    return paths

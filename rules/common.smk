@@ -46,6 +46,7 @@ GEOMETRY_NAMES = sorted(SETTINGS.geometries)
 wildcard_constraints:
     geometry="|".join(GEOMETRY_NAMES),
     rho1=r"(0|[1-9][0-9]*)(\.[0-9]*[1-9])?",
+    batch=r"[0-9]+",
 
 
 def slice_dir(geometry, rho1_text):
@@ -62,10 +63,29 @@ def stage_hash(stage):
     return source_hash(stage)
 
 
+SWEEPS = {s.geometry: s for s in SETTINGS.sweeps}
+
+
+def sweep_range(wildcards):
+    """A sweep's range as exact text ``from:to:step``."""
+    s = SWEEPS[wildcards.geometry]
+    return f"{s.start}:{s.stop}:{s.step}"
+
+
+def sweep_batches(kind):
+    """The batch files of a geometry's sweep (``kind``: ``batch`` or ``cusps``)."""
+    def files(wildcards):
+        return [f"results/{wildcards.geometry}/sweep/{kind}_{i}.csv"
+                for i in range(SETTINGS.sweep_batches)]
+    return files
+
+
 def all_targets():
     """What the default target builds: cusps and figures of every slice of the config."""
     out = []
     for s in SETTINGS.slices:
         d = slice_dir(s.geometry, s.rho1_text)
         out += [f"{d}/cusps.csv", f"{d}/rejected.csv", f"{d}/joint.png", f"{d}/config.png"]
+    for s in SETTINGS.sweeps:
+        out += [f"results/{s.geometry}/sweep.csv", f"results/{s.geometry}/sweep_counts.png"]
     return out

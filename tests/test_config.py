@@ -63,9 +63,25 @@ def test_merge_replaces_lists_and_merges_mappings():
     (_cfg(geometries={"a/b": dict(PAPER)}), "geometries.a/b", "name of letters"),
     (_cfg(geometries={"paper": dict(PAPER, d1="nan")}), "geometries.paper.d1", "not a decimal"),
     (_cfg(geometries={"paper": dict(PAPER, d1=".inf")}), "geometries.paper.d1", "not a decimal"),
+    (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "1", "to": "2", "step": "0"}}]),
+     "sweeps[0].rho1.step", "positive"),
+    (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "3", "to": "2", "step": "1"}}]),
+     "sweeps[0].rho1.from", "must not exceed"),
+    (_cfg(sweeps=[{"geometry": "x", "rho1": {"from": "1", "to": "2", "step": "1"}}]),
+     "sweeps[0].geometry", "names no geometry"),
+    (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "1", "to": "2"}}]),
+     "sweeps[0].rho1", "must be {from"),
+    (_cfg(curves={"tol": "1"}), "curves.tol", "not a key of curves"),
+    (_cfg(modes={"box": ["0", "50", "10", "5"]}), "modes.box", "min < max"),
 ])
 def test_bad_config_names_the_key(cfg, key, rule):
     with pytest.raises(ConfigError) as err:
         settings(cfg)
     assert err.value.key == key
     assert rule in str(err.value)
+
+
+def test_sweep_values_are_exact():
+    from rpr3alg.sweep import sweep_values
+    vals = sweep_values(Fraction("0.05"), Fraction(50), Fraction("0.05"))
+    assert len(vals) == 1000 and vals[-1] == 50 and vals[1] == Fraction(1, 10)

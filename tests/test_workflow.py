@@ -187,6 +187,12 @@ BAD_INPUTS = {
     "unknown slice key": ("slices:\n  - {geometry: paper, rho_1: 3}\n", "slices[0].rho_1",
                           "not a slice key"),
     "unknown method": ("method: fastest\n", "method", "one of paper, kernel"),
+    "sweep step zero": ("sweeps:\n  - {geometry: paper, rho1: {from: 1, to: 2, step: 0}}\n",
+                        "sweeps[0].rho1.step", "must be positive"),
+    "sweep step negative": ("sweeps:\n  - {geometry: paper, rho1: {from: 1, to: 2, step: -1}}\n",
+                            "sweeps[0].rho1.step", "must be positive"),
+    "sweep from above to": ("sweeps:\n  - {geometry: paper, rho1: {from: 3, to: 2, step: 0.1}}\n",
+                            "sweeps[0].rho1.from", "must not exceed to"),
 }
 
 
@@ -202,3 +208,24 @@ def test_bad_input_stops_before_any_job(tmp_path, case):
     assert f"config key '{key}'" in p.stderr and rule in p.stderr, p.stderr[-2000:]
     assert "Traceback" not in p.stderr
     assert [x.name for x in (w / "results").iterdir()] == ["keep.txt"]
+
+
+def test_sweep_counts_agree_with_section_5(tmp_path):
+    """A certified sweep through the workflow, batched into a few jobs; its counts at the
+    paper's values are those of Section 5."""
+    w = _workdir(tmp_path)
+    cfg = _write(w, "sweep.yaml", "slices: []\nsweep_batches: 3\nsweeps:\n"
+                 "  - {geometry: paper, rho1: {from: 0.05, to: 31, step: 0.05}}\n")
+    p = _run(w, "--cores", "2", "--configfile", cfg)
+    assert p.returncode == 0, p.stderr[-3000:]
+    sweep = pd.read_csv(w / "results/paper/sweep.csv", dtype=str)
+    assert len(sweep) == 620
+    counts = dict(zip(sweep["rho1"], sweep["cusps"].astype(int)))
+    expected = {"0.05": 0, "2": 2, "2.8": 4, "6": 6, "27": 8, "31": 4}
+    expected.update({str(r): 6 for r in range(8, 27, 2)})
+    assert {k: counts[k] for k in expected} == expected
+    assert len(list((w / "results/paper/sweep").glob("batch_*.csv"))) == 3
+    cusps = pd.read_csv(w / "results/paper/sweep_cusps.csv", dtype=str)
+    assert (cusps.groupby("rho1").size().reindex(sweep["rho1"], fill_value=0).to_numpy()
+            == sweep["cusps"].astype(int).to_numpy()).all()
+    assert (w / "results/paper/sweep_counts.png").exists()

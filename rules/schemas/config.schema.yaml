@@ -45,4 +45,22 @@ properties:
       box: {type: array, minItems: 4, maxItems: 4, items: {type: [string, number]}}
       resolution: {type: [string, integer]}
       config_resolution: {type: [string, integer]}
+  sweeps:
+    type: array
+    items:
+      type: object
+      additionalProperties: false
+      required: [geometry, rho1]
+      properties:
+        geometry: {type: string}
+        digits: {type: [string, integer]}
+        rho1:
+          type: object
+          additionalProperties: false
+          required: [from, to, step]
+          properties:
+            from: {type: [string, number]}
+            to: {type: [string, number]}
+            step: {type: [string, number]}
+  sweep_batches: {type: [string, integer]}
 required: [geometries]

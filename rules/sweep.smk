@@ -1,0 +1,84 @@
+rule sweep_Q:
+    message:
+        "sweep: Q(t, h, rho1) with rho1 symbolic, {wildcards.geometry}"
+    input:
+        J="results/{geometry}/derive/J.poly",
+        K="results/{geometry}/derive/K.poly",
+    output:
+        Q="results/{geometry}/sweep/Q_symbolic.poly",
+        sidecar="results/{geometry}/sweep/Q_symbolic.json",
+    params:
+        geometry=geometry_json,
+        code=stage_hash("sweep"),
+    log:
+        "results/{geometry}/logs/sweep_Q.log",
+    benchmark:
+        "results/{geometry}/benchmarks/sweep_Q.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "python -m rpr3alg sweep-Q --geometry '{params.geometry}' --out {output.Q} 2> {log}"
+
+
+rule sweep_batch:
+    message:
+        "sweep: certified slices, batch {wildcards.batch} of {wildcards.geometry}"
+    input:
+        Q="results/{geometry}/sweep/Q_symbolic.poly",
+    output:
+        batch="results/{geometry}/sweep/batch_{batch}.csv",
+        cusps="results/{geometry}/sweep/cusps_{batch}.csv",
+        sidecar="results/{geometry}/sweep/batch_{batch}.json",
+    params:
+        geometry=geometry_json,
+        range=sweep_range,
+        batches=SETTINGS.sweep_batches,
+        digits=lambda wc: SWEEPS[wc.geometry].digits,
+        code=stage_hash("sweep"),
+    log:
+        "results/{geometry}/logs/sweep_batch_{batch}.log",
+    benchmark:
+        "results/{geometry}/benchmarks/sweep_batch_{batch}.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=60,
+    shell:
+        "python -m rpr3alg sweep-batch --geometry '{params.geometry}' --Q {input.Q}"
+        " --range {params.range} --batch {wildcards.batch} --batches {params.batches}"
+        " --digits {params.digits} --out {output.batch} --out-cusps {output.cusps} 2> {log}"
+
+
+rule sweep:
+    message:
+        "sweep: merge the batches of {wildcards.geometry}, draw the counts"
+    input:
+        batches=sweep_batches("batch"),
+        cusps=sweep_batches("cusps"),
+    output:
+        sweep="results/{geometry}/sweep.csv",
+        cusps="results/{geometry}/sweep_cusps.csv",
+        png="results/{geometry}/sweep_counts.png",
+        svg="results/{geometry}/sweep_counts.svg",
+        sidecar="results/{geometry}/sweep.json",
+    params:
+        code=stage_hash("sweep"),
+    log:
+        "results/{geometry}/logs/sweep.log",
+    benchmark:
+        "results/{geometry}/benchmarks/sweep.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "python -m rpr3alg sweep-merge --batches {input.batches} --cusps {input.cusps}"
+        " --out {output.sweep} --out-cusps {output.cusps} 2> {log}"

@@ -20,6 +20,7 @@ include: "rules/curves.smk"
 include: "rules/modes.smk"
 include: "rules/figures.smk"
 include: "rules/sweep.smk"
+include: "rules/trajectory.smk"
 
 
 localrules:

@@ -113,6 +113,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True)
     p.add_argument("--out-cusps", required=True)
 
+    p = sub.add_parser("trajectory", help="loop around a cusp: a non-singular mode change")
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--rho1", required=True)
+    p.add_argument("--cusp", required=True)
+    p.add_argument("--radius", default="0.5")
+    p.add_argument("--contrast", action="store_true")
+    p.add_argument("--curves", required=True)
+    p.add_argument("--cusps", required=True)
+    p.add_argument("--modes", required=True)
+    p.add_argument("--out", required=True)
+
     p = sub.add_parser("inspect", help="print a short summary of an artifact")
     p.add_argument("path")
     return ap
@@ -169,6 +180,11 @@ def run(args: argparse.Namespace) -> object:
     if s == "sweep-merge":
         from . import sweep
         return sweep.run_merge(args.batches, args.cusps, args.out, args.out_cusps)
+    if s == "trajectory":
+        from . import trajectory
+        return trajectory.run(_geometry(args.geometry), _rho1(args.rho1), args.cusp,
+                              float(Fraction(args.radius)), args.contrast, args.curves,
+                              args.cusps, args.modes, args.out)
     if s == "inspect":
         from . import inspection
         print(inspection.summary(args.path))

@@ -25,7 +25,7 @@ from .exact import canonical_decimal, parse_decimal
 from .geometry import Geometry
 
 TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes",
-                  "sweeps", "sweep_batches")
+                  "sweeps", "sweep_batches", "trajectories")
 MAX_SWEEP_SLICES = 1_000_000
 CURVES_DEFAULTS = {"tolerance": "0.05"}
 MODES_DEFAULTS = {"box": ["0", "50", "0", "50"], "resolution": "201",
@@ -119,6 +119,21 @@ class Sweep:
         return int((self.stop - self.start) // self.step) + 1
 
 
+@dataclass(frozen=True)
+class Trajectory:
+    """A loop of the joint slice around a cusp (named as in the slice's ``cusps.csv``)."""
+
+    geometry: str
+    rho1: Fraction
+    cusp: str
+    radius: Fraction
+    contrast: bool = True
+
+    @property
+    def rho1_text(self) -> str:
+        return canonical_decimal(self.rho1)
+
+
 @dataclass
 class Settings:
     geometries: dict[str, Geometry]
@@ -133,6 +148,7 @@ class Settings:
     config_resolution: int = 181
     sweeps: list[Sweep] = field(default_factory=list)
     sweep_batches: int = 4
+    trajectories: list[Trajectory] = field(default_factory=list)
 
     def modes_json(self) -> str:
         """The raster settings as JSON text, for a rule's params."""
@@ -212,8 +228,42 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                   modes_resolution=res, config_resolution=cres,
                   sweeps=_sweeps(cfg, geometries),
                   sweep_batches=_int_setting({"sweep_batches": cfg.get("sweep_batches", "4")},
-                                             "sweep_batches", 1, 64))
+                                             "sweep_batches", 1, 64),
+                  trajectories=_trajectories(cfg, geometries))
     return st
+
+
+def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:
+    items = cfg.get("trajectories") or []
+    if not isinstance(items, list):
+        raise ConfigError("trajectories", items, "must be a list of {geometry, rho1, cusp, radius}")
+    out = []
+    for i, tr in enumerate(items):
+        key = f"trajectories[{i}]"
+        if not isinstance(tr, Mapping):
+            raise ConfigError(key, tr, "must be a mapping {geometry, rho1, cusp, radius}")
+        for k in tr:
+            if k not in ("geometry", "rho1", "cusp", "radius", "contrast"):
+                raise ConfigError(f"{key}.{k}", tr[k], "is not a trajectory key (expected "
+                                  "geometry, rho1, cusp, radius, contrast)")
+        if tr.get("geometry") not in geometries:
+            raise ConfigError(f"{key}.geometry", tr.get("geometry"),
+                              f"names no geometry (defined: {', '.join(geometries)})")
+        rho1 = parse_decimal(tr.get("rho1"), f"{key}.rho1")
+        if rho1 <= 0:
+            raise ConfigError(f"{key}.rho1", tr.get("rho1"), "must be a positive leg length")
+        cusp = str(tr.get("cusp", ""))
+        if not cusp.isalpha() or not cusp.isupper():
+            raise ConfigError(f"{key}.cusp", tr.get("cusp"), "must be a cusp label (A, B, ...) "
+                              "of the slice's cusps.csv")
+        radius = parse_decimal(tr.get("radius", "0.5"), f"{key}.radius")
+        if radius <= 0:
+            raise ConfigError(f"{key}.radius", tr.get("radius"), "must be positive")
+        contrast = tr.get("contrast", True)
+        if not isinstance(contrast, bool):
+            raise ConfigError(f"{key}.contrast", contrast, "must be true or false")
+        out.append(Trajectory(tr["geometry"], rho1, cusp, radius, contrast))
+    return out
 
 
 def _sweeps(cfg: Mapping, geometries: Mapping) -> list[Sweep]:

@@ -47,6 +47,7 @@ wildcard_constraints:
     geometry="|".join(GEOMETRY_NAMES),
     rho1=r"(0|[1-9][0-9]*)(\.[0-9]*[1-9])?",
     batch=r"[0-9]+",
+    cusp=r"[A-Z]+",
 
 
 def slice_dir(geometry, rho1_text):
@@ -80,12 +81,30 @@ def sweep_batches(kind):
     return files
 
 
+TRAJECTORIES = {(t.geometry, t.rho1_text, t.cusp): t for t in SETTINGS.trajectories}
+
+
+def trajectory_setting(name):
+    """A setting of the trajectory of a job, as text for the shell."""
+    def get(wc):
+        t = TRAJECTORIES[(wc.geometry, wc.rho1, wc.cusp)]
+        if name == "contrast":
+            return "--contrast" if t.contrast else ""
+        return str(getattr(t, name))
+    return get
+
+
 def all_targets():
     """What the default target builds: cusps and figures of every slice of the config."""
     out = []
     for s in SETTINGS.slices:
         d = slice_dir(s.geometry, s.rho1_text)
         out += [f"{d}/cusps.csv", f"{d}/rejected.csv", f"{d}/joint.png", f"{d}/config.png"]
+    listed = {(s.geometry, s.rho1_text) for s in SETTINGS.slices}
+    for tr in SETTINGS.trajectories:
+        # only around slices the config lists, so a study runs exactly its slices
+        if (tr.geometry, tr.rho1_text) in listed:
+            out.append(f"{slice_dir(tr.geometry, tr.rho1_text)}/trajectory_{tr.cusp}.csv")
     for s in SETTINGS.sweeps:
         out += [f"results/{s.geometry}/sweep.csv", f"results/{s.geometry}/sweep_counts.png"]
     return out

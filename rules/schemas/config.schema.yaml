@@ -63,4 +63,16 @@ properties:
             to: {type: [string, number]}
             step: {type: [string, number]}
   sweep_batches: {type: [string, integer]}
+  trajectories:
+    type: array
+    items:
+      type: object
+      additionalProperties: false
+      required: [geometry, rho1, cusp]
+      properties:
+        geometry: {type: string}
+        rho1: {type: [string, number]}
+        cusp: {type: string}
+        radius: {type: [string, number]}
+        contrast: {type: boolean}
 required: [geometries]

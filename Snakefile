@@ -9,6 +9,9 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
+report: "report/workflow.rst"
+
+
 include: "rules/common.smk"
 include: "rules/derive.smk"
 include: "rules/resultant.smk"
@@ -21,6 +24,7 @@ include: "rules/modes.smk"
 include: "rules/figures.smk"
 include: "rules/sweep.smk"
 include: "rules/trajectory.smk"
+include: "rules/panel.smk"
 
 
 localrules:

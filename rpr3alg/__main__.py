@@ -124,6 +124,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--modes", required=True)
     p.add_argument("--out", required=True)
 
+    p = sub.add_parser("panel", help="small multiples of slices (the paper's Fig. 5)")
+    p.add_argument("--rho1", nargs="+", required=True)
+    p.add_argument("--modes", nargs="+", required=True)
+    p.add_argument("--curves", nargs="+", required=True)
+    p.add_argument("--cusps", nargs="+", required=True)
+    p.add_argument("--title", required=True)
+    p.add_argument("--stem", required=True)
+
     p = sub.add_parser("inspect", help="print a short summary of an artifact")
     p.add_argument("path")
     return ap
@@ -185,6 +193,10 @@ def run(args: argparse.Namespace) -> object:
         return trajectory.run(_geometry(args.geometry), _rho1(args.rho1), args.cusp,
                               float(Fraction(args.radius)), args.contrast, args.curves,
                               args.cusps, args.modes, args.out)
+    if s == "panel":
+        from . import figures
+        return figures.run_panel([_rho1(r) for r in args.rho1], args.modes, args.curves,
+                                 args.cusps, args.title, args.stem)
     if s == "inspect":
         from . import inspection
         print(inspection.summary(args.path))

@@ -25,7 +25,7 @@ from .exact import canonical_decimal, parse_decimal
 from .geometry import Geometry
 
 TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes",
-                  "sweeps", "sweep_batches", "trajectories")
+                  "sweeps", "sweep_batches", "trajectories", "panels")
 MAX_SWEEP_SLICES = 1_000_000
 CURVES_DEFAULTS = {"tolerance": "0.05"}
 MODES_DEFAULTS = {"box": ["0", "50", "0", "50"], "resolution": "201",
@@ -149,6 +149,7 @@ class Settings:
     sweeps: list[Sweep] = field(default_factory=list)
     sweep_batches: int = 4
     trajectories: list[Trajectory] = field(default_factory=list)
+    panels: dict[str, list[Fraction]] = field(default_factory=dict)
 
     def modes_json(self) -> str:
         """The raster settings as JSON text, for a rule's params."""
@@ -229,8 +230,37 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                   sweeps=_sweeps(cfg, geometries),
                   sweep_batches=_int_setting({"sweep_batches": cfg.get("sweep_batches", "4")},
                                              "sweep_batches", 1, 64),
-                  trajectories=_trajectories(cfg, geometries))
+                  trajectories=_trajectories(cfg, geometries),
+                  panels=_panels(cfg, geometries))
     return st
+
+
+def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:
+    """``panels: [{geometry: NAME, rho1: [values]}]``: one figure of small multiples each."""
+    items = cfg.get("panels") or []
+    if not isinstance(items, list):
+        raise ConfigError("panels", items, "must be a list of {geometry, rho1: [values]}")
+    out: dict[str, list[Fraction]] = {}
+    for i, pn in enumerate(items):
+        key = f"panels[{i}]"
+        if not isinstance(pn, Mapping) or set(pn) != {"geometry", "rho1"}:
+            raise ConfigError(key, pn, "must be {geometry: NAME, rho1: [values]}")
+        if pn["geometry"] not in geometries:
+            raise ConfigError(f"{key}.geometry", pn["geometry"],
+                              f"names no geometry (defined: {', '.join(geometries)})")
+        if pn["geometry"] in out:
+            raise ConfigError(f"{key}.geometry", pn["geometry"], "has a panel already")
+        vals = pn["rho1"]
+        if not isinstance(vals, list) or not vals:
+            raise ConfigError(f"{key}.rho1", vals, "must be a non-empty list of rho1 values")
+        rs = []
+        for j, v in enumerate(vals):
+            r = parse_decimal(v, f"{key}.rho1[{j}]")
+            if r <= 0:
+                raise ConfigError(f"{key}.rho1[{j}]", v, "must be a positive leg length")
+            rs.append(r)
+        out[pn["geometry"]] = rs
+    return out
 
 
 def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:

@@ -192,3 +192,53 @@ def run(g, rho1: Fraction, modes_path: str, config_path: str, config_modes_path:
                           dk_path],
                   outputs=paths, summary={"files": [p.name for p in paths]})
     return {"files": [str(p) for p in paths]}
+
+
+def panel_figure(slices: list[tuple[Fraction, object, object, object]], title: str,
+                 stem: Path) -> list[Path]:
+    """Small multiples of the joint slice (the paper's Fig. 5): for each ``(rho1, modes,
+    curves, cusps)``, regions shaded by mode count, curves, cusps circled."""
+    plt = _mpl()
+    n = len(slices)
+    cols = min(4, n)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(2.9 * cols, 2.9 * rows), squeeze=False)
+    for ax in axes.ravel()[n:]:
+        ax.axis("off")
+    for ax, (rho1, modes, curves, cusps) in zip(axes.ravel(), slices):
+        r2 = np.sort(modes["rho2"].unique())
+        r3 = np.sort(modes["rho3"].unique())
+        grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
+        img, cmap = _mode_image(grid)
+        ax.imshow(img, origin="lower", extent=(r2[0], r2[-1], r3[0], r3[-1]), cmap=cmap,
+                  vmin=0, vmax=3, interpolation="nearest")
+        _plot_joint_curves(ax, curves, lw=0.5)
+        ax.scatter(cusps["rho2"], cusps["rho3"], s=30, facecolors="none",
+                   edgecolors=CUSP_COLOUR, linewidths=1.0, zorder=5)
+        ax.set_xlim(r2[0], r2[-1])
+        ax.set_ylim(r3[0], r3[-1])
+        ax.set_title(f"$\\rho_1 = {float(rho1):g}$: {len(cusps)} cusps", fontsize=9)
+        ax.tick_params(labelsize=6)
+    for ax in axes[-1]:
+        ax.set_xlabel(r"$\rho_2$", fontsize=8)
+    for ax in axes[:, 0]:
+        ax.set_ylabel(r"$\rho_3$", fontsize=8)
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    paths = _save(fig, stem)
+    plt.close(fig)
+    return paths
+
+
+def run_panel(rho1s: list[Fraction], modes_paths: list[str], curves_paths: list[str],
+              cusps_paths: list[str], title: str, stem: str) -> dict:
+    import pandas as pd
+
+    from .artifacts import write_sidecar
+    slices = [(r, pd.read_csv(m), pd.read_csv(c), pd.read_csv(k))
+              for r, m, c, k in zip(rho1s, modes_paths, curves_paths, cusps_paths)]
+    paths = panel_figure(slices, title, Path(stem))
+    write_sidecar(Path(stem).with_suffix(".json"), "panel", {"rho1": [str(r) for r in rho1s]},
+                  inputs=modes_paths + curves_paths + cusps_paths, outputs=paths,
+                  summary={"slices": len(slices)})
+    return {"files": [str(p) for p in paths]}

@@ -21,6 +21,7 @@ shell.prefix(
 
 from rpr3alg.config import load_config, settings  # noqa: E402
 from rpr3alg.errors import ConfigError  # noqa: E402
+from rpr3alg.exact import canonical_decimal  # noqa: E402
 from rpr3alg.provenance import source_hash  # noqa: E402
 
 
@@ -94,6 +95,18 @@ def trajectory_setting(name):
     return get
 
 
+def panel_inputs(kind):
+    """The per-slice files a geometry's panel needs (``kind``: modes, curves or cusps)."""
+    def files(wildcards):
+        return [f"{slice_dir(wildcards.geometry, canonical_decimal(r))}/{kind}.csv"
+                for r in SETTINGS.panels[wildcards.geometry]]
+    return files
+
+
+def panel_rho1(wildcards):
+    return " ".join(canonical_decimal(r) for r in SETTINGS.panels[wildcards.geometry])
+
+
 def all_targets():
     """What the default target builds: cusps and figures of every slice of the config."""
     out = []
@@ -105,6 +118,8 @@ def all_targets():
         # only around slices the config lists, so a study runs exactly its slices
         if (tr.geometry, tr.rho1_text) in listed:
             out.append(f"{slice_dir(tr.geometry, tr.rho1_text)}/trajectory_{tr.cusp}.csv")
+    for geometry in SETTINGS.panels:
+        out.append(f"results/{geometry}/panel.png")
     for s in SETTINGS.sweeps:
         out += [f"results/{s.geometry}/sweep.csv", f"results/{s.geometry}/sweep_counts.png"]
     return out

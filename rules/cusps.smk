@@ -6,7 +6,8 @@ rule cusps:
         roots="results/{geometry}/rho1_{rho1}/roots.csv",
         dk="results/{geometry}/derive/DK.poly",
     output:
-        cusps="results/{geometry}/rho1_{rho1}/cusps.csv",
+        cusps=report("results/{geometry}/rho1_{rho1}/cusps.csv", caption="../report/cusps.rst",
+                     category="Slices", subcategory="{geometry} rho1={rho1}"),
         rejected="results/{geometry}/rho1_{rho1}/rejected.csv",
         sidecar="results/{geometry}/rho1_{rho1}/cusps.json",
     params:

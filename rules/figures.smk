@@ -9,9 +9,12 @@ rule figures:
         cusps="results/{geometry}/rho1_{rho1}/cusps.csv",
         dk="results/{geometry}/derive/DK.poly",
     output:
-        joint_png="results/{geometry}/rho1_{rho1}/joint.png",
+        joint_png=report("results/{geometry}/rho1_{rho1}/joint.png", caption="../report/joint.rst",
+                         category="Slices", subcategory="{geometry} rho1={rho1}"),
         joint_svg="results/{geometry}/rho1_{rho1}/joint.svg",
-        config_png="results/{geometry}/rho1_{rho1}/config.png",
+        config_png=report("results/{geometry}/rho1_{rho1}/config.png",
+                          caption="../report/config.rst", category="Slices",
+                          subcategory="{geometry} rho1={rho1}"),
         config_svg="results/{geometry}/rho1_{rho1}/config.svg",
         sidecar="results/{geometry}/rho1_{rho1}/figures.json",
     params:

@@ -64,7 +64,8 @@ rule sweep:
     output:
         sweep="results/{geometry}/sweep.csv",
         cusps="results/{geometry}/sweep_cusps.csv",
-        png="results/{geometry}/sweep_counts.png",
+        png=report("results/{geometry}/sweep_counts.png", caption="../report/sweep.rst",
+                   category="Sweeps", subcategory="{geometry}"),
         svg="results/{geometry}/sweep_counts.svg",
         sidecar="results/{geometry}/sweep.json",
     params:

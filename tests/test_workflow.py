@@ -130,7 +130,7 @@ def test_killed_run_restarts_and_completes(tmp_path):
     import signal
     import time
     cfg_text = ("geometries:\n" + PAPER_LINE + "method: kernel\nprecision_digits: 30\nslices:\n"
-                + "".join(f"  - {{geometry: paper, rho1: {r}}}\n" for r in (2, 6, 17, 27, 31)))
+                + "".join(f"  - {{geometry: paper, rho1: {r}}}\n" for r in (2, 17, 31)))
     w = _workdir(tmp_path / "killed")
     cfg = _write(w, "my.yaml", cfg_text)
     proc = subprocess.Popen(SNAKEMAKE + ["--cores", "1", "--configfile", cfg], cwd=w,

@@ -10,3 +10,7 @@ slices:
 sweeps:
   - {geometry: paper, rho1: {from: 0.05, to: 50, step: 0.05}}
 method: kernel
+trajectories: []
+# The paper's Fig. 5: the slices it draws, as one panel.
+panels:
+  - {geometry: paper, rho1: [0.05, 2, 2.8, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 27, 29, 31]}

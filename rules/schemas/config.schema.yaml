@@ -63,6 +63,15 @@ properties:
             to: {type: [string, number]}
             step: {type: [string, number]}
   sweep_batches: {type: [string, integer]}
+  panels:
+    type: array
+    items:
+      type: object
+      additionalProperties: false
+      required: [geometry, rho1]
+      properties:
+        geometry: {type: string}
+        rho1: {type: array, items: {type: [string, number]}}
   trajectories:
     type: array
     items:

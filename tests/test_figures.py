@@ -53,3 +53,14 @@ def test_zoom_only_where_the_cusp_is_crowded(paper, analysed):
     zoomed = [rows.iloc[k]["cusp"] for k in crowded_cusps(rows, tab, 50.0)]
     # cusp A of Table 1 (0.84, 3.77) is the first by theta1; the others are readable
     assert zoomed == ["A"]
+
+
+def test_panel_of_slices(tmp_path, paper, paper_derived, analysed):
+    """Fig. 5 as small multiples: one file, one axes per slice, titled with the cusp count."""
+    from rpr3alg.figures import run_panel
+    dirs = [_slice_files(tmp_path, paper, paper_derived, analysed, r) for r in ("14.98", "27")]
+    out = run_panel([Fraction("14.98"), Fraction(27)], [str(d / "modes.csv") for d in dirs],
+                    [str(d / "curves.csv") for d in dirs], [str(d / "cusps.csv") for d in dirs],
+                    "test panel", str(tmp_path / "panel"))
+    svg = (tmp_path / "panel.svg").read_text()
+    assert len(out["files"]) == 2 and "6 cusps" in svg and "8 cusps" in svg

@@ -229,3 +229,21 @@ def test_sweep_counts_agree_with_section_5(tmp_path):
     assert (cusps.groupby("rho1").size().reindex(sweep["rho1"], fill_value=0).to_numpy()
             == sweep["cusps"].astype(int).to_numpy()).all()
     assert (w / "results/paper/sweep_counts.png").exists()
+
+
+def test_degenerate_geometries_through_the_workflow(tmp_path):
+    """The flat platform gives its cusps; a platform similar to the base stops its job with the
+    specific message in the log, no traceback, and no artifact of the failed stage."""
+    w = _workdir(tmp_path)
+    cfg = _write(w, "deg.yaml", "geometries:\n"
+                 "  similar: {A2x: 4, A3x: 0, A3y: 3, d1: 2, d2: 2.5, d3: 1.5}\n"
+                 "method: kernel\nprecision_digits: 40\ntrajectories: []\n"
+                 "slices:\n  - {geometry: second, rho1: 5}\n  - {geometry: similar, rho1: 1}\n")
+    p = _run(w, "--cores", "2", "--configfile", cfg, "--keep-going")
+    assert p.returncode != 0
+    flat = pd.read_csv(w / "results/second/rho1_5/cusps.csv")
+    assert len(flat) == 4 and set(flat["multiplicity"]) == {3}
+    log = (w / "results/similar/logs/rho1_1/backsub.log").read_text()
+    assert "singular curve splits" in log and "similar base and platform" in log
+    assert "Traceback" not in log
+    assert not (w / "results/similar/rho1_1/couples.csv").exists()

@@ -38,11 +38,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resultant", required=True)
     p.add_argument("--out-table", required=True)
     p.add_argument("--out-Q", required=True)
+    p.add_argument("--method", choices=("paper", "kernel"), default="paper")
 
     p = sub.add_parser("roots", help="certified real roots of Q at the exact h")
     p.add_argument("--Q", required=True)
     p.add_argument("--geometry", required=True)
     p.add_argument("--digits", type=int, default=90)
+    p.add_argument("--method", choices=("paper", "kernel"), default="paper")
     p.add_argument("--out", required=True)
 
     p = sub.add_parser("backsub", help="alpha for each root, E1 test (steps 5'-6')")
@@ -63,6 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--digits", type=int, default=90)
     p.add_argument("--out", required=True)
     p.add_argument("--out-rejected", required=True)
+    p.add_argument("--method", choices=("paper", "kernel"), default="paper")
 
     p = sub.add_parser("curves", help="trace the whole singular curve of a slice")
     p.add_argument("--derive-dir", required=True)
@@ -147,10 +150,10 @@ def run(args: argparse.Namespace) -> object:
         return resultant.run(args.derive_dir, _rho1(args.rho1), args.method, args.out)
     if s == "factor":
         from . import factor
-        return factor.run(args.resultant, args.out_table, args.out_Q)
+        return factor.run(args.resultant, args.out_table, args.out_Q, args.method)
     if s == "roots":
         from . import roots
-        return roots.run(args.Q, _geometry(args.geometry).h2, args.digits, args.out)
+        return roots.run(args.Q, _geometry(args.geometry).h2, args.digits, args.out, args.method)
     if s == "backsub":
         from . import backsub
         return backsub.run(args.derive_dir, args.roots, _rho1(args.rho1),
@@ -158,7 +161,7 @@ def run(args: argparse.Namespace) -> object:
     if s == "cusps":
         from . import cusps
         return cusps.run(_geometry(args.geometry), _rho1(args.rho1), args.digits, args.couples,
-                         args.roots, args.dk, args.out, args.out_rejected)
+                         args.roots, args.dk, args.out, args.out_rejected, args.method)
     if s == "curves":
         from . import curves
         return curves.run(args.derive_dir, _geometry(args.geometry), _rho1(args.rho1),

@@ -88,7 +88,7 @@ def cusp_label(i: int) -> str:
 
 
 def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_path: str,
-        out_cusps: str, out_rejected: str) -> dict:
+        out_cusps: str, out_rejected: str, method: str = "paper") -> dict:
     """Check every couple; write ``cusps.csv`` (ordered by theta1) and ``rejected.csv``."""
     from pathlib import Path
 
@@ -139,7 +139,7 @@ def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_p
     summary = {"cusps": len(rows), "rejected": len(rejected)}
     write_sidecar(Path(out_cusps).with_suffix(".json"), "cusps",
                   {"geometry": g.as_text(), "rho1": canonical_decimal(rho1),
-                   "precision_digits": digits},
+                   "precision_digits": digits, "method": method},
                   inputs=[couples_path, roots_path, dk_path], outputs=[out_cusps, out_rejected],
                   summary=summary)
     return summary

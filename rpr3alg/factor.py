@@ -55,7 +55,7 @@ def find_Q(factors: list[Factor]) -> int:
     return cands[0]
 
 
-def run(resultant_path: str, out_table: str, out_Q: str) -> dict:
+def run(resultant_path: str, out_table: str, out_Q: str, method: str = "paper") -> dict:
     import pandas as pd
 
     from .artifacts import read_poly, write_poly, write_sidecar, write_table
@@ -78,6 +78,7 @@ def run(resultant_path: str, out_table: str, out_Q: str) -> dict:
                "Q": {"factor": iq + 1, "degree_t": factors[iq].degree_t,
                      "degree_h": factors[iq].degree_h}}
     write_poly(out_Q, "Q", factors[iq].poly, "the degree-24 factor Q of (18)")
-    write_sidecar(Path(out_table).with_suffix(".json"), "factor", {}, inputs=[resultant_path],
+    write_sidecar(Path(out_table).with_suffix(".json"), "factor", {"method": method},
+                  inputs=[resultant_path],
                   outputs=[out_table, out_Q], summary=summary)
     return summary

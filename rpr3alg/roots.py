@@ -125,7 +125,7 @@ def _eval_poly(p: flint.fmpq_poly, x: flint.arb) -> flint.arb:
     return flint.arb_poly([arb_q(c) for c in p.coeffs()])(x) if p.degree() >= 0 else flint.arb(0)
 
 
-def run(Q_path: str, h2: Fraction, digits: int, out: str) -> dict:
+def run(Q_path: str, h2: Fraction, digits: int, out: str, method: str = "paper") -> dict:
     import pandas as pd
 
     from .artifacts import read_poly, write_sidecar, write_table
@@ -142,7 +142,7 @@ def run(Q_path: str, h2: Fraction, digits: int, out: str) -> dict:
     frame = pd.DataFrame(rows, columns=["root", "theta1_deg", "theta1_radius", "multiplicity", "t"])
     write_table(out, frame)
     write_sidecar(Path(out).with_suffix(".json"), "roots",
-                  {"h2": str(h2), "precision_digits": digits}, inputs=[Q_path], outputs=[out],
+                  {"h2": str(h2), "precision_digits": digits, "method": method}, inputs=[Q_path], outputs=[out],
                   summary={"real_roots": len(roots)})
     return {"real_roots": len(roots)}
 

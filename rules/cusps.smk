@@ -13,6 +13,7 @@ rule cusps:
     params:
         geometry=geometry_json,
         digits=SETTINGS.precision_digits,
+        method=SETTINGS.method,
         code=stage_hash("cusps"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/cusps.log",
@@ -27,4 +28,5 @@ rule cusps:
     shell:
         "python -m rpr3alg cusps --couples {input.couples} --roots {input.roots} --dk {input.dk}"
         " --geometry '{params.geometry}' --rho1 {wildcards.rho1} --digits {params.digits}"
-        " --out {output.cusps} --out-rejected {output.rejected} 2> {log}"
+        " --out {output.cusps} --out-rejected {output.rejected} --method {params.method}"
+        " 2> {log}"

@@ -8,6 +8,7 @@ rule factor:
         Q="results/{geometry}/rho1_{rho1}/Q.poly",
         sidecar="results/{geometry}/rho1_{rho1}/factors.json",
     params:
+        method=SETTINGS.method,
         code=stage_hash("factor"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/factor.log",
@@ -21,4 +22,4 @@ rule factor:
         runtime=10,
     shell:
         "python -m rpr3alg factor --resultant {input} --out-table {output.table}"
-        " --out-Q {output.Q} 2> {log}"
+        " --out-Q {output.Q} --method {params.method} 2> {log}"

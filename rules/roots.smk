@@ -9,6 +9,7 @@ rule roots:
     params:
         geometry=geometry_json,
         digits=SETTINGS.precision_digits,
+        method=SETTINGS.method,
         code=stage_hash("roots"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/roots.log",
@@ -22,4 +23,4 @@ rule roots:
         runtime=10,
     shell:
         "python -m rpr3alg roots --Q {input} --geometry '{params.geometry}'"
-        " --digits {params.digits} --out {output.table} 2> {log}"
+        " --digits {params.digits} --method {params.method} --out {output.table} 2> {log}"

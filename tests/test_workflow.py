@@ -105,6 +105,11 @@ def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
         runs.append(_artifacts(w))
     assert runs[0].keys() == runs[1].keys() and len(runs[0]) > 10
     assert runs[0] == runs[1]
+    # every stage that depends on the route records it
+    import json
+    for stage in ("resultant", "factors", "roots", "couples", "cusps"):
+        doc = json.loads(runs[0][f"results/paper/rho1_17/{stage}.json"])
+        assert doc["parameters"]["method"] == "kernel", stage
 
 
 def test_code_change_reruns_the_stages_it_affects(tmp_path):

@@ -162,6 +162,31 @@ class Settings:
         return json.dumps({"name": name, **self.raw_geometries[name]}, sort_keys=True)
 
 
+def _entries(cfg: Mapping, name: str, kind: str, what: str, allowed: tuple[str, ...],
+             required: tuple[str, ...], geometries: Mapping):
+    """The entries of the list ``cfg[name]`` (slices, sweeps, ...), each checked for its shape,
+    its keys and the geometry it names; yields ``(key, entry)``."""
+    items = cfg.get(name) or []
+    if not isinstance(items, list):
+        raise ConfigError(name, items, f"must be a list of {what}")
+    for i, e in enumerate(items):
+        key = f"{name}[{i}]"
+        if not isinstance(e, Mapping):
+            raise ConfigError(key, e, f"must be a mapping {what}")
+        for k in e:
+            if k not in allowed:
+                raise ConfigError(f"{key}.{k}", e[k], f"is not a {kind} key (expected "
+                                  f"{', '.join(allowed)})")
+        missing = [k for k in required if k not in e]
+        if missing:
+            both = "both " if len(required) == 2 else ""
+            raise ConfigError(key, dict(e), f"needs {both}{' and '.join(required)}")
+        if e["geometry"] not in geometries:
+            raise ConfigError(f"{key}.geometry", e["geometry"],
+                              f"names no geometry (defined: {', '.join(geometries)})")
+        yield key, e
+
+
 def _int_setting(cfg: Mapping, key: str, lo: int, hi: int) -> int:
     v = cfg.get(key, DEFAULTS.get(key))
     text = str(v).strip()
@@ -197,22 +222,9 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                               "to numbers")
         geometries[name] = Geometry.from_text(name, values)
         raw[name] = {k: str(values[k]).strip() for k in values}
-    slices_cfg = cfg.get("slices", [])
-    if not isinstance(slices_cfg, list):
-        raise ConfigError("slices", slices_cfg, "must be a list of {geometry, rho1}")
     slices: list[Slice] = []
-    for i, s in enumerate(slices_cfg):
-        key = f"slices[{i}]"
-        if not isinstance(s, Mapping):
-            raise ConfigError(key, s, "must be a mapping {geometry: NAME, rho1: NUMBER}")
-        for k in s:
-            if k not in ("geometry", "rho1"):
-                raise ConfigError(f"{key}.{k}", s[k], "is not a slice key (expected geometry, rho1)")
-        if "geometry" not in s or "rho1" not in s:
-            raise ConfigError(key, dict(s), "needs both geometry and rho1")
-        if s["geometry"] not in geometries:
-            raise ConfigError(f"{key}.geometry", s["geometry"],
-                              f"names no geometry (defined: {', '.join(geometries)})")
+    for key, s in _entries(cfg, "slices", "slice", "{geometry: NAME, rho1: NUMBER}",
+                           ("geometry", "rho1"), ("geometry", "rho1"), geometries):
         rho1 = parse_decimal(s["rho1"], f"{key}.rho1")
         if rho1 <= 0:
             raise ConfigError(f"{key}.rho1", s["rho1"], "must be a positive leg length")
@@ -237,17 +249,9 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
 
 def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:
     """``panels: [{geometry: NAME, rho1: [values]}]``: one figure of small multiples each."""
-    items = cfg.get("panels") or []
-    if not isinstance(items, list):
-        raise ConfigError("panels", items, "must be a list of {geometry, rho1: [values]}")
     out: dict[str, list[Fraction]] = {}
-    for i, pn in enumerate(items):
-        key = f"panels[{i}]"
-        if not isinstance(pn, Mapping) or set(pn) != {"geometry", "rho1"}:
-            raise ConfigError(key, pn, "must be {geometry: NAME, rho1: [values]}")
-        if pn["geometry"] not in geometries:
-            raise ConfigError(f"{key}.geometry", pn["geometry"],
-                              f"names no geometry (defined: {', '.join(geometries)})")
+    for key, pn in _entries(cfg, "panels", "panel", "{geometry: NAME, rho1: [values]}",
+                            ("geometry", "rho1"), ("geometry", "rho1"), geometries):
         if pn["geometry"] in out:
             raise ConfigError(f"{key}.geometry", pn["geometry"], "has a panel already")
         vals = pn["rho1"]
@@ -264,21 +268,10 @@ def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:
 
 
 def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:
-    items = cfg.get("trajectories") or []
-    if not isinstance(items, list):
-        raise ConfigError("trajectories", items, "must be a list of {geometry, rho1, cusp, radius}")
     out = []
-    for i, tr in enumerate(items):
-        key = f"trajectories[{i}]"
-        if not isinstance(tr, Mapping):
-            raise ConfigError(key, tr, "must be a mapping {geometry, rho1, cusp, radius}")
-        for k in tr:
-            if k not in ("geometry", "rho1", "cusp", "radius", "contrast"):
-                raise ConfigError(f"{key}.{k}", tr[k], "is not a trajectory key (expected "
-                                  "geometry, rho1, cusp, radius, contrast)")
-        if tr.get("geometry") not in geometries:
-            raise ConfigError(f"{key}.geometry", tr.get("geometry"),
-                              f"names no geometry (defined: {', '.join(geometries)})")
+    for key, tr in _entries(cfg, "trajectories", "trajectory", "{geometry, rho1, cusp, radius}",
+                            ("geometry", "rho1", "cusp", "radius", "contrast"),
+                            ("geometry", "rho1", "cusp"), geometries):
         rho1 = parse_decimal(tr.get("rho1"), f"{key}.rho1")
         if rho1 <= 0:
             raise ConfigError(f"{key}.rho1", tr.get("rho1"), "must be a positive leg length")
@@ -297,21 +290,9 @@ def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:
 
 
 def _sweeps(cfg: Mapping, geometries: Mapping) -> list[Sweep]:
-    items = cfg.get("sweeps") or []
-    if not isinstance(items, list):
-        raise ConfigError("sweeps", items, "must be a list of {geometry, rho1: {from, to, step}}")
     out: list[Sweep] = []
-    for i, sw in enumerate(items):
-        key = f"sweeps[{i}]"
-        if not isinstance(sw, Mapping):
-            raise ConfigError(key, sw, "must be a mapping {geometry, rho1: {from, to, step}}")
-        for k in sw:
-            if k not in ("geometry", "rho1", "digits"):
-                raise ConfigError(f"{key}.{k}", sw[k], "is not a sweep key (expected geometry, "
-                                  "rho1, digits)")
-        if sw.get("geometry") not in geometries:
-            raise ConfigError(f"{key}.geometry", sw.get("geometry"),
-                              f"names no geometry (defined: {', '.join(geometries)})")
+    for key, sw in _entries(cfg, "sweeps", "sweep", "{geometry, rho1: {from, to, step}}",
+                            ("geometry", "rho1", "digits"), ("geometry", "rho1"), geometries):
         rng = sw.get("rho1")
         if not isinstance(rng, Mapping) or set(rng) != {"from", "to", "step"}:
             raise ConfigError(f"{key}.rho1", rng, "must be {from: NUMBER, to: NUMBER, step: NUMBER}")

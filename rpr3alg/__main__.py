@@ -115,6 +115,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cusps", nargs="+", required=True)
     p.add_argument("--out", required=True)
     p.add_argument("--out-cusps", required=True)
+    p.add_argument("--critical")
+
+    p = sub.add_parser("critical", help="exact critical values of rho1 (cusp count changes)")
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--Q", required=True)
+    p.add_argument("--range", required=True, help="from:to as decimal text")
+    p.add_argument("--digits", type=int, default=30)
+    p.add_argument("--out", required=True)
 
     p = sub.add_parser("trajectory", help="loop around a cusp: a non-singular mode change")
     p.add_argument("--geometry", required=True)
@@ -190,7 +198,11 @@ def run(args: argparse.Namespace) -> object:
                                args.batches, args.digits, args.out, args.out_cusps)
     if s == "sweep-merge":
         from . import sweep
-        return sweep.run_merge(args.batches, args.cusps, args.out, args.out_cusps)
+        return sweep.run_merge(args.batches, args.cusps, args.out, args.out_cusps, args.critical)
+    if s == "critical":
+        from . import critical
+        start, stop = (Fraction(x) for x in args.range.split(":"))
+        return critical.run(_geometry(args.geometry), args.Q, start, stop, args.digits, args.out)
     if s == "trajectory":
         from . import trajectory
         return trajectory.run(_geometry(args.geometry), _rho1(args.rho1), args.cusp,

@@ -182,7 +182,8 @@ def run_batch(g: Geometry, Q_path: str, start: Fraction, stop: Fraction, step: F
     return {"slices": len(rows)}
 
 
-def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps: str) -> dict:
+def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps: str,
+              critical_path: str | None = None) -> dict:
     """Concatenate the batches in the order of ``rho1``."""
     from pathlib import Path
 
@@ -197,27 +198,35 @@ def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps
     write_table(out, sweep)
     write_table(out_cusps, cusps)
     counts = sweep["cusps"].astype(int)
-    figure = sweep_figure(sweep, Path(out).with_name("sweep_counts"))
-    write_sidecar(Path(out).with_suffix(".json"), "sweep", {}, inputs=batch_paths + cusp_paths,
+    critical = pd.read_csv(critical_path, dtype=str) if critical_path else None
+    figure = sweep_figure(sweep, Path(out).with_name("sweep_counts"), critical)
+    write_sidecar(Path(out).with_suffix(".json"), "sweep", {},
+                  inputs=batch_paths + cusp_paths + ([critical_path] if critical_path else []),
                   outputs=[out, out_cusps] + figure,
                   summary={"slices": len(sweep), "max_cusps": int(counts.max()),
                            "fallbacks": int((sweep["route"] != "symbolic Q").sum())})
     return {"slices": len(sweep)}
 
 
-def sweep_figure(sweep, stem) -> list:
-    """The certified number of cusps per slice as a step function of ``rho1`` (PNG and SVG)."""
+def sweep_figure(sweep, stem, critical=None) -> list:
+    """The certified number of cusps per slice as a step function of ``rho1`` (PNG and SVG),
+    with the critical values (exact, from the discriminant) marked."""
     from .figures import _mpl, _save
     plt = _mpl()
     r = sweep["rho1"].map(lambda x: float(Fraction(x))).to_numpy()
     n = sweep["cusps"].astype(int).to_numpy()
     fig, ax = plt.subplots(figsize=(7.0, 3.2))
-    ax.step(r, n, where="mid", color="#1f4e9c", lw=1.2)
+    ax.step(r, n, where="mid", color="#1f4e9c", lw=1.2, label="sweep (certified slices)")
+    if critical is not None and len(critical):
+        xs = critical["rho1_lo"].map(lambda x: float(Fraction(x))).to_numpy()
+        ax.vlines(xs, -0.5, int(n.max()) + 2, colors="#c0392b", lw=0.6, alpha=0.7,
+                  label=f"critical values ({len(xs)})")
+        ax.legend(fontsize=7, loc="upper left")
     ax.set_xlabel(r"$\rho_1$ (length units)")
     ax.set_ylabel("number of cusps")
     ax.set_yticks(range(0, int(n.max()) + 3, 2))
-    ax.set_title(f"Certified cusp count of {len(n)} slices (each slice certified; changes "
-                 "between grid points are not)", fontsize=9)
+    ax.set_title(f"Certified cusp count of {len(n)} slices; critical values from the "
+                 "discriminant of Q", fontsize=9)
     ax.grid(alpha=0.3)
     paths = _save(fig, stem)
     plt.close(fig)

@@ -121,5 +121,6 @@ def all_targets():
     for geometry in SETTINGS.panels:
         out.append(f"results/{geometry}/panel.png")
     for s in SETTINGS.sweeps:
-        out += [f"results/{s.geometry}/sweep.csv", f"results/{s.geometry}/sweep_counts.png"]
+        out += [f"results/{s.geometry}/sweep.csv", f"results/{s.geometry}/sweep_counts.png",
+                f"results/{s.geometry}/critical_rho1.csv"]
     return out

@@ -55,12 +55,42 @@ rule sweep_batch:
         " --digits {params.digits} --out {output.batch} --out-cusps {output.cusps} 2> {log}"
 
 
+rule critical:
+    message:
+        "critical: exact critical values of rho1 from the discriminant of Q, {wildcards.geometry}"
+    input:
+        Q="results/{geometry}/sweep/Q_symbolic.poly",
+    output:
+        table=report("results/{geometry}/critical_rho1.csv", caption="../report/critical.rst",
+                     category="Sweeps", subcategory="{geometry}"),
+        sidecar="results/{geometry}/critical_rho1.json",
+    params:
+        geometry=geometry_json,
+        range=lambda wc: f"{SWEEPS[wc.geometry].start}:{SWEEPS[wc.geometry].stop}",
+        digits=lambda wc: SWEEPS[wc.geometry].digits,
+        code=stage_hash("critical"),
+    log:
+        "results/{geometry}/logs/critical.log",
+    benchmark:
+        "results/{geometry}/benchmarks/critical.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    shell:
+        "python -m rpr3alg critical --geometry '{params.geometry}' --Q {input.Q}"
+        " --range {params.range} --digits {params.digits} --out {output.table} 2> {log}"
+
+
 rule sweep:
     message:
         "sweep: merge the batches of {wildcards.geometry}, draw the counts"
     input:
         batches=sweep_batches("batch"),
         cusps=sweep_batches("cusps"),
+        critical="results/{geometry}/critical_rho1.csv",
     output:
         sweep="results/{geometry}/sweep.csv",
         cusps="results/{geometry}/sweep_cusps.csv",
@@ -82,4 +112,4 @@ rule sweep:
         runtime=10,
     shell:
         "python -m rpr3alg sweep-merge --batches {input.batches} --cusps {input.cusps}"
-        " --out {output.sweep} --out-cusps {output.cusps} 2> {log}"
+        " --out {output.sweep} --out-cusps {output.cusps} --critical {input.critical} 2> {log}"

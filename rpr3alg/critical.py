@@ -1,0 +1,239 @@
+"""Stage ``critical``: the values of ``rho1`` where the number of cusps changes.
+
+The real roots of ``Q(t, h, rho1)`` (``h`` the platform's altitude) can only appear or vanish
+where two of them meet, a root of the discriminant ``D(rho1) = Disc_t Q(t, h, rho1)``, or where
+one passes through infinity, a root of the leading coefficient in ``t``. ``D`` is computed
+exactly: ``Q`` has coefficients in ``Q(h)`` with ``h^2 = h2`` rational, so ``D = A + h B`` with
+``A, B`` integer polynomials in ``rho1``. Modulo a prime ``p`` in which ``h2`` is a square ``s^2``,
+python-flint's ``nmod_mpoly.discriminant`` at ``h = s`` and ``h = -s`` gives ``A`` and ``B``
+modulo ``p``; the Chinese remainder theorem over enough primes gives them exactly. The real
+roots of the norm ``A^2 - h2 B^2`` (the candidates; they include the roots of the conjugate
+``A - h B``) and of the norm of the leading coefficient are isolated with certified balls.
+
+Between two consecutive candidates the number of real roots of ``Q`` is constant, so the cusp
+count is taken once per gap, by a certified slice at an exact rational point of the gap; a
+critical value is a candidate where the counts of the two neighbouring gaps differ. Its enclosure
+is the candidate's ball (far narrower than ``1e-12``).
+
+What is not proved: (1) the CRT stops when the result has been stable over three further primes
+(a probabilistic check, not a proven coefficient bound); (2) on each gap the cusp count is
+assumed to be that of its sample slice: a change of verdict of the E1 test or of the
+triple-solution check inside a gap, with the same number of real roots of ``Q`` on both sides,
+would be missed; the stage reports, per gap, whether the cusp count equals the real-root count.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import flint
+
+from .geometry import Geometry
+
+
+def _split_in_h(p: flint.fmpq_mpoly, h2: Fraction, keep: tuple[str, ...]):
+    """``p = e + h o`` modulo ``h^2 = h2``, as integer dicts over the exponents of ``keep``,
+    scaled by a common integer so that all coefficients are integers."""
+    ctx = p.context()
+    ih = ctx.variable_to_index("h")
+    idx = [ctx.variable_to_index(v) for v in keep]
+    e, o = {}, {}
+    for exps, c in p.terms():
+        k = int(exps[ih])
+        v = Fraction(int(c.p), int(c.q)) * h2 ** (k // 2)
+        tgt = e if k % 2 == 0 else o
+        key = tuple(int(exps[i]) for i in idx)
+        tgt[key] = tgt.get(key, 0) + v
+    den = math.lcm(*(v.denominator for v in list(e.values()) + list(o.values())), 1)
+    return ({k: int(v * den) for k, v in e.items()}, {k: int(v * den) for k, v in o.items()})
+
+
+def _primes_with_root(h2: Fraction, start: int = 1 << 62):
+    """Primes ``p = 3 mod 4`` below ``start`` in which ``h2`` is a nonzero square, with
+    ``s = sqrt(h2) mod p``."""
+    p = start
+    while True:
+        p = _prev_prime(p)
+        if p % 4 != 3 or h2.denominator % p == 0:
+            continue
+        if h2 == 0:
+            yield p, 0
+            continue
+        if h2.numerator % p == 0:
+            continue
+        x = h2.numerator % p * pow(h2.denominator % p, -1, p) % p
+        if pow(x, (p - 1) // 2, p) == 1:
+            yield p, pow(x, (p + 1) // 4, p)
+
+
+def _prev_prime(n: int) -> int:
+    n -= 1
+    while not flint.fmpz(n).is_prime():
+        n -= 1
+    return n
+
+
+def _crt_into(acc: dict, mod_vals: dict, M: int, p: int) -> bool:
+    """Update the symmetric CRT residues ``acc`` (modulo ``M``) with values modulo ``p``;
+    returns whether anything changed."""
+    changed = False
+    inv = pow(M % p, -1, p)
+    newM = M * p
+    for k in set(acc) | set(mod_vals):
+        old = acc.get(k, 0)
+        x = old + M * (((mod_vals.get(k, 0) - old) * inv) % p)
+        if x > newM // 2:
+            x -= newM
+        if x != old:
+            changed = True
+        acc[k] = x
+    return changed
+
+
+def discriminant_parts(Q: flint.fmpq_mpoly, h2: Fraction, stable: int = 3
+                       ) -> tuple[flint.fmpz_poly, flint.fmpz_poly, int]:
+    """``A, B`` with ``Disc_t Q(t, h, rho1) = c (A(rho1) + h B(rho1))`` (``c`` a positive
+    rational), by multi-modular discriminants; also the number of primes used."""
+    e, o = _split_in_h(Q, h2, ("t", "r"))
+    A: dict = {}
+    B: dict = {}
+    M, used, quiet = 1, 0, 0
+    for p, s in _primes_with_root(h2):
+        ctx = flint.nmod_mpoly_ctx.get(("t", "r"), modulus=p, ordering="lex")
+        discs = []
+        for sg in (s, p - s):
+            terms = {k: c % p for k, c in e.items()}
+            for k, c in o.items():
+                terms[k] = (terms.get(k, 0) + c * sg) % p
+            discs.append(ctx.from_dict(terms).discriminant("t"))
+        inv2 = pow(2, -1, p)
+        a = {int(ex[1]): int(c) * inv2 % p for ex, c in (discs[0] + discs[1]).terms()}
+        if s:
+            inv2s = pow(2 * s, -1, p)
+            b = {int(ex[1]): int(c) * inv2s % p for ex, c in (discs[0] - discs[1]).terms()}
+        else:
+            b = {}
+        changed = _crt_into(A, a, M, p) | _crt_into(B, b, M, p)
+        M *= p
+        used += 1
+        quiet = 0 if changed else quiet + 1
+        if quiet >= stable:
+            break
+    def poly(d):
+        n = max(d, default=-1)
+        return flint.fmpz_poly([d.get(k, 0) for k in range(n + 1)])
+    return poly(A), poly(B), used
+
+
+def _norm_real_roots(A: flint.fmpz_poly, B: flint.fmpz_poly, h2: Fraction, lo: Fraction,
+                     hi: Fraction) -> list[flint.arb]:
+    """Certified real roots in ``[lo, hi]`` of ``A^2 - h2 B^2`` (all candidates)."""
+    N = A * A * h2.denominator - B * B * h2.numerator
+    out = []
+    if N.degree() <= 0:
+        return out
+    _, factors = N.factor_squarefree()
+    for f, _m in factors:
+        if f.degree() < 1:
+            continue
+        for z, _ in f.complex_roots():
+            if z.imag.is_zero() and z.real.overlaps(flint.arb(float(lo)).union(flint.arb(float(hi)))):
+                r = z.real
+                if r.upper() >= float(lo) and r.lower() <= float(hi):
+                    out.append(r)
+    out.sort(key=lambda r: float(r.mid()))
+    return out
+
+
+def _leading_coefficient(Q: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
+    ctx = Q.context()
+    it = ctx.variable_to_index("t")
+    n = max(int(e[it]) for e, _ in Q.terms())
+    return ctx.from_dict({e: c for e, c in Q.terms() if int(e[it]) == n})
+
+
+@dataclass
+class Critical:
+    lo: Fraction          # exact enclosure [lo, hi] of the critical value
+    hi: Fraction
+    before: int
+    after: int
+    kind: str
+
+
+def _lower(x: flint.arb) -> Fraction:
+    m, e = x.lower().man_exp()
+    return Fraction(int(m)) * Fraction(2) ** int(e)
+
+
+def _upper(x: flint.arb) -> Fraction:
+    m, e = x.upper().man_exp()
+    return Fraction(int(m)) * Fraction(2) ** int(e)
+
+
+def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q=None):
+    """Every ``rho1`` in ``[lo, hi]`` where the number of cusps changes, and the gaps between
+    candidates with their certified counts."""
+    from .sweep import Sweeper
+    sw = Sweeper(g, digits, Q)
+    old = flint.ctx.prec
+    flint.ctx.prec = 256
+    try:
+        A, B, primes = discriminant_parts(sw.Q, g.h2)
+        cands = [(r, "discriminant of Q") for r in _norm_real_roots(A, B, g.h2, lo, hi)]
+        le, lo_ = _split_in_h(_leading_coefficient(sw.Q), g.h2, ("r",))
+        La = flint.fmpz_poly([le.get((k,), 0) for k in range(max([k[0] for k in le] + [0]) + 1)])
+        Lb = flint.fmpz_poly([lo_.get((k,), 0) for k in range(max([k[0] for k in lo_] + [0]) + 1)])
+        cands += [(r, "leading coefficient of Q") for r in _norm_real_roots(La, Lb, g.h2, lo, hi)]
+        cands.sort(key=lambda c: float(c[0].mid()))
+        bounds = [lo] + [x for r, _ in cands for x in (_lower(r), _upper(r))] + [hi]
+    finally:
+        flint.ctx.prec = old
+    gaps = []
+    for k in range(len(cands) + 1):
+        a, b = bounds[2 * k], bounds[2 * k + 1]
+        if b <= a:
+            gaps.append(None)
+            continue
+        mid = Fraction((a + b) / 2).limit_denominator(10**15)
+        if not a < mid < b:
+            mid = (a + b) / 2
+        s = sw.slice(mid)
+        gaps.append((mid, len(s.cusps)))
+    out = []
+    for k, (r, kind) in enumerate(cands):
+        left, right = gaps[k], gaps[k + 1]
+        if left and right and left[1] != right[1]:
+            out.append(Critical(bounds[2 * k + 1], bounds[2 * k + 2], left[1], right[1], kind))
+    return out, gaps, cands, primes
+
+
+def run(g: Geometry, Q_path: str, lo: Fraction, hi: Fraction, digits: int, out: str) -> dict:
+    from pathlib import Path
+
+    import pandas as pd
+
+    from .artifacts import read_poly, write_sidecar, write_table
+    from .polys import SLICE
+    crit, gaps, cands, primes = critical_values(g, lo, hi, digits, read_poly(Q_path, SLICE))
+    rows = []
+    for c in crit:
+        lo_t = math.floor(c.lo * 10**30) / Fraction(10**30)    # outward, 30 decimals
+        hi_t = math.ceil(c.hi * 10**30) / Fraction(10**30)
+        rows.append({"rho1_lo": _dec(lo_t),
+                     "rho1_hi": _dec(hi_t), "cusps_before": c.before, "cusps_after": c.after,
+                     "width": f"{float(hi_t - lo_t):.1e}", "kind": c.kind})
+    write_table(out, pd.DataFrame(rows, columns=["rho1_lo", "rho1_hi", "cusps_before",
+                                                 "cusps_after", "width", "kind"]))
+    write_sidecar(Path(out).with_suffix(".json"), "critical",
+                  {"geometry": g.as_text(), "from": str(lo), "to": str(hi), "digits": digits},
+                  inputs=[Q_path], outputs=[out],
+                  summary={"critical_values": len(rows), "candidates": len(cands),
+                           "primes": primes, "crt_stopping": "stable over 3 further primes"})
+    return {"critical_values": len(rows), "candidates": len(cands)}
+
+
+def _dec(x: Fraction) -> str:
+    from .exact import canonical_decimal
+    return canonical_decimal(x)

@@ -117,6 +117,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out-cusps", required=True)
     p.add_argument("--critical")
 
+    p = sub.add_parser("surface", help="the joint-space singularity surface as a mesh (Fig. 6)")
+    p.add_argument("--derive-dir", required=True)
+    p.add_argument("--sweep-cusps", required=True)
+    p.add_argument("--geometry", required=True)
+    p.add_argument("--range", required=True, help="from:to:step as decimal text")
+    p.add_argument("--out", required=True)
+
     p = sub.add_parser("critical", help="exact critical values of rho1 (cusp count changes)")
     p.add_argument("--geometry", required=True)
     p.add_argument("--Q", required=True)
@@ -199,6 +206,11 @@ def run(args: argparse.Namespace) -> object:
     if s == "sweep-merge":
         from . import sweep
         return sweep.run_merge(args.batches, args.cusps, args.out, args.out_cusps, args.critical)
+    if s == "surface":
+        from . import surface
+        start, stop, step = (Fraction(x) for x in args.range.split(":"))
+        return surface.run(args.derive_dir, args.sweep_cusps, _geometry(args.geometry), start,
+                           stop, step, args.out)
     if s == "critical":
         from . import critical
         start, stop = (Fraction(x) for x in args.range.split(":"))

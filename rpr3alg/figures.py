@@ -60,11 +60,11 @@ def crowded_cusps(cusps, curves, span: float) -> list[int]:
             if cusp_clearance(c, curves, 0.06 * span) < 0.01 * span]
 
 
-def _save(fig, stem: Path) -> list[Path]:
+def _save(fig, stem: Path, exts: tuple[str, ...] = ("png", "svg")) -> list[Path]:
     from .artifacts import write_atomic
     import io
     paths = []
-    for ext in ("png", "svg"):
+    for ext in exts:
         buf = io.BytesIO()
         fig.savefig(buf, format=ext, bbox_inches="tight",
                     metadata={"Date": None} if ext == "svg" else {"Software": None})

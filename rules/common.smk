@@ -74,6 +74,13 @@ def sweep_range(wildcards):
     return f"{s.start}:{s.stop}:{s.step}"
 
 
+def surface_range(wildcards):
+    """The surface's rho1 grid: the sweep's range in 100 steps (at least its own step)."""
+    s = SWEEPS[wildcards.geometry]
+    step = max(s.step, (s.stop - s.start) / 100)
+    return f"{s.start}:{s.stop}:{step}"
+
+
 def sweep_batches(kind):
     """The batch files of a geometry's sweep (``kind``: ``batch`` or ``cusps``)."""
     def files(wildcards):
@@ -122,5 +129,5 @@ def all_targets():
         out.append(f"results/{geometry}/panel.png")
     for s in SETTINGS.sweeps:
         out += [f"results/{s.geometry}/sweep.csv", f"results/{s.geometry}/sweep_counts.png",
-                f"results/{s.geometry}/critical_rho1.csv"]
+                f"results/{s.geometry}/critical_rho1.csv", f"results/{s.geometry}/surface.ply"]
     return out

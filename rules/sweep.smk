@@ -113,3 +113,35 @@ rule sweep:
     shell:
         "python -m rpr3alg sweep-merge --batches {input.batches} --cusps {input.cusps}"
         " --out {output.sweep} --out-cusps {output.cusps} --critical {input.critical} 2> {log}"
+
+
+rule surface:
+    message:
+        "surface: the joint-space singularity surface of {wildcards.geometry} as a mesh (Fig. 6)"
+    input:
+        F1="results/{geometry}/derive/F1.poly",
+        cusps="results/{geometry}/sweep_cusps.csv",
+    output:
+        ply="results/{geometry}/surface.ply",
+        cusp_curve="results/{geometry}/cusp_curve.csv",
+        png=report("results/{geometry}/surface.png", caption="../report/surface.rst",
+                   category="Sweeps", subcategory="{geometry}"),
+        sidecar="results/{geometry}/surface.json",
+    params:
+        geometry=geometry_json,
+        range=surface_range,
+        code=stage_hash("surface"),
+        derive_dir=lambda wc: f"results/{wc.geometry}/derive",
+    log:
+        "results/{geometry}/logs/surface.log",
+    benchmark:
+        "results/{geometry}/benchmarks/surface.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    shell:
+        "python -m rpr3alg surface --derive-dir {params.derive_dir} --sweep-cusps {input.cusps}"
+        " --geometry '{params.geometry}' --range {params.range} --out {output.ply} 2> {log}"

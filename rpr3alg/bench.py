@@ -135,6 +135,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--digits", type=int, default=90)
     ap.add_argument("--sweep", type=int, default=1000, help="slices in the throughput sweep")
     ap.add_argument("--no-pari", action="store_true")
+    ap.add_argument("--no-critical", action="store_true", help="skip the critical-value stage")
     args = ap.parse_args(argv)
     rho1 = Fraction(args.rho1)
     g = Geometry.from_text("paper", PAPER)
@@ -199,6 +200,12 @@ def main(argv: list[str] | None = None) -> int:
                    f"2 cores: {_verdict(rate, TARGETS['sweep_slices_per_s'], True)})")
         print(f"  certified sweep, {workers} process(es), 30 digits {rate:7.1f} slices/s over "
               f"{len(rho1s)} slices{verdict}")
+    if not args.no_critical:
+        from .critical import critical_values
+        t0 = time.perf_counter()
+        crit, _, cands, primes = critical_values(g, Fraction(1, 20), Fraction(50))
+        print(f"  critical values of rho1 in [0.05, 50]   {time.perf_counter() - t0:6.2f} s   "
+              f"{len(crit)} critical values from {len(cands)} candidates ({primes} primes)")
     t_fig = slice_pictures_time(g, rho1, d, roots_cusps=checks)
     print(f"  curves + modes + figures (default raster) {t_fig:5.2f} s (target <= "
           f"{TARGETS['pictures_s']} s: {_verdict(t_fig, TARGETS['pictures_s'])})")

@@ -5,7 +5,7 @@ import sys
 
 def test_benchmark_prints_all_figures():
     p = subprocess.run([sys.executable, "-m", "rpr3alg.bench", "--repeat", "1", "--sweep", "20",
-                        "--no-pari"], capture_output=True, text=True, timeout=600)
+                        "--no-pari", "--no-critical"], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     out = p.stdout
     for label in ("derive", "resultant (paper, interpolation in h)", "identical result",

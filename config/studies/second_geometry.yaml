@@ -7,3 +7,6 @@ sweeps:
   - {geometry: second, rho1: {from: 0.05, to: 25, step: 0.05}}
 modes: {box: [0, 25, 0, 25]}
 trajectories: []
+# The two slices as one figure, like the paper's Fig. 7.
+panels:
+  - {geometry: second, rho1: [5, 20]}

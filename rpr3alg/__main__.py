@@ -139,7 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--contrast", action="store_true")
     p.add_argument("--curves", required=True)
     p.add_argument("--cusps", required=True)
-    p.add_argument("--modes", required=True)
+    p.add_argument("--dk", required=True)
     p.add_argument("--out", required=True)
 
     p = sub.add_parser("panel", help="small multiples of slices (the paper's Fig. 5)")
@@ -219,7 +219,7 @@ def run(args: argparse.Namespace) -> object:
         from . import trajectory
         return trajectory.run(_geometry(args.geometry), _rho1(args.rho1), args.cusp,
                               float(Fraction(args.radius)), args.contrast, args.curves,
-                              args.cusps, args.modes, args.out)
+                              args.cusps, args.dk, args.out)
     if s == "panel":
         from . import figures
         return figures.run_panel([_rho1(r) for r in args.rho1], args.modes, args.curves,

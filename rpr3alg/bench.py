@@ -28,7 +28,7 @@ from .factor import factorisation, find_Q
 from .geometry import Geometry
 from .pipeline import analyse_slice
 from .polys import degrees
-from .resultant import ROUTES, at_slice, resultant, resultant_direct
+from .resultant import at_slice, resultant, resultant_direct
 from .roots import real_roots_of_Q
 from .sweep import symbolic_Q, sweep_counts
 

@@ -29,6 +29,7 @@ from fractions import Fraction
 
 import flint
 
+from .balls import arb_q
 from .geometry import Geometry
 
 
@@ -138,10 +139,9 @@ def _norm_real_roots(A: flint.fmpz_poly, B: flint.fmpz_poly, h2: Fraction, lo: F
         if f.degree() < 1:
             continue
         for z, _ in f.complex_roots():
-            if z.imag.is_zero() and z.real.overlaps(flint.arb(float(lo)).union(flint.arb(float(hi)))):
-                r = z.real
-                if r.upper() >= float(lo) and r.lower() <= float(hi):
-                    out.append(r)
+            # keep every real root not provably outside [lo, hi] (a superset is harmless)
+            if z.imag.is_zero() and not (z.real < arb_q(lo) or z.real > arb_q(hi)):
+                out.append(z.real)
     out.sort(key=lambda r: float(r.mid()))
     return out
 
@@ -202,7 +202,7 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q
         s = sw.slice(mid)
         gaps.append((mid, len(s.cusps)))
     out = []
-    for k, (r, kind) in enumerate(cands):
+    for k, (_, kind) in enumerate(cands):
         left, right = gaps[k], gaps[k + 1]
         if left and right and left[1] != right[1]:
             out.append(Critical(bounds[2 * k + 1], bounds[2 * k + 2], left[1], right[1], kind))

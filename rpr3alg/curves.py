@@ -96,7 +96,6 @@ class TrigCurve:
 
 def _angles_from(coeffs: np.ndarray) -> list[float]:
     """Angles x with ``sum coeffs[i] sin^i(x/2) cos^(d-i)(x/2) = 0``."""
-    d = len(coeffs) - 1
     scale = np.abs(coeffs).max()
     if scale == 0:
         return []

@@ -79,6 +79,16 @@ def _plot_joint_curves(ax, curves, lw=0.7):
         ax.plot(grp["rho2"], grp["rho3"], color=CURVE_COLOUR, lw=lw)
 
 
+def plot_config_curves(ax, curves, lw=0.8):
+    """The traced curves in (alpha, theta1), cut where a branch wraps around +-180 degrees."""
+    for _, grp in curves.groupby("branch"):
+        a = grp["alpha_deg"].to_numpy()
+        t = grp["theta1_deg"].to_numpy()
+        cut = np.where((np.abs(np.diff(a)) > 180) | (np.abs(np.diff(t)) > 180))[0] + 1
+        for sa, st in zip(np.split(a, cut), np.split(t, cut)):
+            ax.plot(sa, st, color=CURVE_COLOUR, lw=lw)
+
+
 def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) -> list[Path]:
     plt = _mpl()
     from .modes import count_modes_float
@@ -142,12 +152,7 @@ def config_figure(rho1: Fraction, curves, config_modes, config_regions, cusps,
     img, cmap = _mode_image(grid)
     ax.imshow(img, origin="lower", extent=(-180, 180, -180, 180), cmap=cmap, vmin=0, vmax=3,
               interpolation="nearest", alpha=0.55)
-    for _, grp in curves.groupby("branch"):
-        a = grp["alpha_deg"].to_numpy()
-        t = grp["theta1_deg"].to_numpy()
-        cut = np.where((np.abs(np.diff(a)) > 180) | (np.abs(np.diff(t)) > 180))[0] + 1
-        for sa, st in zip(np.split(a, cut), np.split(t, cut)):
-            ax.plot(sa, st, color=CURVE_COLOUR, lw=0.8)
+    plot_config_curves(ax, curves)
     for r in config_regions.itertuples():
         if r.pixels >= 40:
             ax.text(r.alpha_deg, r.theta1_deg, str(r.modes), ha="center", va="center",

@@ -18,7 +18,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .curves import curves_table, joint_coordinates, trace_singular_curve
+from .curves import joint_coordinates, trace_singular_curve
 from .geometry import Geometry
 
 
@@ -128,7 +128,7 @@ def cusp_polylines(sweep_cusps) -> list[np.ndarray]:
     keys = sorted(by)
     chains: list[list[tuple[float, float, float]]] = []
     open_ends: list[int] = []
-    for k0, k1 in zip([None] + keys, keys):
+    for k1 in keys:
         pts = by[k1]
         new_open = []
         taken = set()

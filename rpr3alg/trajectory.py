@@ -278,18 +278,17 @@ def _draw_manipulator(ax, g: Geometry, row, colour, label):
     ax.plot(A[:, 0], A[:, 1], "ks", ms=5)
 
 
-def figures(g: Geometry, rho1: Fraction, table, contrast, curves, modes, cusps, cusp: str,
+def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps, cusp: str,
             stem) -> list:
     """Loop over the joint slice, path over the singular curves in (alpha, theta1), the
     manipulator at the start and the end, and a GIF of the motion."""
     from pathlib import Path
 
-    from .figures import _mode_image, _mpl, _plot_joint_curves, _save
+    from .figures import _mode_image, _mpl, _plot_joint_curves, _save, plot_config_curves
     plt = _mpl()
     stem = Path(stem)
     paths = []
     # 1. the loop in the joint slice
-    from .derive import direct_kinematics
     from .modes import count_modes_float
     fig, ax = plt.subplots(figsize=(6.0, 5.6))
     c = cusps[cusps["cusp"] == cusp].iloc[0]
@@ -297,7 +296,7 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, modes, cusps, 
     r2 = np.linspace(c.rho2 - w, c.rho2 + w, 161)
     r3 = np.linspace(c.rho3 - w, c.rho3 + w, 161)
     R2, R3 = np.meshgrid(r2, r3)
-    img, cmap = _mode_image(count_modes_float(direct_kinematics(g), g, rho1, R2, R3))
+    img, cmap = _mode_image(count_modes_float(DKpoly, g, rho1, R2, R3))
     ax.imshow(img, origin="lower", extent=(r2[0], r2[-1], r3[0], r3[-1]), cmap=cmap, vmin=0,
               vmax=3, interpolation="nearest")
     _plot_joint_curves(ax, curves, lw=1.0)
@@ -319,11 +318,7 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, modes, cusps, 
     plt.close(fig)
     # 2. the tracked path in (alpha, theta1)
     fig, ax = plt.subplots(figsize=(6.0, 5.6))
-    for _, grp in curves.groupby("branch"):
-        a, t = grp["alpha_deg"].to_numpy(), grp["theta1_deg"].to_numpy()
-        cut = np.where((np.abs(np.diff(a)) > 180) | (np.abs(np.diff(t)) > 180))[0] + 1
-        for sa, st in zip(np.split(a, cut), np.split(t, cut)):
-            ax.plot(sa, st, color="#c0392b", lw=0.8)
+    plot_config_curves(ax, curves)
     wa = (table["alpha_deg"] + 180) % 360 - 180
     wt = (table["theta1_deg"] + 180) % 360 - 180
     ax.plot(wa, wt, ".", color="#e67e22", ms=1.5, label="tracked configuration")
@@ -356,8 +351,6 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, modes, cusps, 
 
 def animation(g: Geometry, table, path, frames: int = 48):
     """A GIF of the manipulator along the loop."""
-    import io
-
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     from .artifacts import write_atomic
@@ -389,7 +382,7 @@ def animation(g: Geometry, table, path, frames: int = 48):
 
 
 def run(g: Geometry, rho1: Fraction, cusp: str, radius: float, contrast: bool,
-        curves_path: str, cusps_path: str, modes_path: str, out: str) -> dict:
+        curves_path: str, cusps_path: str, dk_path: str, out: str) -> dict:
     """Write ``trajectory_{cusp}.csv``, its summary, the contrast loop and the figures."""
     import json
     from pathlib import Path
@@ -400,7 +393,9 @@ def run(g: Geometry, rho1: Fraction, cusp: str, radius: float, contrast: bool,
     from .exact import canonical_decimal
     curves = pd.read_csv(curves_path)
     cusps = pd.read_csv(cusps_path)
-    modes = pd.read_csv(modes_path)
+    from .artifacts import read_poly
+    from .polys import DK
+    DKpoly = read_poly(dk_path, DK)
     row = cusps[cusps["cusp"] == cusp]
     if row.empty:
         raise DegenerateError(f"the slice rho1 = {canonical_decimal(rho1)} has no cusp {cusp} "
@@ -422,11 +417,11 @@ def run(g: Geometry, rho1: Fraction, cusp: str, radius: float, contrast: bool,
         outs.append(cpath)
         summary["contrast"] = summary_of(g, rho1, cres)
     stem = Path(out).with_suffix("")
-    outs += figures(g, rho1, table, ctable, curves, modes, cusps, cusp, stem)
+    outs += figures(g, rho1, table, ctable, curves, DKpoly, cusps, cusp, stem)
     spath = Path(out).with_name(Path(out).stem + "_summary.json")
     write_atomic(spath, json.dumps(summary, indent=2, sort_keys=True) + "\n")
     write_sidecar(Path(out).with_suffix(".json"), "trajectory",
                   {"rho1": canonical_decimal(rho1), "cusp": cusp, "radius": radius,
-                   "contrast": contrast}, inputs=[curves_path, cusps_path, modes_path],
+                   "contrast": contrast}, inputs=[curves_path, cusps_path, dk_path],
                   outputs=outs + [spath], summary=summary)
     return summary

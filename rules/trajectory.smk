@@ -4,7 +4,7 @@ rule trajectory:
     input:
         curves="results/{geometry}/rho1_{rho1}/curves.csv",
         cusps="results/{geometry}/rho1_{rho1}/cusps.csv",
-        modes="results/{geometry}/rho1_{rho1}/modes.csv",
+        dk="results/{geometry}/derive/DK.poly",
     output:
         table="results/{geometry}/rho1_{rho1}/trajectory_{cusp}.csv",
         summary="results/{geometry}/rho1_{rho1}/trajectory_{cusp}_summary.json",
@@ -33,5 +33,5 @@ rule trajectory:
     shell:
         "python -m rpr3alg trajectory --geometry '{params.geometry}' --rho1 {wildcards.rho1}"
         " --cusp {wildcards.cusp} --radius {params.radius} {params.contrast}"
-        " --curves {input.curves} --cusps {input.cusps} --modes {input.modes}"
+        " --curves {input.curves} --cusps {input.cusps} --dk {input.dk}"
         " --out {output.table} 2> {log}"

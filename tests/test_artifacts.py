@@ -1,10 +1,8 @@
 """Artifacts: polynomial text round trip, atomic writes, sidecars, inspect, provenance."""
 import json
-import os
 import subprocess
 import sys
 
-import flint
 import pytest
 
 from rpr3alg.artifacts import read_poly, write_atomic, write_poly, write_sidecar
@@ -24,15 +22,10 @@ def test_polynomial_text_round_trip(paper_derived, tmp_path):
 
 
 def test_atomic_write_leaves_no_partial_file(tmp_path):
-    class Boom(str):
-        pass
     target = tmp_path / "x.txt"
     write_atomic(target, "first")
-
-    def failing_write():
-        with pytest.raises(TypeError):
-            write_atomic(target, 12345)  # not text: fails inside, before the rename
-    failing_write()
+    with pytest.raises(TypeError):
+        write_atomic(target, 12345)  # not text: fails inside, before the rename
     assert target.read_text() == "first"
     assert [p.name for p in tmp_path.iterdir()] == ["x.txt"]
 

@@ -1,6 +1,5 @@
 """Steps 5'-6': back-substitution for alpha and the E1 test."""
 import random
-from fractions import Fraction
 
 import flint
 import sympy as sp

@@ -1,7 +1,6 @@
 """Exact critical values of rho1 (from the discriminant of Q) against a fine certified sweep."""
 from fractions import Fraction
 
-import pytest
 
 from rpr3alg.critical import critical_values
 from rpr3alg.sweep import sweep_counts

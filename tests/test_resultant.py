@@ -26,7 +26,6 @@ def test_resultant_vanishes_at_common_roots(paper_derived):
     polynomials)."""
     import sympy as sp
     rho1 = Fraction("14.98")
-    f = at_slice(paper_derived.F1, rho1)
     g = at_slice(paper_derived.J, rho1)
     k = at_slice(paper_derived.K, rho1)
     R = resultant(g, k, rho1)

@@ -23,7 +23,7 @@ def test_symbolic_Q_specialises_to_the_slice_Q(analysed, paper, rho1):
 def test_sweep_counts_agree_with_the_pipeline(analysed, paper):
     rho1s = ["0.05", "2", "2.8", "6", "17", "27", "31", "4.2"]
     counts = sweep_counts(paper, [Fraction(r) for r in rho1s], digits=30, workers=2)
-    for (r, n, route), text in zip(counts, rho1s):
+    for (_, n, route), text in zip(counts, rho1s):
         assert n == len(analysed(paper, text, "kernel", 30).cusps), text
         assert route == "symbolic Q"
 

@@ -83,16 +83,12 @@ def test_trajectory_stage_writes_data_figures_and_animation(tmp_path, analysed, 
     from PIL import Image
 
     from rpr3alg.artifacts import write_poly, write_table
-    from rpr3alg.modes import run as modes_run
     from rpr3alg.trajectory import run
     write_table(tmp_path / "curves.csv", traced(paper, "14.98"))
     _cusps(analysed, paper, "14.98").to_csv(tmp_path / "cusps.csv", index=False)
     write_poly(tmp_path / "DK.poly", "DK", paper_derived.DK, "")
-    modes_run(str(tmp_path / "DK.poly"), str(tmp_path / "curves.csv"), paper, Fraction("14.98"),
-              (0, 50, 0, 50), 51, 31, str(tmp_path / "modes.csv"), str(tmp_path / "r.csv"),
-              str(tmp_path / "cr.csv"), str(tmp_path / "cm.csv"))
     summary = run(paper, Fraction("14.98"), "B", 0.5, True, str(tmp_path / "curves.csv"),
-                  str(tmp_path / "cusps.csv"), str(tmp_path / "modes.csv"),
+                  str(tmp_path / "cusps.csv"), str(tmp_path / "DK.poly"),
                   str(tmp_path / "trajectory_B.csv"))
     assert summary["mode_changed"] and not summary["contrast"]["mode_changed"]
     table = pd.read_csv(tmp_path / "trajectory_B.csv")

@@ -25,6 +25,7 @@ include: "rules/figures.smk"
 include: "rules/sweep.smk"
 include: "rules/trajectory.smk"
 include: "rules/panel.smk"
+include: "rules/studies.smk"
 
 
 localrules:

@@ -15,6 +15,12 @@ def _geometry(text: str):
     return geometry_from_json(text)
 
 
+def _geometries(text: str) -> list:
+    """Geometries given as a JSON list of geometry JSON texts."""
+    import json
+    return [_geometry(json.dumps(d)) for d in json.loads(text)]
+
+
 def _rho1(text: str) -> Fraction:
     from .exact import parse_decimal
     return parse_decimal(text, "rho1")
@@ -131,6 +137,43 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--digits", type=int, default=30)
     p.add_argument("--out", required=True)
 
+    p = sub.add_parser("conjecture-batch",
+                       help="the paper's conjecture on every factor of the resultant, one batch")
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--geometries", type=int, required=True)
+    p.add_argument("--slices", type=int, required=True)
+    p.add_argument("--batch", type=int, required=True)
+    p.add_argument("--batches", type=int, required=True)
+    p.add_argument("--digits", type=int, default=30)
+    p.add_argument("--out", required=True)
+
+    p = sub.add_parser("conjecture-merge", help="merge a conjecture study, print its verdict")
+    p.add_argument("--batches", nargs="+", required=True)
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--out-exceptions", required=True)
+    p.add_argument("--out-verdict", required=True)
+
+    p = sub.add_parser("max-cusps-batch", help="the maximum cusp count of geometries, one batch")
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--geometries", type=int, required=True)
+    p.add_argument("--include", default="[]", help="named geometries as a JSON list")
+    p.add_argument("--range", required=True, help="from:to as decimal text")
+    p.add_argument("--batch", type=int, required=True)
+    p.add_argument("--batches", type=int, required=True)
+    p.add_argument("--digits", type=int, default=30)
+    p.add_argument("--out", required=True)
+
+    p = sub.add_parser("max-cusps-merge",
+                       help="merge a maximum-cusp study, prove and draw its maxima")
+    p.add_argument("--batches", nargs="+", required=True)
+    p.add_argument("--include", default="[]", help="named geometries as a JSON list")
+    p.add_argument("--digits", type=int, default=60)
+    p.add_argument("--out", required=True)
+    p.add_argument("--out-cusps", required=True)
+    p.add_argument("--out-verdict", required=True)
+    p.add_argument("--figure-dir", required=True)
+
     p = sub.add_parser("trajectory", help="loop around a cusp: a non-singular mode change")
     p.add_argument("--geometry", required=True)
     p.add_argument("--rho1", required=True)
@@ -215,6 +258,28 @@ def run(args: argparse.Namespace) -> object:
         from . import critical
         start, stop = (Fraction(x) for x in args.range.split(":"))
         return critical.run(_geometry(args.geometry), args.Q, start, stop, args.digits, args.out)
+    if s == "conjecture-batch":
+        from . import conjecture
+        return conjecture.run_batch(args.seed, args.geometries, args.slices, args.batch,
+                                    args.batches, args.digits, args.out)
+    if s == "conjecture-merge":
+        from . import conjecture
+        line = conjecture.run_merge(args.batches, args.seed, args.out, args.out_exceptions,
+                                    args.out_verdict)
+        print(line, flush=True)  # the verdict, on the terminal of the run
+        return None
+    if s == "max-cusps-batch":
+        from . import max_cusps
+        start, stop = (Fraction(x) for x in args.range.split(":"))
+        return max_cusps.run_batch(args.seed, args.geometries, _geometries(args.include), start,
+                                   stop, args.batch, args.batches, args.digits, args.out)
+    if s == "max-cusps-merge":
+        from . import max_cusps
+        named = {g.name: g for g in _geometries(args.include)}
+        line = max_cusps.run_merge(args.batches, named, args.digits, args.out, args.out_cusps,
+                                   args.out_verdict, args.figure_dir)
+        print(line, flush=True)
+        return None
     if s == "trajectory":
         from . import trajectory
         return trajectory.run(_geometry(args.geometry), _rho1(args.rho1), args.cusp,

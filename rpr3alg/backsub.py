@@ -116,6 +116,33 @@ def check_irreducible_curve(F1: flint.fmpq_mpoly, h2, rho1) -> None:
             "a geometry")
 
 
+def candidates_at(F_tab: BivariateBalls, E_tab: BivariateBalls, i: int, t, m: int, n: int,
+                  digits: int) -> list[Candidate] | None:
+    """The four roots of ``F1(., t)`` (``t`` a ball, ``arb(0)`` in the chart ``1/t``) with the
+    verdict of the E1 test on each: ``"E1 != 0"`` (proved) or ``"?"`` (the enclosure of ``E1``
+    contains 0). None when ``F1(., t)`` is squareful (its roots cannot be isolated)."""
+    f, g = F_tab.at(t), E_tab.at(t)
+    fc = padded(f, m)
+    if not fc[m].contains(0):
+        chart = "a"
+    elif not fc[0].contains(0):
+        chart = "1/a"
+        f, g = reversed_poly(f, m), reversed_poly(g, n)
+    else:
+        raise CertificationError(f"root {i}: F1(., t) has neither its leading nor its constant "
+                                 "coefficient provably nonzero; raise precision_digits")
+    try:
+        zs = _roots(f, digits)
+    except ValueError:
+        return None
+    found = []
+    for z in zs:
+        e = g(z)
+        found.append(Candidate(i, z, is_real_root(z, zs), e,
+                               "E1 != 0" if not e.contains(0) else "?", chart=chart))
+    return found
+
+
 def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
                    h: flint.arb, rho1: flint.arb, digits: int) -> Backsub:
     """Steps 5'-6' for every real root ``t_i`` of ``Q`` (``roots``: arb balls, or None for
@@ -125,37 +152,15 @@ def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
     ``alpha = 180`` degrees), the roots are taken in the chart ``1/a``: the resultant with formal
     degrees is the same up to sign, so the argument of the module docstring holds there."""
     out = Backsub()
-    others = {"h": h, "r": rho1}
     m, n = degree(F1, "a"), degree(E1, "a")
-    tables = {}
+    tables: dict[bool, tuple[BivariateBalls, BivariateBalls]] = {}
     for i, t in enumerate(roots):
-        at_inf = t is None
-        if at_inf not in tables:
-            F, E = (reverse_in(F1, "t"), reverse_in(E1, "t")) if at_inf else (F1, E1)
-            tables[at_inf] = (BivariateBalls(F, "a", "t", others), BivariateBalls(E, "a", "t", others))
-        F_tab, E_tab = tables[at_inf]
-        tv = flint.arb(0) if at_inf else t
-        f, g = F_tab.at(tv), E_tab.at(tv)
-        fc = padded(f, m)
-        if not fc[m].contains(0):
-            chart = "a"
-        elif not fc[0].contains(0):
-            chart = "1/a"
-            f, g = reversed_poly(f, m), reversed_poly(g, n)
-        else:
-            raise CertificationError(f"root {i} of Q: F1(., t) has neither its leading nor its "
-                                     "constant coefficient provably nonzero; raise precision_digits")
-        try:
-            zs = _roots(f, digits)
-        except ValueError:
-            zs = None
-        if zs is not None:
-            found = []
-            for z in zs:
-                e = g(z)
-                real = is_real_root(z, zs)
-                found.append(Candidate(i, z, real, e, "E1 != 0" if not e.contains(0) else "?",
-                                       chart=chart))
+        if (t is None) not in tables:
+            tables[t is None] = slice_tables(F1, E1, h, rho1, at_infinity=t is None)
+        F_tab, E_tab = tables[t is None]
+        tv = flint.arb(0) if t is None else t
+        found = candidates_at(F_tab, E_tab, i, tv, m, n, digits)
+        if found is not None:
             zero = [c for c in found if c.verdict == "?"]
             if len(zero) != 1:
                 raise CertificationError(
@@ -164,16 +169,33 @@ def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
             zero[0].verdict = "couple" if zero[0].real else "common root not real"
             out.candidates.extend(found)
             continue
-        # squareful F1(., t_i): the common root from the first subresultant
-        s11, s10 = first_subresultant(f, g)
-        if s11.contains(0):
-            raise CertificationError(
-                f"root {i} of Q: F1 is squareful and the first subresultant degenerates")
-        z = -s10 / s11
-        z = flint.acb(z.real)  # real data: the unique common root is real
-        out.candidates.append(Candidate(i, z, True, g(z), "couple", method="first subresultant",
-                                        chart=chart))
+        out.candidates.append(subresultant_couple(F_tab, E_tab, i, tv, m, n))
     return out
+
+
+def slice_tables(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, h: flint.arb, rho1: flint.arb,
+                 at_infinity: bool = False) -> tuple[BivariateBalls, BivariateBalls]:
+    """Ball tables of ``F1`` and ``E1`` in ``(a, t)`` for the slice, in the chart ``t`` or, at
+    infinity, ``1/t`` (for ``theta1 = 180`` degrees)."""
+    others = {"h": h, "r": rho1}
+    return tuple(BivariateBalls(reverse_in(P, "t") if at_infinity else P, "a", "t", others)
+                 for P in (F1, E1))
+
+
+def subresultant_couple(F_tab: BivariateBalls, E_tab: BivariateBalls, i: int, t,
+                        m: int, n: int) -> Candidate:
+    """The unique common root for a squareful ``F1(., t)``, from the first subresultant."""
+    f, g = F_tab.at(t), E_tab.at(t)
+    chart = "a"
+    if padded(f, m)[m].contains(0):
+        chart = "1/a"
+        f, g = reversed_poly(f, m), reversed_poly(g, n)
+    s11, s10 = first_subresultant(f, g)
+    if s11.contains(0):
+        raise CertificationError(
+            f"root {i} of Q: F1 is squareful and the first subresultant degenerates")
+    z = flint.acb((-s10 / s11).real)  # real data: the unique common root is real
+    return Candidate(i, z, True, g(z), "couple", method="first subresultant", chart=chart)
 
 
 COLUMNS = ["root", "candidate", "real", "alpha_deg", "E1_contains_0", "verdict", "method",

@@ -25,7 +25,13 @@ from .exact import canonical_decimal, parse_decimal
 from .geometry import Geometry
 
 TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes",
-                  "sweeps", "sweep_batches", "trajectories", "panels")
+                  "sweeps", "sweep_batches", "trajectories", "panels", "conjecture",
+                  "max_cusps")
+CONJECTURE_DEFAULTS = {"seed": "1", "geometries": "250", "slices": "4", "batches": "8",
+                       "digits": "30"}
+MAX_CUSPS_DEFAULTS = {"seed": "1", "geometries": "8", "include": [], "from": "0.05",
+                      "to": "50", "batches": "2", "digits": "30"}
+RESERVED_GEOMETRY_NAMES = ("studies",)
 MAX_SWEEP_SLICES = 1_000_000
 CURVES_DEFAULTS = {"tolerance": "0.05"}
 MODES_DEFAULTS = {"box": ["0", "50", "0", "50"], "resolution": "201",
@@ -134,6 +140,36 @@ class Trajectory:
         return canonical_decimal(self.rho1)
 
 
+@dataclass(frozen=True)
+class ConjectureStudy:
+    """The conjecture study: every factor of the resultant on seeded random geometry-slice
+    pairs (``geometries`` geometries with ``slices`` slices each)."""
+
+    seed: int
+    geometries: int
+    slices: int
+    batches: int
+    digits: int
+
+    @property
+    def pairs(self) -> int:
+        return self.geometries * self.slices
+
+
+@dataclass(frozen=True)
+class MaxCuspsStudy:
+    """The maximum-cusp study: seeded random geometries plus named ones of the config, each
+    visited on every count interval of ``rho1`` in ``[start, stop]``."""
+
+    seed: int
+    geometries: int
+    include: tuple[str, ...]
+    start: Fraction
+    stop: Fraction
+    batches: int
+    digits: int
+
+
 @dataclass
 class Settings:
     geometries: dict[str, Geometry]
@@ -150,6 +186,8 @@ class Settings:
     sweep_batches: int = 4
     trajectories: list[Trajectory] = field(default_factory=list)
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
+    conjecture: ConjectureStudy | None = None
+    max_cusps: MaxCuspsStudy | None = None
 
     def modes_json(self) -> str:
         """The raster settings as JSON text, for a rule's params."""
@@ -214,6 +252,9 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
     geometries: dict[str, Geometry] = {}
     raw: dict[str, dict[str, str]] = {}
     for name, values in geos.items():
+        if name in RESERVED_GEOMETRY_NAMES:
+            raise ConfigError(f"geometries.{name}", name, "is reserved (results/studies/ holds "
+                              "the studies): choose another name")
         if not isinstance(name, str) or not name.replace("_", "").replace("-", "").isalnum():
             raise ConfigError(f"geometries.{name}", name, "must be a name of letters, digits, "
                               "'-' and '_' (it is used in paths)")
@@ -243,8 +284,52 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                   sweep_batches=_int_setting({"sweep_batches": cfg.get("sweep_batches", "4")},
                                              "sweep_batches", 1, 64),
                   trajectories=_trajectories(cfg, geometries),
-                  panels=_panels(cfg, geometries))
+                  panels=_panels(cfg, geometries),
+                  conjecture=_conjecture(cfg), max_cusps=_max_cusps(cfg, geometries))
     return st
+
+
+def _conjecture(cfg: Mapping) -> ConjectureStudy | None:
+    if "conjecture" not in cfg:
+        return None
+    c = _sub_mapping(cfg, "conjecture", CONJECTURE_DEFAULTS)
+    return ConjectureStudy(
+        seed=_int_setting({"conjecture.seed": c["seed"]}, "conjecture.seed", 0, 2**31),
+        geometries=_int_setting({"conjecture.geometries": c["geometries"]},
+                                "conjecture.geometries", 1, 100_000),
+        slices=_int_setting({"conjecture.slices": c["slices"]}, "conjecture.slices", 1, 1000),
+        batches=_int_setting({"conjecture.batches": c["batches"]}, "conjecture.batches", 1, 256),
+        digits=_int_setting({"conjecture.digits": c["digits"]}, "conjecture.digits", 20,
+                            PRECISION_RANGE[1]))
+
+
+def _max_cusps(cfg: Mapping, geometries: Mapping) -> MaxCuspsStudy | None:
+    if "max_cusps" not in cfg:
+        return None
+    c = _sub_mapping(cfg, "max_cusps", MAX_CUSPS_DEFAULTS)
+    include = c["include"]
+    if not isinstance(include, list):
+        raise ConfigError("max_cusps.include", include, "must be a list of geometry names")
+    for j, name in enumerate(include):
+        if name not in geometries:
+            raise ConfigError(f"max_cusps.include[{j}]", name,
+                              f"names no geometry (defined: {', '.join(geometries)})")
+    start = parse_decimal(c["from"], "max_cusps.from")
+    stop = parse_decimal(c["to"], "max_cusps.to")
+    if start <= 0:
+        raise ConfigError("max_cusps.from", c["from"], "must be a positive leg length")
+    if start >= stop:
+        raise ConfigError("max_cusps.from", c["from"], f"must be below to ({c['to']})")
+    n = _int_setting({"max_cusps.geometries": c["geometries"]}, "max_cusps.geometries", 0, 10_000)
+    if n == 0 and not include:
+        raise ConfigError("max_cusps.geometries", c["geometries"],
+                          "is 0 and include is empty: the study would visit no geometry")
+    return MaxCuspsStudy(
+        seed=_int_setting({"max_cusps.seed": c["seed"]}, "max_cusps.seed", 0, 2**31),
+        geometries=n, include=tuple(include), start=start, stop=stop,
+        batches=_int_setting({"max_cusps.batches": c["batches"]}, "max_cusps.batches", 1, 256),
+        digits=_int_setting({"max_cusps.digits": c["digits"]}, "max_cusps.digits", 20,
+                            PRECISION_RANGE[1]))
 
 
 def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:

@@ -174,7 +174,8 @@ def _upper(x: flint.arb) -> Fraction:
 
 def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q=None):
     """Every ``rho1`` in ``[lo, hi]`` where the number of cusps changes, and the gaps between
-    candidates with their certified counts."""
+    candidates: ``(sample, certified count at the sample, gap_lo, gap_hi)``, or None for a gap
+    of no width."""
     from .sweep import Sweeper
     sw = Sweeper(g, digits, Q)
     old = flint.ctx.prec
@@ -200,7 +201,7 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q
         if not a < mid < b:
             mid = (a + b) / 2
         s = sw.slice(mid)
-        gaps.append((mid, len(s.cusps)))
+        gaps.append((mid, len(s.cusps), a, b))
     out = []
     for k, (_, kind) in enumerate(cands):
         left, right = gaps[k], gaps[k + 1]

@@ -90,6 +90,13 @@ def exact_sextic(g: Geometry, R1: Fraction, R2: Fraction, R3: Fraction
 def leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
                 ) -> tuple[flint.arb, flint.arb]:
     """Inverse kinematics in the slice, equation (9): ``(rho2, rho3)`` of ``(alpha, theta1)``."""
+    R2, R3 = squared_leg_lengths(g, rho1, alpha, theta1)
+    return R2.sqrt(), R3.sqrt()
+
+
+def squared_leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
+                        ) -> tuple[flint.arb, flint.arb]:
+    """``(rho2^2, rho3^2)`` of ``(alpha, theta1)`` in the slice ``rho1``, equation (9)."""
     h = h_ball(g.h2)
     r = flint.arb(rho1) if not isinstance(rho1, Fraction) else arb_q(rho1)
     c1, s1, ca, sa = theta1.cos(), theta1.sin(), alpha.cos(), alpha.sin()
@@ -98,7 +105,7 @@ def leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
     p = arb_q(g.p)
     x3 = r * c1 + p * ca - h * sa - arb_q(g.A3x)
     y3 = r * s1 + p * sa + h * ca - arb_q(g.A3y)
-    return (x2 * x2 + y2 * y2).sqrt(), (x3 * x3 + y3 * y3).sqrt()
+    return x2 * x2 + y2 * y2, x3 * x3 + y3 * y3
 
 
 def _pose(g: Geometry, alpha: flint.arb, h, R1, R2, R3) -> Pose:

@@ -68,7 +68,7 @@ def _save(fig, stem: Path, exts: tuple[str, ...] = ("png", "svg")) -> list[Path]
         buf = io.BytesIO()
         fig.savefig(buf, format=ext, bbox_inches="tight",
                     metadata={"Date": None} if ext == "svg" else {"Software": None})
-        path = stem.with_suffix(f".{ext}")
+        path = stem.parent / f"{stem.name}.{ext}"  # a stem may hold a dot (rho1_28.1)
         write_atomic(path, buf.getvalue())
         paths.append(path)
     return paths

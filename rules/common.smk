@@ -130,4 +130,8 @@ def all_targets():
     for s in SETTINGS.sweeps:
         out += [f"results/{s.geometry}/sweep.csv", f"results/{s.geometry}/sweep_counts.png",
                 f"results/{s.geometry}/critical_rho1.csv", f"results/{s.geometry}/surface.ply"]
+    if SETTINGS.conjecture:
+        out.append("results/studies/conjecture/verdict.txt")
+    if SETTINGS.max_cusps:
+        out.append("results/studies/max_cusps/verdict.txt")
     return out

@@ -7,34 +7,19 @@ with mpmath's roots of the direct-kinematics sextic.
 """
 from __future__ import annotations
 
-import random
 from fractions import Fraction
 
 import mpmath
 import pytest
 
 from rpr3alg.balls import arb_q, h_ball, working_digits
+from rpr3alg.conjecture import random_case
 from rpr3alg.direct_kinematics import sextic_at
-from rpr3alg.errors import ConfigError
 from rpr3alg.geometry import Geometry
 from rpr3alg.pipeline import analyse_slice
 
 N_CASES = 200
 DIGITS = 30
-
-
-def random_case(seed: int) -> tuple[Geometry, Fraction]:
-    rng = random.Random(seed)
-    while True:
-        def dec(lo, hi):
-            return f"{rng.uniform(lo, hi):.2f}"
-        vals = {"A2x": dec(0.5, 20), "A3x": dec(-10, 20), "A3y": dec(0.5, 20),
-                "d1": dec(0.5, 25), "d2": dec(0.5, 25), "d3": dec(0.5, 25)}
-        try:
-            g = Geometry.from_text(f"random{seed}", vals)
-        except ConfigError:
-            continue
-        return g, Fraction(dec(0.2, 40))
 
 
 def _mpmath_triple(g: Geometry, rho1: Fraction, c) -> bool:

@@ -198,6 +198,16 @@ BAD_INPUTS = {
                             "sweeps[0].rho1.step", "must be positive"),
     "sweep from above to": ("sweeps:\n  - {geometry: paper, rho1: {from: 3, to: 2, step: 0.1}}\n",
                             "sweeps[0].rho1.from", "must not exceed to"),
+    "conjecture size not a number": ("conjecture: {geometries: many}\n",
+                                     "conjecture.geometries", "whole number"),
+    "conjecture unknown key": ("conjecture: {pairs: 10}\n", "conjecture.pairs",
+                               "not a key of conjecture"),
+    "max_cusps unknown geometry": ("max_cusps: {include: [papr]}\n", "max_cusps.include[0]",
+                                   "names no geometry"),
+    "max_cusps empty range": ("max_cusps: {from: 30, to: 20}\n", "max_cusps.from",
+                              "must be below to"),
+    "reserved geometry name": ("geometries:\n" + _geometry_line("studies") + "slices: []\n",
+                               "geometries.studies", "reserved"),
 }
 
 

@@ -84,4 +84,24 @@ properties:
         cusp: {type: string}
         radius: {type: [string, number]}
         contrast: {type: boolean}
+  conjecture:
+    type: object
+    additionalProperties: false
+    properties:
+      seed: {type: [string, integer]}
+      geometries: {type: [string, integer]}
+      slices: {type: [string, integer]}
+      batches: {type: [string, integer]}
+      digits: {type: [string, integer]}
+  max_cusps:
+    type: object
+    additionalProperties: false
+    properties:
+      seed: {type: [string, integer]}
+      geometries: {type: [string, integer]}
+      include: {type: array, items: {type: string}}
+      from: {type: [string, number]}
+      to: {type: [string, number]}
+      batches: {type: [string, integer]}
+      digits: {type: [string, integer]}
 required: [geometries]

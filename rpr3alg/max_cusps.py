@@ -1,0 +1,220 @@
+"""Stage ``max-cusps``: the largest number of cusps over all slices of each geometry.
+
+The paper states that "no manipulators were found with more than eight cusp points". For each
+geometry of the study (named geometries of the config, then seeded random ones), the exact
+critical values of :mod:`rpr3alg.critical` cut ``[from, to]`` into intervals of constant cusp
+count, and each interval is visited once, by one certified slice: the maximum over the
+geometry's slices in the range is the maximum of those counts, with no slice stepped over. Each
+geometry reaching the study's maximum is re-analysed on its best slice by the full exact
+pipeline (paper route, certified cusps) and drawn.
+"""
+from __future__ import annotations
+
+import math
+import random
+import sys
+from fractions import Fraction
+
+from .geometry import Geometry
+
+COLUMNS = ["geometry", "A2x", "A3x", "A3y", "d1", "d2", "d3", "rho1_from", "rho1_to",
+           "intervals", "critical_values", "primes", "max_cusps", "best_rho1_lo",
+           "best_rho1_hi", "best_rho1", "counts_seen"]
+
+
+def study_geometries(seed: int, n: int, named: list[Geometry]) -> list[Geometry]:
+    """The named geometries, then ``n`` random ones drawn from ``seed`` (the ranges of
+    :mod:`rpr3alg.conjecture`)."""
+    from .conjecture import random_geometry
+    rng = random.Random(seed)
+    return list(named) + [random_geometry(rng, f"m{seed}_{i}") for i in range(n)]
+
+
+def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction, digits: int = 30) -> dict:
+    """The maximum cusp count over the slices ``rho1`` in ``[start, stop]`` of ``g``, from one
+    certified slice per interval between consecutive candidate critical values."""
+    from .critical import critical_values
+    from .exact import canonical_decimal
+    from .sweep import symbolic_Q
+    crit, gaps, _, primes = critical_values(g, start, stop, digits, symbolic_Q(g))
+    visited = [gp for gp in gaps if gp is not None]
+    best = max(visited, key=lambda gp: gp[1])   # the first interval reaching the maximum
+    # the widest interval of the maximal count is the easiest slice to look at
+    widest = max((gp for gp in visited if gp[1] == best[1]), key=lambda gp: gp[3] - gp[2])
+    return {"geometry": g.name, **{k: canonical_decimal(v) for k, v in g.values().items()},
+            "rho1_from": canonical_decimal(start), "rho1_to": canonical_decimal(stop),
+            "intervals": len(visited), "critical_values": len(crit), "primes": primes,
+            "max_cusps": best[1], "best_rho1_lo": _dec(widest[2], "floor"),
+            "best_rho1_hi": _dec(widest[3], "ceil"), "best_rho1": canonical_decimal(shortest_decimal_between(widest[2], widest[3])),
+            "counts_seen": " ".join(str(c) for c in sorted({gp[1] for gp in visited}))}
+
+
+def shortest_decimal_between(a: Fraction, b: Fraction) -> Fraction:
+    """The decimal with fewest digits strictly inside ``(a, b)`` (a slice easy to type).
+
+    >>> shortest_decimal_between(Fraction("28.0949"), Fraction("28.1074"))
+    Fraction(281, 10)
+    """
+    import math
+    k = 0
+    while True:
+        d = Fraction(math.floor(a * 10**k) + 1, 10**k)
+        if d < b:
+            return d
+        k += 1
+
+
+def _dec(x: Fraction, rounding: str) -> str:
+    """``x`` rounded outward to 15 decimals (a display of an exact interval end)."""
+    import math
+    from .exact import canonical_decimal
+    k = 10**15
+    y = math.floor(x * k) if rounding == "floor" else math.ceil(x * k)
+    return canonical_decimal(Fraction(y, k))
+
+
+def run_batch(seed: int, n: int, named: list[Geometry], start: Fraction, stop: Fraction,
+              batch: int, batches: int, digits: int, out: str) -> dict:
+    import pandas as pd
+
+    from .artifacts import write_sidecar, write_table
+    from .conjecture import batch_pairs
+    geos = batch_pairs(study_geometries(seed, n, named), batch, batches)
+    rows = []
+    for k, g in enumerate(geos, 1):
+        rows.append(geometry_maximum(g, start, stop, digits))
+        print(f"max-cusps batch {batch}: geometry {k}/{len(geos)} {g.name}: "
+              f"{rows[-1]['max_cusps']} cusps at most ({rows[-1]['intervals']} intervals)",
+              file=sys.stderr, flush=True)
+    write_table(out, pd.DataFrame(rows, columns=COLUMNS))
+    write_sidecar(_sidecar(out), "max_cusps",
+                  {"seed": seed, "geometries": n, "named": [g.name for g in named],
+                   "from": str(start), "to": str(stop), "batch": batch, "batches": batches,
+                   "digits": digits}, outputs=[out], summary={"geometries": len(rows)})
+    return {"geometries": len(rows)}
+
+
+def prove_maximum(g: Geometry, rho1: Fraction, digits: int = 60):
+    """The certified cusps of the slice ``rho1`` of ``g`` by the full exact pipeline."""
+    from .pipeline import analyse_slice
+    return analyse_slice(g, rho1, method="paper", digits=digits).cusps
+
+
+def run_merge(batch_paths: list[str], geometries: dict[str, Geometry], digits: int, out: str,
+              out_cusps: str, out_verdict: str, figure_dir: str, max_figures: int = 4) -> str:
+    """The study's table, the proving cusps of the geometries reaching the maximum, their
+    slices drawn, and the verdict."""
+    from pathlib import Path
+
+    import pandas as pd
+
+    from .artifacts import write_atomic, write_sidecar, write_table
+    from .balls import ball_text, display
+    from .exact import parse_decimal
+    frame = pd.concat([pd.read_csv(p, dtype=str, keep_default_na=False) for p in batch_paths])
+    frame["max_cusps"] = frame["max_cusps"].astype(int)
+    frame = frame.reset_index(drop=True)
+    write_table(out, frame[COLUMNS])
+    top = int(frame["max_cusps"].max())
+    best = frame[frame["max_cusps"] == top]
+    rows, figures = [], []
+    for r in best.head(max_figures).itertuples(index=False):
+        g = geometries.get(r.geometry) or Geometry.from_text(
+            r.geometry, {k: getattr(r, k) for k in ("A2x", "A3x", "A3y", "d1", "d2", "d3")})
+        rho1 = parse_decimal(r.best_rho1, "best_rho1")
+        cusps = prove_maximum(g, rho1, digits)
+        for i, c in enumerate(cusps):
+            rows.append({"geometry": g.name, "rho1": r.best_rho1, "cusp": i + 1,
+                         "alpha_deg": display(c.alpha_deg), "theta1_deg": display(c.theta1_deg),
+                         "rho2": display(c.rho2), "rho3": display(c.rho3),
+                         "multiplicity": c.multiplicity,
+                         "rho2_ball": ball_text(c.rho2, 25), "rho3_ball": ball_text(c.rho3, 25)})
+        stem = Path(figure_dir) / f"{g.name}_rho1_{r.best_rho1}"
+        figures += [str(p) for p in maximum_figure(g, rho1, cusps, stem)]
+        print(f"max-cusps: {g.name} at rho1 = {r.best_rho1}: {len(cusps)} certified cusps",
+              file=sys.stderr, flush=True)
+    write_table(out_cusps, pd.DataFrame(rows, columns=["geometry", "rho1", "cusp", "alpha_deg",
+                                                       "theta1_deg", "rho2", "rho3",
+                                                       "multiplicity", "rho2_ball",
+                                                       "rho3_ball"]))
+    proved = {name: int(sum(1 for x in rows if x["geometry"] == name)) for name in
+              best["geometry"].head(max_figures)}
+    line = (f"maximum-cusp study: {len(frame)} geometries, every count interval of rho1 in "
+            f"[{frame['rho1_from'].iloc[0]}, {frame['rho1_to'].iloc[0]}] visited once "
+            f"({int(frame['intervals'].astype(int).sum())} intervals); maximum {top} cusps in a "
+            f"slice, reached by {len(best)} geometr{'y' if len(best) == 1 else 'ies'} ("
+            + ", ".join(f"{n}: {k} certified cusps at rho1 = "
+                        f"{best[best['geometry'] == n]['best_rho1'].iloc[0]}"
+                        for n, k in proved.items())
+            + "); " + ("MORE THAN EIGHT CUSPS FOUND AND PROVED" if top > 8 else
+                       "no slice with more than eight cusps in the explored space"))
+    if any(k != top for k in proved.values()):
+        line += " (WARNING: the exact pipeline disagrees with the sweep count on a best slice)"
+    write_atomic(out_verdict, line + "\n")
+    write_sidecar(_sidecar(out), "max_cusps", {"digits": digits}, inputs=batch_paths,
+                  outputs=[out, out_cusps, out_verdict, *figures],
+                  summary={"geometries": len(frame), "maximum": top, "proved": proved})
+    return line
+
+
+def maximum_figure(g: Geometry, rho1: Fraction, cusps, stem) -> list:
+    """The joint slice of a geometry reaching the maximum: its singular curve and the cusps."""
+    from .curves import curves_table, trace_singular_curve
+    from .figures import CUSP_COLOUR, _mpl, _plot_joint_curves, _save
+    from .pipeline import derived
+    plt = _mpl()
+    curves = curves_table(trace_singular_curve(derived(g).F1, g, rho1, 0.05), g, rho1)
+    fig = plt.figure(figsize=(9.0, 6.0))
+    ax = fig.add_axes([0.08, 0.1, 0.58, 0.8])
+    _plot_joint_curves(ax, curves)
+    r2 = [float(c.rho2.mid()) for c in cusps]
+    r3 = [float(c.rho3.mid()) for c in cusps]
+    ax.scatter(r2, r3, s=90, facecolors="none", edgecolors=CUSP_COLOUR, linewidths=1.5,
+               zorder=5)
+    for i, (x, y) in enumerate(zip(r2, r3), 1):
+        ax.annotate(str(i), (x, y), xytext=(5, 5), textcoords="offset points",
+                    color=CUSP_COLOUR, fontsize=8)
+    _zoom_close_cusps(fig, ax, curves, r2, r3)
+    ax.set_xlabel(r"$\rho_2$")
+    ax.set_ylabel(r"$\rho_3$")
+    ax.set_title(f"{g.name}: {len(cusps)} certified cusps at $\\rho_1 = {float(rho1):.12g}$",
+                 fontsize=10)
+    paths = _save(fig, stem)
+    plt.close(fig)
+    return paths
+
+
+def _zoom_close_cusps(fig, ax, curves, r2: list[float], r3: list[float], limit: int = 2) -> None:
+    """Insets on the cusps closer to another than 2% of the picture (they print as one)."""
+    import numpy as np
+    from .figures import CUSP_COLOUR, _plot_joint_curves
+    span = max(float(np.ptp(curves["rho2"])), float(np.ptp(curves["rho3"])), 1e-9)
+    done: list[int] = []
+    insets = 0
+    for i in range(len(r2)):
+        near = [j for j in range(len(r2)) if j != i and
+                math.hypot(r2[i] - r2[j], r3[i] - r3[j]) < 0.02 * span]
+        if not near or i in done or insets >= limit:
+            continue
+        group = [i] + near
+        done += group
+        d = max(math.hypot(r2[i] - r2[j], r3[i] - r3[j]) for j in near)
+        w = max(2.5 * d, 0.002 * span)
+        cx, cy = sum(r2[k] for k in group) / len(group), sum(r3[k] for k in group) / len(group)
+        ins = fig.add_axes([0.74, 0.55 - 0.45 * insets, 0.24, 0.35])
+        insets += 1
+        _plot_joint_curves(ins, curves, lw=1.0)
+        ins.scatter([r2[k] for k in group], [r3[k] for k in group], s=80, facecolors="none",
+                    edgecolors=CUSP_COLOUR, linewidths=1.5, zorder=5)
+        for k in group:
+            ins.annotate(str(k + 1), (r2[k], r3[k]), xytext=(4, 4), textcoords="offset points",
+                         color=CUSP_COLOUR, fontsize=8)
+        ins.set_xlim(cx - w, cx + w)
+        ins.set_ylim(cy - w, cy + w)
+        ins.set_title("zoom on " + ", ".join(str(k + 1) for k in group), fontsize=8)
+        ins.tick_params(labelsize=6)
+
+
+def _sidecar(path: str):
+    from pathlib import Path
+    return Path(path).with_suffix(".json")

@@ -172,7 +172,46 @@ def _upper(x: flint.arb) -> Fraction:
     return Fraction(int(m)) * Fraction(2) ** int(e)
 
 
-def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q=None):
+def _roots_in_rho1(P: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction
+                   ) -> list[flint.arb]:
+    """Certified real roots in ``[lo, hi]`` of ``P(h, rho1)`` at ``h = +-sqrt(h2)`` (those of
+    its norm, a superset)."""
+    e, o = _split_in_h(P, h2, ("r",))
+
+    def poly(d):
+        return flint.fmpz_poly([d.get((k,), 0) for k in range(max([k[0] for k in d] + [0]) + 1)])
+    return _norm_real_roots(poly(e), poly(o), h2, lo, hi)
+
+
+def filter_candidates(Q: flint.fmpq_mpoly, cofactors, h2: Fraction, lo: Fraction, hi: Fraction
+                      ) -> list[tuple[flint.arb, str]]:
+    """The values of ``rho1`` where the triple-solution filter may change its verdict on a
+    root of ``Q`` although ``Q``'s real roots stay simple.
+
+    At a root ``t_i`` of ``Q`` with ``Res_a(J, K)`` vanishing to order 1 (a simple root of ``Q``
+    that is a root of no other factor), the curves ``J = 0`` and ``K = 0`` meet exactly once over
+    ``t_i``, transversally (the order of the resultant is the sum of the intersection
+    multiplicities over ``t_i``): the common root is unique, hence real, and the couple stands.
+    So a verdict can only change where ``Q`` meets another factor ``G`` of the resultant, a root
+    of ``Res_t(Q, G)``, or where a factor free of ``t`` vanishes (the resultant then vanishes
+    identically in ``t``)."""
+    from .polys import degree
+    out = []
+    for G in cofactors:
+        if degree(G, "h") <= 0 and degree(G, "r") <= 0 and degree(G, "t") <= 0:
+            continue
+        if degree(G, "t") > 0:
+            P, kind = Q.resultant(G, "t"), "Q meets another factor of the resultant"
+        else:
+            P, kind = G, "the resultant vanishes identically in t"
+        if degree(P, "r") <= 0:
+            continue   # independent of rho1: a property of the geometry, no critical value
+        out += [(r, kind) for r in _roots_in_rho1(P, h2, lo, hi)]
+    return out
+
+
+def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q=None,
+                    cofactors=None):
     """Every ``rho1`` in ``[lo, hi]`` where the number of cusps changes, and the gaps between
     candidates: ``(sample, certified count at the sample, gap_lo, gap_hi)``, or None for a gap
     of no width."""
@@ -183,10 +222,12 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q
     try:
         A, B, primes = discriminant_parts(sw.Q, g.h2)
         cands = [(r, "discriminant of Q") for r in _norm_real_roots(A, B, g.h2, lo, hi)]
-        le, lo_ = _split_in_h(_leading_coefficient(sw.Q), g.h2, ("r",))
-        La = flint.fmpz_poly([le.get((k,), 0) for k in range(max([k[0] for k in le] + [0]) + 1)])
-        Lb = flint.fmpz_poly([lo_.get((k,), 0) for k in range(max([k[0] for k in lo_] + [0]) + 1)])
-        cands += [(r, "leading coefficient of Q") for r in _norm_real_roots(La, Lb, g.h2, lo, hi)]
+        cands += [(r, "leading coefficient of Q")
+                  for r in _roots_in_rho1(_leading_coefficient(sw.Q), g.h2, lo, hi)]
+        if cofactors is None:
+            from .sweep import symbolic_factors
+            cofactors = symbolic_factors(g)[1]
+        cands += filter_candidates(sw.Q, cofactors, g.h2, lo, hi)
         cands.sort(key=lambda c: float(c[0].mid()))
         bounds = [lo] + [x for r, _ in cands for x in (_lower(r), _upper(r))] + [hi]
     finally:

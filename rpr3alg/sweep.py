@@ -34,9 +34,10 @@ from .resultant import resultant_interpolated
 
 
 @lru_cache(maxsize=16)
-def symbolic_Q(g: Geometry) -> flint.fmpq_mpoly:
-    """``Q(t, h, rho1)``: the factor of ``Res_a(J, K)`` of degree 24 in ``t`` that involves
-    ``rho1``, with ``h`` and ``rho1`` symbolic."""
+def symbolic_factors(g: Geometry) -> tuple[flint.fmpq_mpoly, tuple[flint.fmpq_mpoly, ...]]:
+    """``Q(t, h, rho1)``, the factor of ``Res_a(J, K)`` of degree 24 in ``t`` that involves
+    ``rho1``, and the other irreducible factors of that resultant, with ``h`` and ``rho1``
+    symbolic."""
     from .pipeline import derived
     d = derived(g)
     R = resultant_interpolated(d.J, d.K, param="r")
@@ -45,7 +46,12 @@ def symbolic_Q(g: Geometry) -> flint.fmpq_mpoly:
     if len(cands) != 1 or cands[0].multiplicity != 1:
         raise DegenerateError(f"geometry {g.name}: the kernel resultant with rho1 symbolic has no "
                               "single simple factor of degree 24 in tan(theta1/2)")
-    return cands[0].poly
+    return cands[0].poly, tuple(f.poly for f in factors if f is not cands[0])
+
+
+def symbolic_Q(g: Geometry) -> flint.fmpq_mpoly:
+    """``Q(t, h, rho1)`` of :func:`symbolic_factors`."""
+    return symbolic_factors(g)[0]
 
 
 @dataclass

@@ -51,3 +51,44 @@ def test_counts_of_section_5_from_the_critical_values(paper):
     first = gaps[0][1]
     for r, n in [("0.05", 0), ("2", 2), ("2.8", 4), ("6", 6), ("17", 6), ("27", 8), ("31", 4)]:
         assert count_at(criticals, first, Fraction(r)) == n, r
+
+
+def test_filter_candidates_are_where_Q_meets_another_factor(paper):
+    """The candidates for a change of the triple-solution filter's verdict: at each, Q and
+    another factor of the kernel resultant share a root t (a second route: the roots of the
+    other factor in balls at 300 bits, Q evaluated there, against a nearby rho1)."""
+    import flint
+
+    from rpr3alg.balls import h_ball, specialize, working_digits
+    from rpr3alg.polys import degree
+    from rpr3alg.sweep import symbolic_factors
+    _, _, cands, _ = crit(paper)
+    Q, cofactors = symbolic_factors(paper)
+    meets = [r for r, kind in cands if kind == "Q meets another factor of the resultant"]
+    assert meets, "the paper's geometry has such candidates in [0.05, 50]"
+
+    def closest(rho1, sign):
+        """min over roots z of the other factors of |Q(z)| / ||Q||, at rho1 and h = sign *
+        sqrt(h2) (a root of the norm is a root for +h or for -h)."""
+        vals = {"h": sign * h_ball(paper.h2), "r": rho1}
+        q = specialize(Q, "t", vals)
+        scale = sum(abs(c) for c in q.coeffs())
+        best = None
+        for G in cofactors:
+            if degree(G, "t") <= 0:
+                continue
+            for z in specialize(G, "t", vals).roots(tol=flint.arb(10) ** -80, maxprec=4000):
+                v = (abs(q(z)) / scale / max(flint.arb(1), abs(z)) ** 24).upper()
+                best = v if best is None or v < best else best
+        return best
+
+    with working_digits(90):
+        for r in meets:
+            at = [closest(r.mid(), sign) for sign in (1, -1)]
+            sign = 1 if at[0] < at[1] else -1
+            away = closest(r.mid() + flint.arb("0.01"), sign)
+            assert min(at) < flint.arb(10) ** -40 < flint.arb(10) ** -12 < away, (r, at, away)
+    # and they are candidates only: no count changes at any of them (the filter keeps its
+    # verdict on the paper's manipulator), so the critical values are those of the discriminant
+    criticals, *_ = crit(paper)
+    assert {c.kind for c in criticals} <= {"discriminant of Q", "leading coefficient of Q"}

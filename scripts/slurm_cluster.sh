@@ -250,9 +250,11 @@ cmd_study() {
         >"$dir/local.log" 2>&1 || { tail -n 30 "$dir/local.log" >&2; die "local run failed: $dir/local.log"; }
     echo "slurm_cluster: SLURM run in $dir/slurm"
     # the repository's profile; this cluster has no accounting, so job states come from squeue
-    # (finished jobs stay listed for MinJobAge), checked every few seconds
+    # (finished jobs stay listed for MinJobAge). A job here takes about 6 s from sbatch to its
+    # end; the first status check 8 s after a submission finds most of them done (the plugin
+    # waits 10 s longer at each check that finds none).
     (cd "$dir/slurm" && "$py" -m snakemake --profile profiles/slurm --configfile study.yaml \
-        --jobs 2 --slurm-status-command squeue --slurm-init-seconds-before-status-checks 2 \
+        --jobs 2 --slurm-status-command squeue --slurm-init-seconds-before-status-checks 8 \
         --slurm-keep-successful-logs) \
         >"$dir/slurm.log" 2>&1 || { tail -n 30 "$dir/slurm.log" >&2; die "SLURM run failed: $dir/slurm.log"; }
     local n_jobs

@@ -15,10 +15,11 @@
 #   scripts/slurm_cluster.sh stop      cancel the jobs, stop the daemons, remove the state folder
 #
 # Every daemon, its config, its munge key and socket live in one state folder
-# ($RPR3ALG_SLURM_STATE, default /tmp/rpr3alg-slurm); nothing under /etc is changed, no
-# systemd is needed. start and stop are idempotent. Daemons must run as root (slurmd starts the
-# jobs). Only localhost is used: ports $RPR3ALG_SLURM_PORT (slurmctld, default 6817) and the
-# next one (slurmd).
+# ($RPR3ALG_SLURM_STATE, default /tmp/rpr3alg-slurm); the only change outside it is a symbolic
+# link /etc/slurm/slurm.conf to its config while the cluster runs (made only if that path is
+# free). No systemd is needed. start and stop are idempotent. Daemons run as root (slurmd starts
+# the jobs). Only localhost is used: ports $RPR3ALG_SLURM_PORT (slurmctld, default 6817) and
+# the next one (slurmd).
 set -euo pipefail
 
 STATE=${RPR3ALG_SLURM_STATE:-/tmp/rpr3alg-slurm}
@@ -282,5 +283,5 @@ case "${1:-}" in
     status) cmd_status ;;
     env) cmd_env ;;
     study) shift; cmd_study "$@" ;;
-    *) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2 ;;
+    *) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2 ;;
 esac

@@ -7,6 +7,7 @@ no time stamps, so the same config gives byte-identical sidecars.
 """
 from __future__ import annotations
 
+import glob
 import hashlib
 import io
 import json
@@ -38,6 +39,10 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
+        # a run killed while writing this artifact (SIGKILL: no cleanup) left its temporary
+        # file; the job's rerun, which rewrote the artifact, removes it
+        for stale in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
+            stale.unlink(missing_ok=True)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)

@@ -30,7 +30,7 @@ from .pipeline import analyse_slice
 from .polys import degrees
 from .resultant import at_slice, resultant, resultant_direct
 from .roots import real_roots_of_Q
-from .sweep import symbolic_Q, sweep_counts
+from .sweep import symbolic_factors, symbolic_Q, sweep_counts
 
 PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
@@ -191,7 +191,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  whole certified slice, {route:6s} route  {t:8.3f} s   {len(res.cusps)} cusps "
               f"(target <= {TARGETS[key]} s: {_verdict(t, TARGETS[key])})")
 
-    t_sym, _ = _median_time(lambda: (symbolic_Q.cache_clear(), symbolic_Q(g)), 1)
+    t_sym, _ = _median_time(lambda: (symbolic_factors.cache_clear(), symbolic_Q(g)), 1)
     print(f"  symbolic Q(t, h, rho1), once per geometry {t_sym:6.3f} s")
     rho1s = [Fraction(k, 20) for k in range(1, args.sweep + 1)]  # 0.05, 0.10, ..., 50
     for workers in (1, 2):

@@ -15,11 +15,15 @@ count is taken once per gap, by a certified slice at an exact rational point of 
 critical value is a candidate where the counts of the two neighbouring gaps differ. Its enclosure
 is the candidate's ball (far narrower than ``1e-12``).
 
-What is not proved: (1) the CRT stops when the result has been stable over three further primes
-(a probabilistic check, not a proven coefficient bound); (2) on each gap the cusp count is
-assumed to be that of its sample slice: a change of verdict of the E1 test or of the
-triple-solution check inside a gap, with the same number of real roots of ``Q`` on both sides,
-would be missed; the stage reports, per gap, whether the cusp count equals the real-root count.
+The triple-solution filter (one common root of ``J`` and ``K`` per root of ``Q``, real, a triple
+direct-kinematic root) can only change its verdict where a root of ``Q`` becomes a root of
+another factor of the resultant or the resultant vanishes identically (see
+:func:`filter_candidates`); those values are candidates too.
+
+What is not proved: the CRT stops when the result has been stable over three further primes
+(a probabilistic check, not a proven coefficient bound); a quadruple direct-kinematic root inside
+a gap is excluded by a genericity argument (two cusps merging, a double root of ``Q``), not
+computed. The stage gives up with a clear error past ``MAX_PRIMES`` primes.
 """
 from __future__ import annotations
 
@@ -30,7 +34,13 @@ from fractions import Fraction
 import flint
 
 from .balls import arb_q
+from .errors import CertificationError
 from .geometry import Geometry
+
+
+#: A cap on the primes of the multi-modular discriminant (about 124k bits; 233 suffice for the
+#: paper's manipulator).
+MAX_PRIMES = 2000
 
 
 def _split_in_h(p: flint.fmpq_mpoly, h2: Fraction, keep: tuple[str, ...]):
@@ -101,6 +111,9 @@ def discriminant_parts(Q: flint.fmpq_mpoly, h2: Fraction, stable: int = 3
     B: dict = {}
     M, used, quiet = 1, 0, 0
     for p, s in _primes_with_root(h2):
+        if used >= MAX_PRIMES:
+            raise CertificationError(
+                f"the discriminant of Q did not stabilise over {MAX_PRIMES} primes of 62 bits")
         ctx = flint.nmod_mpoly_ctx.get(("t", "r"), modulus=p, ordering="lex")
         discs = []
         for sg in (s, p - s):
@@ -272,7 +285,8 @@ def run(g: Geometry, Q_path: str, lo: Fraction, hi: Fraction, digits: int, out: 
                   {"geometry": g.as_text(), "from": str(lo), "to": str(hi), "digits": digits},
                   inputs=[Q_path], outputs=[out],
                   summary={"critical_values": len(rows), "candidates": len(cands),
-                           "primes": primes, "crt_stopping": "stable over 3 further primes"})
+                           "primes": primes, "crt_stopping": "stable over 3 further primes",
+                           "candidate_kinds": sorted({k for _, k in cands})})
     return {"critical_values": len(rows), "candidates": len(cands)}
 
 

@@ -114,6 +114,21 @@ def panel_rho1(wildcards):
     return " ".join(canonical_decimal(r) for r in SETTINGS.panels[wildcards.geometry])
 
 
+# Studies over many geometries (rules/studies.smk)
+STUDIES = "results/studies"
+
+
+def study_batches(study, n):
+    return [f"{STUDIES}/{study}/batch_{i}.csv" for i in range(n)]
+
+
+def included_geometries():
+    """The named geometries of the maximum-cusp study, as a JSON list for the shell."""
+    import json
+    names = SETTINGS.max_cusps.include if SETTINGS.max_cusps else ()
+    return json.dumps([json.loads(SETTINGS.geometry_json(n)) for n in names], sort_keys=True)
+
+
 def all_targets():
     """What the default target builds: cusps and figures of every slice of the config."""
     out = []

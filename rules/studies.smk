@@ -1,25 +1,12 @@
 # Studies over many geometries (issue 8): the paper's conjecture on every factor of the
 # resultant, and the maximum number of cusps over all slices. Batched: a few jobs per study.
-STUDIES = "results/studies"
-
-
-def study_batches(study, n):
-    return [f"{STUDIES}/{study}/batch_{i}.csv" for i in range(n)]
-
-
-def included_geometries():
-    """The named geometries of the maximum-cusp study, as a JSON list for the shell."""
-    import json
-    names = SETTINGS.max_cusps.include if SETTINGS.max_cusps else ()
-    return json.dumps([json.loads(SETTINGS.geometry_json(n)) for n in names], sort_keys=True)
-
 
 rule conjecture_batch:
     message:
         "conjecture: every factor of the resultant, batch {wildcards.batch}"
     output:
-        f"{STUDIES}/conjecture/batch_{{batch}}.csv",
-        f"{STUDIES}/conjecture/batch_{{batch}}.json",
+        table=f"{STUDIES}/conjecture/batch_{{batch}}.csv",
+        sidecar=f"{STUDIES}/conjecture/batch_{{batch}}.json",
     params:
         study=lambda wc: SETTINGS.conjecture,
         code=stage_hash("conjecture"),
@@ -37,7 +24,7 @@ rule conjecture_batch:
         "python -m rpr3alg conjecture-batch --seed {params.study.seed}"
         " --geometries {params.study.geometries} --slices {params.study.slices}"
         " --batch {wildcards.batch} --batches {params.study.batches}"
-        " --digits {params.study.digits} --out {output[0]} 2> {log}"
+        " --digits {params.study.digits} --out {output.table} 2> {log}"
 
 
 rule conjecture:
@@ -74,8 +61,8 @@ rule max_cusps_batch:
     message:
         "max-cusps: every count interval of rho1 for the geometries of batch {wildcards.batch}"
     output:
-        f"{STUDIES}/max_cusps/batch_{{batch}}.csv",
-        f"{STUDIES}/max_cusps/batch_{{batch}}.json",
+        table=f"{STUDIES}/max_cusps/batch_{{batch}}.csv",
+        sidecar=f"{STUDIES}/max_cusps/batch_{{batch}}.json",
     params:
         study=lambda wc: SETTINGS.max_cusps,
         include=lambda wc: included_geometries(),
@@ -95,7 +82,7 @@ rule max_cusps_batch:
         " --geometries {params.study.geometries} --include '{params.include}'"
         " --range {params.study.start}:{params.study.stop} --batch {wildcards.batch}"
         " --batches {params.study.batches} --digits {params.study.digits}"
-        " --out {output[0]} 2> {log}"
+        " --out {output.table} 2> {log}"
 
 
 rule max_cusps:

@@ -65,3 +65,11 @@ def test_stage_cli_reports_errors_without_traceback(tmp_path):
                        capture_output=True, text=True)
     assert p.returncode == 2
     assert "config key 'rho1'" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_write_atomic_removes_the_temporary_file_of_a_killed_write(tmp_path):
+    from rpr3alg.artifacts import write_atomic
+    (tmp_path / ".cusps.csv.abc123.tmp").write_text("half a file")   # as SIGKILL leaves it
+    (tmp_path / ".other.csv.abc123.tmp").write_text("another artifact's")
+    write_atomic(tmp_path / "cusps.csv", "cusp\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".other.csv.abc123.tmp", "cusps.csv"]

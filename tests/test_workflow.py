@@ -262,3 +262,27 @@ def test_degenerate_geometries_through_the_workflow(tmp_path):
     assert "singular curve splits" in log and "similar base and platform" in log
     assert "Traceback" not in log
     assert not (w / "results/similar/rho1_1/couples.csv").exists()
+
+
+def test_studies_run_batched_and_print_their_verdicts(tmp_path):
+    """The conjecture and maximum-cusp studies through the workflow: a few batch jobs each, the
+    verdicts printed on the run's output, the tables and the proving cusps as artifacts."""
+    w = _workdir(tmp_path)
+    cfg = _write(w, "studies.yaml", "conjecture: {seed: 5, geometries: 2, slices: 1, batches: 2}\n"
+                 "max_cusps: {geometries: 0, include: [paper], from: 28, to: 28.2, batches: 1}\n"
+                 "slices: []\nsweeps: []\ntrajectories: []\n")
+    p = _run(w, "--cores", "2", "--configfile", cfg)
+    assert p.returncode == 0, p.stderr[-3000:]
+    out = p.stdout + p.stderr
+    verdict = (w / "results/studies/conjecture/verdict.txt").read_text().strip()
+    assert verdict in out and "2 geometry-slice pairs over 2 random geometries" in verdict
+    assert "VERDICT: the conjecture holds" in verdict
+    factors = pd.read_csv(w / "results/studies/conjecture/factors.csv")
+    assert sorted(factors["pair"].unique()) == [0, 1] and factors["is_Q"].sum() == 2
+    maximum = (w / "results/studies/max_cusps/verdict.txt").read_text().strip()
+    assert maximum in out and "maximum 10 cusps" in maximum
+    proving = pd.read_csv(w / "results/studies/max_cusps/proving_cusps.csv")
+    assert len(proving) == 10 and set(proving["multiplicity"]) == {3}
+    assert len(list((w / "results/studies/max_cusps/batch_0.csv").parent.glob("batch_*.csv"))) == 1
+    again = _run(w, "--cores", "2", "--configfile", cfg, "-n")
+    assert "Nothing to be done" in again.stdout + again.stderr

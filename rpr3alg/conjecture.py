@@ -156,7 +156,17 @@ def examine_factor(f, is_Q: bool, tables, F1, E1, Q, h2: Fraction, g: Geometry, 
 
 
 def examine_pair(g: Geometry, rho1: Fraction, digits: int = 30) -> list[dict]:
-    """One row per factor of ``Res_a(F1, E1)`` (paper route) of the slice ``rho1`` of ``g``."""
+    """One row per factor of ``Res_a(F1, E1)`` (paper route) of the slice ``rho1`` of ``g``;
+    a pair with undecided candidates is examined again at three times the digits."""
+    rows = _examine_pair(g, rho1, digits)
+    if any(r["undecided"] for r in rows):
+        rows = _examine_pair(g, rho1, 3 * digits)
+        for r in rows:
+            r["note"] = "; ".join(x for x in (f"examined at {3 * digits} digits", r["note"]) if x)
+    return rows
+
+
+def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
     from .backsub import slice_tables, test_pair
     from .balls import arb_q, h_ball, working_digits
     from .factor import factorisation, find_Q

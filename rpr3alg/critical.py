@@ -4,9 +4,11 @@ The real roots of ``Q(t, h, rho1)`` (``h`` the platform's altitude) can only app
 where two of them meet, a root of the discriminant ``D(rho1) = Disc_t Q(t, h, rho1)``, or where
 one passes through infinity, a root of the leading coefficient in ``t``. ``D`` is computed
 exactly: ``Q`` has coefficients in ``Q(h)`` with ``h^2 = h2`` rational, so ``D = A + h B`` with
-``A, B`` integer polynomials in ``rho1``. Modulo a prime ``p`` in which ``h2`` is a square ``s^2``,
-python-flint's ``nmod_mpoly.discriminant`` at ``h = s`` and ``h = -s`` gives ``A`` and ``B``
-modulo ``p``; the Chinese remainder theorem over enough primes gives them exactly. The real
+``A, B`` integer polynomials in ``rho1`` (taken from ``Res_t(Q, dQ/dt)``, the discriminant times
+the leading coefficient). Modulo a prime ``p`` in which ``h2`` is a square ``s^2``,
+python-flint's ``nmod_mpoly.resultant`` at ``h = s`` and ``h = -s`` gives ``A`` and ``B``
+modulo ``p``; the Chinese remainder theorem over enough primes (a Hadamard bound) gives them
+exactly. The real
 roots of the norm ``A^2 - h2 B^2`` (the candidates; they include the roots of the conjugate
 ``A - h B``) and of the norm of the leading coefficient are isolated with certified balls.
 
@@ -20,10 +22,10 @@ direct-kinematic root) can only change its verdict where a root of ``Q`` becomes
 another factor of the resultant or the resultant vanishes identically (see
 :func:`filter_candidates`); those values are candidates too.
 
-What is not proved: the CRT stops when the result has been stable over three further primes
-(a probabilistic check, not a proven coefficient bound); a quadruple direct-kinematic root inside
-a gap is excluded by a genericity argument (two cusps merging, a double root of ``Q``), not
-computed. The stage gives up with a clear error past ``MAX_PRIMES`` primes.
+The CRT stops at a proven bound (:func:`discriminant_parts`): the candidate polynomials are
+exact. What is not computed: a quadruple direct-kinematic root inside a gap is excluded by a
+genericity argument (two cusps merging, a double root of ``Q``). The stage gives up with a clear
+error past ``MAX_PRIMES`` primes.
 """
 from __future__ import annotations
 
@@ -102,42 +104,90 @@ def _crt_into(acc: dict, mod_vals: dict, M: int, p: int) -> bool:
     return changed
 
 
-def discriminant_parts(Q: flint.fmpq_mpoly, h2: Fraction, stable: int = 3
+def resultant_bound(e: dict, o: dict) -> int:
+    """A bound on the coefficients of ``R(h, rho1) = Res_t(P, dP/dt)``, ``P = e + h o``.
+
+    Hadamard's inequality on the Sylvester matrix at any point of the unit torus
+    ``|h| = |rho1| = 1``, where an entry ``c_k(h, rho1)`` is at most its l1 norm, bounds
+    ``|R|`` there; by Cauchy's estimate every coefficient of ``R`` is at most that maximum."""
+    n = max(k[0] for k in list(e) + list(o))
+    l1 = [0] * (n + 1)
+    for part in (e, o):
+        for (kt, _), c in part.items():
+            l1[kt] += abs(c)
+    rows_p = sum(x * x for x in l1)                            # n - 1 rows of P
+    rows_dp = sum((k * x) ** 2 for k, x in enumerate(l1))       # n rows of P'
+    return math.isqrt(rows_p ** (n - 1) * rows_dp ** n) + 1
+
+
+def discriminant_parts(Q: flint.fmpq_mpoly, h2: Fraction
                        ) -> tuple[flint.fmpz_poly, flint.fmpz_poly, int]:
-    """``A, B`` with ``Disc_t Q(t, h, rho1) = c (A(rho1) + h B(rho1))`` (``c`` a positive
-    rational), by multi-modular discriminants; also the number of primes used."""
+    """``A, B`` in ``Z[rho1]`` with ``Res_t(Q, dQ/dt) = c (A(rho1) + h B(rho1))`` modulo
+    ``h^2 = h2`` (``c`` a positive rational; the resultant is the discriminant times the leading
+    coefficient, so its roots are those of both), by multi-modular resultants; also the number
+    of primes used.
+
+    Exact, not probabilistic: with ``den Q = P = e + h o`` (``e, o`` integer), ``R = Res_t(P,
+    P')`` has degree at most ``K' = 2 deg_t Q - 1`` in ``h``; ``A = d^K sum R_2k h2^k`` and
+    ``B = d^K sum R_2k+1 h2^k`` (``h2 = n / d``, ``K = K' // 2``) are integer polynomials whose
+    coefficients are at most ``H sum_k n^k d^(K - k)``, ``H`` of :func:`resultant_bound`. The
+    CRT runs until the product of the primes exceeds twice that bound."""
     e, o = _split_in_h(Q, h2, ("t", "r"))
+    n_t = max(k[0] for k in list(e) + list(o))
+    K = (2 * n_t - 1) // 2
+    num, den = h2.numerator, h2.denominator
+    bound = resultant_bound(e, o) * sum(num ** k * den ** (K - k) for k in range(K + 1))
     A: dict = {}
     B: dict = {}
-    M, used, quiet = 1, 0, 0
+    M, used = 1, 0
     for p, s in _primes_with_root(h2):
+        if M > 2 * bound:
+            break
         if used >= MAX_PRIMES:
             raise CertificationError(
-                f"the discriminant of Q did not stabilise over {MAX_PRIMES} primes of 62 bits")
+                f"the resultant of Q and dQ/dt needs more than {MAX_PRIMES} primes of 62 bits")
         ctx = flint.nmod_mpoly_ctx.get(("t", "r"), modulus=p, ordering="lex")
-        discs = []
+        res = []
         for sg in (s, p - s):
             terms = {k: c % p for k, c in e.items()}
             for k, c in o.items():
                 terms[k] = (terms.get(k, 0) + c * sg) % p
-            discs.append(ctx.from_dict(terms).discriminant("t"))
+            P = ctx.from_dict({k: c for k, c in terms.items() if c})
+            res.append(P.resultant(P.derivative("t"), "t") if P.degrees()[0] == n_t else None)
+        if res[0] is None or res[1] is None:
+            continue   # the leading coefficient vanishes mod p: an unlucky prime
+        scale = pow(den, K, p)
         inv2 = pow(2, -1, p)
-        a = {int(ex[1]): int(c) * inv2 % p for ex, c in (discs[0] + discs[1]).terms()}
+        a = {int(ex[1]): int(c) * inv2 * scale % p for ex, c in (res[0] + res[1]).terms()}
         if s:
             inv2s = pow(2 * s, -1, p)
-            b = {int(ex[1]): int(c) * inv2s % p for ex, c in (discs[0] - discs[1]).terms()}
+            b = {int(ex[1]): int(c) * inv2s * scale % p for ex, c in (res[0] - res[1]).terms()}
         else:
             b = {}
-        changed = _crt_into(A, a, M, p) | _crt_into(B, b, M, p)
+        _crt_into(A, a, M, p)
+        _crt_into(B, b, M, p)
         M *= p
         used += 1
-        quiet = 0 if changed else quiet + 1
-        if quiet >= stable:
-            break
+
     def poly(d):
         n = max(d, default=-1)
         return flint.fmpz_poly([d.get(k, 0) for k in range(n + 1)])
     return poly(A), poly(B), used
+
+
+def merge_candidates(cands: list[tuple[flint.arb, str]]) -> list[tuple[flint.arb, str]]:
+    """Overlapping candidate balls as one candidate (their union; kinds joined), in order: a
+    value that is a root of two candidate polynomials is one candidate, with no empty gap
+    between its copies."""
+    out: list[tuple[flint.arb, str]] = []
+    for r, kind in sorted(cands, key=lambda c: (_lower(c[0]), _upper(c[0]))):
+        if out and _lower(r) <= _upper(out[-1][0]):
+            prev, kinds = out[-1]
+            names = sorted(set(kinds.split(" + ")) | {kind})
+            out[-1] = (prev.union(r), " + ".join(names))
+        else:
+            out.append((r, kind))
+    return out
 
 
 def _norm_real_roots(A: flint.fmpz_poly, B: flint.fmpz_poly, h2: Fraction, lo: Fraction,
@@ -241,7 +291,7 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q
             from .sweep import symbolic_factors
             cofactors = symbolic_factors(g)[1]
         cands += filter_candidates(sw.Q, cofactors, g.h2, lo, hi)
-        cands.sort(key=lambda c: float(c[0].mid()))
+        cands = merge_candidates(cands)
         bounds = [lo] + [x for r, _ in cands for x in (_lower(r), _upper(r))] + [hi]
     finally:
         flint.ctx.prec = old
@@ -285,7 +335,8 @@ def run(g: Geometry, Q_path: str, lo: Fraction, hi: Fraction, digits: int, out: 
                   {"geometry": g.as_text(), "from": str(lo), "to": str(hi), "digits": digits},
                   inputs=[Q_path], outputs=[out],
                   summary={"critical_values": len(rows), "candidates": len(cands),
-                           "primes": primes, "crt_stopping": "stable over 3 further primes",
+                           "primes": primes,
+                           "crt_stopping": "product of the primes above twice a Hadamard bound",
                            "candidate_kinds": sorted({k for _, k in cands})})
     return {"critical_values": len(rows), "candidates": len(cands)}
 

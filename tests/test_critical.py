@@ -91,4 +91,34 @@ def test_filter_candidates_are_where_Q_meets_another_factor(paper):
     # and they are candidates only: no count changes at any of them (the filter keeps its
     # verdict on the paper's manipulator), so the critical values are those of the discriminant
     criticals, *_ = crit(paper)
-    assert {c.kind for c in criticals} <= {"discriminant of Q", "leading coefficient of Q"}
+    assert all(set(c.kind.split(" + ")) <= {"discriminant of Q", "leading coefficient of Q"}
+               for c in criticals)
+
+
+def test_multimodular_discriminant_is_exact_and_within_its_bound():
+    """On a small Q(t, h, rho1) with h^2 = 7/4: the multi-modular A + h B against the exact
+    resultant Res_t(Q, dQ/dt) by python-flint, reduced modulo h^2 = h2 (a second route); the
+    Hadamard bound holds for the exact coefficients."""
+    import flint
+
+    from rpr3alg.critical import _split_in_h, discriminant_parts, resultant_bound
+    from rpr3alg.polys import SLICE
+    a, t, h, r = SLICE.gens()
+    Q = (3 * t**4 * h - 5 * t**3 * r**2 + t**2 * (h * r - 7) + 11 * t * h**2 * r
+         - 2 * r**3 + h + 13)
+    h2 = Fraction(7, 4)
+    A, B, primes = discriminant_parts(Q, h2)
+    e, o = _split_in_h(Q, h2, ("t", "r"))
+    P = SLICE.from_dict({(0, kt, 0, kr): c for (kt, kr), c in e.items()}) + h * SLICE.from_dict(
+        {(0, kt, 0, kr): c for (kt, kr), c in o.items()})
+    R = P.resultant(P.derivative("t"), "t")
+    assert max(abs(int(c)) for c in R.coeffs()) <= resultant_bound(e, o)
+    K = (2 * 4 - 1) // 2
+    exact_a = {}
+    exact_b = {}
+    for (_, _, kh, kr), c in ((tuple(int(x) for x in ex), c) for ex, c in R.terms()):
+        tgt = exact_a if kh % 2 == 0 else exact_b
+        tgt[kr] = tgt.get(kr, 0) + Fraction(int(c.p), int(c.q)) * h2 ** (kh // 2) * 4 ** K
+    assert [exact_a.get(k, 0) for k in range(A.degree() + 1)] == [int(c) for c in A.coeffs()]
+    assert [exact_b.get(k, 0) for k in range(B.degree() + 1)] == [int(c) for c in B.coeffs()]
+    assert primes >= 1

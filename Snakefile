@@ -28,8 +28,10 @@ include: "rules/panel.smk"
 include: "rules/studies.smk"
 
 
+# Trivial rules run on the submitting host under a cluster executor (profiles/slurm).
 localrules:
     all,
+    conjecture,
 
 
 rule all:

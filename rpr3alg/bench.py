@@ -136,6 +136,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sweep", type=int, default=1000, help="slices in the throughput sweep")
     ap.add_argument("--no-pari", action="store_true")
     ap.add_argument("--no-critical", action="store_true", help="skip the critical-value stage")
+    ap.add_argument("--conjecture-pairs", type=int, default=20,
+                    help="random geometry-slice pairs timed through the conjecture study")
     args = ap.parse_args(argv)
     rho1 = Fraction(args.rho1)
     g = Geometry.from_text("paper", PAPER)
@@ -206,6 +208,15 @@ def main(argv: list[str] | None = None) -> int:
         crit, _, cands, primes = critical_values(g, Fraction(1, 20), Fraction(50))
         print(f"  critical values of rho1 in [0.05, 50]   {time.perf_counter() - t0:6.2f} s   "
               f"{len(crit)} critical values from {len(cands)} candidates ({primes} primes)")
+    if args.conjecture_pairs:
+        from .conjecture import examine_pair, study_cases
+        cases = study_cases(1, args.conjecture_pairs, 1)
+        t0 = time.perf_counter()
+        factors = sum(len(examine_pair(cg, cr, 30)) for _, cg, cr in cases)
+        per = (time.perf_counter() - t0) / len(cases)
+        print(f"  conjecture study, every factor        {per:8.3f} s per geometry-slice pair "
+              f"({len(cases)} pairs, {factors} factors; 1000 pairs on 2 cores ~ "
+              f"{per * 1000 / 2 / 60:.1f} min)")
     t_fig = slice_pictures_time(g, rho1, d, roots_cusps=checks)
     print(f"  curves + modes + figures (default raster) {t_fig:5.2f} s (target <= "
           f"{TARGETS['pictures_s']} s: {_verdict(t_fig, TARGETS['pictures_s'])})")

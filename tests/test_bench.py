@@ -5,12 +5,13 @@ import sys
 
 def test_benchmark_prints_all_figures():
     p = subprocess.run([sys.executable, "-m", "rpr3alg.bench", "--repeat", "1", "--sweep", "20",
-                        "--no-pari", "--no-critical"], capture_output=True, text=True, timeout=600)
+                        "--no-pari", "--no-critical", "--conjecture-pairs", "2"], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     out = p.stdout
     for label in ("derive", "resultant (paper, interpolation in h)", "identical result",
                   "factor", "roots", "backsub", "cusps", "whole certified slice, kernel",
                   "whole certified slice, paper", "symbolic Q", "certified sweep, 2 process",
-                  "curves + modes + figures", "peak memory"):
+                  "curves + modes + figures", "conjecture study, every factor",
+                  "peak memory"):
         assert label in out, label
     assert "6 cusps" in out and "degree 96 in t" in out

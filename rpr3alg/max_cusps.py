@@ -147,7 +147,8 @@ def run_merge(batch_paths: list[str], geometries: dict[str, Geometry], digits: i
                         f"{best[best['geometry'] == n]['best_rho1'].iloc[0]}"
                         for n, k in proved.items())
             + "); " + ("MORE THAN EIGHT CUSPS FOUND AND PROVED" if top > 8 else
-                       "no slice with more than eight cusps in the explored space"))
+                       "no slice with more than eight cusps in the explored space")
+            + f"; explored: {coverage(frame)}")
     if any(k != top for k in proved.values()):
         line += " (WARNING: the exact pipeline disagrees with the sweep count on a best slice)"
     write_atomic(out_verdict, line + "\n")
@@ -155,6 +156,15 @@ def run_merge(batch_paths: list[str], geometries: dict[str, Geometry], digits: i
                   outputs=[out, out_cusps, out_verdict, *figures],
                   summary={"geometries": len(frame), "maximum": top, "proved": proved})
     return line
+
+
+def coverage(frame) -> str:
+    """What part of the design space a study covered (for its verdict)."""
+    from .conjecture import GEOMETRY_RANGES
+    random_ = int(frame["geometry"].str.match(r"m\d+_\d+$").sum())
+    ranges = ", ".join(f"{k} in [{lo:g}, {hi:g}]" for k, (lo, hi) in GEOMETRY_RANGES.items())
+    return (f"{len(frame) - random_} named and {random_} random geometries (drawn with {ranges}), "
+            "all slices of each in the range")
 
 
 def maximum_figure(g: Geometry, rho1: Fraction, cusps, stem) -> list:

@@ -1,6 +1,7 @@
 # SLURM profile: snakemake --profile profiles/slurm  (needs pip install -e ".[slurm]")
 # Every job is submitted with sbatch by snakemake-executor-plugin-slurm; its threads, mem_mb and
-# runtime (minutes) come from the rule. The rule `all` runs on the submitting host (localrules).
+# runtime (minutes) come from the rule. The rules `all` and `conjecture` (a merge of tables) run
+# on the submitting host (localrules).
 # The workflow profile profiles/default (rerun-incomplete) still applies.
 #
 # Account and partition belong to the user and the cluster, not to the workflow; give them on

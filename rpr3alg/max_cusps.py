@@ -195,33 +195,35 @@ def maximum_figure(g: Geometry, rho1: Fraction, cusps, stem) -> list:
 
 
 def _zoom_close_cusps(fig, ax, curves, r2: list[float], r3: list[float], limit: int = 2) -> None:
-    """Insets on the cusps closer to another than 2% of the picture (they print as one)."""
+    """Insets on the closest pairs of cusps (closer than 2% of the picture, where they print as
+    one), each at the scale of its pair: the closest first, then the next pair not already
+    apart in an inset, so nested clusters get one inset per level."""
     import numpy as np
     from .figures import CUSP_COLOUR, _plot_joint_curves
     span = max(float(np.ptp(curves["rho2"])), float(np.ptp(curves["rho3"])), 1e-9)
-    done: list[int] = []
-    insets = 0
-    for i in range(len(r2)):
-        near = [j for j in range(len(r2)) if j != i and
-                math.hypot(r2[i] - r2[j], r3[i] - r3[j]) < 0.02 * span]
-        if not near or i in done or insets >= limit:
-            continue
-        group = [i] + near
-        done += group
-        d = max(math.hypot(r2[i] - r2[j], r3[i] - r3[j]) for j in near)
-        w = max(2.5 * d, 0.002 * span)
-        cx, cy = sum(r2[k] for k in group) / len(group), sum(r3[k] for k in group) / len(group)
-        ins = fig.add_axes([0.74, 0.55 - 0.45 * insets, 0.24, 0.35])
-        insets += 1
+    pairs = sorted((math.hypot(r2[i] - r2[j], r3[i] - r3[j]), i, j)
+                   for i in range(len(r2)) for j in range(i + 1, len(r2)))
+    shown: list[tuple[float, float, float]] = []   # (x, y, half-width) of the insets
+    for d, i, j in pairs:
+        if d >= 0.02 * span or len(shown) >= limit:
+            break
+        cx, cy = (r2[i] + r2[j]) / 2, (r3[i] + r3[j]) / 2
+        if any(abs(cx - x) < w and abs(cy - y) < w and d > w / 20 for x, y, w in shown):
+            continue   # this pair is already told apart by an inset
+        w = max(3 * d, 1e-7 * span)
+        ins = fig.add_axes([0.74, 0.55 - 0.45 * len(shown), 0.24, 0.35])
+        shown.append((cx, cy, w))
         _plot_joint_curves(ins, curves, lw=1.0)
-        ins.scatter([r2[k] for k in group], [r3[k] for k in group], s=80, facecolors="none",
-                    edgecolors=CUSP_COLOUR, linewidths=1.5, zorder=5)
-        for k in group:
+        ins.scatter(r2, r3, s=80, facecolors="none", edgecolors=CUSP_COLOUR, linewidths=1.5,
+                    zorder=5)
+        inside = [k for k in range(len(r2)) if abs(r2[k] - cx) < w and abs(r3[k] - cy) < w]
+        for k in inside:
             ins.annotate(str(k + 1), (r2[k], r3[k]), xytext=(4, 4), textcoords="offset points",
                          color=CUSP_COLOUR, fontsize=8)
         ins.set_xlim(cx - w, cx + w)
         ins.set_ylim(cy - w, cy + w)
-        ins.set_title("zoom on " + ", ".join(str(k + 1) for k in group), fontsize=8)
+        ins.set_title("zoom on " + ", ".join(str(k + 1) for k in inside), fontsize=8)
+        ins.ticklabel_format(useOffset=False)
         ins.tick_params(labelsize=6)
 
 

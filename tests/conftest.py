@@ -45,3 +45,14 @@ def analysed():
             _cache[key] = analyse_slice(g, Fraction(rho1), method, digits)
         return _cache[key]
     return get
+
+
+def workflow_artifacts(w: Path) -> dict[str, bytes]:
+    """Every file under ``w/results`` except ``logs/`` and ``benchmarks/`` (they hold timings),
+    for byte-for-byte comparisons of workflow runs."""
+    out = {}
+    for p in sorted((w / "results").rglob("*")):
+        rel = p.relative_to(w)
+        if p.is_file() and "logs" not in rel.parts and "benchmarks" not in rel.parts:
+            out[str(rel)] = p.read_bytes()
+    return out

@@ -99,7 +99,6 @@ def test_multimodular_discriminant_is_exact_and_within_its_bound():
     """On a small Q(t, h, rho1) with h^2 = 7/4: the multi-modular A + h B against the exact
     resultant Res_t(Q, dQ/dt) by python-flint, reduced modulo h^2 = h2 (a second route); the
     Hadamard bound holds for the exact coefficients."""
-    import flint
 
     from rpr3alg.critical import _split_in_h, discriminant_parts, resultant_bound
     from rpr3alg.polys import SLICE

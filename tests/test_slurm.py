@@ -11,11 +11,10 @@ import os
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-from .conftest import ROOT
+from .conftest import ROOT, workflow_artifacts
 
 pytestmark = pytest.mark.slurm
 
@@ -55,22 +54,13 @@ def cluster():
         assert stop.returncode == 0, stop.stdout + stop.stderr
 
 
-def _artifacts(w: Path) -> dict[str, bytes]:
-    """Every file under results/ except logs/ and benchmarks/ (they hold timings)."""
-    out = {}
-    for p in sorted((w / "results").rglob("*")):
-        rel = p.relative_to(w)
-        if p.is_file() and "logs" not in rel.parts and "benchmarks" not in rel.parts:
-            out[str(rel)] = p.read_bytes()
-    return out
-
-
 def test_slurm_run_gives_the_artifacts_of_a_local_run(cluster, tmp_path):
     p = _script("study", str(tmp_path), timeout=600, PYTHON=sys.executable)
     assert p.returncode == 0, p.stdout + p.stderr + "\n" + (
         (tmp_path / "slurm.log").read_text() if (tmp_path / "slurm.log").exists() else "")
     assert "IDENTICAL" in p.stdout
-    local, slurm = _artifacts(tmp_path / "local"), _artifacts(tmp_path / "slurm")
+    local = workflow_artifacts(tmp_path / "local")
+    slurm = workflow_artifacts(tmp_path / "slurm")
     assert "results/paper/rho1_17/cusps.csv" in local and len(local) > 10
     assert local == slurm
     # the jobs really ran as SLURM jobs: the plugin kept their SLURM logs

@@ -11,7 +11,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from .conftest import DATA, ROOT
+from .conftest import DATA, ROOT, workflow_artifacts
 
 pytestmark = pytest.mark.workflow
 
@@ -84,15 +84,6 @@ def test_bad_config_fails_before_any_job(tmp_path):
     assert not (w / "results").exists()
 
 
-def _artifacts(w: Path) -> dict[str, bytes]:
-    out = {}
-    for p in sorted((w / "results").rglob("*")):
-        rel = p.relative_to(w)
-        if p.is_file() and "logs" not in rel.parts and "benchmarks" not in rel.parts:
-            out[str(rel)] = p.read_bytes()
-    return out
-
-
 def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
     cfg_text = ("geometries:\n" + PAPER_LINE + "method: kernel\nprecision_digits: 40\n"
                 "slices:\n  - {geometry: paper, rho1: 17}\n  - {geometry: paper, rho1: 27}\n")
@@ -102,7 +93,7 @@ def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
         cfg = _write(w, "my.yaml", cfg_text)
         p = _run(w, "--cores", cores, "--configfile", cfg, env={"PYTHONHASHSEED": seed})
         assert p.returncode == 0, p.stderr
-        runs.append(_artifacts(w))
+        runs.append(workflow_artifacts(w))
     assert runs[0].keys() == runs[1].keys() and len(runs[0]) > 10
     assert runs[0] == runs[1]
     # every stage that depends on the route records it
@@ -153,8 +144,8 @@ def test_killed_run_restarts_and_completes(tmp_path):
     clean = _workdir(tmp_path / "clean")
     _write(clean, "my.yaml", cfg_text)
     assert _run(clean, "--cores", "2", "--configfile", "my.yaml").returncode == 0
-    got = {k: v for k, v in _artifacts(w).items()}
-    assert got == _artifacts(clean)
+    got = {k: v for k, v in workflow_artifacts(w).items()}
+    assert got == workflow_artifacts(clean)
 
 
 GOOD = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import flint
 
-from .balls import BivariateBalls, chart_angle, is_real_root, padded, reversed_poly
+from .balls import BivariateBalls, chart_angle, choose_chart, is_real_root
 from .errors import CertificationError, DegenerateError
 from .polys import SLICE, degree, reverse_in
 
@@ -121,16 +121,11 @@ def candidates_at(F_tab: BivariateBalls, E_tab: BivariateBalls, i: int, t, m: in
     """The four roots of ``F1(., t)`` (``t`` a ball, ``arb(0)`` in the chart ``1/t``) with the
     verdict of the E1 test on each: ``"E1 != 0"`` (proved) or ``"?"`` (the enclosure of ``E1``
     contains 0). None when ``F1(., t)`` is squareful (its roots cannot be isolated)."""
-    f, g = F_tab.at(t), E_tab.at(t)
-    fc = padded(f, m)
-    if not fc[m].contains(0):
-        chart = "a"
-    elif not fc[0].contains(0):
-        chart = "1/a"
-        f, g = reversed_poly(f, m), reversed_poly(g, n)
-    else:
-        raise CertificationError(f"root {i}: F1(., t) has neither its leading nor its constant "
-                                 "coefficient provably nonzero; raise precision_digits")
+    charted = choose_chart(F_tab.at(t), E_tab.at(t), m, n)
+    if charted is None:
+        raise CertificationError(f"root {i}: F1(., t) loses its degree in every chart of alpha "
+                                 "(0, 180 and 90 degrees); raise precision_digits")
+    f, g, chart = charted
     try:
         zs = _roots(f, digits)
     except ValueError:
@@ -185,11 +180,10 @@ def slice_tables(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, h: flint.arb, rho1:
 def subresultant_couple(F_tab: BivariateBalls, E_tab: BivariateBalls, i: int, t,
                         m: int, n: int) -> Candidate:
     """The unique common root for a squareful ``F1(., t)``, from the first subresultant."""
-    f, g = F_tab.at(t), E_tab.at(t)
-    chart = "a"
-    if padded(f, m)[m].contains(0):
-        chart = "1/a"
-        f, g = reversed_poly(f, m), reversed_poly(g, n)
+    charted = choose_chart(F_tab.at(t), E_tab.at(t), m, n)
+    if charted is None:
+        raise CertificationError(f"root {i} of Q: F1(., t) loses its degree in every chart")
+    f, g, chart = charted
     s11, s10 = first_subresultant(f, g)
     if s11.contains(0):
         raise CertificationError(

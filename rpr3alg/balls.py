@@ -252,7 +252,41 @@ def padded(f: flint.acb_poly, formal_degree: int) -> list[flint.acb]:
 
 def chart_angle(u: flint.arb, chart: str) -> flint.arb:
     """The angle (radians) of a tan-half parameter: ``2 atan(u)`` in the chart ``"a"`` (or
-    ``"t"``), ``pi - 2 atan(u)`` in the chart at infinity ``"1/a"`` (``u = cot(x/2)``)."""
+    ``"t"``), ``pi - 2 atan(u)`` in the chart at infinity ``"1/a"`` (``u = cot(x/2)``),
+    ``pi/2 + 2 atan(u)`` in the rotated chart ``"a+90"`` (``u = tan((x - 90 deg)/2)``)."""
     if chart.startswith("1/"):
         return flint.arb.pi() - 2 * u.atan()
+    if chart.endswith("+90"):
+        return flint.arb.pi() / 2 + 2 * u.atan()
     return 2 * u.atan()
+
+
+def rotated_poly(f: flint.acb_poly, formal_degree: int) -> flint.acb_poly:
+    """``(1 - u)^n f((1 + u) / (1 - u))``: ``f`` in the chart ``"a+90"``, where
+    ``a = tan(x/2) = (1 + u) / (1 - u)`` for ``u = tan((x - 90 deg)/2)``; for a polynomial
+    with roots at both ``a = 0`` and ``a = infinity`` (neither other chart isolates them).
+
+    >>> rotated_poly(flint.acb_poly([0, 1]), 1)   # a -> (1 + u)
+    1.00000000000000*x + 1.00000000000000
+    """
+    c = padded(f, formal_degree)
+    plus, minus = flint.acb_poly([1, 1]), flint.acb_poly([1, -1])
+    out = flint.acb_poly([])
+    for k, ck in enumerate(c):
+        out += ck * plus ** k * minus ** (formal_degree - k)
+    return out
+
+
+def choose_chart(f: flint.acb_poly, g: flint.acb_poly, m: int, n: int
+                 ) -> tuple[flint.acb_poly, flint.acb_poly, str] | None:
+    """``f`` (formal degree ``m``) and ``g`` (``n``) in the first chart where ``f`` keeps its
+    degree: ``"a"``, else at infinity ``"1/a"``, else rotated ``"a+90"``; None if none."""
+    fc = padded(f, m)
+    if not fc[m].contains(0):
+        return f, g, "a"
+    if not fc[0].contains(0):
+        return reversed_poly(f, m), reversed_poly(g, n), "1/a"
+    fr = rotated_poly(f, m)
+    if not padded(fr, m)[m].contains(0):
+        return fr, rotated_poly(g, n), "a+90"
+    return None

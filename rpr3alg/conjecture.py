@@ -163,6 +163,9 @@ def examine_pair(g: Geometry, rho1: Fraction, digits: int = 30) -> list[dict]:
         rows = _examine_pair(g, rho1, 3 * digits)
         for r in rows:
             r["note"] = "; ".join(x for x in (f"examined at {3 * digits} digits", r["note"]) if x)
+    if g.is_flat:
+        for r in rows:
+            r["note"] = "; ".join(x for x in ("flat platform (h = 0)", r["note"]) if x)
     return rows
 
 
@@ -244,7 +247,12 @@ def verdict(frame, seed: int) -> str:
         return head + ". VERDICT: the conjecture holds on every pair (every cusp comes from Q, " \
                       "every real root of Q is a cusp)"
     if len(ex) == 0:
-        return head + ". VERDICT: no counterexample, but some candidates are undecided"
+        und = frame[frame["undecided"] > 0]
+        where = ", ".join(
+            f"{name}{' (flat platform)' if grp['note'].str.contains('flat platform').any() else ''}"
+            for name, grp in und.groupby("geometry", sort=True))
+        return (head + f". VERDICT: no counterexample; {undecided} candidates undecided, in "
+                f"{und['pair'].nunique()} pairs of {where} (see their note in factors.csv)")
     return head + f". VERDICT: {len(ex)} counterexample rows (see exceptions.csv)"
 
 

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import flint
 
-from .balls import arb_q, chart_angle, h_ball, half_angle_to_degrees, reversed_poly, to_degrees
+from .balls import (arb_q, chart_angle, h_ball, half_angle_to_degrees, reversed_poly,
+                    rotated_poly, to_degrees)
 from .direct_kinematics import leg_lengths, pellet_count, sextic_at
 from .errors import CertificationError
 from .geometry import Geometry
@@ -50,7 +51,8 @@ def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb | None,
     """Run Pellet's test on the sextic at the joint values of the couple ``(a, t)``.
 
     ``chart = "1/a"`` when ``a`` holds ``cot(alpha/2)`` (alpha near 180 degrees): the test then
-    runs on the reversed sextic; ``t = None`` is ``theta1 = 180`` degrees. Raises
+    runs on the reversed sextic; ``"a+90"`` when ``a`` holds ``tan((alpha - 90 deg)/2)``: on the
+    rotated sextic; ``t = None`` is ``theta1 = 180`` degrees. Raises
     :class:`CertificationError` when no disk radius decides the number of roots (the balls are
     too wide: raise ``precision_digits``)."""
     h = h_ball(g.h2)
@@ -61,6 +63,8 @@ def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb | None,
     f = sextic_at(g, h, r1 * r1, rho2 * rho2, rho3 * rho3, sextic)
     if chart == "1/a":
         f = reversed_poly(f, 6)
+    elif chart == "a+90":
+        f = rotated_poly(f, 6)
     for radius in disk_radii(digits, a):
         k = pellet_count(f, flint.acb(a), radius)
         if k is not None:

@@ -90,6 +90,22 @@ def test_couple_at_alpha_180_is_found_in_the_chart_at_infinity():
     assert abs(float(c.alpha.mid()) - math.pi) < 1e-30
 
 
+def test_roots_at_alpha_0_and_180_together_use_the_rotated_chart():
+    """F1(., t_i) with both a root a = 0 and a root a = infinity (its leading and constant
+    coefficients vanish): neither chart a nor 1/a keeps its degree; the chart rotated by 90
+    degrees does, and the common root a = 3 (alpha = 2 atan 3) is found there."""
+    import math
+    a, t, h, r = SLICE.gens()
+    F = t * a**3 + a * (a - 3) + t       # at t = 0: roots 0, 3 and infinity
+    E = a**2 + a - 12 + t                 # at t = 0: roots 3 and -4
+    with working_digits(40):
+        res = backsubstitute(F, E, [flint.arb(0)], flint.arb(1), flint.arb(1), 40)
+    (c,) = res.couples
+    assert c.chart == "a+90"
+    assert abs(float(c.alpha.mid()) - 2 * math.atan(3)) < 1e-12
+    assert sum(1 for x in res.candidates if x.verdict == "E1 != 0") == 2
+
+
 def test_couple_at_theta1_180_uses_the_chart_1_over_t():
     a, t, h, r = SLICE.gens()
     F = (a - 1) * t + (a - 3)

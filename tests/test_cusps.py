@@ -112,3 +112,14 @@ def test_triple_check_in_the_chart_at_infinity(analysed, paper):
             chk = triple_solution_check(paper, Fraction("14.98"), b, c.t, 90, chart="1/a")
             assert chk.multiplicity == 3
             assert abs(float(chk.alpha_deg.mid()) % 360 - float(c.alpha_deg.mid()) % 360) < 1e-12
+
+
+def test_triple_check_in_the_rotated_chart(analysed, paper):
+    """The same cusp checked through tan((alpha - 90 deg)/2) (the chart used where F1 has roots
+    at both alpha = 0 and 180 degrees)."""
+    with working_digits(90):
+        for c in analysed(paper, "14.98").cusps[:2]:
+            u = (c.a - 1) / (c.a + 1)     # a = (1 + u) / (1 - u)
+            chk = triple_solution_check(paper, Fraction("14.98"), u, c.t, 90, chart="a+90")
+            assert chk.multiplicity == 3
+            assert abs(float(chk.alpha_deg.mid()) % 360 - float(c.alpha_deg.mid()) % 360) < 1e-12

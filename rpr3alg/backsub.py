@@ -14,7 +14,9 @@ the gcd has degree 1 and its root ``-s10/s11`` is the unique common root.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
+from typing import Callable
 
 import flint
 
@@ -148,11 +150,9 @@ def backsubstitute(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, roots: list,
     degrees is the same up to sign, so the argument of the module docstring holds there."""
     out = Backsub()
     m, n = degree(F1, "a"), degree(E1, "a")
-    tables: dict[bool, tuple[BivariateBalls, BivariateBalls]] = {}
+    tables = lazy_slice_tables(F1, E1, h, rho1)
     for i, t in enumerate(roots):
-        if (t is None) not in tables:
-            tables[t is None] = slice_tables(F1, E1, h, rho1, at_infinity=t is None)
-        F_tab, E_tab = tables[t is None]
+        F_tab, E_tab = tables(t is None)
         tv = flint.arb(0) if t is None else t
         found = candidates_at(F_tab, E_tab, i, tv, m, n, digits)
         if found is not None:
@@ -175,6 +175,15 @@ def slice_tables(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, h: flint.arb, rho1:
     others = {"h": h, "r": rho1}
     return tuple(BivariateBalls(reverse_in(P, "t") if at_infinity else P, "a", "t", others)
                  for P in (F1, E1))
+
+
+def lazy_slice_tables(F1: flint.fmpq_mpoly, E1: flint.fmpq_mpoly, h: flint.arb, rho1: flint.arb
+                      ) -> Callable[[bool], tuple[BivariateBalls, BivariateBalls]]:
+    """:func:`slice_tables` by chart (``at_infinity``), each built on first use only."""
+    @lru_cache(maxsize=2)
+    def tables(at_infinity: bool) -> tuple[BivariateBalls, BivariateBalls]:
+        return slice_tables(F1, E1, h, rho1, at_infinity=at_infinity)
+    return tables
 
 
 def subresultant_couple(F_tab: BivariateBalls, E_tab: BivariateBalls, i: int, t,

@@ -151,10 +151,6 @@ class ConjectureStudy:
     batches: int
     digits: int
 
-    @property
-    def pairs(self) -> int:
-        return self.geometries * self.slices
-
 
 @dataclass(frozen=True)
 class MaxCuspsStudy:
@@ -289,18 +285,21 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
     return st
 
 
+def _sub_int(sub: Mapping, section: str, name: str, lo: int, hi: int) -> int:
+    """The whole number ``sub[name]`` of the config section ``section``, checked."""
+    return _int_setting({f"{section}.{name}": sub[name]}, f"{section}.{name}", lo, hi)
+
+
 def _conjecture(cfg: Mapping) -> ConjectureStudy | None:
     if "conjecture" not in cfg:
         return None
     c = _sub_mapping(cfg, "conjecture", CONJECTURE_DEFAULTS)
     return ConjectureStudy(
-        seed=_int_setting({"conjecture.seed": c["seed"]}, "conjecture.seed", 0, 2**31),
-        geometries=_int_setting({"conjecture.geometries": c["geometries"]},
-                                "conjecture.geometries", 1, 100_000),
-        slices=_int_setting({"conjecture.slices": c["slices"]}, "conjecture.slices", 1, 1000),
-        batches=_int_setting({"conjecture.batches": c["batches"]}, "conjecture.batches", 1, 256),
-        digits=_int_setting({"conjecture.digits": c["digits"]}, "conjecture.digits", 20,
-                            PRECISION_RANGE[1]))
+        seed=_sub_int(c, "conjecture", "seed", 0, 2**31),
+        geometries=_sub_int(c, "conjecture", "geometries", 1, 100_000),
+        slices=_sub_int(c, "conjecture", "slices", 1, 1000),
+        batches=_sub_int(c, "conjecture", "batches", 1, 256),
+        digits=_sub_int(c, "conjecture", "digits", 20, PRECISION_RANGE[1]))
 
 
 def _max_cusps(cfg: Mapping, geometries: Mapping) -> MaxCuspsStudy | None:
@@ -320,16 +319,15 @@ def _max_cusps(cfg: Mapping, geometries: Mapping) -> MaxCuspsStudy | None:
         raise ConfigError("max_cusps.from", c["from"], "must be a positive leg length")
     if start >= stop:
         raise ConfigError("max_cusps.from", c["from"], f"must be below to ({c['to']})")
-    n = _int_setting({"max_cusps.geometries": c["geometries"]}, "max_cusps.geometries", 0, 10_000)
+    n = _sub_int(c, "max_cusps", "geometries", 0, 10_000)
     if n == 0 and not include:
         raise ConfigError("max_cusps.geometries", c["geometries"],
                           "is 0 and include is empty: the study would visit no geometry")
     return MaxCuspsStudy(
-        seed=_int_setting({"max_cusps.seed": c["seed"]}, "max_cusps.seed", 0, 2**31),
+        seed=_sub_int(c, "max_cusps", "seed", 0, 2**31),
         geometries=n, include=tuple(include), start=start, stop=stop,
-        batches=_int_setting({"max_cusps.batches": c["batches"]}, "max_cusps.batches", 1, 256),
-        digits=_int_setting({"max_cusps.digits": c["digits"]}, "max_cusps.digits", 20,
-                            PRECISION_RANGE[1]))
+        batches=_sub_int(c, "max_cusps", "batches", 1, 256),
+        digits=_sub_int(c, "max_cusps", "digits", 20, PRECISION_RANGE[1]))
 
 
 def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:
@@ -425,9 +423,8 @@ def _curves_and_modes(cfg: Mapping):
     box = tuple(parse_decimal(x, f"modes.box[{i}]") for i, x in enumerate(m["box"]))
     if not (0 <= box[0] < box[1] and 0 <= box[2] < box[3]):
         raise ConfigError("modes.box", m["box"], "must give 0 <= min < max for rho2 and rho3")
-    res = _int_setting({"modes.resolution": m["resolution"]}, "modes.resolution", 11, 2001)
-    cres = _int_setting({"modes.config_resolution": m["config_resolution"]},
-                        "modes.config_resolution", 11, 2001)
+    res = _sub_int(m, "modes", "resolution", 11, 2001)
+    cres = _sub_int(m, "modes", "config_resolution", 11, 2001)
     return tol, box, res, cres
 
 

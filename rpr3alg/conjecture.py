@@ -89,18 +89,23 @@ def study_cases(seed: int, geometries: int, slices: int) -> list[tuple[int, Geom
     return out
 
 
-def examine_factor(f, is_Q: bool, tables, F1, E1, Q, h2: Fraction, g: Geometry, rho1: Fraction,
+#: The counts of one factor before any root is examined.
+EMPTY_RECORD = {"real_roots": 0, "candidates": 0, "certified_common": 0, "zero_leg": 0,
+                "cusps": 0, "not_cusps": 0, "undecided": 0, "shared_with_Q": 0,
+                "cusp_theta1_deg": "", "note": ""}
+
+
+def examine_factor(f, Q_tab, tables, F1, E1, h2: Fraction, g: Geometry, rho1: Fraction,
                    digits: int, dk) -> dict:
-    """Steps 5, 6 and 7 on the real roots of one factor ``f`` of the resultant."""
+    """Steps 5, 6 and 7 on the real roots of one factor ``f`` of the resultant (``Q_tab``:
+    ``Q`` as a ball table in ``t``, to tell a cusp shared with ``Q``; None for ``Q`` itself)."""
     from .backsub import candidates_at, subresultant_couple
-    from .balls import BivariateBalls, chart_angle, h_ball
+    from .balls import chart_angle, h_ball
     from .cusps import triple_solution_check
     from .direct_kinematics import squared_leg_lengths
     from .polys import degree
     from .roots import real_roots_of_Q
-    rec = {"real_roots": 0, "candidates": 0, "certified_common": 0, "zero_leg": 0, "cusps": 0,
-           "not_cusps": 0,
-           "undecided": 0, "shared_with_Q": 0, "cusp_theta1_deg": "", "note": ""}
+    rec = dict(EMPTY_RECORD)
     if degree(f, "t") <= 0:
         rec["note"] = "constant in tan(theta1/2)"
         return rec
@@ -108,7 +113,6 @@ def examine_factor(f, is_Q: bool, tables, F1, E1, Q, h2: Fraction, g: Geometry, 
     roots = real_roots_of_Q(f, h2, digits)
     rec["real_roots"] = len(roots)
     m, n = degree(F1, "a"), degree(E1, "a")
-    Q_tab = BivariateBalls(Q, "t", "h", {}) if not is_Q else None
     for i, root in enumerate(roots):
         F_tab, E_tab = tables(root.t is None)
         tv = flint.arb(0) if root.t is None else root.t
@@ -170,8 +174,8 @@ def examine_pair(g: Geometry, rho1: Fraction, digits: int = 30) -> list[dict]:
 
 
 def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
-    from .backsub import slice_tables, test_pair
-    from .balls import arb_q, h_ball, working_digits
+    from .backsub import lazy_slice_tables, test_pair
+    from .balls import BivariateBalls, arb_q, h_ball, working_digits
     from .factor import factorisation, find_Q
     from .pipeline import derived
     from .resultant import resultant
@@ -184,24 +188,16 @@ def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
         iq = find_Q(factors)
     except DegenerateError as exc:
         return [{**base, "factor": 0, "degree_t": 0, "degree_h": 0, "multiplicity": 0,
-                 "is_Q": False, "real_roots": 0, "candidates": 0, "certified_common": 0,
-                 "zero_leg": 0, "cusps": 0, "not_cusps": 0, "undecided": 1, "shared_with_Q": 0,
-                 "cusp_theta1_deg": "", "note": str(exc)}]
+                 "is_Q": False, **EMPTY_RECORD, "undecided": 1, "note": str(exc)}]
     f_name, e_name, _ = test_pair("paper", g.is_flat)
     F1, E1 = getattr(d, f_name), getattr(d, e_name)
     rows = []
     with working_digits(digits):
-        h, r1 = h_ball(g.h2), arb_q(rho1)
-        cache: dict = {}
-
-        def tables(at_inf: bool):
-            if at_inf not in cache:
-                cache[at_inf] = slice_tables(F1, E1, h, r1, at_infinity=at_inf)
-            return cache[at_inf]
-        Q = factors[iq].poly
+        tables = lazy_slice_tables(F1, E1, h_ball(g.h2), arb_q(rho1))
+        Q_tab = BivariateBalls(factors[iq].poly, "t", "h", {})
         for k, fac in enumerate(factors):
-            rec = examine_factor(fac.poly, k == iq, tables, F1, E1, Q, g.h2, g, rho1, digits,
-                                 d.DK)
+            rec = examine_factor(fac.poly, None if k == iq else Q_tab, tables, F1, E1, g.h2, g,
+                                 rho1, digits, d.DK)
             rows.append({**base, "factor": k + 1, "degree_t": fac.degree_t,
                          "degree_h": fac.degree_h, "multiplicity": fac.multiplicity,
                          "is_Q": k == iq, **rec})

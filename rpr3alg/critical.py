@@ -87,10 +87,8 @@ def _prev_prime(n: int) -> int:
     return n
 
 
-def _crt_into(acc: dict, mod_vals: dict, M: int, p: int) -> bool:
-    """Update the symmetric CRT residues ``acc`` (modulo ``M``) with values modulo ``p``;
-    returns whether anything changed."""
-    changed = False
+def _crt_into(acc: dict, mod_vals: dict, M: int, p: int) -> None:
+    """Update the symmetric CRT residues ``acc`` (modulo ``M``) with values modulo ``p``."""
     inv = pow(M % p, -1, p)
     newM = M * p
     for k in set(acc) | set(mod_vals):
@@ -98,10 +96,12 @@ def _crt_into(acc: dict, mod_vals: dict, M: int, p: int) -> bool:
         x = old + M * (((mod_vals.get(k, 0) - old) * inv) % p)
         if x > newM // 2:
             x -= newM
-        if x != old:
-            changed = True
         acc[k] = x
-    return changed
+
+
+def _int_poly(d: dict) -> flint.fmpz_poly:
+    """An integer polynomial in ``rho1`` from ``{degree: coefficient}``."""
+    return flint.fmpz_poly([d.get(k, 0) for k in range(max(d, default=-1) + 1)])
 
 
 def resultant_bound(e: dict, o: dict) -> int:
@@ -168,11 +168,7 @@ def discriminant_parts(Q: flint.fmpq_mpoly, h2: Fraction
         _crt_into(B, b, M, p)
         M *= p
         used += 1
-
-    def poly(d):
-        n = max(d, default=-1)
-        return flint.fmpz_poly([d.get(k, 0) for k in range(n + 1)])
-    return poly(A), poly(B), used
+    return _int_poly(A), _int_poly(B), used
 
 
 def merge_candidates(cands: list[tuple[flint.arb, str]]) -> list[tuple[flint.arb, str]]:
@@ -239,11 +235,8 @@ def _roots_in_rho1(P: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction
                    ) -> list[flint.arb]:
     """Certified real roots in ``[lo, hi]`` of ``P(h, rho1)`` at ``h = +-sqrt(h2)`` (those of
     its norm, a superset)."""
-    e, o = _split_in_h(P, h2, ("r",))
-
-    def poly(d):
-        return flint.fmpz_poly([d.get((k,), 0) for k in range(max([k[0] for k in d] + [0]) + 1)])
-    return _norm_real_roots(poly(e), poly(o), h2, lo, hi)
+    e, o = (_int_poly({k[0]: c for k, c in part.items()}) for part in _split_in_h(P, h2, ("r",)))
+    return _norm_real_roots(e, o, h2, lo, hi)
 
 
 def filter_candidates(Q: flint.fmpq_mpoly, cofactors, h2: Fraction, lo: Fraction, hi: Fraction
@@ -261,14 +254,12 @@ def filter_candidates(Q: flint.fmpq_mpoly, cofactors, h2: Fraction, lo: Fraction
     from .polys import degree
     out = []
     for G in cofactors:
-        if degree(G, "h") <= 0 and degree(G, "r") <= 0 and degree(G, "t") <= 0:
-            continue
         if degree(G, "t") > 0:
             P, kind = Q.resultant(G, "t"), "Q meets another factor of the resultant"
         else:
             P, kind = G, "the resultant vanishes identically in t"
         if degree(P, "r") <= 0:
-            continue   # independent of rho1: a property of the geometry, no critical value
+            continue   # constant in rho1 (a constant factor too): no critical value
         out += [(r, kind) for r in _roots_in_rho1(P, h2, lo, hi)]
     return out
 

@@ -105,6 +105,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sweep-Q", help="Q(t, h, rho1) with rho1 symbolic, once per geometry")
     p.add_argument("--geometry", required=True)
     p.add_argument("--out", required=True)
+    p.add_argument("--out-cofactors", required=True)
 
     p = sub.add_parser("sweep-batch", help="one batch of certified slices of a sweep")
     p.add_argument("--geometry", required=True)
@@ -133,6 +134,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("critical", help="exact critical values of rho1 (cusp count changes)")
     p.add_argument("--geometry", required=True)
     p.add_argument("--Q", required=True)
+    p.add_argument("--cofactors", required=True)
     p.add_argument("--range", required=True, help="from:to as decimal text")
     p.add_argument("--digits", type=int, default=30)
     p.add_argument("--out", required=True)
@@ -240,7 +242,7 @@ def run(args: argparse.Namespace) -> object:
                            args.dk, args.outdir)
     if s == "sweep-Q":
         from . import sweep
-        return sweep.run_symbolic_Q(_geometry(args.geometry), args.out)
+        return sweep.run_symbolic_Q(_geometry(args.geometry), args.out, args.out_cofactors)
     if s == "sweep-batch":
         from . import sweep
         start, stop, step = (Fraction(x) for x in args.range.split(":"))
@@ -257,7 +259,8 @@ def run(args: argparse.Namespace) -> object:
     if s == "critical":
         from . import critical
         start, stop = (Fraction(x) for x in args.range.split(":"))
-        return critical.run(_geometry(args.geometry), args.Q, start, stop, args.digits, args.out)
+        return critical.run(_geometry(args.geometry), args.Q, args.cofactors, start, stop,
+                            args.digits, args.out)
     if s == "conjecture-batch":
         from . import conjecture
         return conjecture.run_batch(args.seed, args.geometries, args.slices, args.batch,

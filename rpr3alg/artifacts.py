@@ -74,6 +74,28 @@ def read_poly(path: str | Path, ctx: flint.fmpq_mpoly_ctx) -> flint.fmpq_mpoly:
     return from_text(Path(path).read_text(encoding="utf-8"), ctx)
 
 
+POLYS_SEPARATOR = "# --- polynomial"
+
+
+def write_polys(path: str | Path, name: str, ps: Iterable[flint.fmpq_mpoly],
+                description: str) -> None:
+    """Several polynomials in one file, each with its own header after a separator line."""
+    parts = [f"{POLYS_SEPARATOR} {k}\n" + poly_header(f"{name} [{k}]", q, description)
+             + to_text(q) + "\n" for k, q in enumerate(ps, 1)]
+    write_atomic(path, "".join(parts))
+
+
+def read_polys(path: str | Path, ctx: flint.fmpq_mpoly_ctx) -> list[flint.fmpq_mpoly]:
+    """Inverse of :func:`write_polys`."""
+    parts: list[list[str]] = []
+    for line in Path(path).read_text(encoding="utf-8").splitlines():
+        if line.startswith(POLYS_SEPARATOR):
+            parts.append([])
+        elif parts:
+            parts[-1].append(line)
+    return [from_text("\n".join(lines), ctx) for lines in parts]
+
+
 def sha256(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 

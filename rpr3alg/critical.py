@@ -305,14 +305,16 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q
     return out, gaps, cands, primes
 
 
-def run(g: Geometry, Q_path: str, lo: Fraction, hi: Fraction, digits: int, out: str) -> dict:
+def run(g: Geometry, Q_path: str, cofactors_path: str, lo: Fraction, hi: Fraction, digits: int,
+        out: str) -> dict:
     from pathlib import Path
 
     import pandas as pd
 
-    from .artifacts import read_poly, write_sidecar, write_table
+    from .artifacts import read_poly, read_polys, write_sidecar, write_table
     from .polys import SLICE
-    crit, gaps, cands, primes = critical_values(g, lo, hi, digits, read_poly(Q_path, SLICE))
+    crit, gaps, cands, primes = critical_values(g, lo, hi, digits, read_poly(Q_path, SLICE),
+                                                read_polys(cofactors_path, SLICE))
     rows = []
     for c in crit:
         lo_t = math.floor(c.lo * 10**30) / Fraction(10**30)    # outward, 30 decimals
@@ -324,7 +326,7 @@ def run(g: Geometry, Q_path: str, lo: Fraction, hi: Fraction, digits: int, out: 
                                                  "cusps_after", "width", "kind"]))
     write_sidecar(Path(out).with_suffix(".json"), "critical",
                   {"geometry": g.as_text(), "from": str(lo), "to": str(hi), "digits": digits},
-                  inputs=[Q_path], outputs=[out],
+                  inputs=[Q_path, cofactors_path], outputs=[out],
                   summary={"critical_values": len(rows), "candidates": len(cands),
                            "primes": primes,
                            "crt_stopping": "product of the primes above twice a Hadamard bound",

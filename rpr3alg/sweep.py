@@ -132,15 +132,18 @@ def sweep_values(start: Fraction, stop: Fraction, step: Fraction) -> list[Fracti
     return [start + k * step for k in range(n + 1)]
 
 
-def run_symbolic_Q(g: Geometry, out: str) -> dict:
+def run_symbolic_Q(g: Geometry, out: str, out_cofactors: str) -> dict:
     from pathlib import Path
 
-    from .artifacts import write_poly, write_sidecar
+    from .artifacts import write_poly, write_polys, write_sidecar
     from .polys import degrees
-    Q = symbolic_Q(g)
+    Q, cofactors = symbolic_factors(g)
     write_poly(out, "Q(t, h, rho1)", Q, "the degree-24 factor of Res_a(J, K) with rho1 symbolic")
+    write_polys(out_cofactors, "cofactor", cofactors,
+                "another irreducible factor of Res_a(J, K) with rho1 symbolic")
     write_sidecar(Path(out).with_suffix(".json"), "symbolic_Q", {"geometry": g.as_text()},
-                  outputs=[out], summary={"degrees": degrees(Q), "terms": len(Q)})
+                  outputs=[out, out_cofactors],
+                  summary={"degrees": degrees(Q), "terms": len(Q), "cofactors": len(cofactors)})
     return {"degrees": degrees(Q)}
 
 

@@ -6,6 +6,7 @@ rule sweep_Q:
         K="results/{geometry}/derive/K.poly",
     output:
         Q="results/{geometry}/sweep/Q_symbolic.poly",
+        cofactors="results/{geometry}/sweep/cofactors_symbolic.poly",
         sidecar="results/{geometry}/sweep/Q_symbolic.json",
     params:
         geometry=geometry_json,
@@ -21,7 +22,8 @@ rule sweep_Q:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg sweep-Q --geometry '{params.geometry}' --out {output.Q} 2> {log}"
+        "python -m rpr3alg sweep-Q --geometry '{params.geometry}' --out {output.Q}"
+        " --out-cofactors {output.cofactors} 2> {log}"
 
 
 rule sweep_batch:
@@ -60,6 +62,7 @@ rule critical:
         "critical: exact critical values of rho1 from the discriminant of Q, {wildcards.geometry}"
     input:
         Q="results/{geometry}/sweep/Q_symbolic.poly",
+        cofactors="results/{geometry}/sweep/cofactors_symbolic.poly",
     output:
         table=report("results/{geometry}/critical_rho1.csv", caption="../report/critical.rst",
                      category="Sweeps", subcategory="{geometry}"),
@@ -81,6 +84,7 @@ rule critical:
         runtime=30,
     shell:
         "python -m rpr3alg critical --geometry '{params.geometry}' --Q {input.Q}"
+        " --cofactors {input.cofactors}"
         " --range {params.range} --digits {params.digits} --out {output.table} 2> {log}"
 
 

@@ -73,3 +73,14 @@ def test_write_atomic_removes_the_temporary_file_of_a_killed_write(tmp_path):
     (tmp_path / ".other.csv.abc123.tmp").write_text("another artifact's")
     write_atomic(tmp_path / "cusps.csv", "cusp\n")
     assert sorted(p.name for p in tmp_path.iterdir()) == [".other.csv.abc123.tmp", "cusps.csv"]
+
+
+def test_several_polynomials_round_trip(tmp_path):
+    from rpr3alg.artifacts import read_polys, write_polys
+    from rpr3alg.polys import SLICE
+    a, t, h, r = SLICE.gens()
+    ps = [t**2 * r - 3 * h / 7 + 1, t + 1, 806560000 * h**2 + 141310583569]
+    write_polys(tmp_path / "c.poly", "cofactor", ps, "test")
+    assert read_polys(tmp_path / "c.poly", SLICE) == ps
+    write_polys(tmp_path / "none.poly", "cofactor", [], "test")
+    assert read_polys(tmp_path / "none.poly", SLICE) == []

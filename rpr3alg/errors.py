@@ -24,3 +24,13 @@ class DegenerateError(Rpr3algError):
 
 class CertificationError(Rpr3algError):
     """Ball arithmetic could not decide a question even at the highest precision tried."""
+
+
+class ArtifactError(Rpr3algError):
+    """An artifact is missing, damaged, truncated or does not match the sidecar that made it;
+    the message names the file and what to do (delete it and rerun the stage that made it)."""
+
+
+class LimitError(Rpr3algError):
+    """A job reached a limit it declares (a step cap, its memory or its runtime) before its
+    result was complete; the message names the limit and the setting to change."""

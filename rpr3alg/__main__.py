@@ -28,6 +28,9 @@ def _rho1(text: str) -> Fraction:
 
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m rpr3alg", description=__doc__)
+    ap.add_argument("--mem-mb", type=int, help="memory the job declares (MB): a hard limit")
+    ap.add_argument("--runtime", type=float, help="runtime the job declares (minutes): the "
+                    "job is stopped after it")
     sub = ap.add_subparsers(dest="stage", required=True)
 
     p = sub.add_parser("derive", help="derive F1, E1, J, K and the direct kinematics")
@@ -77,7 +80,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--derive-dir", required=True)
     p.add_argument("--geometry", required=True)
     p.add_argument("--rho1", required=True)
-    p.add_argument("--tolerance", default="0.05")
+    p.add_argument("--tolerance", default="auto",
+                   help="largest gap along the curve (joint plane), or auto (the slice's size)")
     p.add_argument("--out", required=True)
 
     p = sub.add_parser("modes", help="assembly modes over the slice, per region and raster")
@@ -195,13 +199,38 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--title", required=True)
     p.add_argument("--stem", required=True)
 
+    p = sub.add_parser("check-config", help="check config files as a run would, naming the "
+                       "file, the line and the key at fault")
+    p.add_argument("files", nargs="*", help="the files given to --configfile")
+    p.add_argument("--workflow-config", default="config/config.yaml",
+                   help="the workflow's own config, read first (default: %(default)s)")
+
     p = sub.add_parser("inspect", help="print a short summary of an artifact")
     p.add_argument("path")
     return ap
 
 
+# Arguments that name input artifacts (files, lists of files, or the derive directory): each is
+# checked against the sidecar that made it before the stage reads it.
+INPUT_ARGS = ("derive_dir", "resultant", "Q", "roots", "couples", "dk", "curves", "cusps",
+              "modes", "config_regions", "config_modes", "batches", "cofactors", "critical",
+              "sweep_cusps")
+
+
+def check_stage_inputs(args: argparse.Namespace) -> None:
+    """Refuse a missing, damaged or changed input (see :func:`rpr3alg.artifacts.check_input`)."""
+    from .artifacts import check_input
+    for name in INPUT_ARGS:
+        v = getattr(args, name, None)
+        for path in (v if isinstance(v, list) else [v]):
+            if isinstance(path, str):
+                check_input(path)
+
+
 def run(args: argparse.Namespace) -> object:
     s = args.stage
+    if s not in ("inspect", "check-config"):
+        check_stage_inputs(args)
     if s == "derive":
         from . import derive
         return derive.run(_geometry(args.geometry), args.outdir)
@@ -225,14 +254,16 @@ def run(args: argparse.Namespace) -> object:
     if s == "curves":
         from . import curves
         return curves.run(args.derive_dir, _geometry(args.geometry), _rho1(args.rho1),
-                          float(Fraction(args.tolerance)), args.out)
+                          None if args.tolerance == "auto" else Fraction(args.tolerance),
+                          args.out)
     if s == "modes":
         import json
 
         from . import modes
         raster = json.loads(args.raster)
+        box = None if raster["box"] == "auto" else tuple(Fraction(x) for x in raster["box"])
         return modes.run(args.dk, args.curves, _geometry(args.geometry), _rho1(args.rho1),
-                         tuple(Fraction(x) for x in raster["box"]), int(raster["resolution"]),
+                         box, int(raster["resolution"]),
                          int(raster["config_resolution"]), args.out, args.out_regions,
                          args.out_config, args.out_config_modes)
     if s == "figures":
@@ -292,6 +323,14 @@ def run(args: argparse.Namespace) -> object:
         from . import figures
         return figures.run_panel([_rho1(r) for r in args.rho1], args.modes, args.curves,
                                  args.cusps, args.title, args.stem)
+    if s == "check-config":
+        from .config import check_config_files
+        st = check_config_files(args.files, args.workflow_config)
+        print(f"config OK: {len(st.geometries)} geometr{'y' if len(st.geometries) == 1 else 'ies'}"
+              f" ({', '.join(sorted(st.geometries))}), {len(st.slices)} slice(s), "
+              f"{len(st.sweeps)} sweep(s), {len(st.trajectories)} trajectory(ies), "
+              f"{len(st.panels)} panel(s), method {st.method}, {st.precision_digits} digits")
+        return None
     if s == "inspect":
         from . import inspection
         print(inspection.summary(args.path))
@@ -300,16 +339,31 @@ def run(args: argparse.Namespace) -> object:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from . import limits
     args = build_parser().parse_args(argv)
     t0 = time.perf_counter()
-    if args.stage != "inspect":
-        print(f"rpr3alg {args.stage}: started", file=sys.stderr, flush=True)
+    watchdog = None
+    quiet = args.stage in ("inspect", "check-config")
+    if not quiet:
+        declared = ", ".join(x for x in (f"{args.mem_mb} MB" if args.mem_mb else "",
+                                         f"{args.runtime:g} min" if args.runtime else "") if x)
+        print(f"rpr3alg {args.stage}: started" + (f" (limits: {declared})" if declared else ""),
+              file=sys.stderr, flush=True)
     try:
-        result = run(args)
+        if args.runtime:
+            watchdog = limits.start_watchdog(args.stage, args.runtime)
+        if args.mem_mb:
+            limits.limit_memory(args.mem_mb)
+        try:
+            result = run(args)
+        except MemoryError:
+            raise limits.memory_error(args.stage, args.mem_mb) from None
     except Rpr3algError as exc:
         print(f"rpr3alg {args.stage}: error: {exc}", file=sys.stderr)
         return 2
-    if args.stage != "inspect":
+    finally:
+        limits.stop_watchdog(watchdog)
+    if not quiet:
         print(f"rpr3alg {args.stage}: done in {time.perf_counter() - t0:.2f} s: {result}",
               file=sys.stderr, flush=True)
     return 0

@@ -20,6 +20,7 @@ from typing import Iterable, Mapping
 
 import flint
 
+from .errors import ArtifactError
 from .polys import VARIABLE_MEANING, degrees, from_text, to_text
 
 # Sidecar fields that may differ between two runs of the same config (none at present; the
@@ -129,3 +130,74 @@ def write_sidecar(path: str | Path, stage: str, parameters: Mapping, inputs: Ite
 
 def read_sidecar(path: str | Path) -> dict:
     return json.loads(Path(path).read_text(encoding="utf-8"))
+
+
+# --- inputs checked against the sidecars that made them --------------------------------------
+
+def producing_sidecar(path: str | Path) -> tuple[Path, dict, str] | None:
+    """The sidecar beside ``path`` that lists it among its outputs: ``(sidecar path, its
+    document, the recorded sha256)``, or None. Sidecars live in their outputs' directory."""
+    p = Path(path)
+    for sc in sorted(p.parent.glob("*.json")):
+        if sc.name == p.name:
+            continue
+        try:
+            doc = json.loads(sc.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+            continue            # not a sidecar (or a damaged one, reported when it is read)
+        if not isinstance(doc, dict) or "stage" not in doc or not isinstance(doc.get("outputs"), dict):
+            continue
+        for name, digest in doc["outputs"].items():
+            if Path(name).name == p.name:
+                return sc, doc, digest
+    return None
+
+
+def check_input(path: str | Path) -> Path:
+    """Refuse an input artifact that is missing, has no sidecar, or differs from the checksum
+    its sidecar recorded (changed or damaged after the stage that made it); a directory is
+    checked file by file (every output its sidecars list). Returns ``Path(path)``.
+
+    Raises :class:`ArtifactError` naming the file and what to do.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise ArtifactError(f"input {p} is missing: run the workflow for the target that needs "
+                            "it (Snakemake makes it), or rerun the stage that makes it")
+    if p.is_dir():
+        listed = [p / Path(name).name for sc in sorted(p.glob("*.json"))
+                  for name in _sidecar_outputs(sc)]
+        if not listed:
+            raise ArtifactError(f"input directory {p} holds no sidecar listing its artifacts: "
+                                "delete it and rerun the stage that makes it")
+        for q in listed:
+            check_input(q)
+        return p
+    found = producing_sidecar(p)
+    if found is None:
+        raise ArtifactError(f"input {p} has no sidecar (no JSON file beside it lists it among "
+                            "its outputs): it was not made by a rpr3alg stage, or its sidecar "
+                            f"was deleted. Delete {p} and rerun the workflow (Snakemake remakes "
+                            "it)")
+    sc, doc, digest = found
+    if sha256(p) != digest:
+        raise ArtifactError(
+            f"input {p} does not match its sidecar {sc} (stage {doc['stage']}): it was changed "
+            f"or damaged after it was made, and is not used. Delete {p} and rerun the workflow "
+            f"(Snakemake remakes it), or rerun its stage with --forcerun {doc['stage']}")
+    return p
+
+
+def _sidecar_outputs(sc: Path) -> list[str]:
+    try:
+        doc = json.loads(sc.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return []
+    if not isinstance(doc, dict) or "stage" not in doc or not isinstance(doc.get("outputs"), dict):
+        return []
+    return list(doc["outputs"])
+
+
+def check_inputs(paths: Iterable[str | Path]) -> list[Path]:
+    """:func:`check_input` on each path."""
+    return [check_input(p) for p in paths]

@@ -20,8 +20,8 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
-from .errors import ConfigError
-from .exact import canonical_decimal, parse_decimal
+from .errors import ConfigError, ConfigFileError
+from .exact import PERIODIC_REPEATS, canonical_decimal, is_periodic_text, parse_decimal
 from .geometry import Geometry
 
 TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes",
@@ -33,16 +33,57 @@ MAX_CUSPS_DEFAULTS = {"seed": "1", "geometries": "8", "include": [], "from": "0.
                       "to": "50", "batches": "2", "digits": "30"}
 RESERVED_GEOMETRY_NAMES = ("studies",)
 MAX_SWEEP_SLICES = 1_000_000
-CURVES_DEFAULTS = {"tolerance": "0.05"}
-MODES_DEFAULTS = {"box": ["0", "50", "0", "50"], "resolution": "201",
+MAX_SLICES = 5_000          # listed slices (each a chain of jobs); sweeps take more
+MAX_NAME_LENGTH = 64
+MAX_RHO1_TEXT = 64
+AUTO = "auto"               # a default derived from the slice's geometry by its stage
+CURVES_DEFAULTS = {"tolerance": AUTO}
+MODES_DEFAULTS = {"box": AUTO, "resolution": "201",
                   "config_resolution": "181"}
 METHODS = ("paper", "kernel")
 PRECISION_RANGE = (20, 2000)
 DEFAULTS = {"precision_digits": 90, "method": "paper"}
 
 
-class _TextLoader(yaml.SafeLoader):
-    """SafeLoader that keeps numbers as their text."""
+class _TextLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """SafeLoader (libyaml's when there is one: a hundred times faster on long files) that keeps
+    numbers as their text and refuses a key given twice."""
+
+    def construct_mapping(self, node, deep=False):
+        seen: dict = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                continue                     # the base class reports unhashable keys
+            if key in seen:
+                raise ConfigFileError(self.name, f"defines the key {key!r} twice (first on "
+                                      f"line {seen[key] + 1}); YAML would keep only the last "
+                                      "silently: give it once", line=key_node.start_mark.line + 1)
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
+_NOT_JSON = object()
+
+
+def _json_as_text(text: str, path: str | Path):
+    """A JSON config (as Snakemake tries first), numbers kept as text; :data:`_NOT_JSON` when
+    the text is not JSON (then it is read as YAML)."""
+    def pairs(items):
+        out: dict = {}
+        for k, v in items:
+            if k in out:
+                raise ConfigFileError(path, f"defines the key {k!r} twice; JSON readers would "
+                                      "keep only the last silently: give it once")
+            out[k] = v
+        return out
+    try:
+        return json.loads(text, parse_float=str, parse_int=str, object_pairs_hook=pairs,
+                          parse_constant=lambda c: c)
+    except ValueError:
+        return _NOT_JSON
 
 
 def _as_text(loader: yaml.SafeLoader, node: yaml.Node) -> str:
@@ -54,13 +95,46 @@ _TextLoader.add_constructor("tag:yaml.org,2002:int", _as_text)
 
 
 def load_text_yaml(path: str | Path) -> dict:
-    """Load a YAML (or JSON) config file, numbers kept as text."""
-    with open(path, encoding="utf-8") as f:
-        data = yaml.load(f, Loader=_TextLoader)
+    """Load a YAML (or JSON) config file, numbers kept as text.
+
+    Raises :class:`ConfigFileError` naming the file (and the line) when it is missing, empty,
+    not YAML, not a mapping, or defines a key twice.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise ConfigFileError(path, "does not exist (check the path given to --configfile)")
+    if p.is_dir():
+        raise ConfigFileError(path, "is a directory, not a config file")
+    try:
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigFileError(path, f"is not UTF-8 text ({exc.reason} at byte {exc.start})") \
+            from None
+    except OSError as exc:
+        raise ConfigFileError(path, f"cannot be read ({exc.strerror})") from None
+    try:
+        data = _json_as_text(text, path)
+        if data is _NOT_JSON:
+            loader = _TextLoader(text)
+            loader.name = str(path)
+            try:
+                data = loader.get_single_data()
+            finally:
+                loader.dispose()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        what = " ".join(x for x in (exc.context, exc.problem) if x)
+        raise ConfigFileError(path, f"is not valid YAML: {what}",
+                              line=mark.line + 1 if mark else None,
+                              column=mark.column + 1 if mark else None) from None
+    except yaml.YAMLError as exc:
+        raise ConfigFileError(path, f"is not valid YAML: {exc}") from None
     if data is None:
-        return {}
+        raise ConfigFileError(path, "is empty: a config file maps keys (geometries, slices, "
+                              "...) to values; see config/config.yaml")
     if not isinstance(data, dict):
-        raise ConfigError(str(path), type(data).__name__, "must be a mapping of config keys")
+        raise ConfigFileError(path, f"holds a {type(data).__name__}, not a mapping of config "
+                              "keys (geometries, slices, ...)")
     return data
 
 
@@ -173,9 +247,8 @@ class Settings:
     precision_digits: int = 90
     method: str = "paper"
     raw_geometries: dict[str, dict[str, str]] = field(default_factory=dict)
-    curve_tolerance: Fraction = Fraction(1, 20)
-    modes_box: tuple[Fraction, Fraction, Fraction, Fraction] = (Fraction(0), Fraction(50),
-                                                               Fraction(0), Fraction(50))
+    curve_tolerance: Fraction | None = None      # None: the curves stage's default
+    modes_box: tuple[Fraction, Fraction, Fraction, Fraction] | None = None   # None: the reach
     modes_resolution: int = 201
     config_resolution: int = 181
     sweeps: list[Sweep] = field(default_factory=list)
@@ -187,7 +260,8 @@ class Settings:
 
     def modes_json(self) -> str:
         """The raster settings as JSON text, for a rule's params."""
-        return json.dumps({"box": [str(x) for x in self.modes_box],
+        box = AUTO if self.modes_box is None else [str(x) for x in self.modes_box]
+        return json.dumps({"box": box,
                            "resolution": self.modes_resolution,
                            "config_resolution": self.config_resolution})
 
@@ -221,15 +295,61 @@ def _entries(cfg: Mapping, name: str, kind: str, what: str, allowed: tuple[str, 
         yield key, e
 
 
+_UNITS = {"precision_digits": "decimal digits", "digits": "decimal digits",
+          "resolution": "pixels per side", "config_resolution": "pixels per side",
+          "batches": "jobs", "sweep_batches": "jobs", "geometries": "geometries",
+          "slices": "slices per geometry"}
+
+
 def _int_setting(cfg: Mapping, key: str, lo: int, hi: int) -> int:
+    """The whole number ``cfg[key]`` (or its default), checked to lie in ``[lo, hi]``."""
     v = cfg.get(key, DEFAULTS.get(key))
+    unit = _UNITS.get(key.rsplit(".", 1)[-1], "")
+    what = f"a whole number{' of ' + unit if unit else ''} in [{lo}, {hi}]"
+    if isinstance(v, bool):
+        raise ConfigError(key, v, f"is a boolean: give {what}")
     text = str(v).strip()
-    if isinstance(v, bool) or not text.lstrip("+").isdigit():
-        raise ConfigError(key, v, f"must be a whole number of decimal digits in [{lo}, {hi}]")
+    if not text.lstrip("+").isdigit():
+        raise ConfigError(key, v, f"must be {what}")
     n = int(text)
     if not lo <= n <= hi:
-        raise ConfigError(key, v, f"is out of range: give a value in [{lo}, {hi}]")
+        raise ConfigError(key, v, f"is out of range: give {what}")
     return n
+
+
+def _geometry_name(name: object) -> str:
+    """A geometry name, checked: it is a folder of ``results/`` and a Snakemake wildcard."""
+    key = f"geometries.{name}"
+    if not isinstance(name, str) or not name or not name.replace("_", "").replace("-", "").isalnum() \
+            or not name.isascii():
+        raise ConfigError(key, name, "must be a name of letters (ASCII), digits, '-' and '_' (it "
+                          "is used in paths)")
+    if name in RESERVED_GEOMETRY_NAMES:
+        raise ConfigError(key, name, "is reserved (results/studies/ holds the studies): choose "
+                          "another name")
+    if name.startswith("-"):
+        raise ConfigError(key, name, "must not start with '-' (it would read as an option)")
+    if len(name) > MAX_NAME_LENGTH:
+        raise ConfigError(key, name, f"is {len(name)} characters long: give at most "
+                          f"{MAX_NAME_LENGTH} (it is a folder name)")
+    if is_periodic_text(name):
+        raise ConfigError(key, name, f"ends with a character or pattern repeated "
+                          f"{PERIODIC_REPEATS} times or more, which Snakemake refuses in paths "
+                          "(it takes it for a cyclic dependency): choose another name")
+    return name
+
+
+def _rho1(value: object, key: str) -> Fraction:
+    """A leg length ``rho1`` of the config: positive, and short enough to name a folder."""
+    rho1 = parse_decimal(value, key)
+    if rho1 <= 0:
+        raise ConfigError(key, value, "must be a positive leg length")
+    text = canonical_decimal(rho1)
+    if len(text) > MAX_RHO1_TEXT:
+        raise ConfigError(key, value, f"is written with {len(text)} characters in its slice's "
+                          f"folder name (rho1_{text[:12]}...): round it to at most "
+                          f"{MAX_RHO1_TEXT}")
+    return rho1
 
 
 def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
@@ -248,26 +368,23 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
     geometries: dict[str, Geometry] = {}
     raw: dict[str, dict[str, str]] = {}
     for name, values in geos.items():
-        if name in RESERVED_GEOMETRY_NAMES:
-            raise ConfigError(f"geometries.{name}", name, "is reserved (results/studies/ holds "
-                              "the studies): choose another name")
-        if not isinstance(name, str) or not name.replace("_", "").replace("-", "").isalnum():
-            raise ConfigError(f"geometries.{name}", name, "must be a name of letters, digits, "
-                              "'-' and '_' (it is used in paths)")
+        _geometry_name(name)
         if not isinstance(values, Mapping):
             raise ConfigError(f"geometries.{name}", values, "must map A2x, A3x, A3y, d1, d2, d3 "
                               "to numbers")
         geometries[name] = Geometry.from_text(name, values)
         raw[name] = {k: str(values[k]).strip() for k in values}
-    slices: list[Slice] = []
+    found: dict[Slice, None] = {}          # insertion-ordered set: linear, not quadratic
+    raw_slices = cfg.get("slices") or []
+    if isinstance(raw_slices, list) and len(raw_slices) > MAX_SLICES:
+        raise ConfigError("slices", f"<a list of {len(raw_slices)} slices>",
+                          f"lists more than {MAX_SLICES} slices; each is a chain of ~10 jobs. "
+                          "For many values of rho1 use sweeps: (certified slices in a few "
+                          "batch jobs, with the exact critical values)")
     for key, s in _entries(cfg, "slices", "slice", "{geometry: NAME, rho1: NUMBER}",
                            ("geometry", "rho1"), ("geometry", "rho1"), geometries):
-        rho1 = parse_decimal(s["rho1"], f"{key}.rho1")
-        if rho1 <= 0:
-            raise ConfigError(f"{key}.rho1", s["rho1"], "must be a positive leg length")
-        sl = Slice(s["geometry"], rho1)
-        if sl not in slices:
-            slices.append(sl)
+        found.setdefault(Slice(s["geometry"], _rho1(s["rho1"], f"{key}.rho1")))
+    slices = list(found)
     method = cfg.get("method", DEFAULTS["method"])
     if method not in METHODS:
         raise ConfigError("method", method, f"must be one of {', '.join(METHODS)}")
@@ -342,10 +459,7 @@ def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:
             raise ConfigError(f"{key}.rho1", vals, "must be a non-empty list of rho1 values")
         rs = []
         for j, v in enumerate(vals):
-            r = parse_decimal(v, f"{key}.rho1[{j}]")
-            if r <= 0:
-                raise ConfigError(f"{key}.rho1[{j}]", v, "must be a positive leg length")
-            rs.append(r)
+            rs.append(_rho1(v, f"{key}.rho1[{j}]"))
         out[pn["geometry"]] = rs
     return out
 
@@ -355,9 +469,7 @@ def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:
     for key, tr in _entries(cfg, "trajectories", "trajectory", "{geometry, rho1, cusp, radius}",
                             ("geometry", "rho1", "cusp", "radius", "contrast"),
                             ("geometry", "rho1", "cusp"), geometries):
-        rho1 = parse_decimal(tr.get("rho1"), f"{key}.rho1")
-        if rho1 <= 0:
-            raise ConfigError(f"{key}.rho1", tr.get("rho1"), "must be a positive leg length")
+        rho1 = _rho1(tr.get("rho1"), f"{key}.rho1")
         cusp = str(tr.get("cusp", ""))
         if not cusp.isalpha() or not cusp.isupper():
             raise ConfigError(f"{key}.cusp", tr.get("cusp"), "must be a cusp label (A, B, ...) "
@@ -413,16 +525,24 @@ def _sub_mapping(cfg: Mapping, key: str, defaults: Mapping) -> dict:
 
 
 def _curves_and_modes(cfg: Mapping):
+    """``(tolerance, box, resolution, config_resolution)``; ``auto`` (the default) for the
+    tolerance or the box is ``None``: the stage derives it from the slice's geometry."""
     c = _sub_mapping(cfg, "curves", CURVES_DEFAULTS)
-    tol = parse_decimal(c["tolerance"], "curves.tolerance")
-    if not 0 < tol <= 5:
-        raise ConfigError("curves.tolerance", c["tolerance"], "must be a gap in (0, 5] length units")
+    tol = None
+    if str(c["tolerance"]).strip() != AUTO:
+        tol = parse_decimal(c["tolerance"], "curves.tolerance")
+        if tol <= 0:
+            raise ConfigError("curves.tolerance", c["tolerance"], "must be a positive gap (a "
+                              f"length of the joint plane), or {AUTO} to follow the slice's size")
     m = _sub_mapping(cfg, "modes", MODES_DEFAULTS)
-    if not isinstance(m["box"], list) or len(m["box"]) != 4:
-        raise ConfigError("modes.box", m["box"], "must be [rho2_min, rho2_max, rho3_min, rho3_max]")
-    box = tuple(parse_decimal(x, f"modes.box[{i}]") for i, x in enumerate(m["box"]))
-    if not (0 <= box[0] < box[1] and 0 <= box[2] < box[3]):
-        raise ConfigError("modes.box", m["box"], "must give 0 <= min < max for rho2 and rho3")
+    box = None
+    if not (isinstance(m["box"], str) and m["box"].strip() == AUTO):
+        if not isinstance(m["box"], list) or len(m["box"]) != 4:
+            raise ConfigError("modes.box", m["box"], "must be [rho2_min, rho2_max, rho3_min, "
+                              f"rho3_max], or {AUTO} for the range the slice reaches")
+        box = tuple(parse_decimal(x, f"modes.box[{i}]") for i, x in enumerate(m["box"]))
+        if not (0 <= box[0] < box[1] and 0 <= box[2] < box[3]):
+            raise ConfigError("modes.box", m["box"], "must give 0 <= min < max for rho2 and rho3")
     res = _sub_int(m, "modes", "resolution", 11, 2001)
     cres = _sub_int(m, "modes", "config_resolution", 11, 2001)
     return tol, box, res, cres
@@ -433,3 +553,99 @@ def geometry_from_json(text: str) -> Geometry:
     d = json.loads(text)
     name = d.pop("name")
     return Geometry.from_text(name, d)
+
+
+# The library's entry points check their arguments as the config does, with the same messages.
+
+def leg_length(value: object, key: str = "rho1", allow_zero: bool = False) -> Fraction:
+    """A leg length given to a library function: decimal text, int or Fraction (not a binary
+    float: ``14.98`` as a float is 4216495151125627/281474976710656, not 749/50), positive.
+
+    >>> leg_length("14.98")
+    Fraction(749, 50)
+    >>> leg_length(14.98)
+    Traceback (most recent call last):
+    ...
+    rpr3alg.errors.ConfigError: config key 'rho1' = 14.98 must be given as decimal text (a YAML number, a quoted string or a Fraction), not as a binary float
+    """
+    x = parse_decimal(value, key)
+    if x < 0 or (x == 0 and not allow_zero):
+        raise ConfigError(key, value, "must be a positive leg length")
+    return x
+
+
+def route(method: object) -> str:
+    """The route ``method`` (``paper`` or ``kernel``), checked."""
+    if method not in METHODS:
+        raise ConfigError("method", method, f"must be one of {', '.join(METHODS)}")
+    return method
+
+
+def digits_setting(value: object, key: str = "precision_digits") -> int:
+    """Decimal digits of the certified balls, checked against :data:`PRECISION_RANGE`."""
+    return _int_setting({key: value}, key, *PRECISION_RANGE)
+
+
+def geometry_argument(g: object) -> Geometry:
+    """A :class:`Geometry` given to a library function (its construction checked it)."""
+    if not isinstance(g, Geometry):
+        raise ConfigError("geometry", g, "must be a rpr3alg.geometry.Geometry (build it with "
+                          "Geometry.from_text(name, {'A2x': '15.91', ...}))")
+    return g
+
+
+def check_results_geometries(st: Settings, results: str | Path = "results") -> None:
+    """Refuse a config whose geometry ``NAME`` differs from the one that made
+    ``results/NAME/`` (recorded by the derive stage in ``results/NAME/derive/derive.json``):
+    results of two geometries must never share a folder. A folder with slice or sweep results
+    but no such record is refused too (its geometry cannot be told)."""
+    for name, g in st.geometries.items():
+        folder = Path(results) / name
+        record = folder / "derive" / "derive.json"
+        if record.exists():
+            try:
+                made = json.loads(record.read_text(encoding="utf-8"))["parameters"]["geometry"]
+            except (OSError, ValueError, KeyError, TypeError):
+                raise ConfigError(f"geometries.{name}", st.raw_geometries[name],
+                                  f"cannot be compared with the results in {folder}: its record "
+                                  f"{record} is damaged; delete {folder} (or move it away)") \
+                    from None
+            now = g.as_text()
+            if made != now:
+                diff = ", ".join(f"{k} = {_decimal_text(made.get(k))} there, "
+                                 f"{_decimal_text(now[k])} here" for k in now if made.get(k) != now[k])
+                raise ConfigError(f"geometries.{name}", st.raw_geometries[name],
+                                  f"differs from the geometry that made {folder} ({diff}); "
+                                  "results must not mix geometries: give this geometry another "
+                                  f"name, or delete {folder} (or move it away) to recompute")
+        elif folder.is_dir() and any(any(d.glob("*.json")) for d in folder.iterdir()
+                                     if d.is_dir() and (d.name.startswith("rho1_")
+                                                        or d.name == "sweep")):
+            raise ConfigError(f"geometries.{name}", st.raw_geometries[name],
+                              f"cannot be matched with the results in {folder}: they have no "
+                              f"record of their geometry ({record} is missing); delete {folder} "
+                              "(or move it away) so that nothing of another geometry is mixed in")
+
+
+def _decimal_text(fraction_text: object) -> str:
+    """``p/q`` text of a sidecar as the decimal a user wrote (or as it is)."""
+    try:
+        return canonical_decimal(Fraction(str(fraction_text)))
+    except (ValueError, ZeroDivisionError):
+        return str(fraction_text)
+
+
+WORKFLOW_CONFIG = Path("config") / "config.yaml"
+
+
+def check_config_files(paths: Iterable[str | Path], workflow_config: str | Path | None =
+                       WORKFLOW_CONFIG, results: str | Path = "results") -> Settings:
+    """Check config files as a run with ``--configfile`` would (the workflow's own config first,
+    then ``paths``), names of files and lines included, and against the results already in
+    ``results/``. Snakemake reads ``--configfile`` files itself before the workflow starts, and
+    its messages for a missing, empty or broken file do not always name the file or the line;
+    ``python -m rpr3alg check-config FILE`` does."""
+    files = [Path(workflow_config)] if workflow_config and Path(workflow_config).exists() else []
+    st = settings(load_config(files + [Path(p) for p in paths]))
+    check_results_geometries(st, results)
+    return st

@@ -124,9 +124,13 @@ def assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
     """All real direct-kinematic solutions for exact leg lengths, certified.
 
     Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide.
+    Leg lengths are exact (Fraction, int or decimal text), checked as in the config.
     """
+    from .config import leg_length
+    rho1, rho2, rho3 = (leg_length(x, k, allow_zero=True)
+                        for x, k in ((rho1, "rho1"), (rho2, "rho2"), (rho3, "rho3")))
     with working_digits(digits):
-        R1, R2, R3 = (Fraction(x) ** 2 for x in (rho1, rho2, rho3))
+        R1, R2, R3 = (x ** 2 for x in (rho1, rho2, rho3))
         h = h_ball(g.h2)
         e, o = exact_sextic(g, R1, R2, R3)
         lead_zero = e.coeffs()[6:7] in ([], [0]) and (o.degree() < 6)

@@ -14,6 +14,19 @@ class ConfigError(Rpr3algError):
         super().__init__(f"config key '{key}' = {value!r} {rule}")
 
 
+class ConfigFileError(ConfigError):
+    """A config file cannot be read as a config: missing, empty, not YAML, a key twice."""
+
+    def __init__(self, path: object, rule: str, line: int | None = None,
+                 column: int | None = None):
+        self.path, self.line, self.column = str(path), line, column
+        where = f"config file '{path}'"
+        if line is not None:
+            where += f", line {line}" + (f", column {column}" if column is not None else "")
+        Rpr3algError.__init__(self, f"{where}: {rule}")
+        self.key, self.value, self.rule = str(path), None, rule
+
+
 class GeometryError(ConfigError):
     """The geometry cannot be a 3-RPR manipulator (triangle cannot close, collinear base ...)."""
 

@@ -7,6 +7,8 @@ wrote, and becomes a :class:`fractions.Fraction` without passing through a binar
 Fraction(749, 50)
 >>> canonical_decimal(parse_decimal("17.00", "rho1"))
 '17'
+>>> canonical_decimal(parse_decimal("1e20", "rho1"))   # 20 trailing zeros: see below
+'1e20'
 """
 from __future__ import annotations
 
@@ -16,37 +18,61 @@ from fractions import Fraction
 from .errors import ConfigError
 
 _DECIMAL = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
+# exponents beyond this are refused: 10**(10**6) alone is a megabyte of digits
+MAX_EXPONENT = 1000
+# Snakemake refuses a wildcard value that ends with a unit repeated 20 times or more (it takes
+# it for a cyclic dependency, ``PeriodicWildcardError``); canonical texts never do
+PERIODIC_REPEATS = 20
+# a plain decimal longer than this is written in scientific form when that is shorter
+LONG_PLAIN = 24
+_PERIODIC_END = re.compile(rf"(.+)\1{{{PERIODIC_REPEATS - 1},}}$")
 
 
 def parse_decimal(text: object, key: str) -> Fraction:
-    """Turn decimal text (a YAML scalar kept as text, or a Python int/str) into a Fraction.
+    """Turn decimal text (a YAML scalar kept as text, or a Python int/str/Fraction) into a
+    Fraction.
 
     ``key`` names the config entry, for the error message. Binary floats are refused: their
     decimal text is already lost.
+
+    >>> parse_decimal(True, "d1")
+    Traceback (most recent call last):
+    ...
+    rpr3alg.errors.ConfigError: config key 'd1' = True is a boolean, not a number (write a decimal such as 17.04)
     """
-    if isinstance(text, bool) or isinstance(text, float):
-        raise ConfigError(key, text, "must be given as decimal text (a YAML number or a quoted "
-                          "string), not as a binary float")
+    if isinstance(text, bool):
+        raise ConfigError(key, text, "is a boolean, not a number (write a decimal such as 17.04)")
+    if isinstance(text, float):
+        raise ConfigError(key, text, "must be given as decimal text (a YAML number, a quoted "
+                          "string or a Fraction), not as a binary float")
     if isinstance(text, int):
         return Fraction(text)
+    if isinstance(text, Fraction):
+        return text
     if not isinstance(text, str):
-        raise ConfigError(key, text, "is not a number")
+        raise ConfigError(key, text, f"is a {type(text).__name__}, not a number (write a "
+                          "decimal such as 17.04)")
     s = text.strip()
-    if not _DECIMAL.match(s):
+    m = _DECIMAL.match(s)
+    if not m:
         raise ConfigError(key, text, "is not a decimal number (examples: 17, 14.98, 0.05, 1.5e1)")
+    if m.group(3) and abs(int(m.group(3)[1:])) > MAX_EXPONENT:
+        raise ConfigError(key, text, f"has an exponent beyond {MAX_EXPONENT}: no manipulator "
+                          "needs it (lengths are relative; rescale the geometry)")
     return Fraction(s)
 
 
-def canonical_decimal(x: Fraction) -> str:
-    """Shortest exact decimal text of a Fraction whose denominator divides a power of ten.
+def is_periodic_text(text: str) -> bool:
+    """True when ``text`` ends with a unit repeated :data:`PERIODIC_REPEATS` times or more,
+    which Snakemake refuses as a wildcard value.
 
-    This is the form used in paths, so that ``17``, ``17.0`` and ``"17.00"`` name one slice.
-
-    >>> canonical_decimal(Fraction(1, 20))
-    '0.05'
-    >>> canonical_decimal(Fraction(-3, 2))
-    '-1.5'
+    >>> is_periodic_text("14.3" + "3" * 19), is_periodic_text("14.3" + "3" * 18)
+    (True, False)
     """
+    return len(text) >= PERIODIC_REPEATS and _PERIODIC_END.search(text) is not None
+
+
+def _plain_decimal(x: Fraction) -> str:
     if x.denominator == 1:
         return str(x.numerator)
     den = x.denominator
@@ -67,6 +93,43 @@ def canonical_decimal(x: Fraction) -> str:
     text = digits[:-k] + "." + digits[-k:]
     text = text.rstrip("0").rstrip(".")
     return ("-" if x < 0 else "") + text
+
+
+def _scientific(x: Fraction, plain: str) -> str:
+    """``d.ddde±N`` with no trailing zero in the mantissa (``plain``: the plain text of x)."""
+    sign = "-" if x < 0 else ""
+    body = plain.lstrip("-")
+    int_part, _, frac_part = body.partition(".")
+    digits = (int_part + frac_part).lstrip("0")
+    # position of the decimal point relative to the first significant digit
+    exponent = len(int_part) - 1 if int_part != "0" else -(len(frac_part) - len(frac_part.lstrip("0")) + 1)
+    digits = digits.rstrip("0") or "0"
+    mantissa = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
+    return f"{sign}{mantissa}e{exponent}"
+
+
+def canonical_decimal(x: Fraction) -> str:
+    """Shortest exact decimal text of a Fraction whose denominator divides a power of ten.
+
+    This is the form used in paths, so that ``17``, ``17.0`` and ``"17.00"`` name one slice.
+    A text that Snakemake would refuse in a path (ending in a digit repeated 20 times) or a
+    long one is written in scientific form; either form reads back to the same Fraction.
+
+    >>> canonical_decimal(Fraction(1, 20))
+    '0.05'
+    >>> canonical_decimal(Fraction(-3, 2))
+    '-1.5'
+    >>> canonical_decimal(Fraction(17, 10**30))
+    '1.7e-29'
+    """
+    plain = _plain_decimal(x)
+    if x == 0:
+        return plain
+    if is_periodic_text(plain) or len(plain) > LONG_PLAIN:
+        sci = _scientific(x, plain)
+        if is_periodic_text(plain) or len(sci) < len(plain):
+            return sci
+    return plain
 
 
 def fraction_text(x: Fraction) -> str:

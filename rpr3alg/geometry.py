@@ -35,7 +35,13 @@ def _text(x: Fraction) -> str:
 
 @dataclass(frozen=True)
 class Geometry:
-    """A 3-RPR geometry with exact rational parameters."""
+    """A 3-RPR geometry with exact rational parameters.
+
+    >>> Geometry("g", A2x="15.91", A3x=0, A3y=10, d1="-1", d2=1, d3=1)
+    Traceback (most recent call last):
+    ...
+    rpr3alg.errors.GeometryError: config key 'geometries.g.d1' = '-1' must be a positive length
+    """
 
     name: str
     A2x: Fraction
@@ -56,10 +62,18 @@ class Geometry:
         if unknown:
             raise GeometryError(f"geometries.{name}.{unknown[0]}", values[unknown[0]],
                                 f"is not a geometry parameter (expected {', '.join(PARAMETERS)})")
-        nums = {k: parse_decimal(values[k], f"geometries.{name}.{k}") for k in PARAMETERS}
-        g = cls(name=name, **nums)
-        g.check()
-        return g
+        return cls(name=name, **{k: values[k] for k in PARAMETERS})
+
+    def __post_init__(self) -> None:
+        """Parameters as exact rationals (decimal text, int or Fraction; a binary float is
+        refused as in the config), then :meth:`check`: a ``Geometry(...)`` built directly is
+        checked like one of the config."""
+        if not isinstance(self.name, str) or not self.name:
+            raise GeometryError("geometries", self.name, "needs a name (a non-empty string)")
+        for k in PARAMETERS:
+            object.__setattr__(self, k, parse_decimal(getattr(self, k),
+                                                      f"geometries.{self.name}.{k}"))
+        self.check()
 
     def check(self) -> None:
         """Raise :class:`GeometryError` unless this is a manipulator that can be assembled."""

@@ -17,6 +17,7 @@ import flint
 
 from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
 from .balls import arb_q, h_ball, working_digits
+from .config import digits_setting, geometry_argument, leg_length, route
 from .cusps import CuspCheck, triple_solution_check
 from .derive import Derived, derive
 from .factor import Factor, factorisation, find_Q
@@ -46,9 +47,17 @@ def derived(g: Geometry) -> Derived:
     return derive(g)
 
 
-def analyse_slice(g: Geometry, rho1: Fraction, method: str = "paper",
+def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper",
                   digits: int = 90) -> SliceResult:
-    """Steps 1-7 for the slice ``rho1`` of geometry ``g``."""
+    """Steps 1-7 for the slice ``rho1`` of geometry ``g``.
+
+    ``rho1`` is exact: a Fraction, an int or decimal text (``"14.98"``); a binary float is
+    refused, as in the config. Arguments are checked with the config's messages.
+    """
+    g = geometry_argument(g)
+    rho1 = leg_length(rho1, "rho1")
+    method = route(method)
+    digits = digits_setting(digits)
     d = derived(g)
     f, e = (getattr(d, n) for n in ROUTES[method])
     R = resultant(f, e, rho1)

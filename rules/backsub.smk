@@ -27,6 +27,6 @@ rule backsub:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg backsub --derive-dir {params.derive_dir} --roots {input.roots}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} backsub --derive-dir {params.derive_dir} --roots {input.roots}"
         " --geometry '{params.geometry}' --rho1 {wildcards.rho1} --digits {params.digits}"
         " --method {params.method} --out {output.table} 2> {log}"

@@ -19,7 +19,7 @@ shell.prefix(
     f"export PYTHONPATH='{BASEDIR}'\"${{{{PYTHONPATH:+:$PYTHONPATH}}}}\"; "
 )
 
-from rpr3alg.config import load_config, settings  # noqa: E402
+from rpr3alg.config import check_results_geometries, load_config, settings  # noqa: E402
 from rpr3alg.errors import ConfigError  # noqa: E402
 from rpr3alg.exact import canonical_decimal  # noqa: E402
 from rpr3alg.provenance import source_hash  # noqa: E402
@@ -38,6 +38,7 @@ try:
     TEXT_CONFIG = load_config(_config_files(), dict(workflow.config_settings.config))
     SETTINGS = settings(TEXT_CONFIG)
     validate(TEXT_CONFIG, schema="schemas/config.schema.yaml")
+    check_results_geometries(SETTINGS)  # results/ of the working directory
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None
 
@@ -46,7 +47,8 @@ GEOMETRY_NAMES = sorted(SETTINGS.geometries)
 
 wildcard_constraints:
     geometry="|".join(GEOMETRY_NAMES),
-    rho1=r"(0|[1-9][0-9]*)(\.[0-9]*[1-9])?",
+    # canonical_decimal's two forms: plain (14.98) and scientific (1e20, 1.7e-29)
+    rho1=r"(0|[1-9][0-9]*)(\.[0-9]*[1-9])?|[1-9](\.[0-9]*[1-9])?e-?[1-9][0-9]*",
     batch=r"[0-9]+",
     cusp=r"[A-Z]+",
 

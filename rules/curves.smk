@@ -8,7 +8,7 @@ rule curves:
         sidecar="results/{geometry}/rho1_{rho1}/curves.json",
     params:
         geometry=geometry_json,
-        tolerance=str(SETTINGS.curve_tolerance),
+        tolerance="auto" if SETTINGS.curve_tolerance is None else str(SETTINGS.curve_tolerance),
         code=stage_hash("curves"),
         derive_dir=lambda wc: f"results/{wc.geometry}/derive",
     log:
@@ -22,5 +22,5 @@ rule curves:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg curves --derive-dir {params.derive_dir} --geometry '{params.geometry}'"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} curves --derive-dir {params.derive_dir} --geometry '{params.geometry}'"
         " --rho1 {wildcards.rho1} --tolerance {params.tolerance} --out {output.table} 2> {log}"

@@ -26,7 +26,7 @@ rule cusps:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg cusps --couples {input.couples} --roots {input.roots} --dk {input.dk}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} cusps --couples {input.couples} --roots {input.roots} --dk {input.dk}"
         " --geometry '{params.geometry}' --rho1 {wildcards.rho1} --digits {params.digits}"
         " --out {output.cusps} --out-rejected {output.rejected} --method {params.method}"
         " 2> {log}"

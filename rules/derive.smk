@@ -24,4 +24,4 @@ rule derive:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg derive --geometry '{params.geometry}' --outdir {params.outdir} 2> {log}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} derive --geometry '{params.geometry}' --outdir {params.outdir} 2> {log}"

@@ -21,5 +21,5 @@ rule factor:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg factor --resultant {input} --out-table {output.table}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} factor --resultant {input} --out-table {output.table}"
         " --out-Q {output.Q} --method {params.method} 2> {log}"

@@ -32,7 +32,7 @@ rule figures:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg figures --geometry '{params.geometry}' --rho1 {wildcards.rho1}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} figures --geometry '{params.geometry}' --rho1 {wildcards.rho1}"
         " --modes {input.modes} --config-regions {input.config_regions}"
         " --config-modes {input.config_modes} --curves {input.curves} --cusps {input.cusps}"
         " --dk {input.dk} --outdir {params.outdir} 2> {log}"

@@ -25,7 +25,7 @@ rule modes:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg modes --dk {input.dk} --curves {input.curves}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} modes --dk {input.dk} --curves {input.curves}"
         " --geometry '{params.geometry}' --rho1 {wildcards.rho1} --raster '{params.raster}'"
         " --out {output.modes} --out-regions {output.regions}"
         " --out-config {output.config_regions} --out-config-modes {output.config_modes} 2> {log}"

@@ -24,7 +24,7 @@ rule panel:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg panel --rho1 {params.rho1} --modes {input.modes}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} panel --rho1 {params.rho1} --modes {input.modes}"
         " --curves {input.curves} --cusps {input.cusps}"
         " --title 'Singular curves and cusps of {wildcards.geometry} for increasing rho1'"
         " --stem results/{wildcards.geometry}/panel 2> {log}"

@@ -24,5 +24,5 @@ rule resultant:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg resultant --derive-dir {params.derive_dir} --rho1 {wildcards.rho1}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} resultant --derive-dir {params.derive_dir} --rho1 {wildcards.rho1}"
         " --method {params.method} --out {output.poly} 2> {log}"

@@ -22,5 +22,5 @@ rule roots:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg roots --Q {input} --geometry '{params.geometry}'"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} roots --Q {input} --geometry '{params.geometry}'"
         " --digits {params.digits} --method {params.method} --out {output.table} 2> {log}"

@@ -21,7 +21,7 @@ rule conjecture_batch:
         mem_mb=1500,
         runtime=120,
     shell:
-        "python -m rpr3alg conjecture-batch --seed {params.study.seed}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} conjecture-batch --seed {params.study.seed}"
         " --geometries {params.study.geometries} --slices {params.study.slices}"
         " --batch {wildcards.batch} --batches {params.study.batches}"
         " --digits {params.study.digits} --out {output.table} 2> {log}"
@@ -52,7 +52,7 @@ rule conjecture:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg conjecture-merge --batches {input} --seed {params.seed}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} conjecture-merge --batches {input} --seed {params.seed}"
         " --out {output.table} --out-exceptions {output.exceptions}"
         " --out-verdict {output.verdict} 2> {log}"
 
@@ -78,7 +78,7 @@ rule max_cusps_batch:
         mem_mb=3000,
         runtime=120,
     shell:
-        "python -m rpr3alg max-cusps-batch --seed {params.study.seed}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} max-cusps-batch --seed {params.study.seed}"
         " --geometries {params.study.geometries} --include '{params.include}'"
         " --range {params.study.start}:{params.study.stop} --batch {wildcards.batch}"
         " --batches {params.study.batches} --digits {params.study.digits}"
@@ -112,6 +112,6 @@ rule max_cusps:
         mem_mb=2000,
         runtime=30,
     shell:
-        "python -m rpr3alg max-cusps-merge --batches {input} --include '{params.include}'"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} max-cusps-merge --batches {input} --include '{params.include}'"
         " --digits {params.digits} --out {output.table} --out-cusps {output.cusps}"
         " --out-verdict {output.verdict} --figure-dir {output.figures} 2> {log}"

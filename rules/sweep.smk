@@ -22,7 +22,7 @@ rule sweep_Q:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg sweep-Q --geometry '{params.geometry}' --out {output.Q}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} sweep-Q --geometry '{params.geometry}' --out {output.Q}"
         " --out-cofactors {output.cofactors} 2> {log}"
 
 
@@ -52,7 +52,7 @@ rule sweep_batch:
         mem_mb=1000,
         runtime=60,
     shell:
-        "python -m rpr3alg sweep-batch --geometry '{params.geometry}' --Q {input.Q}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} sweep-batch --geometry '{params.geometry}' --Q {input.Q}"
         " --range {params.range} --batch {wildcards.batch} --batches {params.batches}"
         " --digits {params.digits} --out {output.batch} --out-cusps {output.cusps} 2> {log}"
 
@@ -83,7 +83,7 @@ rule critical:
         mem_mb=2000,
         runtime=30,
     shell:
-        "python -m rpr3alg critical --geometry '{params.geometry}' --Q {input.Q}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} critical --geometry '{params.geometry}' --Q {input.Q}"
         " --cofactors {input.cofactors}"
         " --range {params.range} --digits {params.digits} --out {output.table} 2> {log}"
 
@@ -115,7 +115,7 @@ rule sweep:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg sweep-merge --batches {input.batches} --cusps {input.cusps}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} sweep-merge --batches {input.batches} --cusps {input.cusps}"
         " --out {output.sweep} --out-cusps {output.cusps} --critical {input.critical} 2> {log}"
 
 
@@ -147,5 +147,5 @@ rule surface:
         mem_mb=2000,
         runtime=30,
     shell:
-        "python -m rpr3alg surface --derive-dir {params.derive_dir} --sweep-cusps {input.cusps}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} surface --derive-dir {params.derive_dir} --sweep-cusps {input.cusps}"
         " --geometry '{params.geometry}' --range {params.range} --out {output.ply} 2> {log}"

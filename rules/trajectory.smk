@@ -31,7 +31,7 @@ rule trajectory:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg trajectory --geometry '{params.geometry}' --rho1 {wildcards.rho1}"
+        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} trajectory --geometry '{params.geometry}' --rho1 {wildcards.rho1}"
         " --cusp {wildcards.cusp} --radius {params.radius} {params.contrast}"
         " --curves {input.curves} --cusps {input.cusps} --dk {input.dk}"
         " --out {output.table} 2> {log}"

@@ -42,7 +42,10 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      box: {type: array, minItems: 4, maxItems: 4, items: {type: [string, number]}}
+      box:
+        oneOf:
+          - {type: array, minItems: 4, maxItems: 4, items: {type: [string, number]}}
+          - {type: string, enum: [auto]}
       resolution: {type: [string, integer]}
       config_resolution: {type: [string, integer]}
   sweeps:

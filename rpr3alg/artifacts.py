@@ -13,27 +13,60 @@ import io
 import json
 import os
 import platform
+import re
 import tempfile
+import threading
 from importlib import metadata
 from pathlib import Path
 from typing import Iterable, Mapping
 
 import flint
 
-from .polys import VARIABLE_MEANING, degrees, from_text, to_text
+from .errors import ArtifactError
+from .polys import VARIABLE_MEANING, degrees, to_text
 
 # Sidecar fields that may differ between two runs of the same config (none at present; the
 # benchmark files written by Snakemake hold the timings).
 VOLATILE_FIELDS: tuple[str, ...] = ()
 
 
+_PROC_STATUS = "/proc/self/status"
+_umask_lock = threading.Lock()
+_umask_cached: int | None = None
+
+
+def current_umask() -> int:
+    """The process's umask, read without changing it: from the ``Umask:`` line of
+    ``/proc/self/status`` (Linux 4.7 and later); elsewhere read once by setting and restoring it
+    (under a lock, so two threads of this module never race) and remembered."""
+    global _umask_cached
+    try:
+        with open(_PROC_STATUS, encoding="ascii") as f:
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    with _umask_lock:
+        if _umask_cached is None:
+            old = os.umask(0o077)
+            os.umask(old)
+            _umask_cached = old
+        return _umask_cached
+
+
 def write_atomic(path: str | Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file and an atomic rename."""
+    """Write ``data`` to ``path`` through a temporary file and an atomic rename.
+
+    The file gets the mode ``open()`` would give it (``0o666`` less the umask), not the
+    ``0o600`` of the temporary file, so results on a shared file system are readable by the
+    group or everyone as the user's umask says."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = "wb" if isinstance(data, bytes) else "w"
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, 0o666 & ~current_umask())
         with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": "\n"})) as f:
             f.write(data)
             f.flush()
@@ -70,30 +103,139 @@ def write_poly(path: str | Path, name: str, p: flint.fmpq_mpoly, description: st
     write_atomic(path, poly_header(name, p, description) + to_text(p) + "\n")
 
 
+RERUN = "delete it and rerun the stage that made it"
+_TERMS = re.compile(r"#\s*terms:\s*(\S*)\s*$")
+_VARIABLES = re.compile(r"#\s*variables:\s*(.*)$")
+
+
+def read_text_artifact(path: str | Path) -> str:
+    """The UTF-8 text of an artifact, or an :class:`ArtifactError` naming the file."""
+    try:
+        data = Path(path).read_bytes()
+    except FileNotFoundError:
+        raise ArtifactError(f"{path}: no such file: check the path, or rerun the stage that "
+                            "makes it") from None
+    except IsADirectoryError:
+        raise ArtifactError(f"{path}: is a directory, not an artifact") from None
+    except OSError as exc:
+        raise ArtifactError(f"{path}: cannot be read ({exc.strerror})") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ArtifactError(f"{path}: not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                            f"{exc.start}), so not an artifact rpr3alg wrote: {RERUN}") from None
+
+
+def header_variables(text: str) -> tuple[str, ...] | None:
+    """The variable names of a polynomial file's ``# variables:`` header line (the first one)."""
+    for line in text.splitlines():
+        m = _VARIABLES.match(line.strip())
+        if m:
+            return tuple(re.findall(r"(?:^|,\s*)(\w+)\s*=", m.group(1)))
+    return None
+
+
+def _parse_terms(path: str | Path, lines: list[tuple[int, str]],
+                 ctx: flint.fmpq_mpoly_ctx) -> flint.fmpq_mpoly:
+    """One polynomial from its numbered lines (header and terms): the header's term count is
+    checked against the term lines and the parsed polynomial, a line that does not parse is
+    named."""
+    declared = None
+    terms: list[tuple[int, str]] = []
+    variables = header_variables("\n".join(line for _, line in lines))
+    for no, line in lines:
+        s = line.strip()
+        if not s:
+            continue
+        if s.startswith("#"):
+            m = _TERMS.match(s)
+            if m:
+                if not m.group(1).isdigit():
+                    raise ArtifactError(f"{path}, line {no}: the header's term count "
+                                        f"{m.group(1)!r} is not a number: {RERUN}")
+                declared = int(m.group(1))
+            continue
+        terms.append((no, s))
+    if declared is None:
+        raise ArtifactError(f"{path}: no '# terms: N' header line, so it cannot be checked "
+                            f"whole (not a polynomial rpr3alg wrote, or a damaged header): {RERUN}")
+    if variables is not None and variables != tuple(ctx.names()):
+        raise ArtifactError(f"{path}: a polynomial in ({', '.join(variables)}), not in "
+                            f"({', '.join(ctx.names())}): is it the right file? If so, {RERUN}")
+    found = 0 if [s for _, s in terms] == ["0"] else len(terms)
+    if found != declared:
+        raise ArtifactError(f"{path}: truncated or damaged: its header says {declared} term(s) "
+                            f"but it holds {found} term line(s): {RERUN}")
+    body = " ".join(s for _, s in terms).lstrip("+")
+    try:
+        p = flint.fmpq_mpoly(body or "0", ctx)
+    except ValueError:
+        for no, s in terms:
+            try:
+                flint.fmpq_mpoly(s.lstrip("+") or "?", ctx)
+            except ValueError:
+                raise ArtifactError(f"{path}, line {no}: not a term of a polynomial in "
+                                    f"{', '.join(ctx.names())}: {s[:60]!r}: {RERUN}") from None
+        raise ArtifactError(f"{path}: the terms do not make a polynomial: {RERUN}") from None
+    if len(p) != declared:
+        raise ArtifactError(f"{path}: damaged: its {found} term lines make {len(p)} distinct "
+                            f"term(s), its header says {declared}: {RERUN}")
+    return p
+
+
+def _check_ends_with_newline(path: str | Path, text: str) -> None:
+    if text and not text.endswith("\n"):
+        raise ArtifactError(f"{path}: truncated: its last line is cut short (no final newline): "
+                            f"{RERUN}")
+
+
 def read_poly(path: str | Path, ctx: flint.fmpq_mpoly_ctx) -> flint.fmpq_mpoly:
-    return from_text(Path(path).read_text(encoding="utf-8"), ctx)
+    """Inverse of :func:`write_poly`; an :class:`ArtifactError` names a truncated or damaged
+    file (the header's term count is checked, and every line must parse)."""
+    text = read_text_artifact(path)
+    if not text.strip():
+        raise ArtifactError(f"{path}: empty file, not a polynomial: {RERUN}")
+    _check_ends_with_newline(path, text)
+    return _parse_terms(path, list(enumerate(text.splitlines(), 1)), ctx)
 
 
 POLYS_SEPARATOR = "# --- polynomial"
+POLYS_COUNT = "# rpr3alg polynomials:"
 
 
 def write_polys(path: str | Path, name: str, ps: Iterable[flint.fmpq_mpoly],
                 description: str) -> None:
-    """Several polynomials in one file, each with its own header after a separator line."""
+    """Several polynomials in one file: a first line with their number, then each with its own
+    header after a separator line."""
+    ps = list(ps)
     parts = [f"{POLYS_SEPARATOR} {k}\n" + poly_header(f"{name} [{k}]", q, description)
              + to_text(q) + "\n" for k, q in enumerate(ps, 1)]
-    write_atomic(path, "".join(parts))
+    write_atomic(path, f"{POLYS_COUNT} {len(ps)} ({name})\n" + "".join(parts))
 
 
 def read_polys(path: str | Path, ctx: flint.fmpq_mpoly_ctx) -> list[flint.fmpq_mpoly]:
-    """Inverse of :func:`write_polys`."""
-    parts: list[list[str]] = []
-    for line in Path(path).read_text(encoding="utf-8").splitlines():
+    """Inverse of :func:`write_polys`; the number of polynomials and each one's term count are
+    checked (:class:`ArtifactError` naming the file and line)."""
+    text = read_text_artifact(path)
+    lines = text.splitlines()
+    m = re.match(re.escape(POLYS_COUNT) + r"\s*(\d+)\b", lines[0]) if lines else None
+    if m is None:
+        raise ArtifactError(f"{path}: no '{POLYS_COUNT} N' first line, so it cannot be checked "
+                            f"whole (empty, or not a file of polynomials rpr3alg wrote): {RERUN}")
+    _check_ends_with_newline(path, text)
+    parts: list[list[tuple[int, str]]] = []
+    for no, line in enumerate(lines[1:], 2):
         if line.startswith(POLYS_SEPARATOR):
             parts.append([])
         elif parts:
-            parts[-1].append(line)
-    return [from_text("\n".join(lines), ctx) for lines in parts]
+            parts[-1].append((no, line))
+        elif line.strip():
+            raise ArtifactError(f"{path}, line {no}: text before the first "
+                                f"'{POLYS_SEPARATOR}' line: {RERUN}")
+    if len(parts) != int(m.group(1)):
+        raise ArtifactError(f"{path}: truncated or damaged: its first line says {m.group(1)} "
+                            f"polynomial(s) but it holds {len(parts)}: {RERUN}")
+    return [_parse_terms(path, part, ctx) for part in parts]
 
 
 def sha256(path: str | Path) -> str:
@@ -127,5 +269,20 @@ def write_sidecar(path: str | Path, stage: str, parameters: Mapping, inputs: Ite
     write_atomic(path, json.dumps(doc, indent=2, sort_keys=True) + "\n")
 
 
+def read_json(path: str | Path):
+    """A JSON artifact, or an :class:`ArtifactError` naming the file, line and column."""
+    text = read_text_artifact(path)
+    if not text.strip():
+        raise ArtifactError(f"{path}: empty file, not JSON: {RERUN}")
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ArtifactError(f"{path}: not valid JSON (line {exc.lineno}, column {exc.colno}: "
+                            f"{exc.msg}): {RERUN}") from None
+
+
 def read_sidecar(path: str | Path) -> dict:
-    return json.loads(Path(path).read_text(encoding="utf-8"))
+    doc = read_json(path)
+    if not isinstance(doc, dict) or "stage" not in doc:
+        raise ArtifactError(f"{path}: JSON but not a sidecar (no 'stage' field): {RERUN}")
+    return doc

@@ -230,6 +230,13 @@ def check_stage_inputs(args: argparse.Namespace) -> None:
 def run(args: argparse.Namespace) -> object:
     s = args.stage
     if s not in ("inspect", "check-config"):
+        # the values first (a wrong rho1 is said as such), then the artifacts
+        for r in (args.rho1 if isinstance(getattr(args, "rho1", None), list)
+                  else [getattr(args, "rho1", None)]):
+            if r is not None:
+                _rho1(r)
+        if isinstance(getattr(args, "geometry", None), str):
+            _geometry(args.geometry)
         check_stage_inputs(args)
     if s == "derive":
         from . import derive

@@ -289,7 +289,7 @@ def _entries(cfg: Mapping, name: str, kind: str, what: str, allowed: tuple[str, 
         if missing:
             both = "both " if len(required) == 2 else ""
             raise ConfigError(key, dict(e), f"needs {both}{' and '.join(required)}")
-        if e["geometry"] not in geometries:
+        if not isinstance(e["geometry"], str) or e["geometry"] not in geometries:
             raise ConfigError(f"{key}.geometry", e["geometry"],
                               f"names no geometry (defined: {', '.join(geometries)})")
         yield key, e
@@ -427,7 +427,7 @@ def _max_cusps(cfg: Mapping, geometries: Mapping) -> MaxCuspsStudy | None:
     if not isinstance(include, list):
         raise ConfigError("max_cusps.include", include, "must be a list of geometry names")
     for j, name in enumerate(include):
-        if name not in geometries:
+        if not isinstance(name, str) or name not in geometries:
             raise ConfigError(f"max_cusps.include[{j}]", name,
                               f"names no geometry (defined: {', '.join(geometries)})")
     start = parse_decimal(c["from"], "max_cusps.from")

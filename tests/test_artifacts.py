@@ -289,3 +289,42 @@ def test_write_atomic_respects_the_umask(tmp_path, umask, mode, source):
     assert p.returncode == 0, p.stderr
     # the umask is left as it was, and the files have the mode open() would give
     assert p.stdout.split() == [oct(int(umask, 8)), mode, mode]
+
+
+def test_stage_inputs_are_checked_against_their_sidecars(tmp_path):
+    """A stage refuses an input that is missing, has no sidecar, or was changed after its stage
+    made it (one digit, modification time kept), naming the file and what to do."""
+    from rpr3alg.artifacts import check_input
+    a, t, h, r = SLICE.gens()
+    path = tmp_path / "Q.poly"
+    write_poly(path, "Q", 3 * t**2 - 17 * h + 1, "test")
+    write_sidecar(tmp_path / "factors.json", "factor", {}, outputs=[path])
+    assert check_input(path) == path
+    stat = path.stat()
+    path.write_text(path.read_text().replace("17", "18"))
+    os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))         # mtime kept
+    with pytest.raises(ArtifactError, match=rf"input {path} does not match its sidecar "
+                                            rf"{tmp_path / 'factors.json'} \(stage factor\)"):
+        check_input(path)
+    (tmp_path / "factors.json").unlink()
+    with pytest.raises(ArtifactError, match="has no sidecar"):
+        check_input(path)
+    with pytest.raises(ArtifactError, match="is missing"):
+        check_input(tmp_path / "roots.csv")
+
+
+def test_changed_Q_stops_a_forced_rerun_of_roots(analysed, paper, tmp_path):
+    """The stage CLI (what a rule runs) checks every input before it reads it."""
+    path = _poly_file(tmp_path, analysed(paper, "14.98").Q)
+    write_sidecar(tmp_path / "factors.json", "factor", {}, outputs=[path])
+    text = path.read_text()
+    k = text.index("\n", text.index("# exact")) + 1
+    digit = next(i for i in range(k, len(text)) if text[i] in "123456789")
+    path.write_text(text[:digit] + str(int(text[digit]) % 9 + 1) + text[digit + 1:])
+    geometry = json.dumps({"name": "paper", "A2x": "15.91", "A3x": "0", "A3y": "10",
+                           "d1": "17.04", "d2": "16.54", "d3": "20.84"})
+    p = subprocess.run([sys.executable, "-m", "rpr3alg", "roots", "--Q", str(path), "--geometry",
+                        geometry, "--out", str(tmp_path / "roots.csv")],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 2 and "does not match its sidecar" in p.stderr, p.stderr
+    assert "Traceback" not in p.stderr and not (tmp_path / "roots.csv").exists()

@@ -85,3 +85,140 @@ def test_sweep_values_are_exact():
     from rpr3alg.sweep import sweep_values
     vals = sweep_values(Fraction("0.05"), Fraction(50), Fraction("0.05"))
     assert len(vals) == 1000 and vals[-1] == 50 and vals[1] == Fraction(1, 10)
+
+
+# --- issue 12: files named with their line, paths Snakemake accepts, messages that say what ---
+
+from rpr3alg.config import (MAX_SLICES, check_config_files, check_results_geometries,  # noqa: E402
+                            leg_length)
+from rpr3alg.errors import ConfigFileError  # noqa: E402
+from rpr3alg.exact import canonical_decimal, is_periodic_text, parse_decimal  # noqa: E402
+
+
+@pytest.mark.parametrize("text,line,rule", [
+    ("slices: []\nmethod: paper\nslices: [1]\n", 3, "defines the key 'slices' twice (first on line 1)"),
+    ("geometries:\n  paper: {A2x: 15.91, A3x: 0, A3y: 10, d1: 17.04, d2: 16.54, d3: 20.84, d1: 3}\n",
+     2, "defines the key 'd1' twice"),
+    ("slices: [\n  - {a: 1\n", 2, "is not valid YAML"),
+    ("{\"slices\": [], \"slices\": []}", None, "defines the key 'slices' twice"),
+    ("# only a comment\n", None, "is empty"),
+    ("- a\n- b\n", None, "holds a list, not a mapping"),
+])
+def test_config_file_errors_name_the_file_and_line(tmp_path, text, line, rule):
+    p = tmp_path / "study.yaml"
+    p.write_text(text)
+    with pytest.raises(ConfigFileError) as err:
+        load_text_yaml(p)
+    msg = str(err.value)
+    assert msg.startswith(f"config file '{p}'") and rule in msg
+    assert err.value.line == line
+
+
+def test_missing_and_unreadable_config_files(tmp_path):
+    with pytest.raises(ConfigFileError, match="does not exist"):
+        load_text_yaml(tmp_path / "nope.yaml")
+    with pytest.raises(ConfigFileError, match="is a directory"):
+        load_text_yaml(tmp_path)
+    (tmp_path / "latin1.yaml").write_bytes("method: caf\xe9\n".encode("latin-1"))
+    with pytest.raises(ConfigFileError, match="is not UTF-8"):
+        load_text_yaml(tmp_path / "latin1.yaml")
+
+
+def test_json_config_keeps_numbers_as_text(tmp_path):
+    p = tmp_path / "c.json"
+    p.write_text('{"slices": [{"geometry": "paper", "rho1": 14.98}], "precision_digits": 40}')
+    cfg = load_config([ROOT / "config" / "config.yaml", p])
+    assert cfg["slices"] == [{"geometry": "paper", "rho1": "14.98"}]
+    assert settings(cfg).slices[0].rho1 == Fraction(749, 50)
+
+
+@pytest.mark.parametrize("value,rule", [
+    (True, "is a boolean: give a whole number of decimal digits"),
+    ("3.5", "must be a whole number of decimal digits"),
+])
+def test_whole_numbers_say_what_they_count(value, rule):
+    with pytest.raises(ConfigError, match=rule):
+        settings(_cfg(precision_digits=value))
+
+
+def test_resolution_is_pixels_and_booleans_are_not_floats():
+    with pytest.raises(ConfigError, match="whole number of pixels per side in"):
+        settings(_cfg(modes={"resolution": "3.5"}))
+    geo = dict(PAPER, d1=True)
+    with pytest.raises(ConfigError, match="'geometries.paper.d1' = True is a boolean, not a number"):
+        settings(_cfg(geometries={"paper": geo}))
+
+
+@pytest.mark.parametrize("name,rule", [
+    ("a" * 300, "is 300 characters long: give at most 64"),
+    ("paper" + "x" * 20, "repeated 20 times or more"),
+    ("pap/er", r"letters \(ASCII\), digits"),
+    ("-paper", "must not start with '-'"),
+])
+def test_geometry_names_fit_a_path(name, rule):
+    with pytest.raises(ConfigError, match=rule):
+        settings(_cfg(geometries={name: dict(PAPER)}, slices=[]))
+
+
+@pytest.mark.parametrize("text", ["14.33333333333333333333", "1e20", "1.7e-29", "0.05", "17",
+                                  "123456789.123456789123456789", "5e-300"])
+def test_rho1_path_text_reads_back_and_is_not_periodic(text):
+    x = parse_decimal(text, "rho1")
+    path = canonical_decimal(x)
+    assert parse_decimal(path, "rho1") == x and not is_periodic_text(path)
+    import re
+    from rpr3alg.config import settings as _  # noqa: F401 (the constraint lives in common.smk)
+    constraint = re.search(r'rho1=r"([^"]+)"', (ROOT / "rules" / "common.smk").read_text()).group(1)
+    assert re.fullmatch(constraint, path), path
+
+
+def test_rho1_too_long_for_a_folder_name_is_refused():
+    with pytest.raises(ConfigError, match="round it to at most 64"):
+        settings(_cfg(slices=[{"geometry": "paper", "rho1": "1." + "12345678" * 10}]))
+
+
+def test_many_slices_are_deduplicated_in_order_and_capped():
+    many = [{"geometry": "paper", "rho1": f"{k % 997 + 1}.25"} for k in range(MAX_SLICES)]
+    st = settings(_cfg(slices=many))
+    assert len(st.slices) == 997 and st.slices[0].rho1 == Fraction(5, 4)
+    assert [s.rho1 for s in st.slices] == [Fraction(4 * k + 5, 4) for k in range(997)]
+    with pytest.raises(ConfigError, match=f"lists more than {MAX_SLICES} slices.*use sweeps"):
+        settings(_cfg(slices=many + many[:1]))
+
+
+def test_leg_length_refuses_floats_and_non_positive_values():
+    assert leg_length("14.98") == Fraction(749, 50) and leg_length(Fraction(3, 2)) == Fraction(3, 2)
+    for bad, rule in ((14.98, "binary float"), ("0", "positive"), (-1, "positive"),
+                      (True, "boolean"), (None, "not a number")):
+        with pytest.raises(ConfigError, match=rule):
+            leg_length(bad)
+
+
+def test_results_of_another_geometry_are_refused(tmp_path):
+    from rpr3alg.artifacts import write_sidecar
+    st = settings(_cfg())
+    derive = tmp_path / "paper" / "derive"
+    derive.mkdir(parents=True)
+    write_sidecar(derive / "derive.json", "derive", {"geometry": st.geometries["paper"].as_text()})
+    check_results_geometries(st, tmp_path)                        # the same geometry: fine
+    other = settings(_cfg(geometries={"paper": dict(PAPER, d1="17.05")}))
+    with pytest.raises(ConfigError) as err:
+        check_results_geometries(other, tmp_path)
+    assert "d1 = 17.04 there, 17.05 here" in str(err.value) and "another name" in str(err.value)
+    (derive / "derive.json").unlink()
+    (tmp_path / "paper" / "rho1_17").mkdir()
+    (tmp_path / "paper" / "rho1_17" / "roots.json").write_text("{}")
+    with pytest.raises(ConfigError, match="no record of their geometry"):
+        check_results_geometries(st, tmp_path)
+
+
+def test_check_config_names_the_file(tmp_path):
+    p = tmp_path / "study.yaml"
+    p.write_text("slices:\n  - {geometry: paper, rho1: 14.98}\n  - {geometry: papr, rho1: 3}\n")
+    with pytest.raises(ConfigError, match=r"slices\[1\].geometry"):
+        check_config_files([p], ROOT / "config" / "config.yaml", tmp_path / "results")
+    import subprocess
+    import sys
+    q = subprocess.run([sys.executable, "-m", "rpr3alg", "check-config", str(tmp_path / "no.yaml")],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert q.returncode == 2 and "no.yaml': does not exist" in q.stderr and "Traceback" not in q.stderr

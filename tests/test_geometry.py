@@ -43,3 +43,19 @@ def test_missing_and_unknown_parameters():
 def test_exact_rationals_from_text():
     g = Geometry.from_text("s", SECOND)
     assert g.A3x == Fraction(11, 10) and g.d3 == Fraction(2, 5)
+
+
+def test_direct_construction_is_checked_like_the_config():
+    """``Geometry(...)`` built directly (not through the config) is checked with the config's
+    messages; decimal text and Fractions are exact, binary floats refused."""
+    g = Geometry("paper", A2x="15.91", A3x=0, A3y=10, d1=Fraction("17.04"), d2="16.54", d3="20.84")
+    assert g == Geometry.from_text("paper", PAPER) and g.A2x == Fraction(1591, 100)
+    for over, key, rule in (({"d1": -1}, "d1", "positive length"),
+                            ({"d1": "40"}, "d1", "triangle inequality"),
+                            ({"A3y": 0}, "A3y", "collinear"),
+                            ({"A2x": 15.91}, "A2x", "binary float"),
+                            ({"d2": "abc"}, "d2", "not a decimal")):
+        vals = dict(PAPER, **over)
+        with pytest.raises(ConfigError) as err:
+            Geometry("paper", **vals)
+        assert err.value.key == f"geometries.paper.{key}" and rule in str(err.value)

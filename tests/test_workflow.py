@@ -199,6 +199,20 @@ BAD_INPUTS = {
                               "must be below to"),
     "reserved geometry name": ("geometries:\n" + _geometry_line("studies") + "slices: []\n",
                                "geometries.studies", "reserved"),
+    # issue 12: what passed validation and then failed in Snakemake or the file system
+    "name Snakemake takes for periodic": ("geometries:\n" + _geometry_line("p" + "a" * 20) +
+                                          "slices: []\n", "geometries.p" + "a" * 20,
+                                          "repeated 20 times"),
+    "name too long for a folder": ("geometries:\n" + _geometry_line("g" * 300) + "slices: []\n",
+                                   "geometries." + "g" * 300, "give at most 64"),
+    "a boolean for a length": ("geometries:\n" + _geometry_line(d1="true") + "slices: []\n",
+                               "geometries.paper.d1", "is a boolean, not a number"),
+    "a boolean for digits": ("precision_digits: yes\n", "precision_digits", "is a boolean"),
+    "resolution not whole": ("modes: {resolution: 20.5}\n", "modes.resolution",
+                             "whole number of pixels per side"),
+    "a key twice": ("method: kernel\nmethod: paper\n", "bad.yaml", "defines the key 'method' twice"),
+    "too many slices": ("slices:\n" + "".join(f"  - {{geometry: paper, rho1: {k + 1}.5}}\n"
+                                              for k in range(5001)), "slices", "use sweeps"),
 }
 
 
@@ -211,7 +225,9 @@ def test_bad_input_stops_before_any_job(tmp_path, case):
     cfg = _write(w, "bad.yaml", text)
     p = _run(w, "--cores", "2", "--configfile", cfg)
     assert p.returncode != 0
-    assert f"config key '{key}'" in p.stderr and rule in p.stderr, p.stderr[-2000:]
+    assert (f"config key '{key}'" in p.stderr
+            or ("config file '" in p.stderr and f"/{key}', line" in p.stderr)), p.stderr[-2000:]
+    assert rule in p.stderr, p.stderr[-2000:]
     assert "Traceback" not in p.stderr
     assert [x.name for x in (w / "results").iterdir()] == ["keep.txt"]
 
@@ -277,3 +293,52 @@ def test_studies_run_batched_and_print_their_verdicts(tmp_path):
     assert len(list((w / "results/studies/max_cusps/batch_0.csv").parent.glob("batch_*.csv"))) == 1
     again = _run(w, "--cores", "2", "--configfile", cfg, "-n")
     assert "Nothing to be done" in again.stdout + again.stderr
+
+
+def test_unusual_rho1_values_reach_their_jobs(tmp_path):
+    """A rho1 ending in 20 repeated digits, or 1e20 (20 zeros), used to die in Snakemake's check
+    for periodic wildcards: their folders are written in scientific form."""
+    w = _workdir(tmp_path)
+    cfg = _write(w, "odd.yaml", "slices:\n  - {geometry: paper, rho1: 14.33333333333333333333}\n"
+                 "  - {geometry: paper, rho1: 1e20}\ntrajectories: []\n")
+    p = _run(w, "-n", "--cores", "1", "--configfile", cfg)
+    assert p.returncode == 0, p.stderr[-2000:]
+    out = p.stdout + p.stderr
+    assert "rho1_1.433333333333333333333e1/cusps.csv" in out and "rho1_1e20/cusps.csv" in out
+
+
+def test_a_redefined_geometry_does_not_mix_with_its_old_results(tmp_path):
+    """results/paper/ made with d1 = 17.04; a study that redefines paper with d1 = 17.05 is
+    refused before any job, naming the geometry and both values; nothing is touched."""
+    w = _workdir(tmp_path)
+    assert _run(w, "--cores", "1", "results/paper/derive/F1.poly").returncode == 0
+    before = workflow_artifacts(w)
+    cfg = _write(w, "other.yaml", "geometries:\n" + _geometry_line(d1="17.05") +
+                 "slices:\n  - {geometry: paper, rho1: 17}\n")
+    p = _run(w, "--cores", "2", "--configfile", cfg)
+    assert p.returncode != 0 and "Traceback" not in p.stderr
+    assert "config key 'geometries.paper'" in p.stderr
+    assert "d1 = 17.04 there, 17.05 here" in p.stderr
+    assert workflow_artifacts(w) == before
+
+
+def test_a_changed_intermediate_is_refused_on_a_forced_rerun(tmp_path):
+    """One digit of Q.poly changed (modification time kept), then roots forced to rerun: the
+    job stops, naming the file and what to do, instead of computing from it."""
+    w = _workdir(tmp_path)
+    cfg = _write(w, "k.yaml", "method: kernel\nprecision_digits: 30\ntrajectories: []\n"
+                 "slices:\n  - {geometry: paper, rho1: 17}\n")
+    d = w / "results/paper/rho1_17"
+    assert _run(w, "--cores", "2", f"{d.relative_to(w)}/roots.csv", "--configfile", cfg
+                ).returncode == 0
+    q = d / "Q.poly"
+    st = q.stat()
+    text = q.read_text()
+    q.write_text(text.replace("+ 1", "+ 2", 1) if "+ 1" in text else text.replace("1", "2", 1))
+    os.utime(q, ns=(st.st_atime_ns, st.st_mtime_ns))
+    p = _run(w, "--cores", "1", f"{d.relative_to(w)}/roots.csv", "--forcerun", "roots",
+             "--configfile", cfg)
+    assert p.returncode != 0
+    log = (w / "results/paper/logs/rho1_17/roots.log").read_text()
+    assert f"input {q.relative_to(w)} does not match its sidecar" in log, log
+    assert "Traceback" not in log and not (d / "roots.csv").exists()

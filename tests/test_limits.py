@@ -1,0 +1,38 @@
+"""A job stays inside the memory and the runtime it declares: beyond them it stops with a message
+naming the limit, instead of taking the machine."""
+import json
+import subprocess
+import sys
+import time
+
+from .conftest import PAPER, ROOT
+
+GEOMETRY = json.dumps({"name": "paper", **PAPER})
+
+
+def _derive(tmp_path, *limits):
+    return subprocess.run([sys.executable, "-m", "rpr3alg", *limits, "derive", "--geometry",
+                           GEOMETRY, "--outdir", str(tmp_path / "derive")],
+                          capture_output=True, text=True, cwd=ROOT, timeout=300)
+
+
+def test_memory_beyond_the_declared_limit_is_a_clear_error(tmp_path):
+    p = _derive(tmp_path, "--mem-mb", "60")
+    assert p.returncode == 2
+    assert "needs more memory than it declares (60 MB, the rule's resources.mem_mb)" in p.stderr
+    assert "Traceback" not in p.stderr and not (tmp_path / "derive" / "derive.json").exists()
+
+
+def test_runtime_beyond_the_declared_limit_stops_the_job(tmp_path):
+    t0 = time.monotonic()
+    p = _derive(tmp_path, "--runtime", "0.005")          # 0.3 s: derive takes longer
+    assert p.returncode == -9 and time.monotonic() - t0 < 30
+    assert "ran longer than the runtime it declares (0.005 min" in p.stderr
+    assert not (tmp_path / "derive" / "derive.json").exists()
+
+
+def test_a_job_inside_its_limits_is_unaffected(tmp_path):
+    p = _derive(tmp_path, "--mem-mb", "1000", "--runtime", "10")
+    assert p.returncode == 0, p.stderr
+    assert "started (limits: 1000 MB, 10 min)" in p.stderr
+    assert (tmp_path / "derive" / "derive.json").exists()

@@ -10,6 +10,12 @@ it closes up or meets a singular point of ``F1`` (a node or tangency, where the 
 vanishes). The step is controlled so that consecutive points are closer than the tolerance both
 in ``(alpha, theta1)`` and in the joint plane ``(rho2, rho3)`` of equation (9).
 
+The float work is done in units of the slice's length scale (:func:`rpr3alg.scale.length_scale`,
+an exact power of ten), so the traced curve in ``(alpha, theta1)`` does not depend on the unit of
+length. The default tolerance follows the slice (:func:`default_tolerance`), and so does the cap
+on the steps of a branch: a branch that reaches it raises :class:`rpr3alg.errors.LimitError`
+instead of being returned as if it ended at a singular point.
+
 The curve points are display geometry (floats); the certified results are the cusps.
 """
 from __future__ import annotations
@@ -21,21 +27,72 @@ from fractions import Fraction
 import flint
 import numpy as np
 
+from .errors import LimitError
 from .geometry import Geometry
 from .polys import SLICE, fmpq
+from .scale import decimals_for, length_scale, one_significant, slice_reach, sqrt_bounds
 
 TWO_PI = 2 * math.pi
 COS_MAX_TURN = math.cos(math.radians(8))  # largest turn of the tangent per step
+TOLERANCE_DEFAULT = "default (1/1000 of the default box width)"
+# Bounds on the curve, from its degrees (4 in tan(alpha/2), 4 in tan(theta1/2)): a line
+# theta1 = const or alpha = const meets it at most 4 times, so its length on the torus is at
+# most 16 pi; a level line rho2 = const or rho3 = const (degree 2 and 2) at most
+# 4 * 2 + 4 * 2 = 16 times, so its length in the joint plane is at most 16 (w2 + w3) for the
+# widths w2, w3 of the reach of the slice.
+CROSSINGS = 16
+STEP_CAP_FACTOR = 4          # accepted steps are shorter than the largest allowed ones
+STEP_CAP_CEILING = 2_000_000  # points per branch direction (about 200 MB): never more
 
 
-def _float_coefficients(F1: flint.fmpq_mpoly, h: float, rho1: Fraction) -> np.ndarray:
-    """``C[i, j]`` with ``F1(a, t) = sum C[i, j] a^i t^j`` at the slice (floats, scaled)."""
+def default_tolerance(g: Geometry, rho1: Fraction) -> Fraction:
+    """The tracer's largest gap in the joint plane by default: a thousandth of the larger
+    width of :func:`rpr3alg.modes.default_box`, to one significant digit (it scales with the
+    slice).
+
+    >>> from rpr3alg.geometry import Geometry
+    >>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
+    ...                                  "d1": "17.04", "d2": "16.54", "d3": "20.84"})
+    >>> str(default_tolerance(g, Fraction("14.98"))), str(default_tolerance(g, Fraction(17)))
+    ('1/20', '1/20')
+    """
+    from .modes import default_box
+    lo2, hi2, lo3, hi3 = default_box(g, Fraction(rho1))
+    return one_significant(max(hi2 - lo2, hi3 - lo3) / 1000)
+
+
+def step_cap(g: Geometry, rho1: Fraction, tol, max_angle_step: float = 0.02) -> int:
+    """Most steps a branch may take in one direction: a few times the steps the longest
+    possible curve needs (its length bounds in the joint plane over the tolerance, and on the
+    torus over the largest angle step), at most :data:`STEP_CAP_CEILING`."""
+    lo2, hi2, lo3, hi3 = slice_reach(g, Fraction(rho1))
+    joint = CROSSINGS * float((hi2 - lo2 + hi3 - lo3) / Fraction(tol))
+    torus = CROSSINGS * math.pi / max_angle_step
+    return min(STEP_CAP_CEILING, int(STEP_CAP_FACTOR * (joint / 0.9 + torus)) + 1000)
+
+
+def _float_coefficients(F1: flint.fmpq_mpoly, h2: Fraction, rho1: Fraction,
+                        unit: Fraction = Fraction(1)) -> np.ndarray:
+    """``C[i, j]`` with ``F1(a, t) = sum C[i, j] a^i t^j`` at the slice, divided by a positive
+    constant (floats of order one). ``h = unit * hh`` is substituted and the coefficients are
+    normalised by their largest magnitude exactly, before any float is made."""
     F = F1.subs({"r": fmpq(rho1)})
     ia, it, ih = (SLICE.variable_to_index(v) for v in "ath")
     degs = F.degrees()
+    u = fmpq(unit)
+    hq = sqrt_bounds(Fraction(h2) / Fraction(unit) ** 2)[1]   # rational bound of h / unit
+    hqf = fmpq(hq)
+    terms = [(int(e[ia]), int(e[it]), int(e[ih]), c * u ** int(e[ih])) for e, c in F.terms()]
+    M = max((abs(v) * hqf ** kh for _, _, kh, v in terms), default=flint.fmpq(0))
     C = np.zeros((int(degs[ia]) + 1, int(degs[it]) + 1))
-    for exps, c in F.terms():
-        C[exps[ia], exps[it]] += float(c) * h ** int(exps[ih])
+    if M == 0:
+        return C
+    ratio = math.sqrt(float(Fraction(h2) / Fraction(unit) ** 2 / hq ** 2)) if hq else 0.0
+    for i, j, kh, v in terms:
+        if kh and not hq:
+            continue
+        w = v * hqf ** kh / M                   # of order one at most
+        C[i, j] += float(Fraction(int(w.p), int(w.q))) * ratio ** kh
     return C / np.abs(C).max()
 
 
@@ -110,16 +167,26 @@ def _angles_from(coeffs: np.ndarray) -> list[float]:
     return out
 
 
-def joint_coordinates(g: Geometry, rho1: float, alpha, theta):
-    """Equation (9): ``(rho2, rho3)`` of configurations ``(alpha, theta1)`` (floats, arrays ok)."""
-    h = math.sqrt(float(g.h2))
-    p = float(g.p)
+def _scaled_geometry(g: Geometry, rho1: Fraction, unit: Fraction) -> tuple[float, ...]:
+    """``(rho1, d1, A2x, p, h, A3x, A3y)`` in units of ``unit`` (floats)."""
+    h = math.sqrt(float(g.h2 / unit ** 2))
+    return tuple(float(Fraction(x) / unit) for x in (rho1, g.d1, g.A2x, g.p)) + (h,) + \
+        tuple(float(x / unit) for x in (g.A3x, g.A3y))
+
+
+def joint_coordinates(g: Geometry, rho1, alpha, theta, unit: Fraction = Fraction(1)):
+    """Equation (9): ``(rho2, rho3)`` of configurations ``(alpha, theta1)`` (floats, arrays ok),
+    in multiples of ``unit``; computed in units of the slice's length scale."""
+    rho1 = Fraction(rho1)
+    s = length_scale(g, rho1)
+    r, d1, a2x, p, h, a3x, a3y = _scaled_geometry(g, rho1, s)
     c1, s1, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
-    x2 = rho1 * c1 + float(g.d1) * ca - float(g.A2x)
-    y2 = rho1 * s1 + float(g.d1) * sa
-    x3 = rho1 * c1 + p * ca - h * sa - float(g.A3x)
-    y3 = rho1 * s1 + p * sa + h * ca - float(g.A3y)
-    return np.hypot(x2, y2), np.hypot(x3, y3)
+    x2 = r * c1 + d1 * ca - a2x
+    y2 = r * s1 + d1 * sa
+    x3 = r * c1 + p * ca - h * sa - a3x
+    y3 = r * s1 + p * sa + h * ca - a3y
+    back = float(s / Fraction(unit))
+    return np.hypot(x2, y2) * back, np.hypot(x3, y3) * back
 
 
 @dataclass
@@ -130,15 +197,22 @@ class Branch:
 
 
 class Tracer:
-    """Predictor-corrector continuation of ``F = 0`` on the torus."""
+    """Predictor-corrector continuation of ``F = 0`` on the torus; the joint-plane distances
+    are measured in units of the slice's length scale (``tol`` is given in length units)."""
 
-    def __init__(self, curve: TrigCurve, g: Geometry, rho1: float, tol: float,
-                 max_angle_step: float = 0.02):
-        self.f, self.g, self.rho1, self.tol = curve, g, rho1, tol
+    def __init__(self, curve: TrigCurve, g: Geometry, rho1, tol,
+                 max_angle_step: float = 0.02, max_steps: int | None = None):
+        rho1 = Fraction(rho1)
+        self.f, self.g, self.rho1_exact = curve, g, rho1
+        self.scale = length_scale(g, rho1)
+        self.tol_exact = _as_fraction(tol)
+        self.tol = float(self.tol_exact / self.scale)       # in units of the scale
         self.hmax = max_angle_step
         self.hmin = 1e-7
-        self._geo = (float(g.d1), float(g.A2x), float(g.p), math.sqrt(float(g.h2)),
-                     float(g.A3x), float(g.A3y))
+        self.max_steps = max_steps if max_steps is not None else \
+            step_cap(g, rho1, self.tol_exact, max_angle_step)
+        self.rho1, d1, a2x, p, h, a3x, a3y = _scaled_geometry(g, rho1, self.scale)
+        self._geo = (d1, a2x, p, h, a3x, a3y)
 
     def correct(self, a: float, t: float, iters: int = 8) -> tuple[float, float, bool]:
         for _ in range(iters):
@@ -153,15 +227,19 @@ class Tracer:
         return a, t, abs(F) < 1e-10
 
     def joint(self, a: float, t: float) -> tuple[float, float]:
-        """Equation (9) for one point (the hot path of :func:`joint_coordinates`)."""
+        """Equation (9) for one point, in units of the scale (the hot path of
+        :func:`joint_coordinates`)."""
         d1, a2x, p, h, a3x, a3y = self._geo
         c1, s1, ca, sa = math.cos(t), math.sin(t), math.cos(a), math.sin(a)
         r = self.rho1
         return (math.hypot(r * c1 + d1 * ca - a2x, r * s1 + d1 * sa),
                 math.hypot(r * c1 + p * ca - h * sa - a3x, r * s1 + p * sa + h * ca - a3y))
 
-    def trace(self, a0: float, t0: float, direction: float, max_steps: int = 200000):
-        """Points from ``(a0, t0)`` along ``direction * tangent``; returns (points, closed)."""
+    def trace(self, a0: float, t0: float, direction: float, max_steps: int | None = None):
+        """Points from ``(a0, t0)`` along ``direction * tangent``; returns (points, closed).
+        Raises :class:`LimitError` if the branch neither ends nor closes within ``max_steps``
+        (default: :func:`step_cap`)."""
+        max_steps = self.max_steps if max_steps is None else max_steps
         pts = [(a0, t0)]
         j_prev = self.joint(a0, t0)
         h = self.hmax / 4
@@ -200,19 +278,50 @@ class Tracer:
             if travelled > 4 * self.hmax and math.hypot(da, dt) < 0.75 * h:
                 if math.dist(self.joint(ca, ct), self.joint(a0, t0)) <= 0.9 * self.tol:
                     return np.array(pts), True
-        return np.array(pts), False
+        raise self._limit(max_steps)
+
+    def _limit(self, cap: int) -> LimitError:
+        from .exact import canonical_decimal
+        g, rho1 = self.g, self.rho1_exact
+        lo2, hi2, lo3, hi3 = slice_reach(g, rho1)
+        try:
+            tol = canonical_decimal(self.tol_exact)
+        except ValueError:
+            tol = str(self.tol_exact)
+        return LimitError(
+            f"curves: a branch of the singular curve of {g.name} at rho1 = {float(rho1):g} "
+            f"neither closed nor ended within the step cap of {cap} steps, with the tolerance "
+            f"(largest gap in the joint plane) {tol} length units, where the slice's reach is "
+            f"{float(hi2 - lo2):.4g} x {float(hi3 - lo3):.4g} length units (scale "
+            f"{float(self.scale):g}); the branch is not complete, nothing was written. Raise "
+            f"curves.tolerance (the default for this slice is "
+            f"{float(default_tolerance(g, rho1)):g}, or leave it unset to use the default).")
+
+
+def _as_fraction(x) -> Fraction:
+    """A tolerance given as Fraction, int, decimal text or float (a float by its shortest
+    decimal text, the one a user wrote)."""
+    if isinstance(x, float):
+        return Fraction(repr(x))
+    return Fraction(x)
 
 
 def _cell(a: float, t: float, size: float) -> tuple[int, int]:
     return (int(((a + math.pi) % TWO_PI) // size), int(((t + math.pi) % TWO_PI) // size))
 
 
-def trace_singular_curve(F1: flint.fmpq_mpoly, g: Geometry, rho1: Fraction, tol: float = 0.05,
-                         seeds_per_axis: int = 360) -> list[Branch]:
-    """All branches of the singular curve of the slice ``rho1`` (see the module docstring)."""
-    h = math.sqrt(float(g.h2))
-    curve = TrigCurve(_float_coefficients(F1, h, rho1))
-    tracer = Tracer(curve, g, float(rho1), tol)
+def trace_singular_curve(F1: flint.fmpq_mpoly, g: Geometry, rho1: Fraction, tol=None,
+                         seeds_per_axis: int = 360, max_steps: int | None = None
+                         ) -> list[Branch]:
+    """All branches of the singular curve of the slice ``rho1`` (see the module docstring);
+    ``tol`` in length units, None for :func:`default_tolerance`; ``max_steps`` per branch
+    direction, None for :func:`step_cap`."""
+    rho1 = Fraction(rho1)
+    if tol is None:
+        tol = default_tolerance(g, rho1)
+    s = length_scale(g, rho1)
+    curve = TrigCurve(_float_coefficients(F1, g.h2, rho1, s))
+    tracer = Tracer(curve, g, rho1, tol, max_steps=max_steps)
     seeds = []
     grid = np.linspace(-math.pi, math.pi, seeds_per_axis, endpoint=False) + 1e-3
     for th in grid:
@@ -252,29 +361,44 @@ def wrap_degrees(x: np.ndarray) -> np.ndarray:
 def curves_table(branches: list[Branch], g: Geometry, rho1: Fraction):
     import pandas as pd
     rows = []
+    nd = decimals_for(length_scale(g, Fraction(rho1)))
     for b, br in enumerate(branches, 1):
-        r2, r3 = joint_coordinates(g, float(rho1), br.alpha, br.theta)
+        r2, r3 = joint_coordinates(g, rho1, br.alpha, br.theta)
         rows.append(pd.DataFrame({
             "branch": b, "point": np.arange(len(br.alpha)), "closed": br.closed,
             "alpha_deg": np.round(wrap_degrees(br.alpha), 12),
             "theta1_deg": np.round(wrap_degrees(br.theta), 12),
-            "rho2": np.round(r2, 12), "rho3": np.round(r3, 12)}))
+            "rho2": np.round(r2, nd), "rho3": np.round(r3, nd)}))
     cols = ["branch", "point", "closed", "alpha_deg", "theta1_deg", "rho2", "rho3"]
     return pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=cols)
 
 
-def run(derive_dir: str, g: Geometry, rho1: Fraction, tol: float, out: str) -> dict:
+def run(derive_dir: str, g: Geometry, rho1: Fraction, tol, out: str) -> dict:
+    """The stage: ``tol`` (length units; Fraction, decimal text or float) None means
+    :func:`default_tolerance`; the sidecar records the tolerance used and
+    ``tolerance_source``. Raises :class:`LimitError` (and writes nothing) if a branch reaches
+    the step cap."""
     from pathlib import Path
 
     from .artifacts import read_poly, write_sidecar, write_table
     from .exact import canonical_decimal
+    rho1 = Fraction(rho1)
+    if tol is None:
+        tol, source = default_tolerance(g, rho1), TOLERANCE_DEFAULT
+    else:
+        tol, source = _as_fraction(tol), "config"
     F1_path = Path(derive_dir) / "F1.poly"
     branches = trace_singular_curve(read_poly(F1_path, SLICE), g, rho1, tol)
     table = curves_table(branches, g, rho1)
     write_table(out, table)
     summary = {"branches": len(branches), "closed": sum(b.closed for b in branches),
-               "points": len(table)}
+               "points": len(table), "step_cap": step_cap(g, rho1, tol)}
+    try:
+        tol_text = canonical_decimal(tol)
+    except ValueError:
+        tol_text = f"{tol.numerator}/{tol.denominator}"
     write_sidecar(Path(out).with_suffix(".json"), "curves",
-                  {"rho1": canonical_decimal(rho1), "tolerance": tol}, inputs=[F1_path],
+                  {"rho1": canonical_decimal(rho1), "tolerance": tol_text,
+                   "tolerance_source": source}, inputs=[F1_path],
                   outputs=[out], summary=summary)
     return summary

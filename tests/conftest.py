@@ -21,6 +21,13 @@ SECOND = {"A2x": "3", "A3x": "1.1", "A3y": "2.7", "d1": "1.3", "d2": "0.9", "d3"
 _cache: dict = {}
 
 
+def scaled_geometry(g: Geometry, s: str) -> Geometry:
+    """``g`` with every length multiplied by the decimal ``s`` (e.g. ``"1e-30"``)."""
+    from rpr3alg.exact import canonical_decimal
+    return Geometry.from_text(f"{g.name}_x{s}", {k: canonical_decimal(v * Fraction(s))
+                                                 for k, v in g.values().items()})
+
+
 @pytest.fixture(scope="session")
 def paper() -> Geometry:
     return Geometry.from_text("paper", PAPER)

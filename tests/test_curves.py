@@ -84,3 +84,71 @@ def test_a_regular_point_does_not_turn_back(paper):
 def test_flat_platform_curves(second):
     tab = traced(second, "5")
     assert tab["branch"].nunique() >= 1 and len(tab) > 100
+
+
+def test_a_branch_at_the_step_cap_fails_loudly(paper, paper_derived):
+    """The tracer used to return a branch cut at its cap as if it ended at a singular point."""
+    import math
+
+    from rpr3alg.curves import TrigCurve, Tracer, _float_coefficients
+    from rpr3alg.errors import LimitError
+    rho1 = Fraction(17)
+    try:
+        C = _float_coefficients(paper_derived.F1, paper.h2, rho1)
+    except TypeError:                                 # the former signature (h as a float)
+        C = _float_coefficients(paper_derived.F1, math.sqrt(float(paper.h2)), rho1)
+    curve = TrigCurve(C)
+    tracer = Tracer(curve, paper, rho1, 0.05)
+    th = 0.3
+    a0 = curve.alphas_at(th)[0]
+    a0, t0, ok = tracer.correct(a0, th)
+    assert ok
+    pts, closed = tracer.trace(a0, t0, 1.0, max_steps=100_000)   # the branch closes: fine
+    assert closed
+    with pytest.raises(LimitError) as err:
+        tracer.trace(a0, t0, 1.0, max_steps=50)
+    msg = str(err.value)
+    assert "50 steps" in msg and "0.05" in msg and "curves.tolerance" in msg
+
+
+def test_curves_run_records_the_tolerance_it_used(tmp_path, paper, paper_derived):
+    import json
+
+    from rpr3alg.artifacts import write_poly
+    from rpr3alg.curves import default_tolerance, run
+    write_poly(tmp_path / "F1.poly", "F1", paper_derived.F1, "F1")
+    out = str(tmp_path / "curves.csv")
+    rho1 = Fraction("0.05")
+    run(str(tmp_path), paper, rho1, None, out)
+    side = json.loads((tmp_path / "curves.json").read_text())
+    assert Fraction(side["parameters"]["tolerance"]) == default_tolerance(paper, rho1)
+    assert side["parameters"]["tolerance_source"].startswith("default")
+    run(str(tmp_path), paper, rho1, "0.25", out)
+    side = json.loads((tmp_path / "curves.json").read_text())
+    assert side["parameters"]["tolerance"] == "0.25"
+    assert side["parameters"]["tolerance_source"] == "config"
+
+
+def test_a_large_base_is_traced_completely_with_the_defaults():
+    """A base 100 times the platform: the default tolerance follows the slice, so the curve
+    is traced whole (closed branches, no gap above the tolerance) in a few thousand steps."""
+    import time
+
+    from rpr3alg.curves import default_tolerance, step_cap
+    from rpr3alg.geometry import Geometry
+    from rpr3alg.pipeline import derived
+    g = Geometry.from_text("base1500", {"A2x": "1500", "A3x": "300", "A3y": "1200",
+                                        "d1": "17.04", "d2": "16.54", "d3": "20.84"})
+    rho1 = Fraction(1000)
+    F1 = derived(g).F1
+    t0 = time.perf_counter()
+    branches = trace_singular_curve(F1, g, rho1)
+    elapsed = time.perf_counter() - t0
+    tol = float(default_tolerance(g, rho1))
+    tab = curves_table(branches, g, rho1)
+    assert len(branches) >= 1 and all(b.closed for b in branches)
+    for _, grp in tab.groupby("branch"):
+        xy = grp[["rho2", "rho3"]].to_numpy()
+        assert np.hypot(*np.diff(xy, axis=0).T).max() <= tol
+    assert max(len(b.alpha) for b in branches) < step_cap(g, rho1, default_tolerance(g, rho1)) / 10
+    assert elapsed < 30

@@ -5,6 +5,9 @@
 ``cusps.csv``, and a zoomed inset around a cusp whose neighbourhood is too crowded to read at full
 scale (cusp A of ``rho1 = 14.98``, as in Fig. 4). ``config``: the curves in ``(alpha, theta1)``
 with the number of assembly modes written in each region (Fig. 3).
+
+The joint axes follow the box of ``modes.csv`` (it follows the slice by default); a box that no
+branch of the singular curve enters gives a figure of one shade, titled so.
 """
 from __future__ import annotations
 
@@ -89,15 +92,34 @@ def plot_config_curves(ax, curves, lw=0.8):
             ax.plot(sa, st, color=CURVE_COLOUR, lw=lw)
 
 
+def _box_of(modes) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float, float]]:
+    """The raster's grid and its box ``(rho2_min, rho2_max, rho3_min, rho3_max)``."""
+    r2 = np.sort(modes["rho2"].unique())
+    r3 = np.sort(modes["rho3"].unique())
+    return r2, r3, (float(r2[0]), float(r2[-1]), float(r3[0]), float(r3[-1]))
+
+
+def _box_label(box) -> str:
+    return "[" + ", ".join(f"{x:.6g}" for x in box) + "]"
+
+
+def _in_box(frame, box) -> np.ndarray:
+    lo2, hi2, lo3, hi3 = box
+    x = frame["rho2"].to_numpy(dtype=float)
+    y = frame["rho3"].to_numpy(dtype=float)
+    return (x >= lo2) & (x <= hi2) & (y >= lo3) & (y <= hi3)
+
+
 def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) -> list[Path]:
     plt = _mpl()
     from .modes import count_modes_float
-    r2 = np.sort(modes["rho2"].unique())
-    r3 = np.sort(modes["rho3"].unique())
+    r2, r3, box = _box_of(modes)
     grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
     img, cmap = _mode_image(grid)
     span = r2[-1] - r2[0]
-    zoom = crowded_cusps(cusps, curves, span)[:2]
+    curve_inside = bool(_in_box(curves, box).any())
+    cusps_inside = cusps[_in_box(cusps, box)].reset_index(drop=True)
+    zoom = crowded_cusps(cusps_inside, curves, span)[:2] if curve_inside else []
     fig = plt.figure(figsize=(6.4 + 3.2 * bool(zoom), 6.0))
     ax = fig.add_axes([0.08, 0.1, 0.8 / (1.5 if zoom else 1.0), 0.8])
     ax.imshow(img, origin="lower", extent=(r2[0], r2[-1], r3[0], r3[-1]), cmap=cmap,
@@ -112,13 +134,17 @@ def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) ->
     ax.set_ylim(r3[0], r3[-1])
     ax.set_xlabel(r"$\rho_2$ (length units)")
     ax.set_ylabel(r"$\rho_3$ (length units)")
-    ax.set_title(f"Singular curves and cusps, $\\rho_1 = {float(rho1):g}$ "
-                 f"({len(cusps)} cusps)")
+    if curve_inside:
+        ax.set_title(f"Singular curves and cusps, $\\rho_1 = {float(rho1):g}$ "
+                     f"({len(cusps)} cusps)")
+    else:
+        ax.set_title(f"$\\rho_1 = {float(rho1):g}$: no singular curve in the box "
+                     f"{_box_label(box)}\n({len(cusps)} cusps, all outside)", fontsize=9)
     from matplotlib.patches import Patch
     ax.legend(handles=[Patch(facecolor=GREYS[k], edgecolor="k", label=f"{k} modes")
                        for k in (0, 2, 4, 6)], loc="upper left", fontsize=8, framealpha=0.9)
     for n, k in enumerate(zoom):
-        c = cusps.iloc[k]
+        c = cusps_inside.iloc[k]
         w = 0.012 * span
         ins = ax.inset_axes([1.08, 0.52 - 0.52 * n, 0.46, 0.46])
         lr2 = np.linspace(c.rho2 - w, c.rho2 + w, 121)
@@ -211,8 +237,7 @@ def panel_figure(slices: list[tuple[Fraction, object, object, object]], title: s
     for ax in axes.ravel()[n:]:
         ax.axis("off")
     for ax, (rho1, modes, curves, cusps) in zip(axes.ravel(), slices):
-        r2 = np.sort(modes["rho2"].unique())
-        r3 = np.sort(modes["rho3"].unique())
+        r2, r3, box = _box_of(modes)   # each slice has its own box: each axes is labelled
         grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
         img, cmap = _mode_image(grid)
         ax.imshow(img, origin="lower", extent=(r2[0], r2[-1], r3[0], r3[-1]), cmap=cmap,
@@ -222,11 +247,10 @@ def panel_figure(slices: list[tuple[Fraction, object, object, object]], title: s
                    edgecolors=CUSP_COLOUR, linewidths=1.0, zorder=5)
         ax.set_xlim(r2[0], r2[-1])
         ax.set_ylim(r3[0], r3[-1])
-        ax.set_title(f"$\\rho_1 = {float(rho1):g}$: {len(cusps)} cusps", fontsize=9)
+        empty = "" if _in_box(curves, box).any() else "\nno singular curve in the box"
+        ax.set_title(f"$\\rho_1 = {float(rho1):g}$: {len(cusps)} cusps{empty}", fontsize=9)
         ax.tick_params(labelsize=6)
-    for ax in axes[-1]:
         ax.set_xlabel(r"$\rho_2$", fontsize=8)
-    for ax in axes[:, 0]:
         ax.set_ylabel(r"$\rho_3$", fontsize=8)
     fig.suptitle(title, fontsize=11)
     fig.tight_layout()

@@ -64,3 +64,48 @@ def test_panel_of_slices(tmp_path, paper, paper_derived, analysed):
                     "test panel", str(tmp_path / "panel"))
     svg = (tmp_path / "panel.svg").read_text()
     assert len(out["files"]) == 2 and "6 cusps" in svg and "8 cusps" in svg
+
+
+def _constant_modes(box, n, value):
+    import numpy as np
+    lo2, hi2, lo3, hi3 = box
+    R2, R3 = np.meshgrid(np.linspace(lo2, hi2, n), np.linspace(lo3, hi3, n))
+    return pd.DataFrame({"rho2": R2.ravel(), "rho3": R3.ravel(), "modes": value})
+
+
+CUSP_COLUMNS = ["cusp", "alpha_deg", "theta1_deg", "rho2", "rho3"]
+
+
+def test_joint_figure_of_a_box_without_curve(tmp_path, paper, paper_derived):
+    """rho1 = 100: the singular curve lies beyond the box [0, 50, 0, 50]: one shade, and the
+    figure says there is no curve in the box."""
+    from rpr3alg.direct_kinematics import count_assembly_modes
+    from rpr3alg.figures import joint_figure
+    n = count_assembly_modes(paper, Fraction(100), Fraction(25), Fraction(25))
+    curves = traced(paper, "100")
+    assert curves["rho2"].min() > 50 and curves["rho3"].min() > 50      # the premise
+    joint_figure(paper, Fraction(100), _constant_modes((0, 50, 0, 50), 21, n), curves,
+                 pd.DataFrame(columns=CUSP_COLUMNS), paper_derived.DK, tmp_path / "joint")
+    svg = (tmp_path / "joint.svg").read_text()
+    assert "no singular curve in the box [0, 50, 0, 50]" in svg
+
+
+def test_panel_axes_follow_each_slice_box(tmp_path, paper, monkeypatch):
+    """Slices with different boxes: each axes spans its own box and is labelled."""
+    from rpr3alg import figures
+    seen = []
+    real_save = figures._save
+
+    def keep(fig, stem, *a, **k):
+        seen.extend((ax.get_xlim(), ax.get_ylim(), ax.get_xlabel(), ax.get_ylabel())
+                    for ax in fig.axes if ax.axison)
+        return real_save(fig, stem, *a, **k)
+    monkeypatch.setattr(figures, "_save", keep)
+    boxes = [(0, 53, 0, 51), (67, 133, 70, 131)]
+    slices = [(Fraction(r), _constant_modes(b, 11, 2), traced(paper, r),
+               pd.DataFrame(columns=CUSP_COLUMNS)) for r, b in zip(("17", "100"), boxes)]
+    figures.panel_figure(slices, "boxes", tmp_path / "panel")
+    assert len(seen) == 2
+    for (xl, yl, xlab, ylab), b in zip(seen, boxes):
+        assert xl == (b[0], b[1]) and yl == (b[2], b[3])
+        assert "rho_2" in xlab and "rho_3" in ylab

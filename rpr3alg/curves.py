@@ -302,7 +302,7 @@ def _as_fraction(x) -> Fraction:
     """A tolerance given as Fraction, int, decimal text or float (a float by its shortest
     decimal text, the one a user wrote)."""
     if isinstance(x, float):
-        return Fraction(repr(x))
+        return Fraction(repr(float(x)))
     return Fraction(x)
 
 

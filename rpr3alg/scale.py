@@ -85,8 +85,14 @@ def one_significant(x: Fraction) -> Fraction:
 
 def decimals_for(scale: Fraction, digits: int = 12) -> int:
     """Decimal places for display columns of lengths of this scale: ``digits`` places at scale
-    one or above, more below (so lengths of 1e-30 keep their digits)."""
-    return max(digits, digits - floor_log10(scale))
+    one or above, more below (so lengths of 1e-30 keep their digits), fewer for huge scales
+    (where ``x * 10^digits`` would overflow a float).
+
+    >>> decimals_for(Fraction(10)), decimals_for(Fraction(1, 10**30)), decimals_for(10**280)
+    (12, 41, -268)
+    """
+    k = floor_log10(Fraction(scale))
+    return digits - k if k < 0 or k > 250 else digits
 
 
 def _distance_range(a_lo: Fraction, a_hi: Fraction, r_in: Fraction, r_out: Fraction

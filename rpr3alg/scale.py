@@ -89,7 +89,7 @@ def decimals_for(scale: Fraction, digits: int = 12) -> int:
     (where ``x * 10^digits`` would overflow a float).
 
     >>> decimals_for(Fraction(10)), decimals_for(Fraction(1, 10**30)), decimals_for(10**280)
-    (12, 41, -268)
+    (12, 42, -268)
     """
     k = floor_log10(Fraction(scale))
     return digits - k if k < 0 or k > 250 else digits

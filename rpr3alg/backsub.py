@@ -196,7 +196,11 @@ def subresultant_couple(F_tab: BivariateBalls, E_tab: BivariateBalls, i: int, t,
     s11, s10 = first_subresultant(f, g)
     if s11.contains(0):
         raise CertificationError(
-            f"root {i} of Q: F1 is squareful and the first subresultant degenerates")
+            f"root {i} of Q: at its theta1 two roots alpha of the singular curve's F1 lie too "
+            "close to be separated, and the first subresultant of F1 and the cusp condition "
+            "does not decide the common root either: the balls are too wide (near a design with "
+            "congruent or similar base and platform, whole curves of the slice become singular "
+            "and roots merge); raise precision_digits")
     z = flint.acb((-s10 / s11).real)  # real data: the unique common root is real
     return Candidate(i, z, True, g(z), "couple", method="first subresultant", chart=chart)
 

@@ -65,14 +65,30 @@ def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb | None,
         f = reversed_poly(f, 6)
     elif chart == "a+90":
         f = rotated_poly(f, 6)
+    # Pellet's count is a proof for each disk: 3 roots in a disk far smaller than the distance
+    # to the others (and far larger than the ball of a) is the triple solution; fewer than 3
+    # in a disk larger than the cluster radius 10^(-digits/3) proves there is none. More than 3
+    # proves nothing (a fourth solution close by, as near congruent designs have): a smaller
+    # disk may still separate it, else the precision is not enough.
+    more: list[tuple[int, flint.arb]] = []       # disks holding more than 3: no verdict
     for radius in disk_radii(digits, a):
         k = pellet_count(f, flint.acb(a), radius)
-        if k is not None:
+        if k is not None and k <= 3:
             return CuspCheck(a=a, t=t, alpha_deg=to_degrees(alpha), theta1_deg=to_degrees(theta1),
                              rho2=rho2, rho3=rho3, multiplicity=k, disk_radius=radius)
+        if k is not None:
+            more.append((k, radius))
+    where = (f"alpha = {float(to_degrees(alpha).mid()):.6f} deg, "
+             f"theta1 = {float(to_degrees(theta1).mid()):.6f} deg")
+    if more:
+        k, radius = min(more, key=lambda kr: kr[1])
+        raise CertificationError(
+            f"triple-solution check undecided at {where} with {digits} digits: {k} solutions of "
+            f"the direct kinematics lie within {float(radius.mid()):.1e} of the couple (a "
+            "fourth one too close to tell from the three of a cusp, as in designs near a "
+            "congruent or similar base and platform); raise precision_digits")
     raise CertificationError(
-        f"triple-solution check undecided at alpha = {float(to_degrees(alpha).mid()):.6f} deg, "
-        f"theta1 = {float(to_degrees(theta1).mid()):.6f} deg with {digits} digits; raise "
+        f"triple-solution check undecided at {where} with {digits} digits; raise "
         "precision_digits")
 
 

@@ -186,3 +186,51 @@ def pellet_count(f: flint.acb_poly, center: flint.acb, radius: flint.arb) -> int
         if mk > total - mk:
             return k
     return None
+
+
+def shared_factor(g: Geometry, rho1: Fraction) -> flint.fmpq_poly | None:
+    """A factor with real roots in ``a`` that the direct-kinematics sextic of the slice has at
+    *every* pair of leg lengths (its roots are no assembly modes but points where the linear
+    system for ``B1`` is singular whatever the legs, e.g. ``a^2`` for congruent base and
+    platform), or None.
+
+    Found exactly: the gcd of the sextic's norms ``e^2 - h^2 o^2`` at three rational pairs of
+    leg lengths. A generic geometry gives None.
+
+    >>> c = Geometry.from_text("c", {"A2x": "4", "A3x": "0", "A3y": "3", "d1": "4", "d2": "5",
+    ...                              "d3": "3"})
+    >>> shared_factor(c, Fraction(2))
+    x^2
+    """
+    h2 = flint.fmpq(g.h2.numerator, g.h2.denominator)
+    R1 = Fraction(rho1) ** 2
+    size = max(abs(g.A2x), abs(g.A3x), abs(g.A3y), g.d1, g.d2, g.d3, Fraction(rho1))
+    common = None
+    for u, v in ((Fraction(1, 3), Fraction(2, 7)), (Fraction(5, 11), Fraction(3, 13)),
+                 (Fraction(7, 17), Fraction(9, 19))):
+        e, o = exact_sextic(g, R1, (u * size) ** 2, (v * size) ** 2)
+        norm = e * e - h2 * o * o
+        if norm == 0:
+            return None     # the sextic vanishes identically there: not this kind of degeneracy
+        common = norm if common is None else common.gcd(norm)
+        if common.degree() < 1:
+            return None
+    # only real orientations matter: a shared pair of complex roots (similar designs) leaves
+    # the count of the real ones intact
+    num = common.numer()
+    if not any(z.imag == 0 for z, _ in num.complex_roots()):
+        return None
+    return common
+
+
+def degenerate_sextic_reason(g: Geometry, rho1: Fraction) -> str | None:
+    """Why the assembly modes of the slice cannot be counted by the sextic, or None."""
+    f = shared_factor(g, rho1)
+    if f is None:
+        return None
+    factor = str(f).replace("x", "a")
+    return (f"the direct kinematics sextic has the factor {factor} (a = tan(alpha/2)) at every pair "
+            "of leg lengths of the slice: its roots are no assembly modes but orientations where "
+            "the linear system for B1 is singular whatever the legs, as for congruent base and "
+            "platform (the paper's references 9-10, where whole curves of the slice are "
+            "singular). rpr3alg does not count the assembly modes of such a geometry")

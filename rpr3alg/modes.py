@@ -20,8 +20,8 @@ import flint
 import numpy as np
 
 from .curves import joint_coordinates
-from .direct_kinematics import count_assembly_modes
-from .errors import CertificationError
+from .direct_kinematics import count_assembly_modes, degenerate_sextic_reason
+from .errors import CertificationError, DegenerateError
 from .geometry import Geometry
 from .polys import DK, fmpq
 from .scale import decimals_for, floor_log10, length_scale, round_outward, slice_reach, sqrt_bounds
@@ -353,6 +353,9 @@ def certify_regions(g: Geometry, rho1: Fraction, raster: np.ndarray, labels: np.
             except CertificationError:
                 continue
         if certified is None:
+            reason = degenerate_sextic_reason(g, rho1)
+            if reason:
+                raise DegenerateError(reason)
             raise CertificationError(f"region {lab}: no interior point could be certified")
         regions.append(Region(lab, certified[0], int(sizes[lab]), certified[1], fc,
                               candidates[0]))

@@ -123,3 +123,21 @@ def test_triple_check_in_the_rotated_chart(analysed, paper):
             chk = triple_solution_check(paper, Fraction("14.98"), u, c.t, 90, chart="a+90")
             assert chk.multiplicity == 3
             assert abs(float(chk.alpha_deg.mid()) % 360 - float(c.alpha_deg.mid()) % 360) < 1e-12
+
+
+def test_a_fourth_close_solution_is_undecided_not_a_rejection():
+    """Near a congruent design (equilateral base and platform, A3y = 0.8660254) a fourth solution
+    of the direct kinematics lies within 1e-8 of four of the six cusps at rho1 = 0.7. Pellet's
+    count of 4 in the disk proves nothing about the three of the cusp: at 40 digits the check
+    used to reject them (2 cusps); it now says the precision is not enough, and at 90 digits
+    the six are separated and certified."""
+    from rpr3alg.errors import CertificationError
+    from rpr3alg.geometry import Geometry
+    from rpr3alg.pipeline import analyse_slice
+    g = Geometry.from_text("near_congruent", {"A2x": "1", "A3x": "0.5", "A3y": "0.8660254",
+                                              "d1": "1", "d2": "1", "d3": "1"})
+    with pytest.raises(CertificationError, match="4 solutions of the direct kinematics lie "
+                                                 "within .* raise precision_digits"):
+        analyse_slice(g, "0.7", "paper", 40)
+    res = analyse_slice(g, "0.7", "paper", 90)
+    assert len(res.cusps) == 6 and {c.multiplicity for c in res.checks} == {3}

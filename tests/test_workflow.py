@@ -259,8 +259,10 @@ def test_degenerate_geometries_through_the_workflow(tmp_path):
     w = _workdir(tmp_path)
     cfg = _write(w, "deg.yaml", "geometries:\n"
                  "  similar: {A2x: 4, A3x: 0, A3y: 3, d1: 2, d2: 2.5, d3: 1.5}\n"
+                 "  congruent: {A2x: 4, A3x: 0, A3y: 3, d1: 4, d2: 5, d3: 3}\n"
                  "method: kernel\nprecision_digits: 40\ntrajectories: []\n"
-                 "slices:\n  - {geometry: second, rho1: 5}\n  - {geometry: similar, rho1: 1}\n")
+                 "slices:\n  - {geometry: second, rho1: 5}\n  - {geometry: similar, rho1: 1}\n"
+                 "  - {geometry: congruent, rho1: 2}\n")
     p = _run(w, "--cores", "2", "--configfile", cfg, "--keep-going")
     assert p.returncode != 0
     flat = pd.read_csv(w / "results/second/rho1_5/cusps.csv")
@@ -269,6 +271,13 @@ def test_degenerate_geometries_through_the_workflow(tmp_path):
     assert "singular curve splits" in log and "similar base and platform" in log
     assert "Traceback" not in log
     assert not (w / "results/similar/rho1_1/couples.csv").exists()
+    # congruent base and platform: alpha = 0 is a double root of the direct kinematics at every
+    # leg length; the modes stage says so (it used to stop at "no interior point could be
+    # certified"), the backsub stage explains the split curve
+    log = (w / "results/congruent/logs/rho1_2/modes.log").read_text()
+    assert "factor a^2" in log and "congruent base and platform" in log, log[-1500:]
+    assert "Traceback" not in log and not (w / "results/congruent/rho1_2/modes.csv").exists()
+    assert "singular curve splits" in (w / "results/congruent/logs/rho1_2/backsub.log").read_text()
 
 
 def test_studies_run_batched_and_print_their_verdicts(tmp_path):

@@ -53,6 +53,14 @@ wildcard_constraints:
     cusp=r"[A-Z]+",
 
 
+def raster_mem_mb(base, slices=1):
+    """Memory (MB, the address space a job may take) of a stage that holds the mode rasters of
+    ``slices`` slices: ``base`` plus 150 bytes a pixel (measured: modes at 2001 x 2001 peaks
+    below 1000 MB, figures below 1500 MB)."""
+    pixels = SETTINGS.modes_resolution ** 2 + SETTINGS.config_resolution ** 2
+    return base + (150 * pixels * slices) // 10**6
+
+
 def slice_dir(geometry, rho1_text):
     return f"results/{geometry}/rho1_{rho1_text}"
 

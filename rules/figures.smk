@@ -29,7 +29,7 @@ rule figures:
         "../envs/rpr3alg.yaml"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=raster_mem_mb(900),
         runtime=10,
     shell:
         "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} figures --geometry '{params.geometry}' --rho1 {wildcards.rho1}"

@@ -22,7 +22,7 @@ rule modes:
         "../envs/rpr3alg.yaml"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=raster_mem_mb(500),
         runtime=10,
     shell:
         "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} modes --dk {input.dk} --curves {input.curves}"

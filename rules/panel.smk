@@ -21,7 +21,7 @@ rule panel:
         "../envs/rpr3alg.yaml"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=lambda wc: raster_mem_mb(900, len(SETTINGS.panels[wc.geometry])),
         runtime=10,
     shell:
         "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} panel --rho1 {params.rho1} --modes {input.modes}"

@@ -30,7 +30,7 @@ import numpy as np
 from .errors import LimitError
 from .geometry import Geometry
 from .polys import SLICE, fmpq
-from .scale import decimals_for, length_scale, one_significant, slice_reach, sqrt_bounds
+from .scale import decimals_for, default_box, length_scale, one_significant, slice_reach, sqrt_bounds
 
 TWO_PI = 2 * math.pi
 COS_MAX_TURN = math.cos(math.radians(8))  # largest turn of the tangent per step
@@ -47,7 +47,7 @@ STEP_CAP_CEILING = 2_000_000  # points per branch direction (about 200 MB): neve
 
 def default_tolerance(g: Geometry, rho1: Fraction) -> Fraction:
     """The tracer's largest gap in the joint plane by default: a thousandth of the larger
-    width of :func:`rpr3alg.modes.default_box`, to one significant digit (it scales with the
+    width of :func:`rpr3alg.scale.default_box`, to one significant digit (it scales with the
     slice).
 
     >>> from rpr3alg.geometry import Geometry
@@ -56,7 +56,6 @@ def default_tolerance(g: Geometry, rho1: Fraction) -> Fraction:
     >>> str(default_tolerance(g, Fraction("14.98"))), str(default_tolerance(g, Fraction(17)))
     ('1/20', '1/20')
     """
-    from .modes import default_box
     lo2, hi2, lo3, hi3 = default_box(g, Fraction(rho1))
     return one_significant(max(hi2 - lo2, hi3 - lo3) / 1000)
 

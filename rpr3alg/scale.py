@@ -116,3 +116,24 @@ def slice_reach(g: Geometry, rho1: Fraction) -> tuple[Fraction, Fraction, Fracti
     a3_lo, a3_hi = sqrt_bounds(g.A3x ** 2 + g.A3y ** 2)
     r3 = _distance_range(a3_lo, a3_hi, abs(rho1 - g.d3), rho1 + g.d3)
     return r2 + r3
+
+
+def default_box(g: Geometry, rho1: Fraction) -> tuple[Fraction, Fraction, Fraction, Fraction]:
+    """The default raster box ``(rho2_min, rho2_max, rho3_min, rho3_max)`` of the slice: the
+    leg lengths reachable in it (:func:`slice_reach`, exact), widened by 5% of the
+    larger width, clipped at 0 and rounded outward to a hundredth of the power of ten of that
+    width (short decimals, the same digits at every scale).
+
+    >>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
+    ...                                  "d1": "17.04", "d2": "16.54", "d3": "20.84"})
+    >>> [str(x) for x in default_box(g, Fraction("14.98"))]
+    ['0', '51', '0', '49']
+    """
+    lo2, hi2, lo3, hi3 = slice_reach(g, rho1)
+    width = max(hi2 - lo2, hi3 - lo3)
+    margin = width / 20
+    grain = Fraction(10) ** (floor_log10(width) - 1)
+    return (max(Fraction(0), round_outward(lo2 - margin, grain, up=False)),
+            round_outward(hi2 + margin, grain, up=True),
+            max(Fraction(0), round_outward(lo3 - margin, grain, up=False)),
+            round_outward(hi3 + margin, grain, up=True))

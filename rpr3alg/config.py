@@ -319,21 +319,23 @@ def _int_setting(cfg: Mapping, key: str, lo: int, hi: int) -> int:
 
 def _geometry_name(name: object) -> str:
     """A geometry name, checked: it is a folder of ``results/`` and a Snakemake wildcard."""
-    key = f"geometries.{name}"
+    shown = name if not isinstance(name, str) or len(name) <= 40 else \
+        f"{name[:20]}...({len(name)} characters)"
+    key = f"geometries.{shown}"
     if not isinstance(name, str) or not name or not name.replace("_", "").replace("-", "").isalnum() \
             or not name.isascii():
-        raise ConfigError(key, name, "must be a name of letters (ASCII), digits, '-' and '_' (it "
+        raise ConfigError(key, shown, "must be a name of letters (ASCII), digits, '-' and '_' (it "
                           "is used in paths)")
     if name in RESERVED_GEOMETRY_NAMES:
-        raise ConfigError(key, name, "is reserved (results/studies/ holds the studies): choose "
+        raise ConfigError(key, shown, "is reserved (results/studies/ holds the studies): choose "
                           "another name")
     if name.startswith("-"):
-        raise ConfigError(key, name, "must not start with '-' (it would read as an option)")
+        raise ConfigError(key, shown, "must not start with '-' (it would read as an option)")
     if len(name) > MAX_NAME_LENGTH:
-        raise ConfigError(key, name, f"is {len(name)} characters long: give at most "
+        raise ConfigError(key, shown, f"is {len(name)} characters long: give at most "
                           f"{MAX_NAME_LENGTH} (it is a folder name)")
     if is_periodic_text(name):
-        raise ConfigError(key, name, f"ends with a character or pattern repeated "
+        raise ConfigError(key, shown, f"ends with a character or pattern repeated "
                           f"{PERIODIC_REPEATS} times or more, which Snakemake refuses in paths "
                           "(it takes it for a cyclic dependency): choose another name")
     return name

@@ -129,7 +129,7 @@ def test_drawn_bad_configs_stop_the_workflow_cleanly(tmp_path_factory, case):
          if src.is_dir() else shutil.copy(src, w / name))
     (w / "results").mkdir()
     (w / "results" / "keep.txt").write_text("untouched")
-    (w / "drawn.yaml").write_text(yaml.safe_dump(cfg))
+    (w / "drawn.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))   # same key order
     p = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "--configfile",
                         "drawn.yaml", "--replace-workflow-config"], cwd=w, capture_output=True,
                        text=True, timeout=300)

@@ -20,6 +20,7 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
+from .checks import METHODS, PRECISION_RANGE, whole_number
 from .errors import ConfigError, ConfigFileError
 from .exact import PERIODIC_REPEATS, canonical_decimal, is_periodic_text, parse_decimal
 from .geometry import Geometry
@@ -40,8 +41,6 @@ AUTO = "auto"               # a default derived from the slice's geometry by its
 CURVES_DEFAULTS = {"tolerance": AUTO}
 MODES_DEFAULTS = {"box": AUTO, "resolution": "201",
                   "config_resolution": "181"}
-METHODS = ("paper", "kernel")
-PRECISION_RANGE = (20, 2000)
 DEFAULTS = {"precision_digits": 90, "method": "paper"}
 
 
@@ -295,26 +294,9 @@ def _entries(cfg: Mapping, name: str, kind: str, what: str, allowed: tuple[str, 
         yield key, e
 
 
-_UNITS = {"precision_digits": "decimal digits", "digits": "decimal digits",
-          "resolution": "pixels per side", "config_resolution": "pixels per side",
-          "batches": "jobs", "sweep_batches": "jobs", "geometries": "geometries",
-          "slices": "slices per geometry"}
-
-
 def _int_setting(cfg: Mapping, key: str, lo: int, hi: int) -> int:
     """The whole number ``cfg[key]`` (or its default), checked to lie in ``[lo, hi]``."""
-    v = cfg.get(key, DEFAULTS.get(key))
-    unit = _UNITS.get(key.rsplit(".", 1)[-1], "")
-    what = f"a whole number{' of ' + unit if unit else ''} in [{lo}, {hi}]"
-    if isinstance(v, bool):
-        raise ConfigError(key, v, f"is a boolean: give {what}")
-    text = str(v).strip()
-    if not text.lstrip("+").isdigit():
-        raise ConfigError(key, v, f"must be {what}")
-    n = int(text)
-    if not lo <= n <= hi:
-        raise ConfigError(key, v, f"is out of range: give {what}")
-    return n
+    return whole_number(cfg.get(key, DEFAULTS.get(key)), key, lo, hi)
 
 
 def _geometry_name(name: object) -> str:
@@ -555,45 +537,6 @@ def geometry_from_json(text: str) -> Geometry:
     d = json.loads(text)
     name = d.pop("name")
     return Geometry.from_text(name, d)
-
-
-# The library's entry points check their arguments as the config does, with the same messages.
-
-def leg_length(value: object, key: str = "rho1", allow_zero: bool = False) -> Fraction:
-    """A leg length given to a library function: decimal text, int or Fraction (not a binary
-    float: ``14.98`` as a float is 4216495151125627/281474976710656, not 749/50), positive.
-
-    >>> leg_length("14.98")
-    Fraction(749, 50)
-    >>> leg_length(14.98)
-    Traceback (most recent call last):
-    ...
-    rpr3alg.errors.ConfigError: config key 'rho1' = 14.98 must be given as decimal text (a YAML number, a quoted string or a Fraction), not as a binary float
-    """
-    x = parse_decimal(value, key)
-    if x < 0 or (x == 0 and not allow_zero):
-        raise ConfigError(key, value, "must be a positive leg length")
-    return x
-
-
-def route(method: object) -> str:
-    """The route ``method`` (``paper`` or ``kernel``), checked."""
-    if method not in METHODS:
-        raise ConfigError("method", method, f"must be one of {', '.join(METHODS)}")
-    return method
-
-
-def digits_setting(value: object, key: str = "precision_digits") -> int:
-    """Decimal digits of the certified balls, checked against :data:`PRECISION_RANGE`."""
-    return _int_setting({key: value}, key, *PRECISION_RANGE)
-
-
-def geometry_argument(g: object) -> Geometry:
-    """A :class:`Geometry` given to a library function (its construction checked it)."""
-    if not isinstance(g, Geometry):
-        raise ConfigError("geometry", g, "must be a rpr3alg.geometry.Geometry (build it with "
-                          "Geometry.from_text(name, {'A2x': '15.91', ...}))")
-    return g
 
 
 def check_results_geometries(st: Settings, results: str | Path = "results") -> None:

@@ -269,7 +269,7 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q
     """Every ``rho1`` in ``[lo, hi]`` where the number of cusps changes, and the gaps between
     candidates: ``(sample, certified count at the sample, gap_lo, gap_hi)``, or None for a gap
     of no width."""
-    from .config import digits_setting, geometry_argument, leg_length
+    from .checks import digits_setting, geometry_argument, leg_length
     from .errors import ConfigError
     from .sweep import Sweeper
     g = geometry_argument(g)

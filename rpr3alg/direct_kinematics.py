@@ -126,7 +126,7 @@ def assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
     Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide.
     Leg lengths are exact (Fraction, int or decimal text), checked as in the config.
     """
-    from .config import leg_length
+    from .checks import leg_length
     rho1, rho2, rho3 = (leg_length(x, k, allow_zero=True)
                         for x, k in ((rho1, "rho1"), (rho2, "rho2"), (rho3, "rho3")))
     with working_digits(digits):

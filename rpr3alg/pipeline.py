@@ -17,7 +17,7 @@ import flint
 
 from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
 from .balls import arb_q, h_ball, working_digits
-from .config import digits_setting, geometry_argument, leg_length, route
+from .checks import digits_setting, geometry_argument, leg_length, route
 from .cusps import CuspCheck, triple_solution_check
 from .derive import Derived, derive
 from .factor import Factor, factorisation, find_Q

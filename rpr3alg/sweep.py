@@ -114,7 +114,7 @@ def _count(rho1: Fraction) -> tuple[Fraction, int, str]:
 def sweep_counts(g: Geometry, rho1s: list[Fraction], digits: int = 30,
                  workers: int = 1) -> list[tuple[Fraction, int, str]]:
     """Certified number of cusps of every slice, in the order given; ``workers`` processes."""
-    from .config import digits_setting, geometry_argument, leg_length
+    from .checks import digits_setting, geometry_argument, leg_length
     g = geometry_argument(g)
     rho1s = [leg_length(r, f"rho1s[{k}]") for k, r in enumerate(rho1s)]
     digits = digits_setting(digits, "digits")

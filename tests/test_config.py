@@ -89,8 +89,8 @@ def test_sweep_values_are_exact():
 
 # --- issue 12: files named with their line, paths Snakemake accepts, messages that say what ---
 
-from rpr3alg.config import (MAX_SLICES, check_config_files, check_results_geometries,  # noqa: E402
-                            leg_length)
+from rpr3alg.checks import leg_length  # noqa: E402
+from rpr3alg.config import MAX_SLICES, check_config_files, check_results_geometries  # noqa: E402
 from rpr3alg.errors import ConfigFileError  # noqa: E402
 from rpr3alg.exact import canonical_decimal, is_periodic_text, parse_decimal  # noqa: E402
 
@@ -167,7 +167,6 @@ def test_rho1_path_text_reads_back_and_is_not_periodic(text):
     path = canonical_decimal(x)
     assert parse_decimal(path, "rho1") == x and not is_periodic_text(path)
     import re
-    from rpr3alg.config import settings as _  # noqa: F401 (the constraint lives in common.smk)
     constraint = re.search(r'rho1=r"([^"]+)"', (ROOT / "rules" / "common.smk").read_text()).group(1)
     assert re.fullmatch(constraint, path), path
 

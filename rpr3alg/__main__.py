@@ -7,11 +7,11 @@ import sys
 import time
 from fractions import Fraction
 
-from .errors import Rpr3algError
+from .core.errors import Rpr3algError
 
 
 def _geometry(text: str):
-    from .config import geometry_from_json
+    from .workflow.config import geometry_from_json
     return geometry_from_json(text)
 
 
@@ -22,7 +22,7 @@ def _geometries(text: str) -> list:
 
 
 def _rho1(text: str) -> Fraction:
-    from .exact import parse_decimal
+    from .core.exact import parse_decimal
     return parse_decimal(text, "rho1")
 
 
@@ -218,8 +218,8 @@ INPUT_ARGS = ("derive_dir", "resultant", "Q", "roots", "couples", "dk", "curves"
 
 
 def check_stage_inputs(args: argparse.Namespace) -> None:
-    """Refuse a missing, damaged or changed input (see :func:`rpr3alg.artifacts.check_input`)."""
-    from .artifacts import check_input
+    """Refuse a missing, damaged or changed input (see :func:`rpr3alg.core.artifacts.check_input`)."""
+    from .core.artifacts import check_input
     for name in INPUT_ARGS:
         v = getattr(args, name, None)
         for path in (v if isinstance(v, list) else [v]):
@@ -239,34 +239,34 @@ def run(args: argparse.Namespace) -> object:
             _geometry(args.geometry)
         check_stage_inputs(args)
     if s == "derive":
-        from . import derive
+        from .steps import derive
         return derive.run(_geometry(args.geometry), args.outdir)
     if s == "resultant":
-        from . import resultant
+        from .steps import resultant
         return resultant.run(args.derive_dir, _rho1(args.rho1), args.method, args.out)
     if s == "factor":
-        from . import factor
+        from .steps import factor
         return factor.run(args.resultant, args.out_table, args.out_Q, args.method)
     if s == "roots":
-        from . import roots
+        from .steps import roots
         return roots.run(args.Q, _geometry(args.geometry).h2, args.digits, args.out, args.method)
     if s == "backsub":
-        from . import backsub
+        from .steps import backsub
         return backsub.run(args.derive_dir, args.roots, _rho1(args.rho1),
                            _geometry(args.geometry).h2, args.digits, args.method, args.out)
     if s == "cusps":
-        from . import cusps
+        from .steps import cusps
         return cusps.run(_geometry(args.geometry), _rho1(args.rho1), args.digits, args.couples,
                          args.roots, args.dk, args.out, args.out_rejected, args.method)
     if s == "curves":
-        from . import curves
+        from .maps import curves
         return curves.run(args.derive_dir, _geometry(args.geometry), _rho1(args.rho1),
                           None if args.tolerance == "auto" else Fraction(args.tolerance),
                           args.out)
     if s == "modes":
         import json
 
-        from . import modes
+        from .maps import modes
         raster = json.loads(args.raster)
         box = None if raster["box"] == "auto" else tuple(Fraction(x) for x in raster["box"])
         return modes.run(args.dk, args.curves, _geometry(args.geometry), _rho1(args.rho1),
@@ -274,64 +274,64 @@ def run(args: argparse.Namespace) -> object:
                          int(raster["config_resolution"]), args.out, args.out_regions,
                          args.out_config, args.out_config_modes)
     if s == "figures":
-        from . import figures
+        from .maps import figures
         return figures.run(_geometry(args.geometry), _rho1(args.rho1), args.modes,
                            args.config_regions, args.config_modes, args.curves, args.cusps,
                            args.dk, args.outdir)
     if s == "sweep-Q":
-        from . import sweep
+        from .sweeps import sweep
         return sweep.run_symbolic_Q(_geometry(args.geometry), args.out, args.out_cofactors)
     if s == "sweep-batch":
-        from . import sweep
+        from .sweeps import sweep
         start, stop, step = (Fraction(x) for x in args.range.split(":"))
         return sweep.run_batch(_geometry(args.geometry), args.Q, start, stop, step, args.batch,
                                args.batches, args.digits, args.out, args.out_cusps)
     if s == "sweep-merge":
-        from . import sweep
+        from .sweeps import sweep
         return sweep.run_merge(args.batches, args.cusps, args.out, args.out_cusps, args.critical)
     if s == "surface":
-        from . import surface
+        from .maps import surface
         start, stop, step = (Fraction(x) for x in args.range.split(":"))
         return surface.run(args.derive_dir, args.sweep_cusps, _geometry(args.geometry), start,
                            stop, step, args.out)
     if s == "critical":
-        from . import critical
+        from .sweeps import critical
         start, stop = (Fraction(x) for x in args.range.split(":"))
         return critical.run(_geometry(args.geometry), args.Q, args.cofactors, start, stop,
                             args.digits, args.out)
     if s == "conjecture-batch":
-        from . import conjecture
+        from .studies import conjecture
         return conjecture.run_batch(args.seed, args.geometries, args.slices, args.batch,
                                     args.batches, args.digits, args.out)
     if s == "conjecture-merge":
-        from . import conjecture
+        from .studies import conjecture
         line = conjecture.run_merge(args.batches, args.seed, args.out, args.out_exceptions,
                                     args.out_verdict)
         print(line, flush=True)  # the verdict, on the terminal of the run
         return None
     if s == "max-cusps-batch":
-        from . import max_cusps
+        from .studies import max_cusps
         start, stop = (Fraction(x) for x in args.range.split(":"))
         return max_cusps.run_batch(args.seed, args.geometries, _geometries(args.include), start,
                                    stop, args.batch, args.batches, args.digits, args.out)
     if s == "max-cusps-merge":
-        from . import max_cusps
+        from .studies import max_cusps
         named = {g.name: g for g in _geometries(args.include)}
         line = max_cusps.run_merge(args.batches, named, args.digits, args.out, args.out_cusps,
                                    args.out_verdict, args.figure_dir)
         print(line, flush=True)
         return None
     if s == "trajectory":
-        from . import trajectory
+        from .maps import trajectory
         return trajectory.run(_geometry(args.geometry), _rho1(args.rho1), args.cusp,
                               float(Fraction(args.radius)), args.contrast, args.curves,
                               args.cusps, args.dk, args.out)
     if s == "panel":
-        from . import figures
+        from .maps import figures
         return figures.run_panel([_rho1(r) for r in args.rho1], args.modes, args.curves,
                                  args.cusps, args.title, args.stem)
     if s == "check-config":
-        from .config import check_config_files
+        from .workflow.config import check_config_files
         st = check_config_files(args.files, args.workflow_config)
         print(f"config OK: {len(st.geometries)} geometr{'y' if len(st.geometries) == 1 else 'ies'}"
               f" ({', '.join(sorted(st.geometries))}), {len(st.slices)} slice(s), "
@@ -339,14 +339,14 @@ def run(args: argparse.Namespace) -> object:
               f"{len(st.panels)} panel(s), method {st.method}, {st.precision_digits} digits")
         return None
     if s == "inspect":
-        from . import inspection
+        from .workflow import inspection
         print(inspection.summary(args.path))
         return None
     raise AssertionError(s)
 
 
 def main(argv: list[str] | None = None) -> int:
-    from . import limits
+    from .workflow import limits
     args = build_parser().parse_args(argv)
     t0 = time.perf_counter()
     watchdog = None

@@ -14,7 +14,7 @@ rule backsub:
         geometry=geometry_json,
         digits=SETTINGS.precision_digits,
         method=SETTINGS.method,
-        code=stage_hash("backsub"),
+        code=stage_hash("steps.backsub"),
         derive_dir=lambda wc: f"results/{wc.geometry}/derive",
     log:
         "results/{geometry}/logs/rho1_{rho1}/backsub.log",

@@ -19,10 +19,10 @@ shell.prefix(
     f"export PYTHONPATH='{BASEDIR}'\"${{{{PYTHONPATH:+:$PYTHONPATH}}}}\"; "
 )
 
-from rpr3alg.config import check_results_geometries, load_config, settings  # noqa: E402
-from rpr3alg.errors import ConfigError  # noqa: E402
-from rpr3alg.exact import canonical_decimal  # noqa: E402
-from rpr3alg.provenance import source_hash  # noqa: E402
+from rpr3alg.workflow.config import check_results_geometries, load_config, settings  # noqa: E402
+from rpr3alg.core.errors import ConfigError  # noqa: E402
+from rpr3alg.core.exact import canonical_decimal  # noqa: E402
+from rpr3alg.workflow.provenance import source_hash  # noqa: E402
 
 
 def _config_files():

@@ -9,7 +9,7 @@ rule curves:
     params:
         geometry=geometry_json,
         tolerance="auto" if SETTINGS.curve_tolerance is None else str(SETTINGS.curve_tolerance),
-        code=stage_hash("curves"),
+        code=stage_hash("maps.curves"),
         derive_dir=lambda wc: f"results/{wc.geometry}/derive",
     log:
         "results/{geometry}/logs/rho1_{rho1}/curves.log",

@@ -14,7 +14,7 @@ rule cusps:
         geometry=geometry_json,
         digits=SETTINGS.precision_digits,
         method=SETTINGS.method,
-        code=stage_hash("cusps"),
+        code=stage_hash("steps.cusps"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/cusps.log",
     benchmark:

@@ -11,7 +11,7 @@ rule derive:
         sidecar="results/{geometry}/derive/derive.json",
     params:
         geometry=geometry_json,
-        code=stage_hash("derive"),
+        code=stage_hash("steps.derive"),
         outdir=lambda wc: f"results/{wc.geometry}/derive",
     log:
         "results/{geometry}/logs/derive.log",

@@ -9,7 +9,7 @@ rule factor:
         sidecar="results/{geometry}/rho1_{rho1}/factors.json",
     params:
         method=SETTINGS.method,
-        code=stage_hash("factor"),
+        code=stage_hash("steps.factor"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/factor.log",
     benchmark:

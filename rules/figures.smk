@@ -19,7 +19,7 @@ rule figures:
         sidecar="results/{geometry}/rho1_{rho1}/figures.json",
     params:
         geometry=geometry_json,
-        code=stage_hash("figures"),
+        code=stage_hash("maps.figures"),
         outdir=lambda wc: f"results/{wc.geometry}/rho1_{wc.rho1}",
     log:
         "results/{geometry}/logs/rho1_{rho1}/figures.log",

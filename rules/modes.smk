@@ -13,7 +13,7 @@ rule modes:
     params:
         geometry=geometry_json,
         raster=SETTINGS.modes_json(),
-        code=stage_hash("modes"),
+        code=stage_hash("maps.modes"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/modes.log",
     benchmark:

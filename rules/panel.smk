@@ -12,7 +12,7 @@ rule panel:
         sidecar="results/{geometry}/panel.json",
     params:
         rho1=panel_rho1,
-        code=stage_hash("figures"),
+        code=stage_hash("maps.figures"),
     log:
         "results/{geometry}/logs/panel.log",
     benchmark:

@@ -11,7 +11,7 @@ rule resultant:
         sidecar="results/{geometry}/rho1_{rho1}/resultant.json",
     params:
         method=SETTINGS.method,
-        code=stage_hash("resultant"),
+        code=stage_hash("steps.resultant"),
         derive_dir=lambda wc: f"results/{wc.geometry}/derive",
     log:
         "results/{geometry}/logs/rho1_{rho1}/resultant.log",

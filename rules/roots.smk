@@ -10,7 +10,7 @@ rule roots:
         geometry=geometry_json,
         digits=SETTINGS.precision_digits,
         method=SETTINGS.method,
-        code=stage_hash("roots"),
+        code=stage_hash("steps.roots"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/roots.log",
     benchmark:

@@ -9,7 +9,7 @@ rule conjecture_batch:
         sidecar=f"{STUDIES}/conjecture/batch_{{batch}}.json",
     params:
         study=lambda wc: SETTINGS.conjecture,
-        code=stage_hash("conjecture"),
+        code=stage_hash("studies.conjecture"),
     log:
         f"{STUDIES}/logs/conjecture_batch_{{batch}}.log",
     benchmark:
@@ -40,7 +40,7 @@ rule conjecture:
         sidecar=f"{STUDIES}/conjecture/factors.json",
     params:
         seed=lambda wc: SETTINGS.conjecture.seed,
-        code=stage_hash("conjecture"),
+        code=stage_hash("studies.conjecture"),
     log:
         f"{STUDIES}/logs/conjecture.log",
     benchmark:
@@ -66,7 +66,7 @@ rule max_cusps_batch:
     params:
         study=lambda wc: SETTINGS.max_cusps,
         include=lambda wc: included_geometries(),
-        code=stage_hash("max_cusps"),
+        code=stage_hash("studies.max_cusps"),
     log:
         f"{STUDIES}/logs/max_cusps_batch_{{batch}}.log",
     benchmark:
@@ -100,7 +100,7 @@ rule max_cusps:
     params:
         include=lambda wc: included_geometries(),
         digits=SETTINGS.precision_digits,
-        code=stage_hash("max_cusps"),
+        code=stage_hash("studies.max_cusps"),
     log:
         f"{STUDIES}/logs/max_cusps.log",
     benchmark:

@@ -10,7 +10,7 @@ rule sweep_Q:
         sidecar="results/{geometry}/sweep/Q_symbolic.json",
     params:
         geometry=geometry_json,
-        code=stage_hash("sweep"),
+        code=stage_hash("sweeps.sweep"),
     log:
         "results/{geometry}/logs/sweep_Q.log",
     benchmark:
@@ -40,7 +40,7 @@ rule sweep_batch:
         range=sweep_range,
         batches=SETTINGS.sweep_batches,
         digits=lambda wc: SWEEPS[wc.geometry].digits,
-        code=stage_hash("sweep"),
+        code=stage_hash("sweeps.sweep"),
     log:
         "results/{geometry}/logs/sweep_batch_{batch}.log",
     benchmark:
@@ -71,7 +71,7 @@ rule critical:
         geometry=geometry_json,
         range=lambda wc: f"{SWEEPS[wc.geometry].start}:{SWEEPS[wc.geometry].stop}",
         digits=lambda wc: SWEEPS[wc.geometry].digits,
-        code=stage_hash("critical"),
+        code=stage_hash("sweeps.critical"),
     log:
         "results/{geometry}/logs/critical.log",
     benchmark:
@@ -103,7 +103,7 @@ rule sweep:
         svg="results/{geometry}/sweep_counts.svg",
         sidecar="results/{geometry}/sweep.json",
     params:
-        code=stage_hash("sweep"),
+        code=stage_hash("sweeps.sweep"),
     log:
         "results/{geometry}/logs/sweep.log",
     benchmark:
@@ -134,7 +134,7 @@ rule surface:
     params:
         geometry=geometry_json,
         range=surface_range,
-        code=stage_hash("surface"),
+        code=stage_hash("maps.surface"),
         derive_dir=lambda wc: f"results/{wc.geometry}/derive",
     log:
         "results/{geometry}/logs/surface.log",

@@ -19,7 +19,7 @@ rule trajectory:
         geometry=geometry_json,
         radius=trajectory_setting("radius"),
         contrast=trajectory_setting("contrast"),
-        code=stage_hash("trajectory"),
+        code=stage_hash("maps.trajectory"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/trajectory_{cusp}.log",
     benchmark:

@@ -9,8 +9,8 @@ import pytest
 
 os.environ.setdefault("SYMPY_GROUND_TYPES", "python")
 
-from rpr3alg.geometry import Geometry  # noqa: E402
-from rpr3alg.pipeline import analyse_slice, derived  # noqa: E402
+from rpr3alg.core.geometry import Geometry  # noqa: E402
+from rpr3alg.steps.pipeline import analyse_slice, derived  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(__file__).resolve().parent / "data"
@@ -23,7 +23,7 @@ _cache: dict = {}
 
 def scaled_geometry(g: Geometry, s: str) -> Geometry:
     """``g`` with every length multiplied by the decimal ``s`` (e.g. ``"1e-30"``)."""
-    from rpr3alg.exact import canonical_decimal
+    from rpr3alg.core.exact import canonical_decimal
     return Geometry.from_text(f"{g.name}_x{s}", {k: canonical_decimal(v * Fraction(s))
                                                  for k, v in g.values().items()})
 

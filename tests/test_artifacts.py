@@ -10,12 +10,12 @@ from pathlib import Path
 import pytest
 
 from rpr3alg.__main__ import main
-from rpr3alg.artifacts import read_poly, read_polys, write_atomic, write_poly, write_polys, write_sidecar
-from rpr3alg.artifacts import sha256 as artifacts_sha256
-from rpr3alg.errors import ArtifactError
-from rpr3alg.inspection import summary
-from rpr3alg.polys import DK, SLICE, from_text, to_text
-from rpr3alg.provenance import source_hash, stage_sources
+from rpr3alg.core.artifacts import read_poly, read_polys, write_atomic, write_poly, write_polys, write_sidecar
+from rpr3alg.core.artifacts import sha256 as artifacts_sha256
+from rpr3alg.core.errors import ArtifactError
+from rpr3alg.workflow.inspection import summary
+from rpr3alg.core.polys import DK, SLICE, from_text, to_text
+from rpr3alg.workflow.provenance import source_hash, stage_sources
 
 
 def test_polynomial_text_round_trip(paper_derived, tmp_path):
@@ -62,9 +62,9 @@ def test_inspect_summaries(paper_derived, tmp_path):
 
 
 def test_stage_sources_follow_imports():
-    assert "balls.py" in stage_sources("roots")
-    assert "derive.py" not in stage_sources("roots")
-    assert source_hash("roots") != source_hash("factor")
+    assert "core/balls.py" in stage_sources("steps.roots")
+    assert "steps/derive.py" not in stage_sources("steps.roots")
+    assert source_hash("steps.roots") != source_hash("steps.factor")
 
 
 def test_stage_cli_reports_errors_without_traceback(tmp_path):
@@ -76,7 +76,7 @@ def test_stage_cli_reports_errors_without_traceback(tmp_path):
 
 
 def test_write_atomic_removes_the_temporary_file_of_a_killed_write(tmp_path):
-    from rpr3alg.artifacts import write_atomic
+    from rpr3alg.core.artifacts import write_atomic
     (tmp_path / ".cusps.csv.abc123.tmp").write_text("half a file")   # as SIGKILL leaves it
     (tmp_path / ".other.csv.abc123.tmp").write_text("another artifact's")
     write_atomic(tmp_path / "cusps.csv", "cusp\n")
@@ -84,8 +84,8 @@ def test_write_atomic_removes_the_temporary_file_of_a_killed_write(tmp_path):
 
 
 def test_several_polynomials_round_trip(tmp_path):
-    from rpr3alg.artifacts import read_polys, write_polys
-    from rpr3alg.polys import SLICE
+    from rpr3alg.core.artifacts import read_polys, write_polys
+    from rpr3alg.core.polys import SLICE
     a, t, h, r = SLICE.gens()
     ps = [t**2 * r - 3 * h / 7 + 1, t + 1, 806560000 * h**2 + 141310583569]
     write_polys(tmp_path / "c.poly", "cofactor", ps, "test")
@@ -294,7 +294,7 @@ def test_write_atomic_respects_the_umask(tmp_path, umask, mode, source):
 def test_stage_inputs_are_checked_against_their_sidecars(tmp_path):
     """A stage refuses an input that is missing, has no sidecar, or was changed after its stage
     made it (one digit, modification time kept), naming the file and what to do."""
-    from rpr3alg.artifacts import check_input
+    from rpr3alg.core.artifacts import check_input
     a, t, h, r = SLICE.gens()
     path = tmp_path / "Q.poly"
     write_poly(path, "Q", 3 * t**2 - 17 * h + 1, "test")

@@ -4,9 +4,9 @@ import random
 import flint
 import sympy as sp
 
-from rpr3alg.backsub import backsubstitute, first_subresultant
-from rpr3alg.balls import evaluate, working_digits
-from rpr3alg.polys import SLICE
+from rpr3alg.steps.backsub import backsubstitute, first_subresultant
+from rpr3alg.core.balls import evaluate, working_digits
+from rpr3alg.core.polys import SLICE
 
 
 def test_one_couple_per_root_of_Q(analysed, paper):

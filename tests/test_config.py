@@ -3,8 +3,8 @@ from fractions import Fraction
 
 import pytest
 
-from rpr3alg.config import load_config, load_text_yaml, merge, settings
-from rpr3alg.errors import ConfigError
+from rpr3alg.workflow.config import load_config, load_text_yaml, merge, settings
+from rpr3alg.core.errors import ConfigError
 
 from .conftest import PAPER, ROOT
 
@@ -82,17 +82,17 @@ def test_bad_config_names_the_key(cfg, key, rule):
 
 
 def test_sweep_values_are_exact():
-    from rpr3alg.sweep import sweep_values
+    from rpr3alg.sweeps.sweep import sweep_values
     vals = sweep_values(Fraction("0.05"), Fraction(50), Fraction("0.05"))
     assert len(vals) == 1000 and vals[-1] == 50 and vals[1] == Fraction(1, 10)
 
 
 # --- issue 12: files named with their line, paths Snakemake accepts, messages that say what ---
 
-from rpr3alg.checks import leg_length  # noqa: E402
-from rpr3alg.config import MAX_SLICES, check_config_files, check_results_geometries  # noqa: E402
-from rpr3alg.errors import ConfigFileError  # noqa: E402
-from rpr3alg.exact import canonical_decimal, is_periodic_text, parse_decimal  # noqa: E402
+from rpr3alg.core.checks import leg_length  # noqa: E402
+from rpr3alg.workflow.config import MAX_SLICES, check_config_files, check_results_geometries  # noqa: E402
+from rpr3alg.core.errors import ConfigFileError  # noqa: E402
+from rpr3alg.core.exact import canonical_decimal, is_periodic_text, parse_decimal  # noqa: E402
 
 
 @pytest.mark.parametrize("text,line,rule", [
@@ -194,7 +194,7 @@ def test_leg_length_refuses_floats_and_non_positive_values():
 
 
 def test_results_of_another_geometry_are_refused(tmp_path):
-    from rpr3alg.artifacts import write_sidecar
+    from rpr3alg.core.artifacts import write_sidecar
     st = settings(_cfg())
     derive = tmp_path / "paper" / "derive"
     derive.mkdir(parents=True)

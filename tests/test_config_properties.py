@@ -15,9 +15,9 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, assume, given, settings as hsettings, strategies as st
 
-from rpr3alg.config import check_results_geometries, settings
-from rpr3alg.errors import ConfigError
-from rpr3alg.exact import is_periodic_text
+from rpr3alg.workflow.config import check_results_geometries, settings
+from rpr3alg.core.errors import ConfigError
+from rpr3alg.core.exact import is_periodic_text
 
 from .conftest import PAPER, ROOT, SECOND
 

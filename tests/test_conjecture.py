@@ -6,10 +6,10 @@ from fractions import Fraction
 import pandas as pd
 import pytest
 
-from rpr3alg.balls import working_digits
-from rpr3alg.conjecture import (COLUMNS, batch_pairs, examine_pair, exceptions, study_cases,
+from rpr3alg.core.balls import working_digits
+from rpr3alg.studies.conjecture import (COLUMNS, batch_pairs, examine_pair, exceptions, study_cases,
                                 verdict)
-from rpr3alg.pipeline import analyse_slice
+from rpr3alg.steps.pipeline import analyse_slice
 
 from .conftest import DATA
 
@@ -53,8 +53,8 @@ def _roots_near(g, rho1, c, t, dk) -> int:
     """Independent count (mpmath) of the direct-kinematic solutions within 1e-6 of a."""
     import mpmath
 
-    from rpr3alg.balls import arb_q, chart_angle, h_ball
-    from rpr3alg.direct_kinematics import leg_lengths, sextic_at
+    from rpr3alg.core.balls import arb_q, chart_angle, h_ball
+    from rpr3alg.steps.direct_kinematics import leg_lengths, sextic_at
     mpmath.mp.dps = 40
     alpha = chart_angle(c.a.real, c.chart)
     r2, r3 = leg_lengths(g, rho1, alpha, 2 * t.atan())
@@ -68,13 +68,13 @@ def _roots_near(g, rho1, c, t, dk) -> int:
 def test_proved_non_cusps_are_double_roots_by_a_second_route(paper):
     """The 'not a cusp' verdicts of the other factors, re-checked with mpmath: the candidates
     lie on the singular curve, so the sextic has a double root there, not a triple one."""
-    from rpr3alg.backsub import candidates_at, slice_tables
-    from rpr3alg.balls import arb_q, chart_angle, h_ball
-    from rpr3alg.direct_kinematics import squared_leg_lengths
-    from rpr3alg.factor import factorisation
-    from rpr3alg.pipeline import derived
-    from rpr3alg.resultant import resultant
-    from rpr3alg.roots import real_roots_of_Q
+    from rpr3alg.steps.backsub import candidates_at, slice_tables
+    from rpr3alg.core.balls import arb_q, chart_angle, h_ball
+    from rpr3alg.steps.direct_kinematics import squared_leg_lengths
+    from rpr3alg.steps.factor import factorisation
+    from rpr3alg.steps.pipeline import derived
+    from rpr3alg.steps.resultant import resultant
+    from rpr3alg.steps.roots import real_roots_of_Q
     rho1 = Fraction("14.98")
     d = derived(paper)
     _, factors = factorisation(resultant(d.F1, d.E1, rho1))

@@ -2,8 +2,8 @@
 from fractions import Fraction
 
 
-from rpr3alg.critical import critical_values
-from rpr3alg.sweep import sweep_counts
+from rpr3alg.sweeps.critical import critical_values
+from rpr3alg.sweeps.sweep import sweep_counts
 
 _cache = {}
 
@@ -59,9 +59,9 @@ def test_filter_candidates_are_where_Q_meets_another_factor(paper):
     other factor in balls at 300 bits, Q evaluated there, against a nearby rho1)."""
     import flint
 
-    from rpr3alg.balls import h_ball, specialize, working_digits
-    from rpr3alg.polys import degree
-    from rpr3alg.sweep import symbolic_factors
+    from rpr3alg.core.balls import h_ball, specialize, working_digits
+    from rpr3alg.core.polys import degree
+    from rpr3alg.sweeps.sweep import symbolic_factors
     _, _, cands, _ = crit(paper)
     Q, cofactors = symbolic_factors(paper)
     meets = [r for r, kind in cands if kind == "Q meets another factor of the resultant"]
@@ -100,8 +100,8 @@ def test_multimodular_discriminant_is_exact_and_within_its_bound():
     resultant Res_t(Q, dQ/dt) by python-flint, reduced modulo h^2 = h2 (a second route); the
     Hadamard bound holds for the exact coefficients."""
 
-    from rpr3alg.critical import _split_in_h, discriminant_parts, resultant_bound
-    from rpr3alg.polys import SLICE
+    from rpr3alg.sweeps.critical import _split_in_h, discriminant_parts, resultant_bound
+    from rpr3alg.core.polys import SLICE
     a, t, h, r = SLICE.gens()
     Q = (3 * t**4 * h - 5 * t**3 * r**2 + t**2 * (h * r - 7) + 11 * t * h**2 * r
          - 2 * r**3 + h + 13)

@@ -5,8 +5,8 @@ import flint
 import numpy as np
 import pytest
 
-from rpr3alg.balls import arb_q, h_ball, specialize, working_digits
-from rpr3alg.curves import curves_table, trace_singular_curve
+from rpr3alg.core.balls import arb_q, h_ball, specialize, working_digits
+from rpr3alg.maps.curves import curves_table, trace_singular_curve
 
 TOL = 0.05
 _cache = {}
@@ -15,7 +15,7 @@ _cache = {}
 def traced(g, rho1):
     key = (g.name, rho1)
     if key not in _cache:
-        from rpr3alg.pipeline import derived
+        from rpr3alg.steps.pipeline import derived
         _cache[key] = curves_table(trace_singular_curve(derived(g).F1, g, Fraction(rho1), TOL),
                                    g, Fraction(rho1))
     return _cache[key]
@@ -90,8 +90,8 @@ def test_a_branch_at_the_step_cap_fails_loudly(paper, paper_derived):
     """The tracer used to return a branch cut at its cap as if it ended at a singular point."""
     import math
 
-    from rpr3alg.curves import TrigCurve, Tracer, _float_coefficients
-    from rpr3alg.errors import LimitError
+    from rpr3alg.maps.curves import TrigCurve, Tracer, _float_coefficients
+    from rpr3alg.core.errors import LimitError
     rho1 = Fraction(17)
     try:
         C = _float_coefficients(paper_derived.F1, paper.h2, rho1)
@@ -114,8 +114,8 @@ def test_a_branch_at_the_step_cap_fails_loudly(paper, paper_derived):
 def test_curves_run_records_the_tolerance_it_used(tmp_path, paper, paper_derived):
     import json
 
-    from rpr3alg.artifacts import write_poly
-    from rpr3alg.curves import default_tolerance, run
+    from rpr3alg.core.artifacts import write_poly
+    from rpr3alg.maps.curves import default_tolerance, run
     write_poly(tmp_path / "F1.poly", "F1", paper_derived.F1, "F1")
     out = str(tmp_path / "curves.csv")
     rho1 = Fraction("0.05")
@@ -134,9 +134,9 @@ def test_a_large_base_is_traced_completely_with_the_defaults():
     is traced whole (closed branches, no gap above the tolerance) in a few thousand steps."""
     import time
 
-    from rpr3alg.curves import default_tolerance, step_cap
-    from rpr3alg.geometry import Geometry
-    from rpr3alg.pipeline import derived
+    from rpr3alg.maps.curves import default_tolerance, step_cap
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.steps.pipeline import derived
     g = Geometry.from_text("base1500", {"A2x": "1500", "A3x": "300", "A3y": "1200",
                                         "d1": "17.04", "d2": "16.54", "d3": "20.84"})
     rho1 = Fraction(1000)

@@ -7,9 +7,9 @@ import mpmath
 import pandas as pd
 import pytest
 
-from rpr3alg.balls import arb_q, h_ball, specialize, working_digits
-from rpr3alg.cusps import cusp_label, triple_solution_check
-from rpr3alg.direct_kinematics import pellet_count, sextic_at
+from rpr3alg.core.balls import arb_q, h_ball, specialize, working_digits
+from rpr3alg.steps.cusps import cusp_label, triple_solution_check
+from rpr3alg.steps.direct_kinematics import pellet_count, sextic_at
 
 from .conftest import DATA
 
@@ -96,7 +96,7 @@ def test_flat_platform_second_geometry(analysed, second, method):
 
 def test_flat_platform_E1_is_degenerate(second, paper_derived):
     """Why the paper route needs K for a flat platform: at h = 0, E1 contains F1^2."""
-    from rpr3alg.pipeline import derived
+    from rpr3alg.steps.pipeline import derived
     d = derived(second)
     E0 = d.E1.subs({"h": flint.fmpq(0)})
     F0 = d.F1.subs({"h": flint.fmpq(0)})
@@ -131,9 +131,9 @@ def test_a_fourth_close_solution_is_undecided_not_a_rejection():
     count of 4 in the disk proves nothing about the three of the cusp: at 40 digits the check
     used to reject them (2 cusps); it now says the precision is not enough, and at 90 digits
     the six are separated and certified."""
-    from rpr3alg.errors import CertificationError
-    from rpr3alg.geometry import Geometry
-    from rpr3alg.pipeline import analyse_slice
+    from rpr3alg.core.errors import CertificationError
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.steps.pipeline import analyse_slice
     g = Geometry.from_text("near_congruent", {"A2x": "1", "A3x": "0.5", "A3y": "0.8660254",
                                               "d1": "1", "d2": "1", "d3": "1"})
     with pytest.raises(CertificationError, match="4 solutions of the direct kinematics lie "

@@ -3,9 +3,9 @@ from fractions import Fraction
 
 import pytest
 
-from rpr3alg.errors import DegenerateError
-from rpr3alg.geometry import Geometry
-from rpr3alg.pipeline import analyse_slice
+from rpr3alg.core.errors import DegenerateError
+from rpr3alg.core.geometry import Geometry
+from rpr3alg.steps.pipeline import analyse_slice
 
 SIMILAR = {"A2x": "4", "A3x": "0", "A3y": "3", "d1": "2", "d2": "2.5", "d3": "1.5"}
 CONGRUENT = {"A2x": "4", "A3x": "0", "A3y": "3", "d1": "4", "d2": "5", "d3": "3"}

@@ -6,7 +6,7 @@ import pytest
 import sympy as sp
 
 from rpr3alg import derive as D
-from rpr3alg.polys import SLICE, degrees, fmpq, normalize, strip_factor
+from rpr3alg.core.polys import SLICE, degrees, fmpq, normalize, strip_factor
 
 r1, r2, r3 = D.rho
 t1, t2, t3 = D.theta

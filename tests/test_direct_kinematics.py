@@ -5,8 +5,8 @@ from fractions import Fraction
 import flint
 import pytest
 
-from rpr3alg.balls import arb_q, h_ball, specialize, working_digits
-from rpr3alg.direct_kinematics import assembly_modes, count_assembly_modes, leg_lengths
+from rpr3alg.core.balls import arb_q, h_ball, specialize, working_digits
+from rpr3alg.steps.direct_kinematics import assembly_modes, count_assembly_modes, leg_lengths
 
 
 def _rational(x: flint.arb, digits=40) -> Fraction:

@@ -2,8 +2,8 @@ from fractions import Fraction
 
 import pytest
 
-from rpr3alg.errors import ConfigError
-from rpr3alg.exact import canonical_decimal, fraction_text, parse_decimal
+from rpr3alg.core.errors import ConfigError
+from rpr3alg.core.exact import canonical_decimal, fraction_text, parse_decimal
 
 
 @pytest.mark.parametrize("text,value", [("14.98", Fraction(749, 50)), ("17", Fraction(17)),

@@ -1,9 +1,9 @@
 """The factorisation (18) and the degree-24 factor Q; the kernel route gives the same Q."""
 import pytest
 
-from rpr3alg.errors import DegenerateError
-from rpr3alg.factor import Factor, factorisation, find_Q
-from rpr3alg.polys import SLICE, degrees
+from rpr3alg.core.errors import DegenerateError
+from rpr3alg.steps.factor import Factor, factorisation, find_Q
+from rpr3alg.core.polys import SLICE, degrees
 
 
 def test_paper_form_18(analysed, paper):

@@ -4,9 +4,9 @@ from fractions import Fraction
 import pandas as pd
 
 from rpr3alg import cusps as cusps_stage
-from rpr3alg.artifacts import write_poly, write_table
-from rpr3alg.figures import crowded_cusps
-from rpr3alg.modes import run as modes_run
+from rpr3alg.core.artifacts import write_poly, write_table
+from rpr3alg.maps.figures import crowded_cusps
+from rpr3alg.maps.modes import run as modes_run
 
 from .test_curves import traced
 
@@ -29,7 +29,7 @@ def _slice_files(tmp_path, paper, paper_derived, analysed, rho1):
 def test_figures_written_and_deterministic(tmp_path, paper, paper_derived, analysed):
     import matplotlib.image as mpimg
 
-    from rpr3alg.figures import run
+    from rpr3alg.maps.figures import run
     d = _slice_files(tmp_path, paper, paper_derived, analysed, "14.98")
     args = (paper, Fraction("14.98"), str(d / "modes.csv"), str(d / "config_regions.csv"),
             str(d / "config_modes.csv"), str(d / "curves.csv"), str(d / "cusps.csv"),
@@ -57,7 +57,7 @@ def test_zoom_only_where_the_cusp_is_crowded(paper, analysed):
 
 def test_panel_of_slices(tmp_path, paper, paper_derived, analysed):
     """Fig. 5 as small multiples: one file, one axes per slice, titled with the cusp count."""
-    from rpr3alg.figures import run_panel
+    from rpr3alg.maps.figures import run_panel
     dirs = [_slice_files(tmp_path, paper, paper_derived, analysed, r) for r in ("14.98", "27")]
     out = run_panel([Fraction("14.98"), Fraction(27)], [str(d / "modes.csv") for d in dirs],
                     [str(d / "curves.csv") for d in dirs], [str(d / "cusps.csv") for d in dirs],
@@ -79,8 +79,8 @@ CUSP_COLUMNS = ["cusp", "alpha_deg", "theta1_deg", "rho2", "rho3"]
 def test_joint_figure_of_a_box_without_curve(tmp_path, paper, paper_derived):
     """rho1 = 100: the singular curve lies beyond the box [0, 50, 0, 50]: one shade, and the
     figure says there is no curve in the box."""
-    from rpr3alg.direct_kinematics import count_assembly_modes
-    from rpr3alg.figures import joint_figure
+    from rpr3alg.steps.direct_kinematics import count_assembly_modes
+    from rpr3alg.maps.figures import joint_figure
     n = count_assembly_modes(paper, Fraction(100), Fraction(25), Fraction(25))
     curves = traced(paper, "100")
     assert curves["rho2"].min() > 50 and curves["rho3"].min() > 50      # the premise

@@ -2,8 +2,8 @@ from fractions import Fraction
 
 import pytest
 
-from rpr3alg.errors import ConfigError, GeometryError
-from rpr3alg.geometry import Geometry
+from rpr3alg.core.errors import ConfigError, GeometryError
+from rpr3alg.core.geometry import Geometry
 
 from .conftest import PAPER, SECOND
 

@@ -6,8 +6,8 @@ from fractions import Fraction
 import pandas as pd
 import pytest
 
-from rpr3alg.max_cusps import run_batch, run_merge, study_geometries
-from rpr3alg.sweep import Sweeper, sweep_values
+from rpr3alg.studies.max_cusps import run_batch, run_merge, study_geometries
+from rpr3alg.sweeps.sweep import Sweeper, sweep_values
 
 LO, HI = Fraction("27.9"), Fraction("28.3")
 

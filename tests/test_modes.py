@@ -5,9 +5,9 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from rpr3alg.direct_kinematics import count_assembly_modes
-from rpr3alg.errors import CertificationError
-from rpr3alg.modes import config_raster, joint_raster
+from rpr3alg.steps.direct_kinematics import count_assembly_modes
+from rpr3alg.core.errors import CertificationError
+from rpr3alg.maps.modes import config_raster, joint_raster
 
 from .conftest import scaled_geometry
 from .test_curves import traced
@@ -98,10 +98,10 @@ def test_configuration_regions_carry_certified_labels(paper, paper_derived):
 _NO_CURVE_SCRIPT = r"""
 import json, sys
 from fractions import Fraction
-from rpr3alg.curves import curves_table, trace_singular_curve
-from rpr3alg.geometry import Geometry
-from rpr3alg.modes import joint_raster
-from rpr3alg.pipeline import derived
+from rpr3alg.maps.curves import curves_table, trace_singular_curve
+from rpr3alg.core.geometry import Geometry
+from rpr3alg.maps.modes import joint_raster
+from rpr3alg.steps.pipeline import derived
 g = Geometry.from_text("paper", json.loads(sys.argv[1]))
 d = derived(g)
 rho1 = Fraction(100)
@@ -175,7 +175,7 @@ def _brute_distance(labels):
 
 
 def test_distance_inside_is_the_l1_distance_to_the_outside():
-    from rpr3alg.modes import distance_inside, label_regions
+    from rpr3alg.maps.modes import distance_inside, label_regions
     rng = np.random.default_rng(7)
     for shape in ((9, 13), (12, 7)):
         values = (rng.random(shape) < 0.25).astype(int)
@@ -187,7 +187,7 @@ def test_distance_inside_is_the_l1_distance_to_the_outside():
 def test_interior_points_are_interior_also_at_the_raster_edge():
     """A region touching the raster's edges: the raster's outside is not the region, so its
     most interior point is its middle (not a pixel on the raster's edge)."""
-    from rpr3alg.modes import interior_points
+    from rpr3alg.maps.modes import interior_points
     mask = np.zeros((21, 40), dtype=bool)
     mask[:, :20] = True                                   # the left half, on three edges
     i, j = interior_points(mask)[0]
@@ -221,7 +221,7 @@ def _flood_fill(values, boundary):
 
 
 def test_label_regions_agrees_with_a_flood_fill():
-    from rpr3alg.modes import label_regions
+    from rpr3alg.maps.modes import label_regions
     rng = np.random.default_rng(11)
     for _ in range(20):
         shape = tuple(rng.integers(1, 30, size=2))
@@ -242,7 +242,7 @@ def test_float_counts_use_bounded_memory(paper, paper_derived):
     the peak stays a few MB, with the same counts."""
     import tracemalloc
 
-    from rpr3alg.modes import count_modes_float
+    from rpr3alg.maps.modes import count_modes_float
     r = np.linspace(0.5, 49.5, 500)
     R2, R3 = np.meshgrid(r, r)
     small = count_modes_float(paper_derived.DK, paper, Fraction(17), R2[::10, ::10],
@@ -260,8 +260,8 @@ def test_float_counts_use_bounded_memory(paper, paper_derived):
 def test_default_box_holds_the_reach_of_the_slice(paper, second):
     """Every configuration of the slice (sampled) maps into the box, and the box is not much
     larger than what is reached; bounds are short decimals."""
-    from rpr3alg.geometry import Geometry
-    from rpr3alg.modes import default_box
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.maps.modes import default_box
     base = Geometry.from_text("base1500", {"A2x": "1500", "A3x": "300", "A3y": "1200",
                                            "d1": "17.04", "d2": "16.54", "d3": "20.84"})
     rng = np.random.default_rng(2)
@@ -290,8 +290,8 @@ def test_default_box_holds_the_reach_of_the_slice(paper, second):
 
 @pytest.mark.parametrize("s", ["1e-30", "1e6"])
 def test_default_box_and_tolerance_scale_with_the_lengths(paper, s):
-    from rpr3alg.curves import default_tolerance, step_cap
-    from rpr3alg.modes import default_box
+    from rpr3alg.maps.curves import default_tolerance, step_cap
+    from rpr3alg.maps.modes import default_box
     gs, k = scaled_geometry(paper, s), Fraction(s)
     for rho1 in (Fraction("14.98"), Fraction(17), Fraction(27)):
         box = default_box(paper, rho1)
@@ -302,8 +302,8 @@ def test_default_box_and_tolerance_scale_with_the_lengths(paper, s):
 
 
 def test_default_tolerance_is_a_thousandth_of_the_box(paper, second):
-    from rpr3alg.curves import default_tolerance
-    from rpr3alg.modes import default_box
+    from rpr3alg.maps.curves import default_tolerance
+    from rpr3alg.maps.modes import default_box
     for g, rho1 in ((paper, "14.98"), (paper, "17"), (paper, "0.05"), (second, "5")):
         tol = default_tolerance(g, Fraction(rho1))
         lo2, hi2, lo3, hi3 = default_box(g, Fraction(rho1))
@@ -325,9 +325,9 @@ def test_modes_run_records_the_box_it_used(tmp_path, paper, paper_derived):
 
     import pandas as pd
 
-    from rpr3alg.artifacts import write_poly, write_table
-    from rpr3alg.modes import default_box
-    from rpr3alg.modes import run as modes_run
+    from rpr3alg.core.artifacts import write_poly, write_table
+    from rpr3alg.maps.modes import default_box
+    from rpr3alg.maps.modes import run as modes_run
     write_table(tmp_path / "curves.csv", traced(paper, "14.98"))
     write_poly(tmp_path / "DK.poly", "DK", paper_derived.DK, "direct kinematics")
     outs = [str(tmp_path / n) for n in ("modes.csv", "regions.csv", "config_regions.csv",

@@ -4,8 +4,8 @@ from fractions import Fraction
 
 import pytest
 
-from rpr3alg.errors import ConfigError
-from rpr3alg.pipeline import analyse_slice
+from rpr3alg.core.errors import ConfigError
+from rpr3alg.steps.pipeline import analyse_slice
 
 
 def test_decimal_text_and_fraction_give_the_same_slice(paper, analysed):
@@ -30,5 +30,5 @@ def test_arguments_are_checked_with_the_config_messages(paper, args, key, rule):
 
 
 def test_a_geometry_is_required():
-    with pytest.raises(ConfigError, match="must be a rpr3alg.geometry.Geometry"):
+    with pytest.raises(ConfigError, match="must be a rpr3alg.core.geometry.Geometry"):
         analyse_slice({"A2x": "15.91"}, "14.98")

@@ -12,11 +12,11 @@ from fractions import Fraction
 import mpmath
 import pytest
 
-from rpr3alg.balls import arb_q, h_ball, working_digits
-from rpr3alg.conjecture import random_case
-from rpr3alg.direct_kinematics import sextic_at
-from rpr3alg.geometry import Geometry
-from rpr3alg.pipeline import analyse_slice
+from rpr3alg.core.balls import arb_q, h_ball, working_digits
+from rpr3alg.studies.conjecture import random_case
+from rpr3alg.steps.direct_kinematics import sextic_at
+from rpr3alg.core.geometry import Geometry
+from rpr3alg.steps.pipeline import analyse_slice
 
 N_CASES = 200
 DIGITS = 30

@@ -4,9 +4,9 @@ from fractions import Fraction
 import flint
 import pytest
 
-from rpr3alg.errors import DegenerateError
-from rpr3alg.polys import SLICE, degrees
-from rpr3alg.resultant import at_slice, resultant
+from rpr3alg.core.errors import DegenerateError
+from rpr3alg.core.polys import SLICE, degrees
+from rpr3alg.steps.resultant import at_slice, resultant
 
 
 def test_paper_resultant_degrees(analysed, paper):
@@ -52,7 +52,7 @@ def test_identically_vanishing_resultant_is_reported():
 def _random_geometry(seed: int):
     import random
 
-    from rpr3alg.geometry import Geometry
+    from rpr3alg.core.geometry import Geometry
     rng = random.Random(seed)
     while True:
         vals = {"A2x": str(rng.randint(5, 200) / 10), "A3x": str(rng.randint(-100, 100) / 10),
@@ -70,8 +70,8 @@ def _random_geometry(seed: int):
 def test_interpolated_resultant_is_identical_to_direct(paper, second, route, which, rho1):
     """The fast elimination (evaluation in h, interpolation) gives exactly flint's direct
     multivariate resultant."""
-    from rpr3alg.pipeline import derived
-    from rpr3alg.resultant import ROUTES
+    from rpr3alg.steps.pipeline import derived
+    from rpr3alg.steps.resultant import ROUTES
     g = {"paper": paper, "second": second, "random": _random_geometry(1)}[which]
     d = derived(g)
     f, k = (getattr(d, n) for n in ROUTES[route])
@@ -80,7 +80,7 @@ def test_interpolated_resultant_is_identical_to_direct(paper, second, route, whi
 
 @pytest.mark.parametrize("seed", range(2, 8))
 def test_interpolation_on_random_geometries_kernel_route(seed):
-    from rpr3alg.pipeline import derived
+    from rpr3alg.steps.pipeline import derived
     g = _random_geometry(seed)
     d = derived(g)
     rho1 = Fraction(seed * 3 + 1, 2)

@@ -5,8 +5,8 @@ import flint
 import mpmath
 import pytest
 
-from rpr3alg.polys import SLICE
-from rpr3alg.roots import real_roots_of_Q, split_in_h
+from rpr3alg.core.polys import SLICE
+from rpr3alg.steps.roots import real_roots_of_Q, split_in_h
 
 
 def _mpmath_real_roots(Q, h2, dps=60):

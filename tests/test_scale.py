@@ -9,10 +9,10 @@ import pandas as pd
 import pytest
 
 from rpr3alg import curves, modes
-from rpr3alg.artifacts import write_poly
-from rpr3alg.direct_kinematics import count_assembly_modes
-from rpr3alg.errors import CertificationError
-from rpr3alg.pipeline import derived
+from rpr3alg.core.artifacts import write_poly
+from rpr3alg.steps.direct_kinematics import count_assembly_modes
+from rpr3alg.core.errors import CertificationError
+from rpr3alg.steps.pipeline import derived
 
 from .conftest import scaled_geometry
 

@@ -4,8 +4,8 @@ from fractions import Fraction
 import numpy as np
 import pandas as pd
 
-from rpr3alg.modes import _sextic_coefficient_arrays
-from rpr3alg.surface import build_mesh, cusp_polylines, read_ply, write_ply
+from rpr3alg.maps.modes import _sextic_coefficient_arrays
+from rpr3alg.maps.surface import build_mesh, cusp_polylines, read_ply, write_ply
 
 
 def test_mesh_is_valid_and_on_the_singular_surface(tmp_path, paper, paper_derived):

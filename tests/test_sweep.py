@@ -4,8 +4,8 @@ from fractions import Fraction
 
 import pytest
 
-from rpr3alg.polys import degrees, fmpq, normalize
-from rpr3alg.sweep import Sweeper, sweep_counts, symbolic_Q
+from rpr3alg.core.polys import degrees, fmpq, normalize
+from rpr3alg.sweeps.sweep import Sweeper, sweep_counts, symbolic_Q
 
 
 def test_symbolic_Q_degrees(paper):

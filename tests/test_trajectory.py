@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rpr3alg.cusps import cusp_label
-from rpr3alg.trajectory import change_mode_around, contrast_loop, leg_length_error, summary_of
+from rpr3alg.steps.cusps import cusp_label
+from rpr3alg.maps.trajectory import change_mode_around, contrast_loop, leg_length_error, summary_of
 
 from .test_curves import traced
 
@@ -46,7 +46,7 @@ def test_loop_around_no_cusp_returns(analysed, paper):
     assert res.path.complete and not s["mode_changed"] and not s["encircles_cusp"]
     assert s["max_leg_length_error"] < 1e-9
     # it does cross the singular curve (twice): the count of modes changes along it
-    from rpr3alg.direct_kinematics import count_assembly_modes
+    from rpr3alg.steps.direct_kinematics import count_assembly_modes
     counts = set()
     for q in res.path.joint[::300]:
         try:
@@ -59,8 +59,8 @@ def test_loop_around_no_cusp_returns(analysed, paper):
 
 def test_middle_mode_cannot_go_round(analysed, paper):
     """Of the three modes near the cusp, the middle one meets a fold on either side."""
-    from rpr3alg.direct_kinematics import assembly_modes
-    from rpr3alg.trajectory import SliceMap, loop_point, track, wedge_start
+    from rpr3alg.steps.direct_kinematics import assembly_modes
+    from rpr3alg.maps.trajectory import SliceMap, loop_point, track, wedge_start
     cusps = _cusps(analysed, paper, "14.98")
     c = cusps[cusps["cusp"] == "B"].iloc[0]
     tab = traced(paper, "14.98")
@@ -82,8 +82,8 @@ def test_trajectory_stage_writes_data_figures_and_animation(tmp_path, analysed, 
 
     from PIL import Image
 
-    from rpr3alg.artifacts import write_poly, write_table
-    from rpr3alg.trajectory import run
+    from rpr3alg.core.artifacts import write_poly, write_table
+    from rpr3alg.maps.trajectory import run
     write_table(tmp_path / "curves.csv", traced(paper, "14.98"))
     _cusps(analysed, paper, "14.98").to_csv(tmp_path / "cusps.csv", index=False)
     write_poly(tmp_path / "DK.poly", "DK", paper_derived.DK, "")

@@ -108,7 +108,7 @@ def test_code_change_reruns_the_stages_it_affects(tmp_path):
     cfg = _write(w, "my.yaml", "geometries:\n" + PAPER_LINE + "method: kernel\n"
                  "precision_digits: 30\nslices:\n  - {geometry: paper, rho1: 17}\n")
     assert _run(w, "--cores", "2", "--configfile", cfg).returncode == 0
-    with open(w / "rpr3alg" / "cusps.py", "a") as f:
+    with open(w / "rpr3alg" / "steps" / "cusps.py", "a") as f:
         f.write("\n# a change\n")
     p = _run(w, "--cores", "1", "--configfile", cfg, "-n")
     stats = (p.stdout + p.stderr).split("Job stats:")[1].split("\n\n")[0]

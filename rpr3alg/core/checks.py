@@ -45,7 +45,7 @@ def leg_length(value: object, key: str = "rho1", allow_zero: bool = False) -> Fr
     >>> leg_length(14.98)
     Traceback (most recent call last):
     ...
-    rpr3alg.errors.ConfigError: config key 'rho1' = 14.98 must be given as decimal text (a YAML number, a quoted string or a Fraction), not as a binary float
+    rpr3alg.core.errors.ConfigError: config key 'rho1' = 14.98 must be given as decimal text (a YAML number, a quoted string or a Fraction), not as a binary float
     """
     x = parse_decimal(value, key)
     if x < 0 or (x == 0 and not allow_zero):
@@ -68,6 +68,6 @@ def digits_setting(value: object, key: str = "precision_digits") -> int:
 def geometry_argument(g: object) -> Geometry:
     """A :class:`Geometry` given to a library function (its construction checked it)."""
     if not isinstance(g, Geometry):
-        raise ConfigError("geometry", g, "must be a rpr3alg.geometry.Geometry (build it with "
+        raise ConfigError("geometry", g, "must be a rpr3alg.core.geometry.Geometry (build it with "
                           "Geometry.from_text(name, {'A2x': '15.91', ...}))")
     return g

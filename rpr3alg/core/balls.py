@@ -178,7 +178,7 @@ class BivariateBalls:
     ball-polynomial evaluations instead of a pass over all terms.
 
     >>> import flint
-    >>> from rpr3alg.polys import SLICE
+    >>> from rpr3alg.core.polys import SLICE
     >>> a, t, h, r = SLICE.gens()
     >>> B = BivariateBalls(a**2 * t + h * a - r, "a", "t", {"h": 2, "r": 3})
     >>> B.at(flint.arb(5)).coeffs()

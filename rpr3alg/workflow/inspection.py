@@ -2,7 +2,7 @@
 
 A path that is not a readable artifact (missing, a directory, a figure or another binary file,
 an empty table, text that is not UTF-8, broken JSON, a truncated polynomial) raises an
-:class:`~rpr3alg.errors.ArtifactError` whose one-line message names the file and what to do; so
+:class:`~rpr3alg.core.errors.ArtifactError` whose one-line message names the file and what to do; so
 does an artifact whose checksum differs from the one recorded by the sidecar (a ``*.json`` of
 the same directory) that lists it among its ``outputs``.
 """
@@ -14,9 +14,9 @@ import re
 import struct
 from pathlib import Path
 
-from .artifacts import (POLYS_COUNT, RERUN, header_variables, listing_sidecars, read_json,
+from ..core.artifacts import (POLYS_COUNT, RERUN, header_variables, listing_sidecars, read_json,
                         read_poly, read_polys, read_text_artifact, sha256)
-from .errors import ArtifactError
+from ..core.errors import ArtifactError
 
 _LISTED = 25  # names shown for a directory
 

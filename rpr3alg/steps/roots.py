@@ -18,9 +18,9 @@ from fractions import Fraction
 
 import flint
 
-from .balls import arb_q, h_ball, half_angle_to_degrees, refine_real_root, squarefree_part, working_digits
-from .errors import CertificationError
-from .polys import SLICE, fmpq, univariate
+from ..core.balls import arb_q, h_ball, half_angle_to_degrees, refine_real_root, squarefree_part, working_digits
+from ..core.errors import CertificationError
+from ..core.polys import SLICE, fmpq, univariate
 
 
 @dataclass
@@ -128,8 +128,8 @@ def _eval_poly(p: flint.fmpq_poly, x: flint.arb) -> flint.arb:
 def run(Q_path: str, h2: Fraction, digits: int, out: str, method: str = "paper") -> dict:
     import pandas as pd
 
-    from .artifacts import read_poly, write_sidecar, write_table
-    from .balls import ball_text, display, radius
+    from ..core.artifacts import read_poly, write_sidecar, write_table
+    from ..core.balls import ball_text, display, radius
     Q = read_poly(Q_path, SLICE)
     roots = real_roots_of_Q(Q, h2, digits)
     with working_digits(digits):
@@ -150,6 +150,6 @@ def run(Q_path: str, h2: Fraction, digits: int, out: str, method: str = "paper")
 def read_roots(path: str) -> list[flint.arb | None]:
     """The root balls of a ``roots.csv`` (None for ``t = infinity``)."""
     import pandas as pd
-    from .balls import ball_from_text
+    from ..core.balls import ball_from_text
     frame = pd.read_csv(path, dtype=str, keep_default_na=False)
     return [None if t == "inf" else ball_from_text(t) for t in frame["t"]]

@@ -28,8 +28,8 @@ from fractions import Fraction
 
 import flint
 
-from .errors import CertificationError, ConfigError, DegenerateError
-from .geometry import Geometry
+from ..core.errors import CertificationError, ConfigError, DegenerateError
+from ..core.geometry import Geometry
 
 #: Ranges of the random geometries (decimals with two digits) and slices; those of the
 #: property tests of the pipeline, so that both explore the same space.
@@ -99,12 +99,12 @@ def examine_factor(f, Q_tab, tables, F1, E1, h2: Fraction, g: Geometry, rho1: Fr
                    digits: int, dk) -> dict:
     """Steps 5, 6 and 7 on the real roots of one factor ``f`` of the resultant (``Q_tab``:
     ``Q`` as a ball table in ``t``, to tell a cusp shared with ``Q``; None for ``Q`` itself)."""
-    from .backsub import candidates_at, subresultant_couple
-    from .balls import chart_angle, h_ball
-    from .cusps import triple_solution_check
-    from .direct_kinematics import squared_leg_lengths
-    from .polys import degree
-    from .roots import real_roots_of_Q
+    from ..steps.backsub import candidates_at, subresultant_couple
+    from ..core.balls import chart_angle, h_ball
+    from ..steps.cusps import triple_solution_check
+    from ..steps.direct_kinematics import squared_leg_lengths
+    from ..core.polys import degree
+    from ..steps.roots import real_roots_of_Q
     rec = dict(EMPTY_RECORD)
     if degree(f, "t") <= 0:
         rec["note"] = "constant in tan(theta1/2)"
@@ -174,11 +174,11 @@ def examine_pair(g: Geometry, rho1: Fraction, digits: int = 30) -> list[dict]:
 
 
 def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
-    from .backsub import lazy_slice_tables, test_pair
-    from .balls import BivariateBalls, arb_q, h_ball, working_digits
-    from .factor import factorisation, find_Q
-    from .pipeline import derived
-    from .resultant import resultant
+    from ..steps.backsub import lazy_slice_tables, test_pair
+    from ..core.balls import BivariateBalls, arb_q, h_ball, working_digits
+    from ..steps.factor import factorisation, find_Q
+    from ..steps.pipeline import derived
+    from ..steps.resultant import resultant
     d = derived(g)
     R = resultant(d.F1, d.E1, rho1)
     _, factors = factorisation(R)
@@ -205,7 +205,7 @@ def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
 
 
 def _text(x: Fraction) -> str:
-    from .exact import canonical_decimal
+    from ..core.exact import canonical_decimal
     return canonical_decimal(x)
 
 
@@ -256,7 +256,7 @@ def run_batch(seed: int, geometries: int, slices: int, batch: int, batches: int,
               out: str) -> dict:
     import pandas as pd
 
-    from .artifacts import write_sidecar, write_table
+    from ..core.artifacts import write_sidecar, write_table
     cases = batch_pairs(study_cases(seed, geometries, slices), batch, batches)
     rows = []
     for n, (pair, g, rho1) in enumerate(cases, 1):
@@ -276,7 +276,7 @@ def run_merge(batch_paths: list[str], seed: int, out: str, out_exceptions: str,
               out_verdict: str) -> str:
     import pandas as pd
 
-    from .artifacts import write_atomic, write_sidecar, write_table
+    from ..core.artifacts import write_atomic, write_sidecar, write_table
     frame = pd.concat([pd.read_csv(p, dtype={"rho1": str, "cusp_theta1_deg": str, "note": str},
                                    keep_default_na=False) for p in batch_paths])
     frame = frame.sort_values(["pair", "factor"], kind="stable").reset_index(drop=True)

@@ -8,12 +8,12 @@ symbolic (by evaluation at integer ``rho1`` and interpolation); its degree-24 fa
    ``rho1``, evaluated), its roots isolated by ``acb_poly.roots`` (each output ball provably
    holds exactly one root), the real ones recognised by the conjugate test;
 2. for each real root, the common root of ``J`` and ``K`` in ``a`` (the argument of
-   :mod:`rpr3alg.backsub`: ``Q`` divides the resultant, so at a root ``t_i`` with the leading
+   :mod:`rpr3alg.steps.backsub`: ``Q`` divides the resultant, so at a root ``t_i`` with the leading
    coefficient of ``J`` nonzero one root of ``J`` is a root of ``K``; all others are excluded);
-3. Pellet's test of :mod:`rpr3alg.cusps` on every couple.
+3. Pellet's test of :mod:`rpr3alg.steps.cusps` on every couple.
 
 Where a slice is too close to a critical ``rho1`` for the balls to decide (roots of ``Q``
-clustering), it falls back to the exact pipeline of :func:`rpr3alg.pipeline.analyse_slice`.
+clustering), it falls back to the exact pipeline of :func:`rpr3alg.steps.pipeline.analyse_slice`.
 """
 from __future__ import annotations
 
@@ -23,14 +23,14 @@ from functools import lru_cache
 
 import flint
 
-from .backsub import backsubstitute
-from .balls import BivariateBalls, arb_q, h_ball, is_real_root, working_digits
-from .cusps import CuspCheck, triple_solution_check
-from .errors import CertificationError, DegenerateError
-from .factor import factorisation
-from .geometry import Geometry
-from .polys import degree
-from .resultant import resultant_interpolated
+from ..steps.backsub import backsubstitute
+from ..core.balls import BivariateBalls, arb_q, h_ball, is_real_root, working_digits
+from ..steps.cusps import CuspCheck, triple_solution_check
+from ..core.errors import CertificationError, DegenerateError
+from ..steps.factor import factorisation
+from ..core.geometry import Geometry
+from ..core.polys import degree
+from ..steps.resultant import resultant_interpolated
 
 
 @lru_cache(maxsize=16)
@@ -38,7 +38,7 @@ def symbolic_factors(g: Geometry) -> tuple[flint.fmpq_mpoly, tuple[flint.fmpq_mp
     """``Q(t, h, rho1)``, the factor of ``Res_a(J, K)`` of degree 24 in ``t`` that involves
     ``rho1``, and the other irreducible factors of that resultant, with ``h`` and ``rho1``
     symbolic."""
-    from .pipeline import derived
+    from ..steps.pipeline import derived
     d = derived(g)
     R = resultant_interpolated(d.J, d.K, param="r")
     _, factors = factorisation(R)
@@ -66,7 +66,7 @@ class Sweeper:
     already at hand, e.g. read from its artifact)."""
 
     def __init__(self, g: Geometry, digits: int = 30, Q: flint.fmpq_mpoly | None = None):
-        from .pipeline import derived
+        from ..steps.pipeline import derived
         self.g = g
         self.digits = digits
         self.d = derived(g)
@@ -81,7 +81,7 @@ class Sweeper:
                 return SweepSlice(rho1, self._fast(rho1), "symbolic Q")
             except (ValueError, CertificationError):
                 pass
-        from .pipeline import analyse_slice
+        from ..steps.pipeline import analyse_slice
         return SweepSlice(rho1, analyse_slice(self.g, rho1, "kernel", self.digits).cusps,
                           "exact pipeline")
 
@@ -114,7 +114,7 @@ def _count(rho1: Fraction) -> tuple[Fraction, int, str]:
 def sweep_counts(g: Geometry, rho1s: list[Fraction], digits: int = 30,
                  workers: int = 1) -> list[tuple[Fraction, int, str]]:
     """Certified number of cusps of every slice, in the order given; ``workers`` processes."""
-    from .checks import digits_setting, geometry_argument, leg_length
+    from ..core.checks import digits_setting, geometry_argument, leg_length
     g = geometry_argument(g)
     rho1s = [leg_length(r, f"rho1s[{k}]") for k, r in enumerate(rho1s)]
     digits = digits_setting(digits, "digits")
@@ -139,8 +139,8 @@ def sweep_values(start: Fraction, stop: Fraction, step: Fraction) -> list[Fracti
 def run_symbolic_Q(g: Geometry, out: str, out_cofactors: str) -> dict:
     from pathlib import Path
 
-    from .artifacts import write_poly, write_polys, write_sidecar
-    from .polys import degrees
+    from ..core.artifacts import write_poly, write_polys, write_sidecar
+    from ..core.polys import degrees
     Q, cofactors = symbolic_factors(g)
     write_poly(out, "Q(t, h, rho1)", Q, "the degree-24 factor of Res_a(J, K) with rho1 symbolic")
     write_polys(out_cofactors, "cofactor", cofactors,
@@ -163,11 +163,11 @@ def run_batch(g: Geometry, Q_path: str, start: Fraction, stop: Fraction, step: F
 
     import pandas as pd
 
-    from .artifacts import read_poly, write_sidecar, write_table
-    from .balls import display, radius, working_digits
-    from .cusps import cusp_label
-    from .exact import canonical_decimal
-    from .polys import SLICE
+    from ..core.artifacts import read_poly, write_sidecar, write_table
+    from ..core.balls import display, radius, working_digits
+    from ..steps.cusps import cusp_label
+    from ..core.exact import canonical_decimal
+    from ..core.polys import SLICE
     values = sweep_values(start, stop, step)[batch::batches]
     sw = Sweeper(g, digits, read_poly(Q_path, SLICE))
     rows, cusp_rows = [], []
@@ -202,7 +202,7 @@ def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps
 
     import pandas as pd
 
-    from .artifacts import write_sidecar, write_table
+    from ..core.artifacts import write_sidecar, write_table
     key = lambda col: col.map(Fraction)  # noqa: E731  exact order of the decimal text
     sweep = pd.concat([pd.read_csv(p, dtype=str) for p in batch_paths], ignore_index=True)
     sweep = sweep.sort_values("rho1", key=key, kind="stable").reset_index(drop=True)
@@ -224,7 +224,7 @@ def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps
 def sweep_figure(sweep, stem, critical=None) -> list:
     """The certified number of cusps per slice as a step function of ``rho1`` (PNG and SVG),
     with the critical values (exact, from the discriminant) marked."""
-    from .figures import _mpl, _save
+    from ..maps.figures import _mpl, _save
     plt = _mpl()
     r = sweep["rho1"].map(lambda x: float(Fraction(x))).to_numpy()
     n = sweep["cusps"].astype(int).to_numpy()

@@ -19,8 +19,8 @@ from functools import lru_cache
 import flint
 import sympy as sp
 
-from .geometry import Geometry
-from .polys import DK, SLICE, fmpq, normalize, strip_factor
+from ..core.geometry import Geometry
+from ..core.polys import DK, SLICE, fmpq, normalize, strip_factor
 
 # --- symbols of the paper -------------------------------------------------------------------
 rho = sp.symbols("rho1:4", positive=True)
@@ -461,8 +461,8 @@ def run(g: Geometry, outdir: str) -> dict:
     """Write ``F1``, ``E1``, ``J``, ``K``, ``DK`` and ``equations.txt`` under ``outdir``."""
     from pathlib import Path
 
-    from .artifacts import write_atomic, write_poly, write_sidecar
-    from .polys import degrees as degs
+    from ..core.artifacts import write_atomic, write_poly, write_sidecar
+    from ..core.polys import degrees as degs
     out = Path(outdir)
     d = derive(g)
     paths = []

@@ -20,10 +20,10 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
-from .checks import METHODS, PRECISION_RANGE, whole_number
-from .errors import ConfigError, ConfigFileError
-from .exact import PERIODIC_REPEATS, canonical_decimal, is_periodic_text, parse_decimal
-from .geometry import Geometry
+from ..core.checks import METHODS, PRECISION_RANGE, whole_number
+from ..core.errors import ConfigError, ConfigFileError
+from ..core.exact import PERIODIC_REPEATS, canonical_decimal, is_periodic_text, parse_decimal
+from ..core.geometry import Geometry
 
 TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes",
                   "sweeps", "sweep_batches", "trajectories", "panels", "conjecture",

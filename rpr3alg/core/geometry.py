@@ -40,7 +40,7 @@ class Geometry:
     >>> Geometry("g", A2x="15.91", A3x=0, A3y=10, d1="-1", d2=1, d3=1)
     Traceback (most recent call last):
     ...
-    rpr3alg.errors.GeometryError: config key 'geometries.g.d1' = '-1' must be a positive length
+    rpr3alg.core.errors.GeometryError: config key 'geometries.g.d1' = '-1' must be a positive length
     """
 
     name: str

@@ -2,7 +2,7 @@
 
 ``B1 = (x, y)`` is eliminated linearly from the differences of the three circle equations
 ``|B_i - A_i|^2 = rho_i^2`` and substituted into ``|B1|^2 = rho1^2``: a polynomial of degree 6 in
-``a = tan(alpha/2)`` (:func:`rpr3alg.derive.direct_kinematics`). Its real roots are the assembly
+``a = tan(alpha/2)`` (:func:`rpr3alg.steps.derive.direct_kinematics`). Its real roots are the assembly
 modes; a drop of degree is a mode with ``alpha = 180`` degrees.
 
 Roots are isolated with ball arithmetic, real ones recognised by the conjugate test; Pellet's
@@ -17,9 +17,9 @@ from functools import lru_cache
 import flint
 import sympy as sp
 
-from .balls import arb_q, evaluate, h_ball, is_real_root, specialize, working_digits
-from .errors import CertificationError
-from .geometry import Geometry
+from ..core.balls import arb_q, evaluate, h_ball, is_real_root, specialize, working_digits
+from ..core.errors import CertificationError
+from ..core.geometry import Geometry
 
 LINEAR = flint.fmpq_mpoly_ctx.get(("ca", "sa", "h", "R1", "R2", "R3"), "lex")
 
@@ -126,7 +126,7 @@ def assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
     Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide.
     Leg lengths are exact (Fraction, int or decimal text), checked as in the config.
     """
-    from .checks import leg_length
+    from ..core.checks import leg_length
     rho1, rho2, rho3 = (leg_length(x, k, allow_zero=True)
                         for x, k in ((rho1, "rho1"), (rho2, "rho2"), (rho3, "rho3")))
     with working_digits(digits):

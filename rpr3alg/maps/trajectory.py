@@ -20,9 +20,9 @@ from fractions import Fraction
 import numpy as np
 
 from .curves import joint_coordinates
-from .direct_kinematics import assembly_modes
-from .errors import DegenerateError
-from .geometry import Geometry
+from ..steps.direct_kinematics import assembly_modes
+from ..core.errors import DegenerateError
+from ..core.geometry import Geometry
 
 
 class SliceMap:
@@ -353,7 +353,7 @@ def animation(g: Geometry, table, path, frames: int = 48):
     """A GIF of the manipulator along the loop."""
     from matplotlib.animation import FuncAnimation, PillowWriter
 
-    from .artifacts import write_atomic
+    from ..core.artifacts import write_atomic
     from .figures import _mpl
     plt = _mpl()
     fig, ax = plt.subplots(figsize=(4.8, 4.5))
@@ -389,12 +389,12 @@ def run(g: Geometry, rho1: Fraction, cusp: str, radius: float, contrast: bool,
 
     import pandas as pd
 
-    from .artifacts import write_atomic, write_sidecar, write_table
-    from .exact import canonical_decimal
+    from ..core.artifacts import write_atomic, write_sidecar, write_table
+    from ..core.exact import canonical_decimal
     curves = pd.read_csv(curves_path)
     cusps = pd.read_csv(cusps_path)
-    from .artifacts import read_poly
-    from .polys import DK
+    from ..core.artifacts import read_poly
+    from ..core.polys import DK
     DKpoly = read_poly(dk_path, DK)
     row = cusps[cusps["cusp"] == cusp]
     if row.empty:

@@ -3,7 +3,7 @@
 A raster of the box ``(rho2, rho3)`` is counted quickly (the real roots of the direct kinematics
 sextic for every grid point at once, by companion-matrix eigenvalues in floating point), then split
 into its connected regions of equal count. Each region gets its label from one *certified* count
-(:func:`rpr3alg.direct_kinematics.count_assembly_modes`, exact leg lengths, ball arithmetic) at
+(:func:`rpr3alg.steps.direct_kinematics.count_assembly_modes`, exact leg lengths, ball arithmetic) at
 its most interior grid point; the raster takes the certified labels. The same is done in the
 configuration coordinates ``(alpha, theta1)``, where a point has the count of its image by (9):
 the numbers written in the regions of the paper's Fig. 3.
@@ -20,11 +20,11 @@ import flint
 import numpy as np
 
 from .curves import joint_coordinates
-from .direct_kinematics import count_assembly_modes, degenerate_sextic_reason
-from .errors import CertificationError, DegenerateError
-from .geometry import Geometry
-from .polys import DK, fmpq
-from .scale import default_box, decimals_for, length_scale, sqrt_bounds
+from ..steps.direct_kinematics import count_assembly_modes, degenerate_sextic_reason
+from ..core.errors import CertificationError, DegenerateError
+from ..core.geometry import Geometry
+from ..core.polys import DK, fmpq
+from ..core.scale import default_box, decimals_for, length_scale, sqrt_bounds
 
 BOX_DEFAULT = "default (reach of the slice)"
 
@@ -112,7 +112,7 @@ def count_modes_float(DKpoly: flint.fmpq_mpoly, g: Geometry, rho1: Fraction,
     ``with_doubt``, also the mask of points where a root is too near the real axis to tell.
 
     ``rho2, rho3`` are lengths in multiples of ``unit``; the float work is done in units of the
-    slice's :func:`rpr3alg.scale.length_scale`, by batches of ``chunk`` points (bounded memory
+    slice's :func:`rpr3alg.core.scale.length_scale`, by batches of ``chunk`` points (bounded memory
     at any resolution)."""
     s = length_scale(g, rho1)
     T = _coefficient_table(DKpoly, g.h2, rho1, s)
@@ -410,7 +410,7 @@ def config_raster(DKpoly, g: Geometry, rho1: Fraction, resolution: int,
 
 def box_text(box: tuple) -> list[str]:
     """The box as decimal text (``p/q`` for a bound without a finite decimal)."""
-    from .exact import canonical_decimal, fraction_text
+    from ..core.exact import canonical_decimal, fraction_text
     out = []
     for x in box:
         x = Fraction(x)
@@ -438,8 +438,8 @@ def run(dk_path: str, curves_path: str, g: Geometry, rho1: Fraction, box: tuple 
 
     import pandas as pd
 
-    from .artifacts import read_poly, write_sidecar, write_table
-    from .exact import canonical_decimal
+    from ..core.artifacts import read_poly, write_sidecar, write_table
+    from ..core.exact import canonical_decimal
     rho1 = Fraction(rho1)
     if box is None:
         box, source = default_box(g, rho1), BOX_DEFAULT

@@ -10,10 +10,10 @@ it closes up or meets a singular point of ``F1`` (a node or tangency, where the 
 vanishes). The step is controlled so that consecutive points are closer than the tolerance both
 in ``(alpha, theta1)`` and in the joint plane ``(rho2, rho3)`` of equation (9).
 
-The float work is done in units of the slice's length scale (:func:`rpr3alg.scale.length_scale`,
+The float work is done in units of the slice's length scale (:func:`rpr3alg.core.scale.length_scale`,
 an exact power of ten), so the traced curve in ``(alpha, theta1)`` does not depend on the unit of
 length. The default tolerance follows the slice (:func:`default_tolerance`), and so does the cap
-on the steps of a branch: a branch that reaches it raises :class:`rpr3alg.errors.LimitError`
+on the steps of a branch: a branch that reaches it raises :class:`rpr3alg.core.errors.LimitError`
 instead of being returned as if it ended at a singular point.
 
 The curve points are display geometry (floats); the certified results are the cusps.
@@ -27,10 +27,10 @@ from fractions import Fraction
 import flint
 import numpy as np
 
-from .errors import LimitError
-from .geometry import Geometry
-from .polys import SLICE, fmpq
-from .scale import decimals_for, default_box, length_scale, one_significant, slice_reach, sqrt_bounds
+from ..core.errors import LimitError
+from ..core.geometry import Geometry
+from ..core.polys import SLICE, fmpq
+from ..core.scale import decimals_for, default_box, length_scale, one_significant, slice_reach, sqrt_bounds
 
 TWO_PI = 2 * math.pi
 COS_MAX_TURN = math.cos(math.radians(8))  # largest turn of the tangent per step
@@ -47,10 +47,10 @@ STEP_CAP_CEILING = 2_000_000  # points per branch direction (about 200 MB): neve
 
 def default_tolerance(g: Geometry, rho1: Fraction) -> Fraction:
     """The tracer's largest gap in the joint plane by default: a thousandth of the larger
-    width of :func:`rpr3alg.scale.default_box`, to one significant digit (it scales with the
+    width of :func:`rpr3alg.core.scale.default_box`, to one significant digit (it scales with the
     slice).
 
-    >>> from rpr3alg.geometry import Geometry
+    >>> from rpr3alg.core.geometry import Geometry
     >>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
     ...                                  "d1": "17.04", "d2": "16.54", "d3": "20.84"})
     >>> str(default_tolerance(g, Fraction("14.98"))), str(default_tolerance(g, Fraction(17)))
@@ -280,7 +280,7 @@ class Tracer:
         raise self._limit(max_steps)
 
     def _limit(self, cap: int) -> LimitError:
-        from .exact import canonical_decimal
+        from ..core.exact import canonical_decimal
         g, rho1 = self.g, self.rho1_exact
         lo2, hi2, lo3, hi3 = slice_reach(g, rho1)
         try:
@@ -379,8 +379,8 @@ def run(derive_dir: str, g: Geometry, rho1: Fraction, tol, out: str) -> dict:
     the step cap."""
     from pathlib import Path
 
-    from .artifacts import read_poly, write_sidecar, write_table
-    from .exact import canonical_decimal
+    from ..core.artifacts import read_poly, write_sidecar, write_table
+    from ..core.exact import canonical_decimal
     rho1 = Fraction(rho1)
     if tol is None:
         tol, source = default_tolerance(g, rho1), TOLERANCE_DEFAULT

@@ -1,6 +1,6 @@
 """The whole algorithm for one slice in memory, without Snakemake or files.
 
->>> from rpr3alg.geometry import Geometry
+>>> from rpr3alg.core.geometry import Geometry
 >>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
 ...                                  "d1": "17.04", "d2": "16.54", "d3": "20.84"})
 >>> res = analyse_slice(g, Fraction("14.98"), method="kernel", digits=40)
@@ -16,12 +16,12 @@ from functools import lru_cache
 import flint
 
 from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
-from .balls import arb_q, h_ball, working_digits
-from .checks import digits_setting, geometry_argument, leg_length, route
+from ..core.balls import arb_q, h_ball, working_digits
+from ..core.checks import digits_setting, geometry_argument, leg_length, route
 from .cusps import CuspCheck, triple_solution_check
 from .derive import Derived, derive
 from .factor import Factor, factorisation, find_Q
-from .geometry import Geometry
+from ..core.geometry import Geometry
 from .resultant import ROUTES, resultant
 from .roots import RealRoot, real_roots_of_Q
 

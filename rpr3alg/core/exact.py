@@ -38,7 +38,7 @@ def parse_decimal(text: object, key: str) -> Fraction:
     >>> parse_decimal(True, "d1")
     Traceback (most recent call last):
     ...
-    rpr3alg.errors.ConfigError: config key 'd1' = True is a boolean, not a number (write a decimal such as 17.04)
+    rpr3alg.core.errors.ConfigError: config key 'd1' = True is a boolean, not a number (write a decimal such as 17.04)
     """
     if isinstance(text, bool):
         raise ConfigError(key, text, "is a boolean, not a number (write a decimal such as 17.04)")

@@ -2,7 +2,7 @@
 
 The paper states that "no manipulators were found with more than eight cusp points". For each
 geometry of the study (named geometries of the config, then seeded random ones), the exact
-critical values of :mod:`rpr3alg.critical` cut ``[from, to]`` into intervals of constant cusp
+critical values of :mod:`rpr3alg.sweeps.critical` cut ``[from, to]`` into intervals of constant cusp
 count, and each interval is visited once, by one certified slice: the maximum over the
 geometry's slices in the range is the maximum of those counts, with no slice stepped over. Each
 geometry reaching the study's maximum is re-analysed on its best slice by the full exact
@@ -15,7 +15,7 @@ import random
 import sys
 from fractions import Fraction
 
-from .geometry import Geometry
+from ..core.geometry import Geometry
 
 COLUMNS = ["geometry", "A2x", "A3x", "A3y", "d1", "d2", "d3", "rho1_from", "rho1_to",
            "intervals", "critical_values", "primes", "max_cusps", "best_rho1_lo",
@@ -24,7 +24,7 @@ COLUMNS = ["geometry", "A2x", "A3x", "A3y", "d1", "d2", "d3", "rho1_from", "rho1
 
 def study_geometries(seed: int, n: int, named: list[Geometry]) -> list[Geometry]:
     """The named geometries, then ``n`` random ones drawn from ``seed`` (the ranges of
-    :mod:`rpr3alg.conjecture`)."""
+    :mod:`rpr3alg.studies.conjecture`)."""
     from .conjecture import random_geometry
     rng = random.Random(seed)
     return list(named) + [random_geometry(rng, f"m{seed}_{i}") for i in range(n)]
@@ -33,9 +33,9 @@ def study_geometries(seed: int, n: int, named: list[Geometry]) -> list[Geometry]
 def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction, digits: int = 30) -> dict:
     """The maximum cusp count over the slices ``rho1`` in ``[start, stop]`` of ``g``, from one
     certified slice per interval between consecutive candidate critical values."""
-    from .critical import critical_values
-    from .exact import canonical_decimal
-    from .sweep import symbolic_Q
+    from ..sweeps.critical import critical_values
+    from ..core.exact import canonical_decimal
+    from ..sweeps.sweep import symbolic_Q
     crit, gaps, _, primes = critical_values(g, start, stop, digits, symbolic_Q(g))
     visited = [gp for gp in gaps if gp is not None]
     best = max(visited, key=lambda gp: gp[1])   # the first interval reaching the maximum
@@ -67,7 +67,7 @@ def shortest_decimal_between(a: Fraction, b: Fraction) -> Fraction:
 def _dec(x: Fraction, rounding: str) -> str:
     """``x`` rounded outward to 15 decimals (a display of an exact interval end)."""
     import math
-    from .exact import canonical_decimal
+    from ..core.exact import canonical_decimal
     k = 10**15
     y = math.floor(x * k) if rounding == "floor" else math.ceil(x * k)
     return canonical_decimal(Fraction(y, k))
@@ -77,7 +77,7 @@ def run_batch(seed: int, n: int, named: list[Geometry], start: Fraction, stop: F
               batch: int, batches: int, digits: int, out: str) -> dict:
     import pandas as pd
 
-    from .artifacts import write_sidecar, write_table
+    from ..core.artifacts import write_sidecar, write_table
     from .conjecture import batch_pairs
     geos = batch_pairs(study_geometries(seed, n, named), batch, batches)
     rows = []
@@ -96,7 +96,7 @@ def run_batch(seed: int, n: int, named: list[Geometry], start: Fraction, stop: F
 
 def prove_maximum(g: Geometry, rho1: Fraction, digits: int = 60):
     """The certified cusps of the slice ``rho1`` of ``g`` by the full exact pipeline."""
-    from .pipeline import analyse_slice
+    from ..steps.pipeline import analyse_slice
     return analyse_slice(g, rho1, method="paper", digits=digits).cusps
 
 
@@ -108,9 +108,9 @@ def run_merge(batch_paths: list[str], geometries: dict[str, Geometry], digits: i
 
     import pandas as pd
 
-    from .artifacts import write_atomic, write_sidecar, write_table
-    from .balls import ball_text, display
-    from .exact import parse_decimal
+    from ..core.artifacts import write_atomic, write_sidecar, write_table
+    from ..core.balls import ball_text, display
+    from ..core.exact import parse_decimal
     frame = pd.concat([pd.read_csv(p, dtype=str, keep_default_na=False) for p in batch_paths])
     frame["max_cusps"] = frame["max_cusps"].astype(int)
     frame = frame.reset_index(drop=True)
@@ -169,9 +169,9 @@ def coverage(frame) -> str:
 
 def maximum_figure(g: Geometry, rho1: Fraction, cusps, stem) -> list:
     """The joint slice of a geometry reaching the maximum: its singular curve and the cusps."""
-    from .curves import curves_table, trace_singular_curve
-    from .figures import CUSP_COLOUR, _mpl, _plot_joint_curves, _save
-    from .pipeline import derived
+    from ..maps.curves import curves_table, trace_singular_curve
+    from ..maps.figures import CUSP_COLOUR, _mpl, _plot_joint_curves, _save
+    from ..steps.pipeline import derived
     plt = _mpl()
     curves = curves_table(trace_singular_curve(derived(g).F1, g, rho1, 0.05), g, rho1)
     fig = plt.figure(figsize=(9.0, 6.0))
@@ -199,7 +199,7 @@ def _zoom_close_cusps(fig, ax, curves, r2: list[float], r3: list[float], limit: 
     one), each at the scale of its pair: the closest first, then the next pair not already
     apart in an inset, so nested clusters get one inset per level."""
     import numpy as np
-    from .figures import CUSP_COLOUR, _plot_joint_curves
+    from ..maps.figures import CUSP_COLOUR, _plot_joint_curves
     span = max(float(np.ptp(curves["rho2"])), float(np.ptp(curves["rho3"])), 1e-9)
     pairs = sorted((math.hypot(r2[i] - r2[j], r3[i] - r3[j]), i, j)
                    for i in range(len(r2)) for j in range(i + 1, len(r2)))

@@ -1,6 +1,6 @@
 """Stage ``surface``: the joint-space singularity surface (the paper's Fig. 6) as a mesh.
 
-For ``rho1`` on a grid, the singular curve of each slice is traced (:mod:`rpr3alg.curves`) and
+For ``rho1`` on a grid, the singular curve of each slice is traced (:mod:`rpr3alg.maps.curves`) and
 mapped to ``(rho1, rho2, rho3)``; consecutive slices whose closed branches match (same number,
 nearest centroids) are stitched by triangles between their branches, resampled by arc length
 from matching starting points. Where the topology of the slices changes (at a critical value)
@@ -19,7 +19,7 @@ from fractions import Fraction
 import numpy as np
 
 from .curves import joint_coordinates, trace_singular_curve
-from .geometry import Geometry
+from ..core.geometry import Geometry
 
 
 def _resample(xy: np.ndarray, n: int) -> np.ndarray:
@@ -91,7 +91,7 @@ def build_mesh(F1, g: Geometry, rho1s: list[Fraction], n: int = 96, tol: float =
 
 
 def write_ply(path, verts: np.ndarray, faces) -> None:
-    from .artifacts import write_atomic
+    from ..core.artifacts import write_atomic
     lines = ["ply", "format ascii 1.0", "comment rpr3alg joint-space singularity surface",
              "comment vertex x = rho1, y = rho2, z = rho3",
              f"element vertex {len(verts)}", "property float x", "property float y",
@@ -180,8 +180,8 @@ def run(derive_dir: str, sweep_cusps_path: str, g: Geometry, lo: Fraction, hi: F
 
     import pandas as pd
 
-    from .artifacts import read_poly, write_sidecar, write_table
-    from .polys import SLICE
+    from ..core.artifacts import read_poly, write_sidecar, write_table
+    from ..core.polys import SLICE
     F1_path = Path(derive_dir) / "F1.poly"
     F1 = read_poly(F1_path, SLICE)
     n = int((hi - lo) / step)

@@ -12,11 +12,11 @@ from dataclasses import dataclass
 
 import flint
 
-from .balls import (arb_q, chart_angle, h_ball, half_angle_to_degrees, reversed_poly,
+from ..core.balls import (arb_q, chart_angle, h_ball, half_angle_to_degrees, reversed_poly,
                     rotated_poly, to_degrees)
 from .direct_kinematics import leg_lengths, pellet_count, sextic_at
-from .errors import CertificationError
-from .geometry import Geometry
+from ..core.errors import CertificationError
+from ..core.geometry import Geometry
 
 
 @dataclass
@@ -114,10 +114,10 @@ def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_p
 
     import pandas as pd
 
-    from .artifacts import read_poly, write_sidecar, write_table
-    from .balls import ball_from_text, ball_text, display, radius, working_digits
-    from .exact import canonical_decimal
-    from .polys import DK
+    from ..core.artifacts import read_poly, write_sidecar, write_table
+    from ..core.balls import ball_from_text, ball_text, display, radius, working_digits
+    from ..core.exact import canonical_decimal
+    from ..core.polys import DK
     from .roots import read_roots
     couples = pd.read_csv(couples_path, dtype=str, keep_default_na=False)
     sextic = read_poly(dk_path, DK)

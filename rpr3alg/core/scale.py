@@ -35,7 +35,7 @@ def length_scale(g: Geometry, rho1: Fraction) -> Fraction:
     """The power of ten nearest (in ratio) to the largest length of the slice: the unit of the
     float work.
 
-    >>> from rpr3alg.geometry import Geometry
+    >>> from rpr3alg.core.geometry import Geometry
     >>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
     ...                                  "d1": "17.04", "d2": "16.54", "d3": "20.84"})
     >>> length_scale(g, Fraction(17)), length_scale(g, Fraction(100))

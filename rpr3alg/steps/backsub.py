@@ -20,9 +20,9 @@ from typing import Callable
 
 import flint
 
-from .balls import BivariateBalls, chart_angle, choose_chart, is_real_root
-from .errors import CertificationError, DegenerateError
-from .polys import SLICE, degree, reverse_in
+from ..core.balls import BivariateBalls, chart_angle, choose_chart, is_real_root
+from ..core.errors import CertificationError, DegenerateError
+from ..core.polys import SLICE, degree, reverse_in
 
 
 def test_pair(method: str, flat: bool) -> tuple[str, str, str]:
@@ -212,9 +212,9 @@ COLUMNS = ["root", "candidate", "real", "alpha_deg", "E1_contains_0", "verdict",
 def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, out: str) -> dict:
     import pandas as pd
 
-    from .artifacts import read_poly, write_sidecar, write_table
-    from .balls import arb_q, ball_text, display, h_ball, to_degrees, working_digits
-    from .exact import canonical_decimal
+    from ..core.artifacts import read_poly, write_sidecar, write_table
+    from ..core.balls import arb_q, ball_text, display, h_ball, to_degrees, working_digits
+    from ..core.exact import canonical_decimal
     from .roots import read_roots
     f_name, g_name, note = test_pair(method, h2 == 0)
     ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly", Path(roots_path)]

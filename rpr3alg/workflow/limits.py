@@ -15,7 +15,7 @@ import resource
 import signal
 import time
 
-from .errors import LimitError
+from ..core.errors import LimitError
 
 
 def limit_memory(mem_mb: int) -> None:

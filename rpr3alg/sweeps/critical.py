@@ -35,9 +35,9 @@ from fractions import Fraction
 
 import flint
 
-from .balls import arb_q
-from .errors import CertificationError
-from .geometry import Geometry
+from ..core.balls import arb_q
+from ..core.errors import CertificationError
+from ..core.geometry import Geometry
 
 
 #: A cap on the primes of the multi-modular discriminant (about 124k bits; 233 suffice for the
@@ -251,7 +251,7 @@ def filter_candidates(Q: flint.fmpq_mpoly, cofactors, h2: Fraction, lo: Fraction
     So a verdict can only change where ``Q`` meets another factor ``G`` of the resultant, a root
     of ``Res_t(Q, G)``, or where a factor free of ``t`` vanishes (the resultant then vanishes
     identically in ``t``)."""
-    from .polys import degree
+    from ..core.polys import degree
     out = []
     for G in cofactors:
         if degree(G, "t") > 0:
@@ -269,8 +269,8 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q
     """Every ``rho1`` in ``[lo, hi]`` where the number of cusps changes, and the gaps between
     candidates: ``(sample, certified count at the sample, gap_lo, gap_hi)``, or None for a gap
     of no width."""
-    from .checks import digits_setting, geometry_argument, leg_length
-    from .errors import ConfigError
+    from ..core.checks import digits_setting, geometry_argument, leg_length
+    from ..core.errors import ConfigError
     from .sweep import Sweeper
     g = geometry_argument(g)
     lo, hi = leg_length(lo, "from"), leg_length(hi, "to")
@@ -318,8 +318,8 @@ def run(g: Geometry, Q_path: str, cofactors_path: str, lo: Fraction, hi: Fractio
 
     import pandas as pd
 
-    from .artifacts import read_poly, read_polys, write_sidecar, write_table
-    from .polys import SLICE
+    from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
+    from ..core.polys import SLICE
     crit, gaps, cands, primes = critical_values(g, lo, hi, digits, read_poly(Q_path, SLICE),
                                                 read_polys(cofactors_path, SLICE))
     rows = []
@@ -342,5 +342,5 @@ def run(g: Geometry, Q_path: str, cofactors_path: str, lo: Fraction, hi: Fractio
 
 
 def _dec(x: Fraction) -> str:
-    from .exact import canonical_decimal
+    from ..core.exact import canonical_decimal
     return canonical_decimal(x)

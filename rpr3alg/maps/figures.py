@@ -64,7 +64,7 @@ def crowded_cusps(cusps, curves, span: float) -> list[int]:
 
 
 def _save(fig, stem: Path, exts: tuple[str, ...] = ("png", "svg")) -> list[Path]:
-    from .artifacts import write_atomic
+    from ..core.artifacts import write_atomic
     import io
     paths = []
     for ext in exts:
@@ -206,9 +206,9 @@ def run(g, rho1: Fraction, modes_path: str, config_path: str, config_modes_path:
         curves_path: str, cusps_path: str, dk_path: str, outdir: str) -> dict:
     import pandas as pd
 
-    from .artifacts import read_poly, write_sidecar
-    from .exact import canonical_decimal
-    from .polys import DK
+    from ..core.artifacts import read_poly, write_sidecar
+    from ..core.exact import canonical_decimal
+    from ..core.polys import DK
     modes = pd.read_csv(modes_path)
     curves = pd.read_csv(curves_path)
     cusps = pd.read_csv(cusps_path)
@@ -263,7 +263,7 @@ def run_panel(rho1s: list[Fraction], modes_paths: list[str], curves_paths: list[
               cusps_paths: list[str], title: str, stem: str) -> dict:
     import pandas as pd
 
-    from .artifacts import write_sidecar
+    from ..core.artifacts import write_sidecar
     slices = [(r, pd.read_csv(m), pd.read_csv(c), pd.read_csv(k))
               for r, m, c, k in zip(rho1s, modes_paths, curves_paths, cusps_paths)]
     paths = panel_figure(slices, title, Path(stem))

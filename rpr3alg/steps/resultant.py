@@ -11,8 +11,8 @@ from pathlib import Path
 
 import flint
 
-from .errors import DegenerateError
-from .polys import fmpq
+from ..core.errors import DegenerateError
+from ..core.polys import fmpq
 
 ROUTES = {"paper": ("F1", "E1"), "kernel": ("J", "K")}
 
@@ -77,9 +77,9 @@ def resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, rho1: Fraction,
 
 
 def run(derive_dir: str, rho1: Fraction, method: str, out: str) -> dict:
-    from .artifacts import read_poly, write_poly, write_sidecar
-    from .exact import canonical_decimal
-    from .polys import SLICE, degrees, normalize
+    from ..core.artifacts import read_poly, write_poly, write_sidecar
+    from ..core.exact import canonical_decimal
+    from ..core.polys import SLICE, degrees, normalize
     f_name, g_name = ROUTES[method]
     ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly"]
     f, g = (read_poly(p, SLICE) for p in ins)

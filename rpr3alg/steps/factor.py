@@ -10,8 +10,8 @@ from pathlib import Path
 
 import flint
 
-from .errors import DegenerateError
-from .polys import degree, normalize
+from ..core.errors import DegenerateError
+from ..core.polys import degree, normalize
 
 Q_DEGREE = 24
 
@@ -58,8 +58,8 @@ def find_Q(factors: list[Factor]) -> int:
 def run(resultant_path: str, out_table: str, out_Q: str, method: str = "paper") -> dict:
     import pandas as pd
 
-    from .artifacts import read_poly, write_poly, write_sidecar, write_table
-    from .polys import SLICE
+    from ..core.artifacts import read_poly, write_poly, write_sidecar, write_table
+    from ..core.polys import SLICE
     R = read_poly(resultant_path, SLICE)
     c, factors = factorisation(R)
     iq = find_Q(factors)

@@ -1,0 +1,95 @@
+"""Which source files a stage depends on, and their hash.
+
+Snakemake reruns a job when its params change, not when a module it imports changes; the rules
+therefore carry, as a param, the hash of the stage module and of every ``rpr3alg`` module it
+imports (found by reading the import statements), so that a change of the code reruns exactly
+the stages it affects.
+
+>>> "steps/derive.py" in stage_sources("steps.derive")
+True
+>>> "steps/cusps.py" in stage_sources("steps.derive")
+False
+"""
+from __future__ import annotations
+
+import ast
+import hashlib
+from functools import lru_cache
+from pathlib import Path
+
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+
+
+def _file(parts: list[str]) -> Path | None:
+    """The source file of the package module ``parts`` (a module or a package's __init__)."""
+    base = PACKAGE_DIR.joinpath(*parts)
+    if base.with_suffix(".py").is_file():
+        return base.with_suffix(".py")
+    if (base / "__init__.py").is_file():
+        return base / "__init__.py"
+    return None
+
+
+def _name(path: Path) -> str:
+    """``steps.derive`` for ``rpr3alg/steps/derive.py``, ``steps`` for its ``__init__.py``."""
+    parts = list(path.relative_to(PACKAGE_DIR).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts) or "__init__"
+
+
+@lru_cache(maxsize=None)
+def _imports(module: str) -> frozenset[str]:
+    """Dotted names of the package modules imported by ``module`` (relative or absolute
+    imports, in functions too), with the packages they sit in."""
+    path = _file(module.split(".")) if module != "__init__" else PACKAGE_DIR / "__init__.py"
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    here = module.split(".")[:-1] if path.name != "__init__.py" else module.split(".")
+    found: set[Path] = set()
+    for node in ast.walk(tree):
+        targets: list[list[str]] = []
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = here[:len(here) - node.level + 1] if node.level > 1 else list(here)
+            elif node.module and node.module.startswith("rpr3alg"):
+                base = []
+            else:
+                continue
+            mod = (node.module or "").split(".") if node.module else []
+            if node.level == 0:
+                mod = mod[1:]                       # drop "rpr3alg"
+            targets.append(base + mod)
+            targets += [base + mod + [a.name] for a in node.names]
+        elif isinstance(node, ast.Import):
+            targets += [a.name.split(".")[1:] for a in node.names if a.name.startswith("rpr3alg.")]
+        for t in targets:
+            for k in range(1, len(t) + 1):          # the module and the packages above it
+                f = _file(t[:k])
+                if f is not None:
+                    found.add(f)
+    return frozenset(_name(f) for f in found) - {module}
+
+
+def stage_sources(module: str) -> list[str]:
+    """Files (relative to the package) of ``module`` (dotted, e.g. ``steps.derive``) and of
+    everything of the package it imports, transitively, ``__init__`` files included."""
+    seen, todo = set(), [module, "__init__"]
+    while todo:
+        m = todo.pop()
+        if m in seen:
+            continue
+        seen.add(m)
+        todo.extend(_imports(m))
+        parts = m.split(".")
+        todo.extend(".".join(parts[:k]) for k in range(1, len(parts)))
+    files = {(PACKAGE_DIR / "__init__.py") if m == "__init__" else _file(m.split("."))
+             for m in seen}
+    return sorted(str(f.relative_to(PACKAGE_DIR)) for f in files if f is not None)
+
+
+def source_hash(module: str) -> str:
+    """SHA-256 over the sources of :func:`stage_sources` (names and contents)."""
+    h = hashlib.sha256()
+    for name in stage_sources(module):
+        h.update(name.encode())
+        h.update(b"\0")
+        h.update((PACKAGE_DIR / name).read_bytes())
+    return h.hexdigest()[:16]

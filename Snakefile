@@ -3,7 +3,7 @@
 # singular curves, the assembly modes over the slice and the figures.
 from snakemake.utils import min_version
 
-min_version("9.0")
+min_version("9.27")  # as pyproject.toml
 
 
 configfile: "config/config.yaml"

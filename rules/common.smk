@@ -2,21 +2,24 @@
 #
 # Snakemake has already parsed the config files, turning numbers into binary floats; the exact
 # decimal text is recovered by reading the same files again, numbers kept as text, merged in
-# Snakemake's order (workflow config, then --configfile files, then --config values).
+# Snakemake's order (workflow config, then --configfile files, then --config values), and
+# checked by the one validator, rpr3alg.workflow.config.settings (the contract: CONTRACT there).
 import sys
 from pathlib import Path
 
-from snakemake.utils import validate
+from snakemake.settings.types import DeploymentMethod
 
 BASEDIR = Path(workflow.basedir)
 sys.path.insert(0, str(BASEDIR))
-# The jobs run the package of this working tree (whatever is installed) with the Python that
-# runs Snakemake (its virtual environment need not be activated). Snakemake formats the prefix:
-# braces are doubled twice.
+# The jobs run the package of this working tree (PYTHONPATH). Without --use-conda they run it
+# with the Python that runs Snakemake (its virtual environment need not be activated); with
+# --use-conda, with the Python of envs/rpr3alg.yaml, which holds the package's dependencies.
+# Snakemake formats the prefix: braces are doubled twice.
+USE_CONDA = DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method
 shell.prefix(
     "set -euo pipefail; "
-    f"export PATH='{Path(sys.executable).parent}':\"$PATH\"; "
-    f"export PYTHONPATH='{BASEDIR}'\"${{{{PYTHONPATH:+:$PYTHONPATH}}}}\"; "
+    + ("" if USE_CONDA else f"export PATH='{Path(sys.executable).parent}':\"$PATH\"; ")
+    + f"export PYTHONPATH='{BASEDIR}'\"${{{{PYTHONPATH:+:$PYTHONPATH}}}}\"; "
 )
 
 from rpr3alg.workflow.config import check_results_geometries, load_config, settings  # noqa: E402
@@ -37,7 +40,6 @@ def _config_files():
 try:
     TEXT_CONFIG = load_config(_config_files(), dict(workflow.config_settings.config))
     SETTINGS = settings(TEXT_CONFIG)
-    validate(TEXT_CONFIG, schema="schemas/config.schema.yaml")
     check_results_geometries(SETTINGS)  # results/ of the working directory
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None

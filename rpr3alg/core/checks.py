@@ -14,6 +14,8 @@ from .geometry import Geometry
 
 METHODS = ("paper", "kernel")          # the routes: McAree's condition, or the kernel's tangency
 PRECISION_RANGE = (20, 2000)           # decimal digits of the certified balls
+DEFAULT_DIGITS = 90                    # ... of a slice (precision_digits)
+SWEEP_DIGITS = 30                      # ... of a sweep's or a study's slices
 _UNITS = {"precision_digits": "decimal digits", "digits": "decimal digits",
           "resolution": "pixels per side", "config_resolution": "pixels per side",
           "batches": "jobs", "sweep_batches": "jobs", "geometries": "geometries",

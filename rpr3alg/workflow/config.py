@@ -20,28 +20,95 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
-from ..core.checks import METHODS, PRECISION_RANGE, whole_number
+from ..core.checks import DEFAULT_DIGITS, METHODS, PRECISION_RANGE, SWEEP_DIGITS, whole_number
 from ..core.errors import ConfigError, ConfigFileError
 from ..core.exact import PERIODIC_REPEATS, canonical_decimal, is_periodic_text, parse_decimal
 from ..core.geometry import Geometry
 
-TOP_LEVEL_KEYS = ("geometries", "slices", "precision_digits", "method", "curves", "modes",
-                  "sweeps", "sweep_batches", "trajectories", "panels", "conjecture",
-                  "max_cusps")
-CONJECTURE_DEFAULTS = {"seed": "1", "geometries": "250", "slices": "4", "batches": "8",
-                       "digits": "30"}
-MAX_CUSPS_DEFAULTS = {"seed": "1", "geometries": "8", "include": [], "from": "0.05",
-                      "to": "50", "batches": "2", "digits": "30"}
+AUTO = "auto"               # a default derived from the slice's geometry by its stage
+REQUIRED = object()         # a key without default
 RESERVED_GEOMETRY_NAMES = ("studies",)
 MAX_SWEEP_SLICES = 1_000_000
 MAX_SLICES = 5_000          # listed slices (each a chain of jobs); sweeps take more
 MAX_NAME_LENGTH = 64
 MAX_RHO1_TEXT = 64
-AUTO = "auto"               # a default derived from the slice's geometry by its stage
-CURVES_DEFAULTS = {"tolerance": AUTO}
-MODES_DEFAULTS = {"box": AUTO, "resolution": "201",
-                  "config_resolution": "181"}
-DEFAULTS = {"precision_digits": 90, "method": "paper"}
+
+
+@dataclass(frozen=True)
+class Key:
+    """One key of the config contract: its default (as the text a user would write), its range
+    or choices, and what it means. ``a.b`` is a key of the section ``a``; ``a[].b`` a key of
+    every entry of the list ``a``."""
+
+    default: object
+    help: str
+    lo: int | None = None
+    hi: int | None = None
+    choices: tuple[str, ...] | None = None
+
+
+# The one config contract: every key, its default and its range, in one place. The validator
+# (settings) reads it; README and docs describe it; `auto` defaults are derived by the stage.
+CONTRACT: dict[str, Key] = {
+    "geometries": Key(REQUIRED, "geometry name -> {A2x, A3x, A3y, d1, d2, d3}, decimal text"),
+    "slices": Key([], "slices to analyse: [{geometry, rho1}]"),
+    "slices[].geometry": Key(REQUIRED, "a geometry name"),
+    "slices[].rho1": Key(REQUIRED, "the leg length rho1 of the slice"),
+    "precision_digits": Key(str(DEFAULT_DIGITS), "decimal digits of the certified balls",
+                            *PRECISION_RANGE),
+    "method": Key(METHODS[0], "the route: McAree's condition (paper) or the kernel's tangency "
+                  "(kernel); the same Q", choices=METHODS),
+    "curves": Key({}, "the traced singular curves"),
+    "curves.tolerance": Key(AUTO, "largest gap along a traced curve in the joint plane, or auto "
+                            "(1/1000 of the slice's size)"),
+    "modes": Key({}, "the rasters of assembly modes"),
+    "modes.box": Key(AUTO, "[rho2_min, rho2_max, rho3_min, rho3_max], or auto (the reach of "
+                     "the slice)"),
+    "modes.resolution": Key("201", "pixels per side of the joint raster", 11, 2001),
+    "modes.config_resolution": Key("181", "pixels per side of the (alpha, theta1) raster",
+                                   11, 2001),
+    "sweeps": Key([], "certified sweeps over rho1: [{geometry, rho1: {from, to, step}}]"),
+    "sweeps[].geometry": Key(REQUIRED, "a geometry name (one sweep per geometry)"),
+    "sweeps[].rho1": Key(REQUIRED, "{from, to, step}: from, from + step, ..., <= to"),
+    "sweeps[].digits": Key(str(SWEEP_DIGITS), "decimal digits of the sweep's balls",
+                           *PRECISION_RANGE),
+    "sweep_batches": Key("4", "jobs a sweep is split into", 1, 64),
+    "trajectories": Key([], "loops around cusps: [{geometry, rho1, cusp, radius, contrast}]"),
+    "trajectories[].geometry": Key(REQUIRED, "a geometry name"),
+    "trajectories[].rho1": Key(REQUIRED, "a slice of the config's slices"),
+    "trajectories[].cusp": Key(REQUIRED, "a cusp label (A, B, ...) of the slice's cusps.csv"),
+    "trajectories[].radius": Key("0.5", "radius of the loop in the joint plane"),
+    "trajectories[].contrast": Key(True, "also a loop of the same radius around no cusp"),
+    "panels": Key([], "small multiples of slices: [{geometry, rho1: [values]}]"),
+    "panels[].geometry": Key(REQUIRED, "a geometry name (one panel per geometry)"),
+    "panels[].rho1": Key(REQUIRED, "the slices of the panel"),
+    "conjecture": Key(None, "the conjecture study over random geometry-slice pairs"),
+    "conjecture.seed": Key("1", "seed of the random pairs", 0, 2**31),
+    "conjecture.geometries": Key("250", "random geometries", 1, 100_000),
+    "conjecture.slices": Key("4", "random slices per geometry", 1, 1000),
+    "conjecture.batches": Key("8", "jobs of the study", 1, 256),
+    "conjecture.digits": Key(str(SWEEP_DIGITS), "decimal digits of the balls", *PRECISION_RANGE),
+    "max_cusps": Key(None, "the maximum-cusp study over random and named geometries"),
+    "max_cusps.seed": Key("1", "seed of the random geometries", 0, 2**31),
+    "max_cusps.geometries": Key("8", "random geometries", 0, 10_000),
+    "max_cusps.include": Key([], "named geometries of the config to include"),
+    "max_cusps.from": Key("0.05", "lower end of the rho1 range"),
+    "max_cusps.to": Key("50", "upper end of the rho1 range"),
+    "max_cusps.batches": Key("2", "jobs of the study", 1, 256),
+    "max_cusps.digits": Key(str(SWEEP_DIGITS), "decimal digits of the balls", *PRECISION_RANGE),
+}
+TOP_LEVEL_KEYS = tuple(k for k in CONTRACT if "." not in k and "[" not in k)
+
+
+def _section(name: str) -> dict[str, object]:
+    """The keys of a section (``curves``) or of a list's entries (``slices[]``) with their
+    defaults."""
+    return {k[len(name) + 1:]: v.default for k, v in CONTRACT.items()
+            if k.startswith(name + ".")}
+
+
+def _default(key: str) -> object:
+    return CONTRACT[key].default
 
 
 class _TextLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
@@ -191,7 +258,7 @@ class Sweep:
     start: Fraction
     stop: Fraction
     step: Fraction
-    digits: int = 30
+    digits: int = SWEEP_DIGITS
 
     @property
     def count(self) -> int:
@@ -243,15 +310,15 @@ class MaxCuspsStudy:
 class Settings:
     geometries: dict[str, Geometry]
     slices: list[Slice]
-    precision_digits: int = 90
-    method: str = "paper"
+    precision_digits: int = DEFAULT_DIGITS
+    method: str = METHODS[0]
     raw_geometries: dict[str, dict[str, str]] = field(default_factory=dict)
     curve_tolerance: Fraction | None = None      # None: the curves stage's default
     modes_box: tuple[Fraction, Fraction, Fraction, Fraction] | None = None   # None: the reach
-    modes_resolution: int = 201
-    config_resolution: int = 181
+    modes_resolution: int = int(CONTRACT["modes.resolution"].default)
+    config_resolution: int = int(CONTRACT["modes.config_resolution"].default)
     sweeps: list[Sweep] = field(default_factory=list)
-    sweep_batches: int = 4
+    sweep_batches: int = int(CONTRACT["sweep_batches"].default)
     trajectories: list[Trajectory] = field(default_factory=list)
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
     conjecture: ConjectureStudy | None = None
@@ -269,10 +336,13 @@ class Settings:
         return json.dumps({"name": name, **self.raw_geometries[name]}, sort_keys=True)
 
 
-def _entries(cfg: Mapping, name: str, kind: str, what: str, allowed: tuple[str, ...],
-             required: tuple[str, ...], geometries: Mapping):
+def _entries(cfg: Mapping, name: str, kind: str, what: str, geometries: Mapping):
     """The entries of the list ``cfg[name]`` (slices, sweeps, ...), each checked for its shape,
-    its keys and the geometry it names; yields ``(key, entry)``."""
+    its keys (those of ``name[]`` in the contract) and the geometry it names; yields
+    ``(key, entry)``."""
+    keys = _section(f"{name}[]")
+    allowed = tuple(keys)
+    required = tuple(k for k, d in keys.items() if d is REQUIRED)
     items = cfg.get(name) or []
     if not isinstance(items, list):
         raise ConfigError(name, items, f"must be a list of {what}")
@@ -294,9 +364,11 @@ def _entries(cfg: Mapping, name: str, kind: str, what: str, allowed: tuple[str, 
         yield key, e
 
 
-def _int_setting(cfg: Mapping, key: str, lo: int, hi: int) -> int:
-    """The whole number ``cfg[key]`` (or its default), checked to lie in ``[lo, hi]``."""
-    return whole_number(cfg.get(key, DEFAULTS.get(key)), key, lo, hi)
+def _int_setting(value: object, key: str, contract_key: str | None = None) -> int:
+    """A whole number of the config, checked against the range of its contract key
+    (``contract_key``, default ``key``; ``sweeps[].digits`` for ``sweeps[2].digits``)."""
+    c = CONTRACT[contract_key or key]
+    return whole_number(c.default if value is None else value, key, c.lo, c.hi)
 
 
 def _geometry_name(name: object) -> str:
@@ -366,47 +438,46 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                           "For many values of rho1 use sweeps: (certified slices in a few "
                           "batch jobs, with the exact critical values)")
     for key, s in _entries(cfg, "slices", "slice", "{geometry: NAME, rho1: NUMBER}",
-                           ("geometry", "rho1"), ("geometry", "rho1"), geometries):
+                           geometries):
         found.setdefault(Slice(s["geometry"], _rho1(s["rho1"], f"{key}.rho1")))
     slices = list(found)
-    method = cfg.get("method", DEFAULTS["method"])
-    if method not in METHODS:
+    method = cfg.get("method", _default("method"))
+    if method not in CONTRACT["method"].choices:
         raise ConfigError("method", method, f"must be one of {', '.join(METHODS)}")
     tol, box, res, cres = _curves_and_modes(cfg)
     st = Settings(geometries=geometries, slices=slices,
-                  precision_digits=_int_setting(cfg, "precision_digits", *PRECISION_RANGE),
+                  precision_digits=_int_setting(cfg.get("precision_digits"), "precision_digits"),
                   method=method, raw_geometries=raw, curve_tolerance=tol, modes_box=box,
                   modes_resolution=res, config_resolution=cres,
                   sweeps=_sweeps(cfg, geometries),
-                  sweep_batches=_int_setting({"sweep_batches": cfg.get("sweep_batches", "4")},
-                                             "sweep_batches", 1, 64),
+                  sweep_batches=_int_setting(cfg.get("sweep_batches"), "sweep_batches"),
                   trajectories=_trajectories(cfg, geometries),
                   panels=_panels(cfg, geometries),
                   conjecture=_conjecture(cfg), max_cusps=_max_cusps(cfg, geometries))
     return st
 
 
-def _sub_int(sub: Mapping, section: str, name: str, lo: int, hi: int) -> int:
+def _sub_int(sub: Mapping, section: str, name: str) -> int:
     """The whole number ``sub[name]`` of the config section ``section``, checked."""
-    return _int_setting({f"{section}.{name}": sub[name]}, f"{section}.{name}", lo, hi)
+    return _int_setting(sub[name], f"{section}.{name}")
 
 
 def _conjecture(cfg: Mapping) -> ConjectureStudy | None:
     if "conjecture" not in cfg:
         return None
-    c = _sub_mapping(cfg, "conjecture", CONJECTURE_DEFAULTS)
+    c = _sub_mapping(cfg, "conjecture", _section("conjecture"))
     return ConjectureStudy(
-        seed=_sub_int(c, "conjecture", "seed", 0, 2**31),
-        geometries=_sub_int(c, "conjecture", "geometries", 1, 100_000),
-        slices=_sub_int(c, "conjecture", "slices", 1, 1000),
-        batches=_sub_int(c, "conjecture", "batches", 1, 256),
-        digits=_sub_int(c, "conjecture", "digits", 20, PRECISION_RANGE[1]))
+        seed=_sub_int(c, "conjecture", "seed"),
+        geometries=_sub_int(c, "conjecture", "geometries"),
+        slices=_sub_int(c, "conjecture", "slices"),
+        batches=_sub_int(c, "conjecture", "batches"),
+        digits=_sub_int(c, "conjecture", "digits"))
 
 
 def _max_cusps(cfg: Mapping, geometries: Mapping) -> MaxCuspsStudy | None:
     if "max_cusps" not in cfg:
         return None
-    c = _sub_mapping(cfg, "max_cusps", MAX_CUSPS_DEFAULTS)
+    c = _sub_mapping(cfg, "max_cusps", _section("max_cusps"))
     include = c["include"]
     if not isinstance(include, list):
         raise ConfigError("max_cusps.include", include, "must be a list of geometry names")
@@ -420,22 +491,22 @@ def _max_cusps(cfg: Mapping, geometries: Mapping) -> MaxCuspsStudy | None:
         raise ConfigError("max_cusps.from", c["from"], "must be a positive leg length")
     if start >= stop:
         raise ConfigError("max_cusps.from", c["from"], f"must be below to ({c['to']})")
-    n = _sub_int(c, "max_cusps", "geometries", 0, 10_000)
+    n = _sub_int(c, "max_cusps", "geometries")
     if n == 0 and not include:
         raise ConfigError("max_cusps.geometries", c["geometries"],
                           "is 0 and include is empty: the study would visit no geometry")
     return MaxCuspsStudy(
-        seed=_sub_int(c, "max_cusps", "seed", 0, 2**31),
+        seed=_sub_int(c, "max_cusps", "seed"),
         geometries=n, include=tuple(include), start=start, stop=stop,
-        batches=_sub_int(c, "max_cusps", "batches", 1, 256),
-        digits=_sub_int(c, "max_cusps", "digits", 20, PRECISION_RANGE[1]))
+        batches=_sub_int(c, "max_cusps", "batches"),
+        digits=_sub_int(c, "max_cusps", "digits"))
 
 
 def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:
     """``panels: [{geometry: NAME, rho1: [values]}]``: one figure of small multiples each."""
     out: dict[str, list[Fraction]] = {}
     for key, pn in _entries(cfg, "panels", "panel", "{geometry: NAME, rho1: [values]}",
-                            ("geometry", "rho1"), ("geometry", "rho1"), geometries):
+                            geometries):
         if pn["geometry"] in out:
             raise ConfigError(f"{key}.geometry", pn["geometry"], "has a panel already")
         vals = pn["rho1"]
@@ -451,17 +522,17 @@ def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:
 def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:
     out = []
     for key, tr in _entries(cfg, "trajectories", "trajectory", "{geometry, rho1, cusp, radius}",
-                            ("geometry", "rho1", "cusp", "radius", "contrast"),
-                            ("geometry", "rho1", "cusp"), geometries):
+                            geometries):
         rho1 = _rho1(tr.get("rho1"), f"{key}.rho1")
         cusp = str(tr.get("cusp", ""))
         if not cusp.isalpha() or not cusp.isupper():
             raise ConfigError(f"{key}.cusp", tr.get("cusp"), "must be a cusp label (A, B, ...) "
                               "of the slice's cusps.csv")
-        radius = parse_decimal(tr.get("radius", "0.5"), f"{key}.radius")
+        radius = parse_decimal(tr.get("radius", _default("trajectories[].radius")),
+                               f"{key}.radius")
         if radius <= 0:
             raise ConfigError(f"{key}.radius", tr.get("radius"), "must be positive")
-        contrast = tr.get("contrast", True)
+        contrast = tr.get("contrast", _default("trajectories[].contrast"))
         if not isinstance(contrast, bool):
             raise ConfigError(f"{key}.contrast", contrast, "must be true or false")
         out.append(Trajectory(tr["geometry"], rho1, cusp, radius, contrast))
@@ -471,7 +542,7 @@ def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:
 def _sweeps(cfg: Mapping, geometries: Mapping) -> list[Sweep]:
     out: list[Sweep] = []
     for key, sw in _entries(cfg, "sweeps", "sweep", "{geometry, rho1: {from, to, step}}",
-                            ("geometry", "rho1", "digits"), ("geometry", "rho1"), geometries):
+                            geometries):
         rng = sw.get("rho1")
         if not isinstance(rng, Mapping) or set(rng) != {"from", "to", "step"}:
             raise ConfigError(f"{key}.rho1", rng, "must be {from: NUMBER, to: NUMBER, step: NUMBER}")
@@ -484,8 +555,7 @@ def _sweeps(cfg: Mapping, geometries: Mapping) -> list[Sweep]:
             raise ConfigError(f"{key}.rho1.from", rng["from"], "must be a positive leg length")
         if start > stop:
             raise ConfigError(f"{key}.rho1.from", rng["from"], f"must not exceed to ({rng['to']})")
-        digits = _int_setting({f"{key}.digits": sw.get("digits", "30")}, f"{key}.digits", 20,
-                              PRECISION_RANGE[1])
+        digits = _int_setting(sw.get("digits"), f"{key}.digits", "sweeps[].digits")
         s = Sweep(sw["geometry"], start, stop, step, digits)
         if s.count > MAX_SWEEP_SLICES:
             raise ConfigError(f"{key}.rho1.step", rng["step"],
@@ -511,14 +581,14 @@ def _sub_mapping(cfg: Mapping, key: str, defaults: Mapping) -> dict:
 def _curves_and_modes(cfg: Mapping):
     """``(tolerance, box, resolution, config_resolution)``; ``auto`` (the default) for the
     tolerance or the box is ``None``: the stage derives it from the slice's geometry."""
-    c = _sub_mapping(cfg, "curves", CURVES_DEFAULTS)
+    c = _sub_mapping(cfg, "curves", _section("curves"))
     tol = None
     if str(c["tolerance"]).strip() != AUTO:
         tol = parse_decimal(c["tolerance"], "curves.tolerance")
         if tol <= 0:
             raise ConfigError("curves.tolerance", c["tolerance"], "must be a positive gap (a "
                               f"length of the joint plane), or {AUTO} to follow the slice's size")
-    m = _sub_mapping(cfg, "modes", MODES_DEFAULTS)
+    m = _sub_mapping(cfg, "modes", _section("modes"))
     box = None
     if not (isinstance(m["box"], str) and m["box"].strip() == AUTO):
         if not isinstance(m["box"], list) or len(m["box"]) != 4:
@@ -527,8 +597,8 @@ def _curves_and_modes(cfg: Mapping):
         box = tuple(parse_decimal(x, f"modes.box[{i}]") for i, x in enumerate(m["box"]))
         if not (0 <= box[0] < box[1] and 0 <= box[2] < box[3]):
             raise ConfigError("modes.box", m["box"], "must give 0 <= min < max for rho2 and rho3")
-    res = _sub_int(m, "modes", "resolution", 11, 2001)
-    cres = _sub_int(m, "modes", "config_resolution", 11, 2001)
+    res = _sub_int(m, "modes", "resolution")
+    cres = _sub_int(m, "modes", "config_resolution")
     return tol, box, res, cres
 
 

@@ -26,6 +26,7 @@ from rpr3alg.workflow.config import check_results_geometries, load_config, setti
 from rpr3alg.core.errors import ConfigError  # noqa: E402
 from rpr3alg.core.exact import canonical_decimal  # noqa: E402
 from rpr3alg.workflow.provenance import source_hash  # noqa: E402
+from rpr3alg.workflow.stages import STAGES, is_many, output_path  # noqa: E402
 
 
 def _config_files():
@@ -73,8 +74,50 @@ def geometry_json(wildcards):
 
 
 def stage_hash(stage):
-    """Hash of the code a stage runs: a change of it reruns the stage (and what follows)."""
-    return source_hash(stage)
+    """Hash of the code a stage runs (its module and what that imports): a change of it reruns
+    the stage (and what follows)."""
+    return source_hash(STAGES[stage].module)
+
+
+# Paths and commands of the rules come from the stage registry (rpr3alg/workflow/stages.py).
+
+def stage_inputs(stage, **lists):
+    """The inputs of ``stage``, named as its run() keywords, paths from the stages that make
+    them; ``lists``: the inputs that are lists of files (functions of the wildcards)."""
+    out = {}
+    for name, (src, art, *many) in STAGES[stage].inputs.items():
+        out[name] = lists[name] if many else output_path(src, art)
+    return out
+
+
+def stage_outputs(stage, reports=None, directories=()):
+    """The outputs of ``stage`` (patterns of the registry); ``reports``: ``{name: kwargs of
+    report()}`` for the outputs shown in the HTML report; ``directories``: outputs that are
+    folders."""
+    reports = reports or {}
+    out = {}
+    for name, path in STAGES[stage].outputs.items():
+        if name in directories:
+            path = directory(path)
+        elif name in reports:
+            path = report(path, **reports[name])
+        out[name] = path
+    return out
+
+
+def stage_shell(stage):
+    """The command of a rule: the stage inside the memory and time the rule declares, every
+    input, parameter and output of the registry passed by name, the log on standard error."""
+    st = STAGES[stage]
+    words = ["python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime}", stage]
+    for name in st.inputs:
+        words.append(f"--{name.replace('_', '-')} {{input.{name}}}")
+    for name, par in st.params.items():
+        value = f"{{params.{name}}}" if par.many else f"'{{params.{name}}}'"
+        words.append(f"--{name.replace('_', '-')} {value}")
+    for name in st.outputs:
+        words.append(f"--{name.replace('_', '-')} {{output.{name}}}")
+    return " ".join(words) + " 2> {log}"
 
 
 SWEEPS = {s.geometry: s for s in SETTINGS.sweeps}

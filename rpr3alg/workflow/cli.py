@@ -1,0 +1,124 @@
+"""Command line: ``python -m rpr3alg <stage> ...`` runs one stage (the Snakemake rules call
+these), ``python -m rpr3alg inspect PATH`` summarises any artifact, ``python -m rpr3alg
+check-config FILE...`` checks config files as a run would.
+
+The stage commands are generated from the stage registry (:mod:`rpr3alg.workflow.stages`): one
+option per input, parameter and output, named as the keyword of the stage's ``run()``
+(``--config-regions`` for ``config_regions``), which receives them converted.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import time
+
+from ..core.artifacts import check_input
+from ..core.errors import ConfigError, Rpr3algError
+from . import limits
+from .stages import STAGES, is_many
+
+TOOLS = ("inspect", "check-config")       # commands that are not stages of the workflow
+
+
+def _flag(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m rpr3alg", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--mem-mb", type=int, help="memory the job declares (MB): a hard limit")
+    ap.add_argument("--runtime", type=float, help="runtime the job declares (minutes): the "
+                    "job is stopped after it")
+    sub = ap.add_subparsers(dest="stage", required=True)
+    for name, st in STAGES.items():
+        p = sub.add_parser(name, help=st.help, description=st.help)
+        for arg in st.inputs:
+            p.add_argument(_flag(arg), dest=arg, required=True, nargs="+" if is_many(name, arg)
+                           else None, help=f"input: {st.inputs[arg][1]} of stage "
+                           f"{st.inputs[arg][0]}")
+        for arg, par in st.params.items():
+            p.add_argument(_flag(arg), dest=arg, required=True, nargs="+" if par.many else None,
+                           help=par.help)
+        for arg in st.outputs:
+            p.add_argument(_flag(arg), dest=arg, required=True, help=f"output: {st.outputs[arg]}")
+
+    p = sub.add_parser("check-config", help="check config files as a run would, naming the "
+                       "file, the line and the key at fault")
+    p.add_argument("files", nargs="*", help="the files given to --configfile")
+    p.add_argument("--workflow-config", default="config/config.yaml",
+                   help="the workflow's own config, read first (default: %(default)s)")
+    p = sub.add_parser("inspect", help="print a short summary of an artifact")
+    p.add_argument("path")
+    return ap
+
+
+def stage_arguments(args: argparse.Namespace) -> dict:
+    """The keyword arguments of the stage's ``run()``: parameters converted (the values first,
+    so that a wrong rho1 is said as such), then every input checked against the sidecar that
+    made it (:func:`rpr3alg.core.artifacts.check_input`)."""
+    st = STAGES[args.stage]
+    kw = {}
+    for arg, par in st.params.items():
+        raw = getattr(args, arg)
+        try:
+            kw[arg] = [par.convert(x) for x in raw] if par.many else par.convert(raw)
+        except ValueError as exc:
+            raise ConfigError(arg, raw, f"is not a valid value ({exc})") from None
+    for arg in st.inputs:
+        v = getattr(args, arg)
+        for path in v if isinstance(v, list) else [v]:
+            check_input(path)
+        kw[arg] = v
+    kw.update({arg: getattr(args, arg) for arg in st.outputs})
+    return kw
+
+
+def run(args: argparse.Namespace) -> object:
+    """Run the command ``args.stage``; its result is printed to the log."""
+    if args.stage == "check-config":
+        from .config import check_config_files
+        st = check_config_files(args.files, args.workflow_config)
+        print(f"config OK: {len(st.geometries)} geometr{'y' if len(st.geometries) == 1 else 'ies'}"
+              f" ({', '.join(sorted(st.geometries))}), {len(st.slices)} slice(s), "
+              f"{len(st.sweeps)} sweep(s), {len(st.trajectories)} trajectory(ies), "
+              f"{len(st.panels)} panel(s), method {st.method}, {st.precision_digits} digits")
+        return None
+    if args.stage == "inspect":
+        from .inspection import summary
+        print(summary(args.path))
+        return None
+    kw = stage_arguments(args)
+    st = STAGES[args.stage]
+    module = importlib.import_module(f"rpr3alg.{st.module}")
+    return getattr(module, st.function(args.stage))(**kw)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    t0 = time.perf_counter()
+    watchdog = None
+    quiet = args.stage in TOOLS
+    if not quiet:
+        declared = ", ".join(x for x in (f"{args.mem_mb} MB" if args.mem_mb else "",
+                                         f"{args.runtime:g} min" if args.runtime else "") if x)
+        print(f"rpr3alg {args.stage}: started" + (f" (limits: {declared})" if declared else ""),
+              file=sys.stderr, flush=True)
+    try:
+        if args.runtime:
+            watchdog = limits.start_watchdog(args.stage, args.runtime)
+        if args.mem_mb:
+            limits.limit_memory(args.mem_mb)
+        try:
+            result = run(args)
+        except MemoryError:
+            raise limits.memory_error(args.stage, args.mem_mb) from None
+    except Rpr3algError as exc:
+        print(f"rpr3alg {args.stage}: error: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        limits.stop_watchdog(watchdog)
+    if not quiet:
+        print(f"rpr3alg {args.stage}: done in {time.perf_counter() - t0:.2f} s: {result}",
+              file=sys.stderr, flush=True)
+    return 0

@@ -4,6 +4,7 @@
 # decimal text is recovered by reading the same files again, numbers kept as text, merged in
 # Snakemake's order (workflow config, then --configfile files, then --config values), and
 # checked by the one validator, rpr3alg.workflow.config.settings (the contract: CONTRACT there).
+import json
 import sys
 from pathlib import Path
 
@@ -64,8 +65,14 @@ def raster_mem_mb(base, slices=1):
     return base + (150 * pixels * slices) // 10**6
 
 
-def slice_dir(geometry, rho1_text):
-    return f"results/{geometry}/rho1_{rho1_text}"
+def path(stage, output, **wildcards):
+    """The path of ``output`` of ``stage`` (the registry's pattern), with ``wildcards`` filled."""
+    return expand(output_path(stage, output), **{k: [v] for k, v in wildcards.items()})[0]
+
+
+def wildcard(name):
+    """A wildcard of the job as a parameter of its stage."""
+    return lambda wc: wc[name]
 
 
 def geometry_json(wildcards):
@@ -136,10 +143,10 @@ def surface_range(wildcards):
     return f"{s.start}:{s.stop}:{step}"
 
 
-def sweep_batches(kind):
-    """The batch files of a geometry's sweep (``kind``: ``batch`` or ``cusps``)."""
+def sweep_batches(stage, output):
+    """The files of ``output`` of every batch of a geometry's sweep."""
     def files(wildcards):
-        return [f"results/{wildcards.geometry}/sweep/{kind}_{i}.csv"
+        return [path(stage, output, geometry=wildcards.geometry, batch=i)
                 for i in range(SETTINGS.sweep_batches)]
     return files
 
@@ -152,15 +159,15 @@ def trajectory_setting(name):
     def get(wc):
         t = TRAJECTORIES[(wc.geometry, wc.rho1, wc.cusp)]
         if name == "contrast":
-            return "--contrast" if t.contrast else ""
+            return "true" if t.contrast else "false"
         return str(getattr(t, name))
     return get
 
 
-def panel_inputs(kind):
-    """The per-slice files a geometry's panel needs (``kind``: modes, curves or cusps)."""
+def panel_inputs(stage, output):
+    """The per-slice files a geometry's panel needs (``output`` of ``stage`` of each slice)."""
     def files(wildcards):
-        return [f"{slice_dir(wildcards.geometry, canonical_decimal(r))}/{kind}.csv"
+        return [path(stage, output, geometry=wildcards.geometry, rho1=canonical_decimal(r))
                 for r in SETTINGS.panels[wildcards.geometry]]
     return files
 
@@ -170,16 +177,16 @@ def panel_rho1(wildcards):
 
 
 # Studies over many geometries (rules/studies.smk)
-STUDIES = "results/studies"
+STUDIES = "results/studies"   # their logs and benchmarks
 
 
-def study_batches(study, n):
-    return [f"{STUDIES}/{study}/batch_{i}.csv" for i in range(n)]
+def study_batches(stage, n):
+    """The tables of the ``n`` batches of a study."""
+    return [path(stage, "table", batch=i) for i in range(n)]
 
 
 def included_geometries():
     """The named geometries of the maximum-cusp study, as a JSON list for the shell."""
-    import json
     names = SETTINGS.max_cusps.include if SETTINGS.max_cusps else ()
     return json.dumps([json.loads(SETTINGS.geometry_json(n)) for n in names], sort_keys=True)
 
@@ -188,20 +195,22 @@ def all_targets():
     """What the default target builds: cusps and figures of every slice of the config."""
     out = []
     for s in SETTINGS.slices:
-        d = slice_dir(s.geometry, s.rho1_text)
-        out += [f"{d}/cusps.csv", f"{d}/rejected.csv", f"{d}/joint.png", f"{d}/config.png"]
+        at = dict(geometry=s.geometry, rho1=s.rho1_text)
+        out += [path("cusps", "cusps", **at), path("cusps", "rejected", **at),
+                path("figures", "joint_png", **at), path("figures", "config_png", **at)]
     listed = {(s.geometry, s.rho1_text) for s in SETTINGS.slices}
     for tr in SETTINGS.trajectories:
         # only around slices the config lists, so a study runs exactly its slices
         if (tr.geometry, tr.rho1_text) in listed:
-            out.append(f"{slice_dir(tr.geometry, tr.rho1_text)}/trajectory_{tr.cusp}.csv")
+            out.append(path("trajectory", "table", geometry=tr.geometry, rho1=tr.rho1_text,
+                            cusp=tr.cusp))
     for geometry in SETTINGS.panels:
-        out.append(f"results/{geometry}/panel.png")
+        out.append(path("panel", "png", geometry=geometry))
     for s in SETTINGS.sweeps:
-        out += [f"results/{s.geometry}/sweep.csv", f"results/{s.geometry}/sweep_counts.png",
-                f"results/{s.geometry}/critical_rho1.csv", f"results/{s.geometry}/surface.ply"]
+        out += [path(stage, output, geometry=s.geometry) for stage, output in
+                (("sweep", "sweep"), ("sweep", "png"), ("critical", "table"), ("surface", "ply"))]
     if SETTINGS.conjecture:
-        out.append("results/studies/conjecture/verdict.txt")
+        out.append(path("conjecture", "verdict"))
     if SETTINGS.max_cusps:
-        out.append("results/studies/max_cusps/verdict.txt")
+        out.append(path("max_cusps", "verdict"))
     return out

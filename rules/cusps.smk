@@ -2,19 +2,15 @@ rule cusps:
     message:
         "cusps: triple-solution check (step 7), {wildcards.geometry} rho1={wildcards.rho1}"
     input:
-        couples="results/{geometry}/rho1_{rho1}/couples.csv",
-        roots="results/{geometry}/rho1_{rho1}/roots.csv",
-        dk="results/{geometry}/derive/DK.poly",
+        **stage_inputs("cusps"),
     output:
-        cusps=report("results/{geometry}/rho1_{rho1}/cusps.csv", caption="../report/cusps.rst",
-                     category="Slices", subcategory="{geometry} rho1={rho1}"),
-        rejected="results/{geometry}/rho1_{rho1}/rejected.csv",
-        sidecar="results/{geometry}/rho1_{rho1}/cusps.json",
+        **stage_outputs("cusps", reports={"cusps": dict(caption="../report/cusps.rst", category="Slices", subcategory="{geometry} rho1={rho1}")}),
     params:
         geometry=geometry_json,
+        rho1=wildcard("rho1"),
         digits=SETTINGS.precision_digits,
         method=SETTINGS.method,
-        code=stage_hash("steps.cusps"),
+        code=stage_hash("cusps"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/cusps.log",
     benchmark:
@@ -26,7 +22,4 @@ rule cusps:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} cusps --couples {input.couples} --roots {input.roots} --dk {input.dk}"
-        " --geometry '{params.geometry}' --rho1 {wildcards.rho1} --digits {params.digits}"
-        " --out {output.cusps} --out-rejected {output.rejected} --method {params.method}"
-        " 2> {log}"
+        stage_shell("cusps")

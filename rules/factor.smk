@@ -2,14 +2,12 @@ rule factor:
     message:
         "factor: the factorisation (18) and Q, {wildcards.geometry} rho1={wildcards.rho1}"
     input:
-        "results/{geometry}/rho1_{rho1}/resultant.poly",
+        **stage_inputs("factor"),
     output:
-        table="results/{geometry}/rho1_{rho1}/factors.csv",
-        Q="results/{geometry}/rho1_{rho1}/Q.poly",
-        sidecar="results/{geometry}/rho1_{rho1}/factors.json",
+        **stage_outputs("factor"),
     params:
         method=SETTINGS.method,
-        code=stage_hash("steps.factor"),
+        code=stage_hash("factor"),
     log:
         "results/{geometry}/logs/rho1_{rho1}/factor.log",
     benchmark:
@@ -21,5 +19,4 @@ rule factor:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} factor --resultant {input} --out-table {output.table}"
-        " --out-Q {output.Q} --method {params.method} 2> {log}"
+        stage_shell("factor")

@@ -2,17 +2,13 @@ rule panel:
     message:
         "panel: small multiples of the slices of {wildcards.geometry} (the paper's Fig. 5)"
     input:
-        modes=panel_inputs("modes"),
-        curves=panel_inputs("curves"),
-        cusps=panel_inputs("cusps"),
+        **stage_inputs("panel", modes=panel_inputs("modes", "modes"), curves=panel_inputs("curves", "table"), cusps=panel_inputs("cusps", "cusps")),
     output:
-        png=report("results/{geometry}/panel.png", caption="../report/panel.rst",
-                   category="Panels", subcategory="{geometry}"),
-        svg="results/{geometry}/panel.svg",
-        sidecar="results/{geometry}/panel.json",
+        **stage_outputs("panel", reports={"png": dict(caption="../report/panel.rst", category="Panels", subcategory="{geometry}")}),
     params:
         rho1=panel_rho1,
-        code=stage_hash("maps.figures"),
+        title=lambda wc: f"Singular curves and cusps of {wc.geometry} for increasing rho1",
+        code=stage_hash("panel"),
     log:
         "results/{geometry}/logs/panel.log",
     benchmark:
@@ -24,7 +20,4 @@ rule panel:
         mem_mb=lambda wc: raster_mem_mb(900, len(SETTINGS.panels[wc.geometry])),
         runtime=10,
     shell:
-        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} panel --rho1 {params.rho1} --modes {input.modes}"
-        " --curves {input.curves} --cusps {input.cusps}"
-        " --title 'Singular curves and cusps of {wildcards.geometry} for increasing rho1'"
-        " --stem results/{wildcards.geometry}/panel 2> {log}"
+        stage_shell("panel")

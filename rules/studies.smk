@@ -1,15 +1,21 @@
 # Studies over many geometries (issue 8): the paper's conjecture on every factor of the
 # resultant, and the maximum number of cusps over all slices. Batched: a few jobs per study.
-
+# 
 rule conjecture_batch:
     message:
         "conjecture: every factor of the resultant, batch {wildcards.batch}"
+    input:
+        **stage_inputs("conjecture_batch"),
     output:
-        table=f"{STUDIES}/conjecture/batch_{{batch}}.csv",
-        sidecar=f"{STUDIES}/conjecture/batch_{{batch}}.json",
+        **stage_outputs("conjecture_batch"),
     params:
-        study=lambda wc: SETTINGS.conjecture,
-        code=stage_hash("studies.conjecture"),
+        seed=lambda wc: SETTINGS.conjecture.seed,
+        geometries=lambda wc: SETTINGS.conjecture.geometries,
+        slices=lambda wc: SETTINGS.conjecture.slices,
+        batch=wildcard("batch"),
+        batches=lambda wc: SETTINGS.conjecture.batches,
+        digits=lambda wc: SETTINGS.conjecture.digits,
+        code=stage_hash("conjecture_batch"),
     log:
         f"{STUDIES}/logs/conjecture_batch_{{batch}}.log",
     benchmark:
@@ -21,26 +27,19 @@ rule conjecture_batch:
         mem_mb=1500,
         runtime=120,
     shell:
-        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} conjecture-batch --seed {params.study.seed}"
-        " --geometries {params.study.geometries} --slices {params.study.slices}"
-        " --batch {wildcards.batch} --batches {params.study.batches}"
-        " --digits {params.study.digits} --out {output.table} 2> {log}"
+        stage_shell("conjecture_batch")
 
 
 rule conjecture:
     message:
         "conjecture: merge the study and print its verdict"
     input:
-        lambda wc: study_batches("conjecture", SETTINGS.conjecture.batches),
+        **stage_inputs("conjecture", batches=lambda wc: study_batches("conjecture_batch", SETTINGS.conjecture.batches)),
     output:
-        table=report(f"{STUDIES}/conjecture/factors.csv", caption="../report/conjecture.rst",
-                     category="Studies"),
-        exceptions=f"{STUDIES}/conjecture/exceptions.csv",
-        verdict=f"{STUDIES}/conjecture/verdict.txt",
-        sidecar=f"{STUDIES}/conjecture/factors.json",
+        **stage_outputs("conjecture", reports={"table": dict(caption="../report/conjecture.rst", category="Studies")}),
     params:
         seed=lambda wc: SETTINGS.conjecture.seed,
-        code=stage_hash("studies.conjecture"),
+        code=stage_hash("conjecture"),
     log:
         f"{STUDIES}/logs/conjecture.log",
     benchmark:
@@ -52,21 +51,25 @@ rule conjecture:
         mem_mb=1000,
         runtime=10,
     shell:
-        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} conjecture-merge --batches {input} --seed {params.seed}"
-        " --out {output.table} --out-exceptions {output.exceptions}"
-        " --out-verdict {output.verdict} 2> {log}"
+        stage_shell("conjecture")
 
 
 rule max_cusps_batch:
     message:
         "max-cusps: every count interval of rho1 for the geometries of batch {wildcards.batch}"
+    input:
+        **stage_inputs("max_cusps_batch"),
     output:
-        table=f"{STUDIES}/max_cusps/batch_{{batch}}.csv",
-        sidecar=f"{STUDIES}/max_cusps/batch_{{batch}}.json",
+        **stage_outputs("max_cusps_batch"),
     params:
-        study=lambda wc: SETTINGS.max_cusps,
+        seed=lambda wc: SETTINGS.max_cusps.seed,
+        geometries=lambda wc: SETTINGS.max_cusps.geometries,
         include=lambda wc: included_geometries(),
-        code=stage_hash("studies.max_cusps"),
+        range=lambda wc: f"{SETTINGS.max_cusps.start}:{SETTINGS.max_cusps.stop}",
+        batch=wildcard("batch"),
+        batches=lambda wc: SETTINGS.max_cusps.batches,
+        digits=lambda wc: SETTINGS.max_cusps.digits,
+        code=stage_hash("max_cusps_batch"),
     log:
         f"{STUDIES}/logs/max_cusps_batch_{{batch}}.log",
     benchmark:
@@ -78,29 +81,20 @@ rule max_cusps_batch:
         mem_mb=3000,
         runtime=120,
     shell:
-        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} max-cusps-batch --seed {params.study.seed}"
-        " --geometries {params.study.geometries} --include '{params.include}'"
-        " --range {params.study.start}:{params.study.stop} --batch {wildcards.batch}"
-        " --batches {params.study.batches} --digits {params.study.digits}"
-        " --out {output.table} 2> {log}"
+        stage_shell("max_cusps_batch")
 
 
 rule max_cusps:
     message:
         "max-cusps: merge the study, prove and draw the slices of the maximum"
     input:
-        lambda wc: study_batches("max_cusps", SETTINGS.max_cusps.batches),
+        **stage_inputs("max_cusps", batches=lambda wc: study_batches("max_cusps_batch", SETTINGS.max_cusps.batches)),
     output:
-        table=report(f"{STUDIES}/max_cusps/max_cusps.csv", caption="../report/max_cusps.rst",
-                     category="Studies"),
-        cusps=f"{STUDIES}/max_cusps/proving_cusps.csv",
-        verdict=f"{STUDIES}/max_cusps/verdict.txt",
-        sidecar=f"{STUDIES}/max_cusps/max_cusps.json",
-        figures=directory(f"{STUDIES}/max_cusps/figures"),
+        **stage_outputs("max_cusps", reports={"table": dict(caption="../report/max_cusps.rst", category="Studies")}, directories=('figures',)),
     params:
         include=lambda wc: included_geometries(),
         digits=SETTINGS.precision_digits,
-        code=stage_hash("studies.max_cusps"),
+        code=stage_hash("max_cusps"),
     log:
         f"{STUDIES}/logs/max_cusps.log",
     benchmark:
@@ -112,6 +106,4 @@ rule max_cusps:
         mem_mb=2000,
         runtime=30,
     shell:
-        "python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime} max-cusps-merge --batches {input} --include '{params.include}'"
-        " --digits {params.digits} --out {output.table} --out-cusps {output.cusps}"
-        " --out-verdict {output.verdict} --figure-dir {output.figures} 2> {log}"
+        stage_shell("max_cusps")

@@ -19,17 +19,18 @@ from pathlib import Path
 
 import pytest
 
+from ..helpers import ROOT
+
 pytestmark = pytest.mark.readme
 
-ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 
-SLURM = "needs a SLURM cluster (tests/test_slurm.py, marker slurm, runs it on a one-node cluster)"
+SLURM = "needs a SLURM cluster (tests/workflow/test_slurm.py, marker slurm, runs it on a one-node cluster)"
 SKIPPED = {
     'python3 -m venv .venv && .venv/bin/pip install -q -e ".[test]" && .venv/bin/python -m pytest -n 2':
         "runs the whole test suite, of which this test is a part (it is what .ci/run runs)",
     ".venv/bin/python -m rpr3alg.bench":
-        "the long benchmark (minutes of timings, PARI/GP; tests/test_bench.py checks its parts)",
+        "the long benchmark (minutes of timings, PARI/GP; tests/workflow/test_bench.py checks its parts)",
     '.venv/bin/pip install -e ".[slurm]"': SLURM,
     ".venv/bin/snakemake --profile profiles/slurm --default-resources slurm_account=ACCOUNT "
     "slurm_partition=PARTITION": SLURM,

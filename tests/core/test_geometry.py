@@ -5,7 +5,7 @@ import pytest
 from rpr3alg.core.errors import ConfigError, GeometryError
 from rpr3alg.core.geometry import Geometry
 
-from .conftest import PAPER, SECOND
+from ..helpers import PAPER, SECOND
 
 
 def test_paper_geometry_parameters(paper):

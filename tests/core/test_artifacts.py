@@ -5,7 +5,6 @@ import struct
 import subprocess
 import sys
 import zlib
-from pathlib import Path
 
 import pytest
 
@@ -16,6 +15,8 @@ from rpr3alg.core.errors import ArtifactError
 from rpr3alg.workflow.inspection import summary
 from rpr3alg.core.polys import DK, SLICE, from_text, to_text
 from rpr3alg.workflow.provenance import source_hash, stage_sources
+
+from ..helpers import ROOT
 
 
 def test_polynomial_text_round_trip(paper_derived, tmp_path):
@@ -94,9 +95,6 @@ def test_several_polynomials_round_trip(tmp_path):
     assert read_polys(tmp_path / "none.poly", SLICE) == []
     write_poly(tmp_path / "zero.poly", "zero", SLICE.from_dict({}), "test")
     assert read_poly(tmp_path / "zero.poly", SLICE) == 0
-
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def _poly_file(tmp_path, p, name="Q.poly"):

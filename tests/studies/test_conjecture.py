@@ -11,7 +11,7 @@ from rpr3alg.studies.conjecture import (COLUMNS, batch_pairs, examine_pair, exce
                                 verdict)
 from rpr3alg.steps.pipeline import analyse_slice
 
-from .conftest import DATA
+from ..helpers import DATA
 
 
 def test_study_cases_are_seeded_and_reproducible():

@@ -11,7 +11,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from .conftest import DATA, ROOT, workflow_artifacts
+from ..helpers import DATA, ROOT, workflow_artifacts
 
 pytestmark = pytest.mark.workflow
 

@@ -6,7 +6,7 @@ import pytest
 from rpr3alg.workflow.config import load_config, load_text_yaml, merge, settings
 from rpr3alg.core.errors import ConfigError
 
-from .conftest import PAPER, ROOT
+from ..helpers import PAPER, ROOT
 
 
 def _cfg(**kw):

@@ -8,10 +8,8 @@ from rpr3alg.core.artifacts import write_poly, write_table
 from rpr3alg.maps.figures import crowded_cusps
 from rpr3alg.maps.modes import run as modes_run
 
-from .test_curves import traced
 
-
-def _slice_files(tmp_path, paper, paper_derived, analysed, rho1):
+def _slice_files(tmp_path, paper, paper_derived, analysed, traced, rho1):
     d = tmp_path / rho1
     d.mkdir()
     write_table(d / "curves.csv", traced(paper, rho1))
@@ -26,11 +24,11 @@ def _slice_files(tmp_path, paper, paper_derived, analysed, rho1):
     return d
 
 
-def test_figures_written_and_deterministic(tmp_path, paper, paper_derived, analysed):
+def test_figures_written_and_deterministic(tmp_path, paper, paper_derived, analysed, traced):
     import matplotlib.image as mpimg
 
     from rpr3alg.maps.figures import run
-    d = _slice_files(tmp_path, paper, paper_derived, analysed, "14.98")
+    d = _slice_files(tmp_path, paper, paper_derived, analysed, traced, "14.98")
     args = (paper, Fraction("14.98"), str(d / "modes.csv"), str(d / "config_regions.csv"),
             str(d / "config_modes.csv"), str(d / "curves.csv"), str(d / "cusps.csv"),
             str(d / "DK.poly"))
@@ -45,7 +43,7 @@ def test_figures_written_and_deterministic(tmp_path, paper, paper_derived, analy
     assert again == first
 
 
-def test_zoom_only_where_the_cusp_is_crowded(paper, analysed):
+def test_zoom_only_where_the_cusp_is_crowded(paper, analysed, traced):
     tab = traced(paper, "14.98")
     rows = pd.DataFrame([{"cusp": cusps_stage.cusp_label(i), "rho2": float(c.rho2.mid()),
                           "rho3": float(c.rho3.mid())}
@@ -55,10 +53,10 @@ def test_zoom_only_where_the_cusp_is_crowded(paper, analysed):
     assert zoomed == ["A"]
 
 
-def test_panel_of_slices(tmp_path, paper, paper_derived, analysed):
+def test_panel_of_slices(tmp_path, paper, paper_derived, analysed, traced):
     """Fig. 5 as small multiples: one file, one axes per slice, titled with the cusp count."""
     from rpr3alg.maps.figures import run_panel
-    dirs = [_slice_files(tmp_path, paper, paper_derived, analysed, r) for r in ("14.98", "27")]
+    dirs = [_slice_files(tmp_path, paper, paper_derived, analysed, traced, r) for r in ("14.98", "27")]
     out = run_panel([Fraction("14.98"), Fraction(27)], [str(d / "modes.csv") for d in dirs],
                     [str(d / "curves.csv") for d in dirs], [str(d / "cusps.csv") for d in dirs],
                     "test panel", str(tmp_path / "panel"))
@@ -76,7 +74,7 @@ def _constant_modes(box, n, value):
 CUSP_COLUMNS = ["cusp", "alpha_deg", "theta1_deg", "rho2", "rho3"]
 
 
-def test_joint_figure_of_a_box_without_curve(tmp_path, paper, paper_derived):
+def test_joint_figure_of_a_box_without_curve(tmp_path, paper, paper_derived, traced):
     """rho1 = 100: the singular curve lies beyond the box [0, 50, 0, 50]: one shade, and the
     figure says there is no curve in the box."""
     from rpr3alg.steps.direct_kinematics import count_assembly_modes
@@ -90,7 +88,7 @@ def test_joint_figure_of_a_box_without_curve(tmp_path, paper, paper_derived):
     assert "no singular curve in the box [0, 50, 0, 50]" in svg
 
 
-def test_panel_axes_follow_each_slice_box(tmp_path, paper, monkeypatch):
+def test_panel_axes_follow_each_slice_box(tmp_path, paper, traced, monkeypatch):
     """Slices with different boxes: each axes spans its own box and is labelled."""
     from rpr3alg import figures
     seen = []

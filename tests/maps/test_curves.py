@@ -8,21 +8,11 @@ import pytest
 from rpr3alg.core.balls import arb_q, h_ball, specialize, working_digits
 from rpr3alg.maps.curves import curves_table, trace_singular_curve
 
-TOL = 0.05
-_cache = {}
-
-
-def traced(g, rho1):
-    key = (g.name, rho1)
-    if key not in _cache:
-        from rpr3alg.steps.pipeline import derived
-        _cache[key] = curves_table(trace_singular_curve(derived(g).F1, g, Fraction(rho1), TOL),
-                                   g, Fraction(rho1))
-    return _cache[key]
+from ..helpers import TOL
 
 
 @pytest.mark.parametrize("rho1", ["14.98", "0.05", "27"])
-def test_no_gap_along_a_branch(paper, rho1):
+def test_no_gap_along_a_branch(paper, traced, rho1):
     tab = traced(paper, rho1)
     for _, grp in tab.groupby("branch"):
         xy = grp[["rho2", "rho3"]].to_numpy()
@@ -32,7 +22,7 @@ def test_no_gap_along_a_branch(paper, rho1):
 
 
 @pytest.mark.parametrize("rho1", ["14.98", "27"])
-def test_no_piece_missing(paper, paper_derived, rho1):
+def test_no_piece_missing(paper, paper_derived, traced, rho1):
     """Independent check: every certified real root alpha of F1 on a grid of theta1 values
     (not the seed grid) lies on the traced curve."""
     tab = traced(paper, rho1)
@@ -53,7 +43,7 @@ def test_no_piece_missing(paper, paper_derived, rho1):
 
 
 @pytest.mark.parametrize("rho1", ["14.98", "27"])
-def test_cusps_lie_on_the_curve_where_it_turns_back(analysed, paper, rho1):
+def test_cusps_lie_on_the_curve_where_it_turns_back(analysed, paper, traced, rho1):
     tab = traced(paper, rho1)
     xy = tab[["rho2", "rho3"]].to_numpy()
     for c in analysed(paper, rho1, "kernel", 30).cusps:
@@ -73,7 +63,7 @@ def test_cusps_lie_on_the_curve_where_it_turns_back(analysed, paper, rho1):
         assert cos > 0.8, (float(c.theta1_deg.mid()), cos)   # both arms leave the same way
 
 
-def test_a_regular_point_does_not_turn_back(paper):
+def test_a_regular_point_does_not_turn_back(paper, traced):
     tab = traced(paper, "14.98")
     xy = tab[["rho2", "rho3"]].to_numpy()
     k = len(xy) // 3
@@ -81,7 +71,7 @@ def test_a_regular_point_does_not_turn_back(paper):
     assert v1 @ v2 / np.linalg.norm(v1) / np.linalg.norm(v2) < -0.8
 
 
-def test_flat_platform_curves(second):
+def test_flat_platform_curves(second, traced):
     tab = traced(second, "5")
     assert tab["branch"].nunique() >= 1 and len(tab) > 100
 

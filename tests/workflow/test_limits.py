@@ -5,7 +5,7 @@ import subprocess
 import sys
 import time
 
-from .conftest import PAPER, ROOT
+from ..helpers import PAPER, ROOT
 
 GEOMETRY = json.dumps({"name": "paper", **PAPER})
 

@@ -9,8 +9,6 @@ import pytest
 from rpr3alg.steps.cusps import cusp_label
 from rpr3alg.maps.trajectory import change_mode_around, contrast_loop, leg_length_error, summary_of
 
-from .test_curves import traced
-
 
 def _cusps(analysed, g, rho1):
     return pd.DataFrame([{"cusp": cusp_label(i), "alpha_deg": float(c.alpha_deg.mid()),
@@ -20,7 +18,7 @@ def _cusps(analysed, g, rho1):
 
 
 @pytest.mark.parametrize("rho1,cusp", [("14.98", "B"), ("17", "D"), ("27", "B")])
-def test_loop_around_a_cusp_changes_the_mode(analysed, paper, rho1, cusp):
+def test_loop_around_a_cusp_changes_the_mode(analysed, paper, traced, rho1, cusp):
     cusps = _cusps(analysed, paper, rho1)
     c = cusps[cusps["cusp"] == cusp].iloc[0]
     res = change_mode_around(paper, Fraction(rho1), traced(paper, rho1), (c.rho2, c.rho3),
@@ -37,7 +35,7 @@ def test_loop_around_a_cusp_changes_the_mode(analysed, paper, rho1, cusp):
     assert np.hypot(*(res.path.joint[-1] - res.path.joint[0])) < 1e-12
 
 
-def test_loop_around_no_cusp_returns(analysed, paper):
+def test_loop_around_no_cusp_returns(analysed, paper, traced):
     cusps = _cusps(analysed, paper, "14.98")
     c = cusps[cusps["cusp"] == "B"].iloc[0]
     res = contrast_loop(paper, Fraction("14.98"), traced(paper, "14.98"),
@@ -57,7 +55,7 @@ def test_loop_around_no_cusp_returns(analysed, paper):
     assert len(counts) == 2
 
 
-def test_middle_mode_cannot_go_round(analysed, paper):
+def test_middle_mode_cannot_go_round(analysed, paper, traced):
     """Of the three modes near the cusp, the middle one meets a fold on either side."""
     from rpr3alg.steps.direct_kinematics import assembly_modes
     from rpr3alg.maps.trajectory import SliceMap, loop_point, track, wedge_start
@@ -77,7 +75,7 @@ def test_middle_mode_cannot_go_round(analysed, paper):
 
 
 def test_trajectory_stage_writes_data_figures_and_animation(tmp_path, analysed, paper,
-                                                           paper_derived):
+                                                           paper_derived, traced):
     import json
 
     from PIL import Image

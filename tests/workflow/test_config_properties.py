@@ -19,7 +19,7 @@ from rpr3alg.workflow.config import check_results_geometries, settings
 from rpr3alg.core.errors import ConfigError
 from rpr3alg.core.exact import is_periodic_text
 
-from .conftest import PAPER, ROOT, SECOND
+from ..helpers import PAPER, ROOT, SECOND
 
 BASE = {
     "geometries": {"paper": dict(PAPER), "second": dict(SECOND)},

@@ -14,7 +14,7 @@ import sys
 
 import pytest
 
-from .conftest import ROOT, workflow_artifacts
+from ..helpers import ROOT, workflow_artifacts
 
 pytestmark = pytest.mark.slurm
 

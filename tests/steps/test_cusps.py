@@ -11,7 +11,7 @@ from rpr3alg.core.balls import arb_q, h_ball, specialize, working_digits
 from rpr3alg.steps.cusps import cusp_label, triple_solution_check
 from rpr3alg.steps.direct_kinematics import pellet_count, sextic_at
 
-from .conftest import DATA
+from ..helpers import DATA
 
 
 def _truncates_to(value: float, printed: float) -> bool:

@@ -9,13 +9,12 @@ from rpr3alg.steps.direct_kinematics import count_assembly_modes
 from rpr3alg.core.errors import CertificationError
 from rpr3alg.maps.modes import config_raster, joint_raster
 
-from .conftest import scaled_geometry
-from .test_curves import traced
+from ..helpers import scaled_geometry
 
 _cache = {}
 
 
-def raster(g, rho1, d):
+def raster(g, rho1, d, traced):
     key = (g.name, rho1)
     if key not in _cache:
         tab = traced(g, rho1)
@@ -24,21 +23,21 @@ def raster(g, rho1, d):
     return _cache[key]
 
 
-def test_regions_of_2_4_and_6_modes_at_14_98(paper, paper_derived):
-    (r2, r3, modes, labels, regions), _ = raster(paper, "14.98", paper_derived)
+def test_regions_of_2_4_and_6_modes_at_14_98(paper, paper_derived, traced):
+    (r2, r3, modes, labels, regions), _ = raster(paper, "14.98", paper_derived, traced)
     assert {2, 4, 6} <= {r.modes for r in regions}
     assert set(np.unique(modes)) <= {0, 2, 4, 6}
 
 
-def test_only_0_and_2_modes_at_0_05(paper, paper_derived):
-    (r2, r3, modes, labels, regions), _ = raster(paper, "0.05", paper_derived)
+def test_only_0_and_2_modes_at_0_05(paper, paper_derived, traced):
+    (r2, r3, modes, labels, regions), _ = raster(paper, "0.05", paper_derived, traced)
     assert set(np.unique(modes)) == {0, 2}
     assert {r.modes for r in regions} <= {0, 2}
 
 
 @pytest.mark.parametrize("rho1", ["14.98", "17"])
-def test_raster_agrees_with_independent_solves(paper, paper_derived, rho1):
-    (r2, r3, modes, labels, regions), _ = raster(paper, rho1, paper_derived)
+def test_raster_agrees_with_independent_solves(paper, paper_derived, traced, rho1):
+    (r2, r3, modes, labels, regions), _ = raster(paper, rho1, paper_derived, traced)
     rng = random.Random(5)
     checked = 0
     while checked < 60:
@@ -52,8 +51,8 @@ def test_raster_agrees_with_independent_solves(paper, paper_derived, rho1):
 
 
 @pytest.mark.parametrize("rho1", ["14.98", "27"])
-def test_crossing_a_branch_changes_the_count_by_two(analysed, paper, paper_derived, rho1):
-    _, tab = raster(paper, rho1, paper_derived)
+def test_crossing_a_branch_changes_the_count_by_two(analysed, paper, paper_derived, traced, rho1):
+    _, tab = raster(paper, rho1, paper_derived, traced)
     xy = tab[["rho2", "rho3"]].to_numpy()
     cusps = np.array([[float(c.rho2.mid()), float(c.rho3.mid())]
                       for c in analysed(paper, rho1, "kernel", 30).cusps])
@@ -85,8 +84,8 @@ def test_crossing_a_branch_changes_the_count_by_two(analysed, paper, paper_deriv
     assert checked >= 30
 
 
-def test_configuration_regions_carry_certified_labels(paper, paper_derived):
-    _, tab = raster(paper, "17", paper_derived)
+def test_configuration_regions_carry_certified_labels(paper, paper_derived, traced):
+    _, tab = raster(paper, "17", paper_derived, traced)
     ang, modes, labels, regions = config_raster(paper_derived.DK, paper, Fraction(17), 91,
                                                 tab[["alpha_deg", "theta1_deg"]].to_numpy())
     assert {r.modes for r in regions} == {2, 4, 6}   # the numbers of Fig. 3
@@ -123,11 +122,11 @@ def _limited_run(args, timeout=120, memory=4_000_000_000):
     import resource
     import subprocess
     import sys
-    from pathlib import Path
+
+    from ..helpers import ROOT as root
 
     def cap():
         resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
-    root = Path(__file__).resolve().parents[1]
     env = dict(os.environ, PYTHONPATH=str(root))
     try:
         return subprocess.run([sys.executable, *args], capture_output=True, text=True,
@@ -141,7 +140,7 @@ def test_slice_without_curve_in_the_box_is_one_certified_region(paper):
     used to erode forever and grow without bound)."""
     import json
 
-    from .conftest import PAPER
+    from ..helpers import PAPER
     res = _limited_run(["-c", _NO_CURVE_SCRIPT, json.dumps(PAPER)])
     assert res.returncode == 0, res.stderr[-2000:]
     out = json.loads(res.stdout.strip().splitlines()[-1])
@@ -320,7 +319,7 @@ def test_default_tolerance_is_a_thousandth_of_the_box(paper, second):
         Fraction("0.05")
 
 
-def test_modes_run_records_the_box_it_used(tmp_path, paper, paper_derived):
+def test_modes_run_records_the_box_it_used(tmp_path, paper, paper_derived, traced):
     import json
 
     import pandas as pd

@@ -14,7 +14,7 @@ from rpr3alg.steps.direct_kinematics import count_assembly_modes
 from rpr3alg.core.errors import CertificationError
 from rpr3alg.steps.pipeline import derived
 
-from .conftest import scaled_geometry
+from ..helpers import scaled_geometry
 
 SCALES = ["1e-30", "1e6"]
 FLOAT_SCALES = SCALES + ["1e-60", "1e60"]   # beyond the range of the unscaled floats

@@ -111,7 +111,7 @@ def test_read_polys_rejects_a_truncated_file(tmp_path):
 UMASK_PROBE = """
 import os, stat, sys
 os.umask(int(sys.argv[1], 8))
-from rpr3alg import artifacts
+from rpr3alg.core import artifacts
 if sys.argv[2] == "fallback":
     artifacts._PROC_STATUS = "/nonexistent/status"
 artifacts.write_atomic(sys.argv[3] + "/a.txt", "text")

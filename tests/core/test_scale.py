@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rpr3alg import curves, modes
+from rpr3alg.maps import curves, modes
 from rpr3alg.core.artifacts import write_poly
 from rpr3alg.steps.direct_kinematics import count_assembly_modes
 from rpr3alg.core.errors import CertificationError

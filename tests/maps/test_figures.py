@@ -3,7 +3,7 @@ from fractions import Fraction
 
 import pandas as pd
 
-from rpr3alg import cusps as cusps_stage
+from rpr3alg.steps import cusps as cusps_stage
 from rpr3alg.core.artifacts import write_poly, write_table
 from rpr3alg.maps.figures import crowded_cusps
 from rpr3alg.maps.modes import run as modes_run
@@ -90,7 +90,7 @@ def test_joint_figure_of_a_box_without_curve(tmp_path, paper, paper_derived, tra
 
 def test_panel_axes_follow_each_slice_box(tmp_path, paper, traced, monkeypatch):
     """Slices with different boxes: each axes spans its own box and is labelled."""
-    from rpr3alg import figures
+    from rpr3alg.maps import figures
     seen = []
     real_save = figures._save
 

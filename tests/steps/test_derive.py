@@ -5,7 +5,7 @@ import flint
 import pytest
 import sympy as sp
 
-from rpr3alg import derive as D
+from rpr3alg.steps import derive as D
 from rpr3alg.core.polys import SLICE, degrees, fmpq, normalize, strip_factor
 
 r1, r2, r3 = D.rho

@@ -8,13 +8,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rpr3alg import curves, modes
+from rpr3alg.maps import curves, modes
 from rpr3alg.core.artifacts import write_poly
 from rpr3alg.steps.direct_kinematics import count_assembly_modes
 from rpr3alg.core.errors import CertificationError
 from rpr3alg.steps.pipeline import derived
 
-from .conftest import scaled_geometry
+from ..helpers import scaled_geometry
 
 SCALES = ["1e-30", "1e6"]
 FLOAT_SCALES = SCALES + ["1e-60", "1e60"]   # beyond the range of the unscaled floats

@@ -1,0 +1,155 @@
+"""Artifacts: polynomial text round trip, atomic writes, sidecars, inputs checked against them."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from rpr3alg.core.artifacts import read_poly, read_polys, write_atomic, write_poly, write_polys, write_sidecar
+from rpr3alg.core.errors import ArtifactError
+from rpr3alg.core.polys import DK, SLICE, from_text, to_text
+
+from ..helpers import ROOT, poly_file
+
+
+def test_polynomial_text_round_trip(paper_derived, tmp_path):
+    for p, ctx in ((paper_derived.E1, SLICE), (paper_derived.DK, DK)):
+        assert from_text(to_text(p), ctx) == p
+    path = tmp_path / "E1.poly"
+    write_poly(path, "E1", paper_derived.E1, "McAree")
+    assert read_poly(path, SLICE) == paper_derived.E1
+    text = path.read_text()
+    assert "# degrees: a 12, t 12, h 6" in text and "# terms: 5841" in text
+
+
+def test_atomic_write_leaves_no_partial_file(tmp_path):
+    target = tmp_path / "x.txt"
+    write_atomic(target, "first")
+    with pytest.raises(TypeError):
+        write_atomic(target, 12345)  # not text: fails inside, before the rename
+    assert target.read_text() == "first"
+    assert [p.name for p in tmp_path.iterdir()] == ["x.txt"]
+
+
+def test_sidecar_records_parameters_versions_and_checksums(tmp_path):
+    out = tmp_path / "a.txt"
+    write_atomic(out, "x")
+    write_sidecar(tmp_path / "a.json", "demo", {"rho1": "17"}, outputs=[out])
+    doc = json.loads((tmp_path / "a.json").read_text())
+    assert doc["parameters"] == {"rho1": "17"}
+    assert {"python", "sympy", "python-flint", "rpr3alg"} <= set(doc["versions"])
+    assert len(doc["outputs"][str(out)]) == 64
+
+
+def test_write_atomic_removes_the_temporary_file_of_a_killed_write(tmp_path):
+    from rpr3alg.core.artifacts import write_atomic
+    (tmp_path / ".cusps.csv.abc123.tmp").write_text("half a file")   # as SIGKILL leaves it
+    (tmp_path / ".other.csv.abc123.tmp").write_text("another artifact's")
+    write_atomic(tmp_path / "cusps.csv", "cusp\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".other.csv.abc123.tmp", "cusps.csv"]
+
+
+def test_several_polynomials_round_trip(tmp_path):
+    from rpr3alg.core.artifacts import read_polys, write_polys
+    from rpr3alg.core.polys import SLICE
+    a, t, h, r = SLICE.gens()
+    ps = [t**2 * r - 3 * h / 7 + 1, t + 1, 806560000 * h**2 + 141310583569]
+    write_polys(tmp_path / "c.poly", "cofactor", ps, "test")
+    assert read_polys(tmp_path / "c.poly", SLICE) == ps
+    write_polys(tmp_path / "none.poly", "cofactor", [], "test")
+    assert read_polys(tmp_path / "none.poly", SLICE) == []
+    write_poly(tmp_path / "zero.poly", "zero", SLICE.from_dict({}), "test")
+    assert read_poly(tmp_path / "zero.poly", SLICE) == 0
+
+
+def test_read_poly_rejects_a_truncated_file(paper_derived, tmp_path):
+    path = poly_file(tmp_path, paper_derived.F1, "F1.poly")
+    lines = path.read_text().splitlines(keepends=True)
+    path.write_text("".join(lines[:len(lines) // 2]))           # cut at a line end
+    with pytest.raises(ArtifactError, match=r"F1.poly: truncated .* says 50 term\(s\) but it "
+                                            r"holds 2[0-9] term line"):
+        read_poly(path, SLICE)
+    text = "".join(lines)
+    path.write_text(text[:len(text) - 5])                          # cut inside the last term
+    with pytest.raises(ArtifactError, match="F1.poly: truncated: its last line is cut short"):
+        read_poly(path, SLICE)
+    path.write_text(text.replace("# terms: 50\n", ""))            # no term count to check
+    with pytest.raises(ArtifactError, match="F1.poly: no '# terms: N' header line"):
+        read_poly(path, SLICE)
+    path.write_text(text)
+    with pytest.raises(ArtifactError, match=r"F1.poly: a polynomial in \(a, t, h, r\), not in "
+                                            r"\(a, h, R1, R2, R3\)"):
+        read_poly(path, DK)
+
+
+def test_read_poly_names_the_line_that_does_not_parse(paper_derived, tmp_path):
+    path = poly_file(tmp_path, paper_derived.F1, "F1.poly")
+    lines = path.read_text().splitlines(keepends=True)
+    lines[9] = "+ 3*a^2*q\n"
+    path.write_text("".join(lines))
+    with pytest.raises(ArtifactError, match=r"F1.poly, line 10: not a term .*'\+ 3\*a\^2\*q'"):
+        read_poly(path, SLICE)
+
+
+def test_read_polys_rejects_a_truncated_file(tmp_path):
+    a, t, h, r = SLICE.gens()
+    ps = [t**2 * r - 3 * h / 7 + 1, t + 1, 806560000 * h**2 + 141310583569]
+    path = tmp_path / "c.poly"
+    write_polys(path, "cofactor", ps, "test")
+    text = path.read_text()
+    path.write_text(text[:text.index("# --- polynomial 3")])      # a whole polynomial lost
+    with pytest.raises(ArtifactError, match=r"c.poly: truncated .* says 3 polynomial\(s\) but it "
+                                            "holds 2"):
+        read_polys(path, SLICE)
+    path.write_text(text[:text.rindex("+ 141310583569")])          # a term of the last lost
+    with pytest.raises(ArtifactError, match=r"c.poly: truncated .* says 2 term\(s\) but it "
+                                            r"holds 1 term line"):
+        read_polys(path, SLICE)
+
+
+UMASK_PROBE = """
+import os, stat, sys
+os.umask(int(sys.argv[1], 8))
+from rpr3alg.core import artifacts
+if sys.argv[2] == "fallback":
+    artifacts._PROC_STATUS = "/nonexistent/status"
+artifacts.write_atomic(sys.argv[3] + "/a.txt", "text")
+artifacts.write_atomic(sys.argv[3] + "/b.bin", b"bytes")
+print(oct(os.umask(0)), *(oct(stat.S_IMODE(os.stat(sys.argv[3] + n).st_mode)) for n in ("/a.txt", "/b.bin")))
+"""
+
+
+@pytest.mark.parametrize("umask, mode", [("022", "0o644"), ("077", "0o600"), ("002", "0o664")])
+@pytest.mark.parametrize("source", ["proc", "fallback"])
+def test_write_atomic_respects_the_umask(tmp_path, umask, mode, source):
+    # before: every artifact 0o600 (mkstemp's mode), whatever the umask
+    if source == "proc" and not os.path.exists("/proc/self/status"):
+        pytest.skip("no /proc/self/status on this system")
+    p = subprocess.run([sys.executable, "-c", UMASK_PROBE, umask, source, str(tmp_path)],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 0, p.stderr
+    # the umask is left as it was, and the files have the mode open() would give
+    assert p.stdout.split() == [oct(int(umask, 8)), mode, mode]
+
+
+def test_stage_inputs_are_checked_against_their_sidecars(tmp_path):
+    """A stage refuses an input that is missing, has no sidecar, or was changed after its stage
+    made it (one digit, modification time kept), naming the file and what to do."""
+    from rpr3alg.core.artifacts import check_input
+    a, t, h, r = SLICE.gens()
+    path = tmp_path / "Q.poly"
+    write_poly(path, "Q", 3 * t**2 - 17 * h + 1, "test")
+    write_sidecar(tmp_path / "factors.json", "factor", {}, outputs=[path])
+    assert check_input(path) == path
+    stat = path.stat()
+    path.write_text(path.read_text().replace("17", "18"))
+    os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))         # mtime kept
+    with pytest.raises(ArtifactError, match=rf"input {path} does not match its sidecar "
+                                            rf"{tmp_path / 'factors.json'} \(stage factor\)"):
+        check_input(path)
+    (tmp_path / "factors.json").unlink()
+    with pytest.raises(ArtifactError, match="has no sidecar"):
+        check_input(path)
+    with pytest.raises(ArtifactError, match="is missing"):
+        check_input(tmp_path / "roots.csv")

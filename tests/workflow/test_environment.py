@@ -6,7 +6,7 @@ import tomllib
 
 import yaml
 
-from .conftest import ROOT
+from ..helpers import ROOT
 
 
 def _bounds(specs):

@@ -19,17 +19,22 @@ from fractions import Fraction
 from pathlib import Path
 
 import flint
+import pandas as pd
 
-from .steps.backsub import backsubstitute, test_pair
+from .core.artifacts import write_poly
 from .core.balls import arb_q, h_ball, working_digits
-from .steps.cusps import triple_solution_check
+from .core.geometry import Geometry
+from .core.polys import degrees
+from .maps import curves, figures, modes
+from .steps.backsub import backsubstitute, test_pair
+from .steps.cusps import cusp_label, triple_solution_check
 from .steps.derive import clear_caches, derive
 from .steps.factor import factorisation, find_Q
-from .core.geometry import Geometry
 from .steps.pipeline import analyse_slice
-from .core.polys import degrees
 from .steps.resultant import at_slice, resultant, resultant_direct
 from .steps.roots import real_roots_of_Q
+from .studies.conjecture import examine_pair, study_cases
+from .sweeps.critical import critical_values
 from .sweeps.sweep import symbolic_factors, symbolic_Q, sweep_counts
 
 PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
@@ -102,11 +107,6 @@ def sweep_throughput(g: Geometry, rho1s: list[Fraction], digits: int, workers: i
 def slice_pictures_time(g: Geometry, rho1: Fraction, d, roots_cusps) -> float:
     """Seconds for the stages curves, modes and figures of one slice (files in a temporary
     folder), default tolerance and rasters."""
-    import pandas as pd
-
-    from .maps import curves, figures, modes
-    from .core.artifacts import write_poly
-    from .steps.cusps import cusp_label
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         t = Path(tmp)
@@ -203,13 +203,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  certified sweep, {workers} process(es), 30 digits {rate:7.1f} slices/s over "
               f"{len(rho1s)} slices{verdict}")
     if not args.no_critical:
-        from .sweeps.critical import critical_values
         t0 = time.perf_counter()
         crit, _, cands, primes = critical_values(g, Fraction(1, 20), Fraction(50))
         print(f"  critical values of rho1 in [0.05, 50]   {time.perf_counter() - t0:6.2f} s   "
               f"{len(crit)} critical values from {len(cands)} candidates ({primes} primes)")
     if args.conjecture_pairs:
-        from .studies.conjecture import examine_pair, study_cases
         cases = study_cases(1, args.conjecture_pairs, 1)
         t0 = time.perf_counter()
         factors = sum(len(examine_pair(cg, cr, 30)) for _, cg, cr in cases)

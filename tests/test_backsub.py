@@ -63,7 +63,7 @@ def test_squareful_quartic_uses_the_subresultant():
         res = backsubstitute(F, E, [flint.arb(0)], flint.arb(1), flint.arb(1), 40)
     assert len(res.couples) == 1
     c = res.couples[0]
-    assert c.method == "first subresultant"
+    assert c.technique == "first subresultant"
     assert abs(float(c.a.real.mid()) - 3.0) < 1e-30
 
 

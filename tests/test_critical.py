@@ -100,7 +100,7 @@ def test_multimodular_discriminant_is_exact_and_within_its_bound():
     resultant Res_t(Q, dQ/dt) by python-flint, reduced modulo h^2 = h2 (a second route); the
     Hadamard bound holds for the exact coefficients."""
 
-    from rpr3alg.sweeps.critical import _split_in_h, discriminant_parts, resultant_bound
+    from rpr3alg.algebra import discriminant_parts, resultant_bound, split_in_root as _split_in_h
     from rpr3alg.core.polys import SLICE
     a, t, h, r = SLICE.gens()
     Q = (3 * t**4 * h - 5 * t**3 * r**2 + t**2 * (h * r - 7) + 11 * t * h**2 * r

@@ -7,7 +7,7 @@ import pytest
 
 from rpr3alg.steps.direct_kinematics import count_assembly_modes
 from rpr3alg.core.errors import CertificationError
-from rpr3alg.maps.modes import config_raster, joint_raster
+from rpr3alg.maps.modes import cspace_raster, joint_raster
 
 from .conftest import scaled_geometry
 from .test_curves import traced
@@ -87,7 +87,7 @@ def test_crossing_a_branch_changes_the_count_by_two(analysed, paper, paper_deriv
 
 def test_configuration_regions_carry_certified_labels(paper, paper_derived):
     _, tab = raster(paper, "17", paper_derived)
-    ang, modes, labels, regions = config_raster(paper_derived.DK, paper, Fraction(17), 91,
+    ang, modes, labels, regions = cspace_raster(paper_derived.DK, paper, Fraction(17), 91,
                                                 tab[["alpha_deg", "theta1_deg"]].to_numpy())
     assert {r.modes for r in regions} == {2, 4, 6}   # the numbers of Fig. 3
     assert all(r.modes == r.float_count for r in regions)

@@ -13,7 +13,7 @@ import mpmath
 import pytest
 
 from rpr3alg.core.balls import arb_q, h_ball, working_digits
-from rpr3alg.studies.conjecture import random_case
+from rpr3alg.studies.sampling import random_case
 from rpr3alg.steps.direct_kinematics import sextic_at
 from rpr3alg.core.geometry import Geometry
 from rpr3alg.steps.pipeline import analyse_slice

@@ -77,16 +77,18 @@ def radius(x: flint.arb | flint.acb) -> float:
     return float(x.rad())
 
 
+def _powers(v: flint.acb, n: int) -> list[flint.acb]:
+    """``1, v, v^2, ..., v^n``."""
+    pw = [flint.acb(1)]
+    for _ in range(n):
+        pw.append(pw[-1] * v)
+    return pw
+
+
 def evaluate(p: flint.fmpq_mpoly, values: Sequence) -> flint.acb:
     """Evaluate a polynomial at ball values (one per variable of its ring)."""
     degs = p.degrees()
-    powers = []
-    for v, d in zip(values, degs):
-        v = flint.acb(v)
-        pw = [flint.acb(1)]
-        for _ in range(int(d)):
-            pw.append(pw[-1] * v)
-        powers.append(pw)
+    powers = [_powers(flint.acb(v), int(d)) for v, d in zip(values, degs)]
     total = flint.acb(0)
     for exps, c in p.terms():
         term = flint.acb(c)
@@ -108,11 +110,7 @@ def specialize(p: flint.fmpq_mpoly, var: str, values: dict[str, object]) -> flin
         if i == iv:
             powers.append(None)
             continue
-        v = flint.acb(values.get(name, 0))
-        pw = [flint.acb(1)]
-        for _ in range(int(degs[i])):
-            pw.append(pw[-1] * v)
-        powers.append(pw)
+        powers.append(_powers(flint.acb(values.get(name, 0)), int(degs[i])))
     coeffs = [flint.acb(0) for _ in range(int(degs[iv]) + 1)]
     for exps, c in p.terms():
         term = flint.acb(c)
@@ -193,11 +191,7 @@ class BivariateBalls:
         for i, name in enumerate(ctx.names()):
             if i in (io, ii):
                 continue
-            v = flint.acb(values.get(name, 0))
-            pw = [flint.acb(1)]
-            for _ in range(int(degs[i])):
-                pw.append(pw[-1] * v)
-            others[i] = pw
+            others[i] = _powers(flint.acb(values.get(name, 0)), int(degs[i]))
         table = [[flint.acb(0)] * (int(degs[ii]) + 1) for _ in range(int(degs[io]) + 1)]
         for exps, c in p.terms():
             term = flint.acb(c)

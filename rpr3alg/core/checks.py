@@ -12,7 +12,8 @@ from .errors import ConfigError
 from .exact import parse_decimal
 from .geometry import Geometry
 
-METHODS = ("paper", "kernel")          # the routes: McAree's condition, or the kernel's tangency
+METHODS = ("paper", "kernel")          # the routes (config key ``method``): McAree's condition,
+                                       # or the kernel's tangency
 PRECISION_RANGE = (20, 2000)           # decimal digits of the certified balls
 _UNITS = {"precision_digits": "decimal digits", "digits": "decimal digits",
           "resolution": "pixels per side", "config_resolution": "pixels per side",
@@ -53,11 +54,11 @@ def leg_length(value: object, key: str = "rho1", allow_zero: bool = False) -> Fr
     return x
 
 
-def route(method: object) -> str:
-    """The route ``method`` (``paper`` or ``kernel``), checked."""
-    if method not in METHODS:
-        raise ConfigError("method", method, f"must be one of {', '.join(METHODS)}")
-    return method
+def route_setting(value: object) -> str:
+    """A route (``paper`` or ``kernel``, the config key ``method``), checked."""
+    if value not in METHODS:
+        raise ConfigError("method", value, f"must be one of {', '.join(METHODS)}")
+    return value
 
 
 def digits_setting(value: object, key: str = "precision_digits") -> int:

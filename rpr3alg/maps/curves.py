@@ -23,11 +23,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
+from pathlib import Path
 
 import flint
 import numpy as np
+import pandas as pd
 
+from ..core.artifacts import read_poly, write_sidecar, write_table
 from ..core.errors import LimitError
+from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import SLICE, fmpq
 from ..core.scale import decimals_for, default_box, length_scale, one_significant, slice_reach, sqrt_bounds
@@ -280,7 +284,6 @@ class Tracer:
         raise self._limit(max_steps)
 
     def _limit(self, cap: int) -> LimitError:
-        from ..core.exact import canonical_decimal
         g, rho1 = self.g, self.rho1_exact
         lo2, hi2, lo3, hi3 = slice_reach(g, rho1)
         try:
@@ -358,7 +361,6 @@ def wrap_degrees(x: np.ndarray) -> np.ndarray:
 
 
 def curves_table(branches: list[Branch], g: Geometry, rho1: Fraction):
-    import pandas as pd
     rows = []
     nd = decimals_for(length_scale(g, Fraction(rho1)))
     for b, br in enumerate(branches, 1):
@@ -372,15 +374,31 @@ def curves_table(branches: list[Branch], g: Geometry, rho1: Fraction):
     return pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=cols)
 
 
+def cusp_clearance(cusp, curves, arc: float) -> float:
+    """Distance from the cusp (``cusp.rho2``, ``cusp.rho3``) to the nearest point of the traced
+    curve (a :func:`curves_table`) that is not on its own two arms (farther than ``arc`` along
+    the curve, or on another branch)."""
+    pts = curves[["rho2", "rho3"]].to_numpy()
+    branch = curves["branch"].to_numpy()
+    d = np.hypot(pts[:, 0] - cusp.rho2, pts[:, 1] - cusp.rho3)
+    k = int(np.argmin(d))
+    idx = np.where(branch == branch[k])[0]
+    arm = pts[idx]
+    pos = int(np.where(idx == k)[0][0])
+    seg = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(arm, axis=0).T))])
+    along = np.abs(seg - seg[pos])
+    if bool(curves["closed"].to_numpy()[k]):
+        along = np.minimum(along, seg[-1] - along)
+    far = np.ones(len(pts), dtype=bool)
+    far[idx] = along > arc
+    return float(d[far].min()) if far.any() else math.inf
+
+
 def run(derive_dir: str, g: Geometry, rho1: Fraction, tol, out: str) -> dict:
     """The stage: ``tol`` (length units; Fraction, decimal text or float) None means
     :func:`default_tolerance`; the sidecar records the tolerance used and
     ``tolerance_source``. Raises :class:`LimitError` (and writes nothing) if a branch reaches
     the step cap."""
-    from pathlib import Path
-
-    from ..core.artifacts import read_poly, write_sidecar, write_table
-    from ..core.exact import canonical_decimal
     rho1 = Fraction(rho1)
     if tol is None:
         tol, source = default_tolerance(g, rho1), TOLERANCE_DEFAULT

@@ -3,57 +3,28 @@
 ``joint``: the singular curves in ``(rho2, rho3)``, regions filled by the number of assembly modes
 (0 white, 2 light grey, 4 dark grey, 6 black, as in the paper), cusps circled and labelled as in
 ``cusps.csv``, and a zoomed inset around a cusp whose neighbourhood is too crowded to read at full
-scale (cusp A of ``rho1 = 14.98``, as in Fig. 4). ``config``: the curves in ``(alpha, theta1)``
-with the number of assembly modes written in each region (Fig. 3).
+scale (cusp A of ``rho1 = 14.98``, as in Fig. 4). ``config``: the curves in the configuration
+space ``(alpha, theta1)`` with the number of assembly modes written in each region (Fig. 3).
 
 The joint axes follow the box of ``modes.csv`` (it follows the slice by default); a box that no
 branch of the singular curve enters gives a figure of one shade, titled so.
 """
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
+from matplotlib.patches import Patch, Rectangle
 
-GREYS = {0: "#ffffff", 2: "#d0d0d0", 4: "#7a7a7a", 6: "#101010"}
-CURVE_COLOUR = "#c0392b"
-CUSP_COLOUR = "#1f4e9c"
-
-
-def _mpl():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    matplotlib.rcParams.update({"svg.hashsalt": "rpr3alg", "font.size": 10,
-                                "savefig.dpi": 150})
-    return plt
-
-
-def _mode_image(modes: np.ndarray):
-    from matplotlib.colors import ListedColormap
-    cmap = ListedColormap([GREYS[k] for k in (0, 2, 4, 6)])
-    return np.clip(modes // 2, 0, 3), cmap
-
-
-def cusp_clearance(cusp, curves, arc: float) -> float:
-    """Distance from the cusp to the nearest point of the traced curve that is not on its own
-    two arms (farther than ``arc`` along the curve, or on another branch)."""
-    pts = curves[["rho2", "rho3"]].to_numpy()
-    branch = curves["branch"].to_numpy()
-    d = np.hypot(pts[:, 0] - cusp.rho2, pts[:, 1] - cusp.rho3)
-    k = int(np.argmin(d))
-    idx = np.where(branch == branch[k])[0]
-    arm = pts[idx]
-    pos = int(np.where(idx == k)[0][0])
-    seg = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(arm, axis=0).T))])
-    along = np.abs(seg - seg[pos])
-    if bool(curves["closed"].to_numpy()[k]):
-        along = np.minimum(along, seg[-1] - along)
-    far = np.ones(len(pts), dtype=bool)
-    far[idx] = along > arc
-    return float(d[far].min()) if far.any() else math.inf
+from ..core.artifacts import read_poly, write_sidecar
+from ..core.exact import canonical_decimal
+from ..core.polys import DK
+from ..plot import (CUSP_COLOUR, GREYS, circle_cusps, mpl, plot_cspace_curves, plot_joint_curves,
+                    save, show_modes)
+from .curves import cusp_clearance
+from .modes import count_modes_float
 
 
 def crowded_cusps(cusps, curves, span: float) -> list[int]:
@@ -61,35 +32,6 @@ def crowded_cusps(cusps, curves, span: float) -> list[int]:
     the span (a cusp like A of rho1 = 14.98, which McAree's study missed)."""
     return [k for k, c in enumerate(cusps.itertuples())
             if cusp_clearance(c, curves, 0.06 * span) < 0.01 * span]
-
-
-def _save(fig, stem: Path, exts: tuple[str, ...] = ("png", "svg")) -> list[Path]:
-    from ..core.artifacts import write_atomic
-    import io
-    paths = []
-    for ext in exts:
-        buf = io.BytesIO()
-        fig.savefig(buf, format=ext, bbox_inches="tight",
-                    metadata={"Date": None} if ext == "svg" else {"Software": None})
-        path = stem.parent / f"{stem.name}.{ext}"  # a stem may hold a dot (rho1_28.1)
-        write_atomic(path, buf.getvalue())
-        paths.append(path)
-    return paths
-
-
-def _plot_joint_curves(ax, curves, lw=0.7):
-    for _, grp in curves.groupby("branch"):
-        ax.plot(grp["rho2"], grp["rho3"], color=CURVE_COLOUR, lw=lw)
-
-
-def plot_config_curves(ax, curves, lw=0.8):
-    """The traced curves in (alpha, theta1), cut where a branch wraps around +-180 degrees."""
-    for _, grp in curves.groupby("branch"):
-        a = grp["alpha_deg"].to_numpy()
-        t = grp["theta1_deg"].to_numpy()
-        cut = np.where((np.abs(np.diff(a)) > 180) | (np.abs(np.diff(t)) > 180))[0] + 1
-        for sa, st in zip(np.split(a, cut), np.split(t, cut)):
-            ax.plot(sa, st, color=CURVE_COLOUR, lw=lw)
 
 
 def _box_of(modes) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float, float]]:
@@ -111,22 +53,18 @@ def _in_box(frame, box) -> np.ndarray:
 
 
 def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) -> list[Path]:
-    plt = _mpl()
-    from .modes import count_modes_float
+    plt = mpl()
     r2, r3, box = _box_of(modes)
     grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
-    img, cmap = _mode_image(grid)
     span = r2[-1] - r2[0]
     curve_inside = bool(_in_box(curves, box).any())
     cusps_inside = cusps[_in_box(cusps, box)].reset_index(drop=True)
     zoom = crowded_cusps(cusps_inside, curves, span)[:2] if curve_inside else []
     fig = plt.figure(figsize=(6.4 + 3.2 * bool(zoom), 6.0))
     ax = fig.add_axes([0.08, 0.1, 0.8 / (1.5 if zoom else 1.0), 0.8])
-    ax.imshow(img, origin="lower", extent=(r2[0], r2[-1], r3[0], r3[-1]), cmap=cmap,
-              vmin=0, vmax=3, interpolation="nearest")
-    _plot_joint_curves(ax, curves)
-    ax.scatter(cusps["rho2"], cusps["rho3"], s=90, facecolors="none", edgecolors=CUSP_COLOUR,
-               linewidths=1.5, zorder=5)
+    show_modes(ax, grid, (r2[0], r2[-1], r3[0], r3[-1]))
+    plot_joint_curves(ax, curves)
+    circle_cusps(ax, cusps["rho2"], cusps["rho3"])
     for c in cusps.itertuples():
         ax.annotate(c.cusp, (c.rho2, c.rho3), xytext=(6, 6), textcoords="offset points",
                     color=CUSP_COLOUR, fontweight="bold")
@@ -140,7 +78,6 @@ def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) ->
     else:
         ax.set_title(f"$\\rho_1 = {float(rho1):g}$: no singular curve in the box "
                      f"{_box_label(box)}\n({len(cusps)} cusps, all outside)", fontsize=9)
-    from matplotlib.patches import Patch
     ax.legend(handles=[Patch(facecolor=GREYS[k], edgecolor="k", label=f"{k} modes")
                        for k in (0, 2, 4, 6)], loc="upper left", fontsize=8, framealpha=0.9)
     for n, k in enumerate(zoom):
@@ -150,41 +87,33 @@ def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) ->
         lr2 = np.linspace(c.rho2 - w, c.rho2 + w, 121)
         lr3 = np.linspace(c.rho3 - w, c.rho3 + w, 121)
         L2, L3 = np.meshgrid(lr2, lr3)
-        limg, _ = _mode_image(count_modes_float(DKpoly, g, rho1, L2, L3))
-        ins.imshow(limg, origin="lower", extent=(lr2[0], lr2[-1], lr3[0], lr3[-1]), cmap=cmap,
-                   vmin=0, vmax=3, interpolation="nearest")
-        _plot_joint_curves(ins, curves, lw=1.0)
-        ins.scatter([c.rho2], [c.rho3], s=120, facecolors="none", edgecolors=CUSP_COLOUR,
-                    linewidths=2, zorder=5)
+        show_modes(ins, count_modes_float(DKpoly, g, rho1, L2, L3),
+                   (lr2[0], lr2[-1], lr3[0], lr3[-1]))
+        plot_joint_curves(ins, curves, lw=1.0)
+        circle_cusps(ins, [c.rho2], [c.rho3], s=120, linewidths=2)
         ins.set_xlim(lr2[0], lr2[-1])
         ins.set_ylim(lr3[0], lr3[-1])
         ins.set_title(f"cusp {c.cusp} (zoom)", fontsize=8)
         ins.tick_params(labelsize=6)
-        from matplotlib.patches import Rectangle
         ax.add_patch(Rectangle((lr2[0], lr3[0]), 2 * w, 2 * w, fill=False,
                                edgecolor=CUSP_COLOUR, lw=1.0, zorder=6))
         ax.annotate(f"zoom on {c.cusp}", (lr2[-1], lr3[-1]), xytext=(4, -2),
                     textcoords="offset points", fontsize=7, color=CUSP_COLOUR)
-    paths = _save(fig, stem)
-    plt.close(fig)
-    return paths
+    return save(fig, stem)
 
 
-def config_figure(rho1: Fraction, curves, config_modes, config_regions, cusps,
+def cspace_figure(rho1: Fraction, curves, cspace_modes, cspace_regions, cusps,
                   stem: Path) -> list[Path]:
-    plt = _mpl()
+    plt = mpl()
     fig, ax = plt.subplots(figsize=(6.4, 6.0))
-    grid = config_modes.pivot(index="theta1_deg", columns="alpha_deg", values="modes").to_numpy()
-    img, cmap = _mode_image(grid)
-    ax.imshow(img, origin="lower", extent=(-180, 180, -180, 180), cmap=cmap, vmin=0, vmax=3,
-              interpolation="nearest", alpha=0.55)
-    plot_config_curves(ax, curves)
-    for r in config_regions.itertuples():
+    grid = cspace_modes.pivot(index="theta1_deg", columns="alpha_deg", values="modes").to_numpy()
+    show_modes(ax, grid, (-180, 180, -180, 180), alpha=0.55)
+    plot_cspace_curves(ax, curves)
+    for r in cspace_regions.itertuples():
         if r.pixels >= 40:
             ax.text(r.alpha_deg, r.theta1_deg, str(r.modes), ha="center", va="center",
                     fontsize=10, fontweight="bold", color="white" if r.modes == 6 else "black")
-    ax.scatter(cusps["alpha_deg"], cusps["theta1_deg"], s=70, facecolors="none",
-               edgecolors=CUSP_COLOUR, linewidths=1.5, zorder=5)
+    circle_cusps(ax, cusps["alpha_deg"], cusps["theta1_deg"], s=70)
     for c in cusps.itertuples():
         ax.annotate(c.cusp, (c.alpha_deg, c.theta1_deg), xytext=(5, 5),
                     textcoords="offset points", color=CUSP_COLOUR, fontweight="bold")
@@ -197,27 +126,20 @@ def config_figure(rho1: Fraction, curves, config_modes, config_regions, cusps,
     ax.set_title(f"Singular curves (red) in $(\\alpha, \\theta_1)$, $\\rho_1 = {float(rho1):g}$;\n"
                  "shading and numbers: assembly modes of the configuration's leg lengths",
                  fontsize=9)
-    paths = _save(fig, stem)
-    plt.close(fig)
-    return paths
+    return save(fig, stem)
 
 
 def run(g, rho1: Fraction, modes_path: str, config_path: str, config_modes_path: str,
         curves_path: str, cusps_path: str, dk_path: str, outdir: str) -> dict:
-    import pandas as pd
-
-    from ..core.artifacts import read_poly, write_sidecar
-    from ..core.exact import canonical_decimal
-    from ..core.polys import DK
     modes = pd.read_csv(modes_path)
     curves = pd.read_csv(curves_path)
     cusps = pd.read_csv(cusps_path)
-    config_regions = pd.read_csv(config_path)
-    config_modes = pd.read_csv(config_modes_path)
+    cspace_regions = pd.read_csv(config_path)
+    cspace_modes = pd.read_csv(config_modes_path)
     DKpoly = read_poly(dk_path, DK)
     out = Path(outdir)
     paths = joint_figure(g, rho1, modes, curves, cusps, DKpoly, out / "joint")
-    paths += config_figure(rho1, curves, config_modes, config_regions, cusps, out / "config")
+    paths += cspace_figure(rho1, curves, cspace_modes, cspace_regions, cusps, out / "config")
     write_sidecar(out / "figures.json", "figures", {"rho1": canonical_decimal(rho1)},
                   inputs=[modes_path, config_path, config_modes_path, curves_path, cusps_path,
                           dk_path],
@@ -229,7 +151,7 @@ def panel_figure(slices: list[tuple[Fraction, object, object, object]], title: s
                  stem: Path) -> list[Path]:
     """Small multiples of the joint slice (the paper's Fig. 5): for each ``(rho1, modes,
     curves, cusps)``, regions shaded by mode count, curves, cusps circled."""
-    plt = _mpl()
+    plt = mpl()
     n = len(slices)
     cols = min(4, n)
     rows = (n + cols - 1) // cols
@@ -239,12 +161,9 @@ def panel_figure(slices: list[tuple[Fraction, object, object, object]], title: s
     for ax, (rho1, modes, curves, cusps) in zip(axes.ravel(), slices):
         r2, r3, box = _box_of(modes)   # each slice has its own box: each axes is labelled
         grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
-        img, cmap = _mode_image(grid)
-        ax.imshow(img, origin="lower", extent=(r2[0], r2[-1], r3[0], r3[-1]), cmap=cmap,
-                  vmin=0, vmax=3, interpolation="nearest")
-        _plot_joint_curves(ax, curves, lw=0.5)
-        ax.scatter(cusps["rho2"], cusps["rho3"], s=30, facecolors="none",
-                   edgecolors=CUSP_COLOUR, linewidths=1.0, zorder=5)
+        show_modes(ax, grid, (r2[0], r2[-1], r3[0], r3[-1]))
+        plot_joint_curves(ax, curves, lw=0.5)
+        circle_cusps(ax, cusps["rho2"], cusps["rho3"], s=30, linewidths=1.0)
         ax.set_xlim(r2[0], r2[-1])
         ax.set_ylim(r3[0], r3[-1])
         empty = "" if _in_box(curves, box).any() else "\nno singular curve in the box"
@@ -254,16 +173,11 @@ def panel_figure(slices: list[tuple[Fraction, object, object, object]], title: s
         ax.set_ylabel(r"$\rho_3$", fontsize=8)
     fig.suptitle(title, fontsize=11)
     fig.tight_layout()
-    paths = _save(fig, stem)
-    plt.close(fig)
-    return paths
+    return save(fig, stem)
 
 
 def run_panel(rho1s: list[Fraction], modes_paths: list[str], curves_paths: list[str],
               cusps_paths: list[str], title: str, stem: str) -> dict:
-    import pandas as pd
-
-    from ..core.artifacts import write_sidecar
     slices = [(r, pd.read_csv(m), pd.read_csv(c), pd.read_csv(k))
               for r, m, c, k in zip(rho1s, modes_paths, curves_paths, cusps_paths)]
     paths = panel_figure(slices, title, Path(stem))

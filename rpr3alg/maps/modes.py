@@ -15,16 +15,20 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
+from pathlib import Path
 
 import flint
 import numpy as np
+import pandas as pd
 
-from .curves import joint_coordinates
-from ..steps.direct_kinematics import count_assembly_modes, degenerate_sextic_reason
+from ..core.artifacts import read_poly, write_sidecar, write_table
 from ..core.errors import CertificationError, DegenerateError
+from ..core.exact import canonical_decimal, fraction_text
 from ..core.geometry import Geometry
 from ..core.polys import DK, fmpq
-from ..core.scale import default_box, decimals_for, length_scale, sqrt_bounds
+from ..core.scale import decimals_for, default_box, length_scale, sqrt_bounds
+from ..steps.direct_kinematics import count_assembly_modes, degenerate_sextic_reason
+from .curves import joint_coordinates
 
 BOX_DEFAULT = "default (reach of the slice)"
 
@@ -380,7 +384,7 @@ def joint_raster(DKpoly, g: Geometry, rho1: Fraction, box: tuple, resolution: in
     return r2, r3, _labelled(raster, labels, regions, doubt, g, rho1, point_of), labels, regions
 
 
-def config_raster(DKpoly, g: Geometry, rho1: Fraction, resolution: int,
+def cspace_raster(DKpoly, g: Geometry, rho1: Fraction, resolution: int,
                   curve_angles: np.ndarray):
     """The same in ``(alpha, theta1)`` (degrees; ``curve_angles`` rows ``(alpha, theta1)``): a
     configuration has the count of its image by (9)."""
@@ -410,7 +414,6 @@ def config_raster(DKpoly, g: Geometry, rho1: Fraction, resolution: int,
 
 def box_text(box: tuple) -> list[str]:
     """The box as decimal text (``p/q`` for a bound without a finite decimal)."""
-    from ..core.exact import canonical_decimal, fraction_text
     out = []
     for x in box:
         x = Fraction(x)
@@ -434,12 +437,6 @@ def run(dk_path: str, curves_path: str, g: Geometry, rho1: Fraction, box: tuple 
         out_config: str, out_config_modes: str) -> dict:
     """The stage: ``box`` None means :func:`default_box` (the sidecar records the box used and
     ``box_source``)."""
-    from pathlib import Path
-
-    import pandas as pd
-
-    from ..core.artifacts import read_poly, write_sidecar, write_table
-    from ..core.exact import canonical_decimal
     rho1 = Fraction(rho1)
     if box is None:
         box, source = default_box(g, rho1), BOX_DEFAULT
@@ -459,7 +456,7 @@ def run(dk_path: str, curves_path: str, g: Geometry, rho1: Fraction, box: tuple 
         "sample_rho2": str(r.sample[0]), "sample_rho3": str(r.sample[1]),
         "sample_rho2_display": float(r.sample[0]), "sample_rho3_display": float(r.sample[1]),
         "raster_count_agreed": r.float_count == r.modes} for r in regions]))
-    ang, cmodes, cl, cregions = config_raster(DKpoly, g, rho1, config_resolution,
+    ang, cmodes, cl, cregions = cspace_raster(DKpoly, g, rho1, config_resolution,
                                               curves[["alpha_deg", "theta1_deg"]].to_numpy(
                                                   dtype=float))
     A, T = np.meshgrid(ang, ang)

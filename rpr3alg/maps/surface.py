@@ -15,11 +15,16 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
-from .curves import joint_coordinates, trace_singular_curve
+from ..core.artifacts import read_poly, write_atomic, write_sidecar, write_table
 from ..core.geometry import Geometry
+from ..core.polys import SLICE
+from ..plot import CURVE_COLOUR, mpl, save
+from .curves import joint_coordinates, trace_singular_curve
 
 
 def _resample(xy: np.ndarray, n: int) -> np.ndarray:
@@ -91,7 +96,6 @@ def build_mesh(F1, g: Geometry, rho1s: list[Fraction], n: int = 96, tol: float =
 
 
 def write_ply(path, verts: np.ndarray, faces) -> None:
-    from ..core.artifacts import write_atomic
     lines = ["ply", "format ascii 1.0", "comment rpr3alg joint-space singularity surface",
              "comment vertex x = rho1, y = rho2, z = rho3",
              f"element vertex {len(verts)}", "property float x", "property float y",
@@ -151,37 +155,27 @@ def cusp_polylines(sweep_cusps) -> list[np.ndarray]:
 
 
 def render(verts, faces, chains, stem) -> list:
+    # matplotlib's 3-d projection, registered on first use (the module mostly computes)
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: F401
-
-    from .figures import _mpl, _save
-    plt = _mpl()
+    plt = mpl()
     fig = plt.figure(figsize=(10, 4.6))
-    paths = []
     for k, (elev, azim) in enumerate(((25, -60), (20, 30))):
         ax = fig.add_subplot(1, 2, k + 1, projection="3d")
         if len(faces):
             ax.plot_trisurf(verts[:, 1], verts[:, 2], verts[:, 0], triangles=np.array(faces),
                             color="#9fb7d6", alpha=0.25, linewidth=0, antialiased=False)
         for c in chains:
-            ax.plot(c[:, 1], c[:, 2], c[:, 0], color="#c0392b", lw=2.0, zorder=10)
+            ax.plot(c[:, 1], c[:, 2], c[:, 0], color=CURVE_COLOUR, lw=2.0, zorder=10)
         ax.set_xlabel(r"$\rho_2$")
         ax.set_ylabel(r"$\rho_3$")
         ax.set_zlabel(r"$\rho_1$")
         ax.view_init(elev=elev, azim=azim)
     fig.suptitle("Joint-space singularity surface (blue) and the curve of cusps (red)")
-    paths += _save(fig, stem, ("png",))   # an SVG of ~30k triangles would be ~10 MB
-    plt.close(fig)
-    return paths
+    return save(fig, stem, ("png",))   # an SVG of ~30k triangles would be ~10 MB
 
 
 def run(derive_dir: str, sweep_cusps_path: str, g: Geometry, lo: Fraction, hi: Fraction,
         step: Fraction, out_ply: str) -> dict:
-    from pathlib import Path
-
-    import pandas as pd
-
-    from ..core.artifacts import read_poly, write_sidecar, write_table
-    from ..core.polys import SLICE
     F1_path = Path(derive_dir) / "F1.poly"
     F1 = read_poly(F1_path, SLICE)
     n = int((hi - lo) / step)

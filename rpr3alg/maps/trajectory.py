@@ -13,16 +13,26 @@ gives back the starting configuration (the contrast).
 """
 from __future__ import annotations
 
+import json
 import math
+import tempfile
 from dataclasses import dataclass
 from fractions import Fraction
+from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
+import pandas as pd
 
-from .curves import joint_coordinates
-from ..steps.direct_kinematics import assembly_modes
+from ..core.artifacts import read_poly, write_atomic, write_sidecar, write_table
 from ..core.errors import DegenerateError
+from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
+from ..core.polys import DK
+from ..plot import CUSP_COLOUR, mpl, plot_cspace_curves, plot_joint_curves, save, show_modes
+from ..steps.direct_kinematics import assembly_modes
+from .curves import cusp_clearance, joint_coordinates
+from .modes import count_modes_float
 
 
 class SliceMap:
@@ -63,10 +73,12 @@ class SliceMap:
 
 
 @dataclass
-class Path:
+class Motion:
+    """A configuration tracked along a loop of the joint slice."""
+
     s: np.ndarray          # loop parameter (radians of the circle)
     joint: np.ndarray      # (n, 2) rho2, rho3 of the loop
-    conf: np.ndarray       # (n, 2) alpha, theta1 tracked (radians, unwrapped)
+    cspace: np.ndarray     # (n, 2) alpha, theta1 tracked (radians, unwrapped)
     det: np.ndarray        # det d(rho2, rho3)/d(alpha, theta1) along the path
     complete: bool
 
@@ -76,7 +88,7 @@ def loop_point(center, radius, s):
 
 
 def track(m: SliceMap, center, radius: float, s0: float, direction: float, conf0,
-          max_step: float = 2e-3, det_floor: float = 1e-6) -> Path:
+          max_step: float = 2e-3, det_floor: float = 1e-6) -> Motion:
     """Follow the configuration ``conf0`` (at loop parameter ``s0``) once round the loop."""
     s_list, j_list, c_list, d_list = [s0], [loop_point(center, radius, s0)], [np.array(conf0)], []
     _, J = m.value_jacobian(*conf0)
@@ -92,7 +104,7 @@ def track(m: SliceMap, center, radius: float, s0: float, direction: float, conf0
             dtarget = loop_point(center, radius, s_new) - loop_point(center, radius, s)
             val, J = m.value_jacobian(*x)
             if abs(np.linalg.det(J)) < det_floor:
-                return Path(np.array(s_list), np.array(j_list), np.array(c_list),
+                return Motion(np.array(s_list), np.array(j_list), np.array(c_list),
                             np.array(d_list), False)
             y = x + np.linalg.solve(J, dtarget)            # predictor
             ok = False
@@ -107,7 +119,7 @@ def track(m: SliceMap, center, radius: float, s0: float, direction: float, conf0
                 break
             step /= 2
             if step < 1e-9:
-                return Path(np.array(s_list), np.array(j_list), np.array(c_list),
+                return Motion(np.array(s_list), np.array(j_list), np.array(c_list),
                             np.array(d_list), False)
         s, x = s_new, y
         _, J = m.value_jacobian(*x)
@@ -116,7 +128,7 @@ def track(m: SliceMap, center, radius: float, s0: float, direction: float, conf0
         c_list.append(x.copy())
         d_list.append(np.linalg.det(J))
         ds = min(max_step, step * 1.5)
-    return Path(np.array(s_list), np.array(j_list), np.array(c_list), np.array(d_list), True)
+    return Motion(np.array(s_list), np.array(j_list), np.array(c_list), np.array(d_list), True)
 
 
 def _angle_diff(a, b):
@@ -157,7 +169,7 @@ def _rational(x: float) -> Fraction:
 
 @dataclass
 class LoopResult:
-    path: Path
+    path: Motion
     start: tuple[float, float]
     end: tuple[float, float]
     changed: bool
@@ -188,13 +200,10 @@ def change_mode_around(g: Geometry, rho1: Fraction, curves, cusp_xy, cusp_conf,
         for direction in (1.0, -1.0):
             path = track(m, cusp_xy, radius, s0, direction, conf)
             if path.complete:
-                end = tuple(path.conf[-1])
+                end = tuple(path.cspace[-1])
                 return LoopResult(path, conf, end, not same_configuration(conf, end), modes, True)
-    from .figures import cusp_clearance
-
-    class _C:
-        rho2, rho3 = float(cusp_xy[0]), float(cusp_xy[1])
-    clear = cusp_clearance(_C, curves, 3 * radius)
+    cusp_point = SimpleNamespace(rho2=float(cusp_xy[0]), rho3=float(cusp_xy[1]))
+    clear = cusp_clearance(cusp_point, curves, 3 * radius)
     raise DegenerateError(f"no outer mode goes round the loop of radius {radius} without meeting "
                           f"a singularity: other pieces of the singular curve pass {clear:.3g} "
                           f"from the cusp; choose a radius below {clear:.3g}")
@@ -222,7 +231,7 @@ def contrast_loop(g: Geometry, rho1: Fraction, curves, cusps_xy, radius: float,
     for conf in modes:
         path = track(m, center, radius, s0, 1.0, conf)
         if path.complete:
-            end = tuple(path.conf[-1])
+            end = tuple(path.cspace[-1])
             return LoopResult(path, conf, end, not same_configuration(conf, end), modes, False)
     raise DegenerateError("no mode goes round the contrast loop")
 
@@ -231,11 +240,10 @@ TRAJECTORY_COLUMNS = ["s", "rho1", "rho2", "rho3", "alpha_deg", "theta1_deg", "B
                       "B2x", "B2y", "B3x", "B3y", "det"]
 
 
-def path_table(g: Geometry, rho1: Fraction, path: Path):
-    import pandas as pd
+def path_table(g: Geometry, rho1: Fraction, path: Motion):
     m = SliceMap(g, float(rho1))
     rows = []
-    for s, (r2, r3), (al, th), det in zip(path.s, path.joint, path.conf, path.det):
+    for s, (r2, r3), (al, th), det in zip(path.s, path.joint, path.cspace, path.det):
         B1, B2, B3 = m.pose(al, th)
         rows.append({"s": s, "rho1": float(rho1), "rho2": r2, "rho3": r3,
                      "alpha_deg": math.degrees(al), "theta1_deg": math.degrees(th),
@@ -244,10 +252,10 @@ def path_table(g: Geometry, rho1: Fraction, path: Path):
     return pd.DataFrame(rows, columns=TRAJECTORY_COLUMNS).round(12)
 
 
-def leg_length_error(g: Geometry, rho1: Fraction, path: Path) -> float:
+def leg_length_error(g: Geometry, rho1: Fraction, path: Motion) -> float:
     """Largest difference between the loop's joint values and the leg lengths of the tracked
     configuration (equation (9))."""
-    r2, r3 = joint_coordinates(g, float(rho1), path.conf[:, 0], path.conf[:, 1])
+    r2, r3 = joint_coordinates(g, float(rho1), path.cspace[:, 0], path.cspace[:, 1])
     return float(max(np.abs(r2 - path.joint[:, 0]).max(), np.abs(r3 - path.joint[:, 1]).max()))
 
 
@@ -282,31 +290,25 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
             stem) -> list:
     """Loop over the joint slice, path over the singular curves in (alpha, theta1), the
     manipulator at the start and the end, and a GIF of the motion."""
-    from pathlib import Path
-
-    from .figures import _mode_image, _mpl, _plot_joint_curves, _save, plot_config_curves
-    plt = _mpl()
+    plt = mpl()
     stem = Path(stem)
     paths = []
     # 1. the loop in the joint slice
-    from .modes import count_modes_float
     fig, ax = plt.subplots(figsize=(6.0, 5.6))
     c = cusps[cusps["cusp"] == cusp].iloc[0]
     w = 4 * (table["rho2"].max() - table["rho2"].min())
     r2 = np.linspace(c.rho2 - w, c.rho2 + w, 161)
     r3 = np.linspace(c.rho3 - w, c.rho3 + w, 161)
     R2, R3 = np.meshgrid(r2, r3)
-    img, cmap = _mode_image(count_modes_float(DKpoly, g, rho1, R2, R3))
-    ax.imshow(img, origin="lower", extent=(r2[0], r2[-1], r3[0], r3[-1]), cmap=cmap, vmin=0,
-              vmax=3, interpolation="nearest")
-    _plot_joint_curves(ax, curves, lw=1.0)
+    show_modes(ax, count_modes_float(DKpoly, g, rho1, R2, R3), (r2[0], r2[-1], r3[0], r3[-1]))
+    plot_joint_curves(ax, curves, lw=1.0)
     ax.plot(table["rho2"], table["rho3"], color="#e67e22", lw=2, label="loop (mode change)")
     if contrast is not None:
         ax.plot(contrast["rho2"], contrast["rho3"], color="#27ae60", lw=2, ls="--",
                 label="loop around no cusp")
-    ax.scatter([c.rho2], [c.rho3], s=90, facecolors="none", edgecolors="#1f4e9c", lw=1.5)
+    ax.scatter([c.rho2], [c.rho3], s=90, facecolors="none", edgecolors=CUSP_COLOUR, lw=1.5)
     ax.annotate(cusp, (c.rho2, c.rho3), xytext=(6, 6), textcoords="offset points",
-                color="#1f4e9c", fontweight="bold")
+                color=CUSP_COLOUR, fontweight="bold")
     ax.plot(table["rho2"].iloc[0], table["rho3"].iloc[0], "o", color="#e67e22", ms=6)
     ax.set_xlim(c.rho2 - w, c.rho2 + w)
     ax.set_ylim(c.rho3 - w, c.rho3 + w)
@@ -314,25 +316,23 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
     ax.set_ylabel(r"$\rho_3$ (length units)")
     ax.set_title(f"Loop around cusp {cusp}, $\\rho_1 = {float(rho1):g}$")
     ax.legend(loc="upper left", fontsize=8)
-    paths += _save(fig, stem.with_name(stem.name + "_joint"))
-    plt.close(fig)
+    paths += save(fig, stem.with_name(stem.name + "_joint"))
     # 2. the tracked path in (alpha, theta1)
     fig, ax = plt.subplots(figsize=(6.0, 5.6))
-    plot_config_curves(ax, curves)
+    plot_cspace_curves(ax, curves)
     wa = (table["alpha_deg"] + 180) % 360 - 180
     wt = (table["theta1_deg"] + 180) % 360 - 180
     ax.plot(wa, wt, ".", color="#e67e22", ms=1.5, label="tracked configuration")
     ax.plot(wa.iloc[0], wt.iloc[0], "o", color="#2c3e50", label="start")
     ax.plot(wa.iloc[-1], wt.iloc[-1], "s", color="#8e44ad", label="end")
-    ax.scatter([c.alpha_deg], [c.theta1_deg], s=80, facecolors="none", edgecolors="#1f4e9c")
+    ax.scatter([c.alpha_deg], [c.theta1_deg], s=80, facecolors="none", edgecolors=CUSP_COLOUR)
     ax.set_xlim(-180, 180)
     ax.set_ylim(-180, 180)
     ax.set_xlabel(r"$\alpha$ (degrees)")
     ax.set_ylabel(r"$\theta_1$ (degrees)")
     ax.set_title("Tracked path over the singular curves")
     ax.legend(fontsize=8, loc="lower left")
-    paths += _save(fig, stem.with_name(stem.name + "_config"))
-    plt.close(fig)
+    paths += save(fig, stem.with_name(stem.name + "_config"))
     # 3. the manipulator at the start and at the end
     fig, ax = plt.subplots(figsize=(6.0, 5.6))
     _draw_manipulator(ax, g, table.iloc[0], "#2c3e50", "start")
@@ -342,8 +342,7 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
     ax.set_ylabel("y (length units)")
     ax.set_title(f"Two assembly modes joined by the loop around cusp {cusp}")
     ax.legend(fontsize=8)
-    paths += _save(fig, stem.with_name(stem.name + "_manipulator"))
-    plt.close(fig)
+    paths += save(fig, stem.with_name(stem.name + "_manipulator"))
     # 4. the animation
     paths.append(animation(g, table, stem.with_name(stem.name + ".gif")))
     return paths
@@ -351,11 +350,9 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
 
 def animation(g: Geometry, table, path, frames: int = 48):
     """A GIF of the manipulator along the loop."""
+    # matplotlib's animation, loaded here only: the module mostly computes
     from matplotlib.animation import FuncAnimation, PillowWriter
-
-    from ..core.artifacts import write_atomic
-    from .figures import _mpl
-    plt = _mpl()
+    plt = mpl()
     fig, ax = plt.subplots(figsize=(4.8, 4.5))
     pts = np.concatenate([table[[f"B{i}x", f"B{i}y"]].to_numpy() for i in (1, 2, 3)] +
                          [[[0, 0], [float(g.A2x), 0], [float(g.A3x), float(g.A3y)]]])
@@ -371,7 +368,6 @@ def animation(g: Geometry, table, path, frames: int = 48):
         ax.set_title(f"rho2 = {table['rho2'].iloc[idx[k]]:.3f}, "
                      f"rho3 = {table['rho3'].iloc[idx[k]]:.3f}", fontsize=9)
     anim = FuncAnimation(fig, draw, frames=frames)
-    import tempfile
     with tempfile.TemporaryDirectory() as d:
         tmp = f"{d}/a.gif"
         anim.save(tmp, writer=PillowWriter(fps=12))
@@ -384,17 +380,8 @@ def animation(g: Geometry, table, path, frames: int = 48):
 def run(g: Geometry, rho1: Fraction, cusp: str, radius: float, contrast: bool,
         curves_path: str, cusps_path: str, dk_path: str, out: str) -> dict:
     """Write ``trajectory_{cusp}.csv``, its summary, the contrast loop and the figures."""
-    import json
-    from pathlib import Path
-
-    import pandas as pd
-
-    from ..core.artifacts import write_atomic, write_sidecar, write_table
-    from ..core.exact import canonical_decimal
     curves = pd.read_csv(curves_path)
     cusps = pd.read_csv(cusps_path)
-    from ..core.artifacts import read_poly
-    from ..core.polys import DK
     DKpoly = read_poly(dk_path, DK)
     row = cusps[cusps["cusp"] == cusp]
     if row.empty:

@@ -14,18 +14,26 @@ the gcd has degree 1 and its root ``-s10/s11`` is the unique common root.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 from functools import lru_cache
 from pathlib import Path
 from typing import Callable
 
 import flint
+import pandas as pd
 
-from ..core.balls import BivariateBalls, chart_angle, choose_chart, is_real_root
+from ..algebra import first_subresultant, rational_sqrt
+from ..core.artifacts import read_poly, write_sidecar, write_table
+from ..core.balls import (BivariateBalls, arb_q, ball_text, chart_angle, choose_chart, display,
+                          h_ball, is_real_root, to_degrees, working_digits)
 from ..core.errors import CertificationError, DegenerateError
-from ..core.polys import SLICE, degree, reverse_in
+from ..core.exact import canonical_decimal
+from ..core.polys import SLICE, degree, fmpq, reverse_in
+from .resultant import ROUTES
+from .roots import read_roots
 
 
-def test_pair(method: str, flat: bool) -> tuple[str, str, str]:
+def test_pair(route: str, flat: bool) -> tuple[str, str, str]:
     """The pair ``(curve, condition)`` back-substitution uses, and a note on the choice.
 
     For a flat platform (``h = 0``) the constraint Jacobian is singular everywhere and McAree's
@@ -33,11 +41,10 @@ def test_pair(method: str, flat: bool) -> tuple[str, str, str]:
     tell cusps apart. ``Q`` (computed with ``h`` symbolic) is still right, so the couples are then
     decided by the kernel-tangency condition ``K``, which stays meaningful at ``h = 0``.
     """
-    from .resultant import ROUTES
-    if method == "paper" and flat:
+    if route == "paper" and flat:
         return "F1", "K", ("flat platform: E1 vanishes on the whole singular curve at h = 0, "
                            "couples decided by the kernel condition K")
-    f, g = ROUTES[method]
+    f, g = ROUTES[route]
     return f, g, ""
 
 
@@ -50,7 +57,7 @@ class Candidate:
     real: bool
     E1: flint.acb
     verdict: str               # "couple", "E1 != 0", "common root not real", ...
-    method: str = "roots of F1"
+    technique: str = "roots of F1"  # how the root was found (column ``method`` of couples.csv)
     chart: str = "a"           # "a": a = tan(alpha/2); "1/a": a holds cot(alpha/2)
 
     @property
@@ -72,27 +79,6 @@ def _roots(f: flint.acb_poly, digits: int) -> list[flint.acb]:
     return f.roots(tol=flint.arb(10) ** (-digits), maxprec=flint.ctx.prec * 4)
 
 
-def first_subresultant(f: flint.acb_poly, g: flint.acb_poly) -> tuple[flint.acb, flint.acb]:
-    """Coefficients ``(s11, s10)`` of the first subresultant of ``f`` and ``g`` (degrees ``m``,
-    ``n``), from the determinants of the Sylvester submatrices."""
-    m, n = f.degree(), g.degree()
-    fc = list(reversed(f.coeffs()))  # leading coefficient first
-    gc = list(reversed(g.coeffs()))
-    width = m + n - 1
-    rows = []
-    for i in range(n - 1):
-        rows.append([flint.acb(0)] * i + fc + [flint.acb(0)] * (width - i - m - 1))
-    for i in range(m - 1):
-        rows.append([flint.acb(0)] * i + gc + [flint.acb(0)] * (width - i - n - 1))
-    size = m + n - 2
-
-    def det_with(last_col: int) -> flint.acb:
-        cols = list(range(size - 1)) + [last_col]
-        return flint.acb_mat([[row[c] for c in cols] for row in rows]).det()
-
-    return det_with(size - 1), det_with(size)
-
-
 def check_irreducible_curve(F1: flint.fmpq_mpoly, h2, rho1) -> None:
     """Raise :class:`DegenerateError` when the singular curve ``F1 = 0`` of the slice splits.
 
@@ -100,12 +86,11 @@ def check_irreducible_curve(F1: flint.fmpq_mpoly, h2, rho1) -> None:
     ``F1(a, t, h, rho1)`` is a rational polynomial of ``(a, t)`` and is factored exactly. A split
     curve (e.g. the whole line ``alpha = 0`` singular, the platform homothetic to the base) makes
     the cusp conditions degenerate on its common points: the slice is reported, not guessed."""
-    import math
-    n, d = h2.numerator, h2.denominator
-    if math.isqrt(n) ** 2 != n or math.isqrt(d) ** 2 != d:
+    root = rational_sqrt(Fraction(h2))
+    if root is None:
         return  # h irrational: F1 is irreducible in Q[a, t, h] (checked by the factor stage)
-    hq = flint.fmpq(math.isqrt(n), math.isqrt(d))
-    c, fs = F1.subs({"h": hq, "r": flint.fmpq(rho1.numerator, rho1.denominator)}).factor()
+    hq = fmpq(root)
+    c, fs = F1.subs({"h": hq, "r": fmpq(rho1)}).factor()
     a, t = SLICE.gens()[:2]
     fs = [(f, m) for f, m in fs if f not in (1 + a**2, 1 + t**2)]  # no real points
     if len(fs) > 1 or any(m > 1 for _, m in fs):
@@ -202,7 +187,8 @@ def subresultant_couple(F_tab: BivariateBalls, E_tab: BivariateBalls, i: int, t,
             "congruent or similar base and platform, whole curves of the slice become singular "
             "and roots merge); raise precision_digits")
     z = flint.acb((-s10 / s11).real)  # real data: the unique common root is real
-    return Candidate(i, z, True, g(z), "couple", method="first subresultant", chart=chart)
+    return Candidate(i, z, True, g(z), "couple", technique="first subresultant",
+                     chart=chart)
 
 
 COLUMNS = ["root", "candidate", "real", "alpha_deg", "E1_contains_0", "verdict", "method",
@@ -210,12 +196,6 @@ COLUMNS = ["root", "candidate", "real", "alpha_deg", "E1_contains_0", "verdict",
 
 
 def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, out: str) -> dict:
-    import pandas as pd
-
-    from ..core.artifacts import read_poly, write_sidecar, write_table
-    from ..core.balls import arb_q, ball_text, display, h_ball, to_degrees, working_digits
-    from ..core.exact import canonical_decimal
-    from .roots import read_roots
     f_name, g_name, note = test_pair(method, h2 == 0)
     ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly", Path(roots_path)]
     f, g = (read_poly(p, SLICE) for p in ins[:2])
@@ -230,8 +210,8 @@ def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, ou
             rows.append({
                 "root": c.root + 1, "candidate": per_root[c.root], "real": c.real,
                 "alpha_deg": display(to_degrees(c.alpha)) if c.real else "",
-                "E1_contains_0": bool(c.E1.contains(0)), "verdict": c.verdict, "method": c.method,
-                "chart": c.chart,
+                "E1_contains_0": bool(c.E1.contains(0)), "verdict": c.verdict,
+                "method": c.technique, "chart": c.chart,
                 "a": ball_text(c.a.real if c.real else c.a, digits + 5),
                 "E1": ball_text(c.E1, 10)})
     write_table(out, pd.DataFrame(rows, columns=COLUMNS))

@@ -9,14 +9,21 @@ and the other three outside it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import flint
+import pandas as pd
 
-from ..core.balls import (arb_q, chart_angle, h_ball, half_angle_to_degrees, reversed_poly,
-                    rotated_poly, to_degrees)
-from .direct_kinematics import leg_lengths, pellet_count, sextic_at
+from ..core.artifacts import read_poly, write_sidecar, write_table
+from ..core.balls import (arb_q, ball_from_text, ball_text, chart_angle, display, h_ball,
+                          half_angle_to_degrees, radius, reversed_poly, rotated_poly, to_degrees,
+                          working_digits)
 from ..core.errors import CertificationError
+from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
+from ..core.polys import DK
+from .direct_kinematics import leg_lengths, pellet_count, sextic_at
+from .roots import read_roots
 
 
 @dataclass
@@ -71,20 +78,20 @@ def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb | None,
     # proves nothing (a fourth solution close by, as near congruent designs have): a smaller
     # disk may still separate it, else the precision is not enough.
     more: list[tuple[int, flint.arb]] = []       # disks holding more than 3: no verdict
-    for radius in disk_radii(digits, a):
-        k = pellet_count(f, flint.acb(a), radius)
+    for disk in disk_radii(digits, a):
+        k = pellet_count(f, flint.acb(a), disk)
         if k is not None and k <= 3:
             return CuspCheck(a=a, t=t, alpha_deg=to_degrees(alpha), theta1_deg=to_degrees(theta1),
-                             rho2=rho2, rho3=rho3, multiplicity=k, disk_radius=radius)
+                             rho2=rho2, rho3=rho3, multiplicity=k, disk_radius=disk)
         if k is not None:
-            more.append((k, radius))
+            more.append((k, disk))
     where = (f"alpha = {float(to_degrees(alpha).mid()):.6f} deg, "
              f"theta1 = {float(to_degrees(theta1).mid()):.6f} deg")
     if more:
-        k, radius = min(more, key=lambda kr: kr[1])
+        k, disk = min(more, key=lambda kr: kr[1])
         raise CertificationError(
             f"triple-solution check undecided at {where} with {digits} digits: {k} solutions of "
-            f"the direct kinematics lie within {float(radius.mid()):.1e} of the couple (a "
+            f"the direct kinematics lie within {float(disk.mid()):.1e} of the couple (a "
             "fourth one too close to tell from the three of a cusp, as in designs near a "
             "congruent or similar base and platform); raise precision_digits")
     raise CertificationError(
@@ -110,15 +117,6 @@ def cusp_label(i: int) -> str:
 def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_path: str,
         out_cusps: str, out_rejected: str, method: str = "paper") -> dict:
     """Check every couple; write ``cusps.csv`` (ordered by theta1) and ``rejected.csv``."""
-    from pathlib import Path
-
-    import pandas as pd
-
-    from ..core.artifacts import read_poly, write_sidecar, write_table
-    from ..core.balls import ball_from_text, ball_text, display, radius, working_digits
-    from ..core.exact import canonical_decimal
-    from ..core.polys import DK
-    from .roots import read_roots
     couples = pd.read_csv(couples_path, dtype=str, keep_default_na=False)
     sextic = read_poly(dk_path, DK)
     cusps, rejected = [], []

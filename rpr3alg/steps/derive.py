@@ -15,12 +15,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 
 import flint
 import sympy as sp
 
+from ..core.artifacts import write_atomic, write_poly, write_sidecar
 from ..core.geometry import Geometry
-from ..core.polys import DK, SLICE, fmpq, normalize, strip_factor
+from ..core.polys import DK, SLICE, degrees, fmpq, normalize, strip_factor
 
 # --- symbols of the paper -------------------------------------------------------------------
 rho = sp.symbols("rho1:4", positive=True)
@@ -133,9 +135,22 @@ def slice_substitution(g: Geometry | None = None) -> dict[sp.Symbol, sp.Expr]:
     }
 
 
-def _geometry_subs(g: Geometry) -> dict[sp.Symbol, sp.Rational]:
-    return {s: sp.Rational(getattr(g, k).numerator, getattr(g, k).denominator)
+def geometry_subs(g: Geometry) -> dict[sp.Symbol, sp.Rational]:
+    """The geometry's rationals for its symbols, ``p`` included."""
+    subs = {s: sp.Rational(getattr(g, k).numerator, getattr(g, k).denominator)
             for k, s in GEOMETRY_SYMBOLS.items()}
+    subs[p_] = sp.Rational(g.p.numerator, g.p.denominator)
+    return subs
+
+
+def to_flint(expr: sp.Expr, gens: tuple, ctx: flint.fmpq_mpoly_ctx) -> flint.fmpq_mpoly:
+    """A sympy polynomial in ``gens`` as a polynomial of the flint ring ``ctx``."""
+    poly = sp.Poly(expr, *gens, domain="QQ")
+    d = {}
+    for exps, c in poly.terms():
+        q = sp.Rational(c)
+        d[exps] = flint.fmpq(int(q.p), int(q.q))
+    return ctx.from_dict(d)
 
 
 # --- small pieces as flint polynomials, geometry symbolic, cached ------------------------------
@@ -148,12 +163,7 @@ _PIECE_GENS = (c1, s1, ca, sa, h, r, A2x, A3x, A3y, d1, p_)
 
 def to_pieces(expr: sp.Expr) -> flint.fmpq_mpoly:
     """A sympy polynomial of the slice coordinates and the geometry as a flint polynomial."""
-    poly = sp.Poly(sp.expand(expr), *_PIECE_GENS, domain="QQ")
-    d = {}
-    for exps, c in poly.terms():
-        q = sp.Rational(c)
-        d[exps] = flint.fmpq(int(q.p), int(q.q))
-    return PIECES.from_dict(d)
+    return to_flint(sp.expand(expr), _PIECE_GENS, PIECES)
 
 
 def geometry_values(g: Geometry) -> dict[str, flint.fmpq]:
@@ -184,11 +194,11 @@ def _piece(kind: str, g: Geometry, k: int = 0, i: int = 0, j: int = 0) -> flint.
 # --- tan-half substitution, in python-flint ----------------------------------------------------
 
 @lru_cache(maxsize=None)
-def _half_angle_powers(var: str, n: int):
+def _half_angle_powers(var: str, n: int, ring: flint.fmpq_mpoly_ctx = SLICE):
     """Powers of ``1 - u^2``, ``2u`` and ``1 + u^2`` for ``cos = (1-u^2)/(1+u^2)``,
-    ``sin = 2u/(1+u^2)``."""
-    u = SLICE.gens()[SLICE.variable_to_index(var)]
-    C, S, W = [SLICE.constant(1)], [SLICE.constant(1)], [SLICE.constant(1)]
+    ``sin = 2u/(1+u^2)`` (``u`` the variable ``var`` of ``ring``)."""
+    u = ring.gens()[ring.variable_to_index(var)]
+    C, S, W = [ring.constant(1)], [ring.constant(1)], [ring.constant(1)]
     for _ in range(n):
         C.append(C[-1] * (1 - u**2))
         S.append(S[-1] * (2 * u))
@@ -350,12 +360,7 @@ def _sextic_piece() -> flint.fmpq_mpoly:
     """``Dx^2 + Dy^2 - R1 D^2`` in ``(ca, sa, h, R1, R2, R3)``, geometry symbolic."""
     Rs = sp.symbols("R1 R2 R3", positive=True)
     gens = (ca, sa, h, *Rs, A2x, A3x, A3y, d1, p_)
-
-    def conv(e):
-        poly = sp.Poly(e, *gens, domain="QQ")
-        return DK_PIECES.from_dict({ex: flint.fmpq(int(sp.Rational(c).p), int(sp.Rational(c).q))
-                                    for ex, c in poly.terms()})
-    Dx, Dy, D = (conv(e) for e in direct_kinematics_symbolic())
+    Dx, Dy, D = (to_flint(e, gens, DK_PIECES) for e in direct_kinematics_symbolic())
     return Dx * Dx + Dy * Dy - DK_PIECES.gens()[3] * D * D
 
 
@@ -368,11 +373,7 @@ def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
     sextic = _sextic_piece().subs(geometry_values(g))
     n = max(int(e[0] + e[1]) for e, _c in sextic.terms())
     a = DK.gens()[0]
-    C, S, W = [DK.constant(1)], [DK.constant(1)], [DK.constant(1)]
-    for _ in range(n):
-        C.append(C[-1] * (1 - a**2))
-        S.append(S[-1] * (2 * a))
-        W.append(W[-1] * (1 + a**2))
+    C, S, W = _half_angle_powers("a", n, DK)
     hh, Rs = DK.gens()[1], DK.gens()[2:]
     out = DK.constant(0)
     for exps, c in sextic.terms():
@@ -403,6 +404,13 @@ def derive(g: Geometry) -> Derived:
     (J, sJ), (K, sK) = kernel_condition(g)
     return Derived(F1=F1, E1=E1, J=J, K=K, DK=direct_kinematics(g),
                    stripped={"F1": sF, "E1": sE, "J": sJ, "K": sK})
+
+
+@lru_cache(maxsize=32)
+def derived(g: Geometry) -> Derived:
+    """:func:`derive`, cached per geometry (the in-memory pipeline, the sweeps and the studies
+    share it)."""
+    return derive(g)
 
 
 # --- the stage ----------------------------------------------------------------------------------
@@ -459,10 +467,6 @@ def equations_text(g: Geometry) -> str:
 
 def run(g: Geometry, outdir: str) -> dict:
     """Write ``F1``, ``E1``, ``J``, ``K``, ``DK`` and ``equations.txt`` under ``outdir``."""
-    from pathlib import Path
-
-    from ..core.artifacts import write_atomic, write_poly, write_sidecar
-    from ..core.polys import degrees as degs
     out = Path(outdir)
     d = derive(g)
     paths = []
@@ -473,7 +477,7 @@ def run(g: Geometry, outdir: str) -> dict:
     eq = out / "equations.txt"
     write_atomic(eq, equations_text(g))
     paths.append(eq)
-    summary = {n: {"degrees": degs(getattr(d, n)), "terms": len(getattr(d, n))}
+    summary = {n: {"degrees": degrees(getattr(d, n)), "terms": len(getattr(d, n))}
                for n in ("F1", "E1", "J", "K", "DK")}
     summary["stripped_factors"] = d.stripped
     write_sidecar(out / "derive.json", "derive", {"geometry": g.as_text(), "name": g.name,

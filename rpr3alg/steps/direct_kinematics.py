@@ -18,8 +18,10 @@ import flint
 import sympy as sp
 
 from ..core.balls import arb_q, evaluate, h_ball, is_real_root, specialize, working_digits
+from ..core.checks import leg_length
 from ..core.errors import CertificationError
 from ..core.geometry import Geometry
+from . import derive
 
 LINEAR = flint.fmpq_mpoly_ctx.get(("ca", "sa", "h", "R1", "R2", "R3"), "lex")
 
@@ -37,27 +39,16 @@ class Pose:
 
 @lru_cache(maxsize=None)
 def _sextic(g: Geometry) -> flint.fmpq_mpoly:
-    from .derive import direct_kinematics
-    return direct_kinematics(g)
+    return derive.direct_kinematics(g)
 
 
 @lru_cache(maxsize=None)
 def _cramer(g: Geometry) -> tuple[flint.fmpq_mpoly, flint.fmpq_mpoly, flint.fmpq_mpoly]:
     """``(Dx, Dy, D)`` of the linear system for ``B1``, geometry substituted."""
-    from .derive import GEOMETRY_SYMBOLS, ca, direct_kinematics_symbolic, h, p_, sa
-    subs = {s: sp.Rational(getattr(g, k).numerator, getattr(g, k).denominator)
-            for k, s in GEOMETRY_SYMBOLS.items()}
-    subs[p_] = sp.Rational(g.p.numerator, g.p.denominator)
-    Rs = sp.symbols("R1 R2 R3", positive=True)
-    out = []
-    for e in direct_kinematics_symbolic():
-        poly = sp.Poly(sp.expand(e.xreplace(subs)), ca, sa, h, *Rs, domain="QQ")
-        d = {}
-        for exps, c in poly.terms():
-            q = sp.Rational(c)
-            d[exps] = flint.fmpq(int(q.p), int(q.q))
-        out.append(LINEAR.from_dict(d))
-    return tuple(out)
+    subs = derive.geometry_subs(g)
+    gens = (derive.ca, derive.sa, derive.h, *sp.symbols("R1 R2 R3", positive=True))
+    return tuple(derive.to_flint(sp.expand(e.xreplace(subs)), gens, LINEAR)
+                 for e in derive.direct_kinematics_symbolic())
 
 
 def sextic_at(g: Geometry, h: flint.arb, R1, R2, R3,
@@ -126,7 +117,6 @@ def assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
     Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide.
     Leg lengths are exact (Fraction, int or decimal text), checked as in the config.
     """
-    from ..core.checks import leg_length
     rho1, rho2, rho3 = (leg_length(x, k, allow_zero=True)
                         for x, k in ((rho1, "rho1"), (rho2, "rho2"), (rho3, "rho3")))
     with working_digits(digits):

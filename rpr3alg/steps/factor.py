@@ -9,9 +9,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import flint
+import pandas as pd
 
+from ..core.artifacts import read_poly, write_poly, write_sidecar, write_table
 from ..core.errors import DegenerateError
-from ..core.polys import degree, normalize
+from ..core.polys import SLICE, degree, normalize
 
 Q_DEGREE = 24
 
@@ -56,10 +58,6 @@ def find_Q(factors: list[Factor]) -> int:
 
 
 def run(resultant_path: str, out_table: str, out_Q: str, method: str = "paper") -> dict:
-    import pandas as pd
-
-    from ..core.artifacts import read_poly, write_poly, write_sidecar, write_table
-    from ..core.polys import SLICE
     R = read_poly(resultant_path, SLICE)
     c, factors = factorisation(R)
     iq = find_Q(factors)

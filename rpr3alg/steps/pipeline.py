@@ -11,17 +11,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
 
 import flint
 
-from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
 from ..core.balls import arb_q, h_ball, working_digits
-from ..core.checks import digits_setting, geometry_argument, leg_length, route
-from .cusps import CuspCheck, triple_solution_check
-from .derive import Derived, derive
-from .factor import Factor, factorisation, find_Q
+from ..core.checks import digits_setting, geometry_argument, leg_length, route_setting
 from ..core.geometry import Geometry
+from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
+from .cusps import CuspCheck, triple_solution_check
+from .derive import derived
+from .factor import Factor, factorisation, find_Q
 from .resultant import ROUTES, resultant
 from .roots import RealRoot, real_roots_of_Q
 
@@ -41,12 +40,6 @@ class SliceResult:
                       key=lambda c: float(c.theta1_deg.mid()))
 
 
-@lru_cache(maxsize=32)
-def derived(g: Geometry) -> Derived:
-    """The ``derive`` stage, cached per geometry."""
-    return derive(g)
-
-
 def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper",
                   digits: int = 90) -> SliceResult:
     """Steps 1-7 for the slice ``rho1`` of geometry ``g``.
@@ -56,12 +49,12 @@ def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper"
     """
     g = geometry_argument(g)
     rho1 = leg_length(rho1, "rho1")
-    method = route(method)
+    route = route_setting(method)
     digits = digits_setting(digits)
     d = derived(g)
-    f, e = (getattr(d, n) for n in ROUTES[method])
+    f, e = (getattr(d, n) for n in ROUTES[route])
     R = resultant(f, e, rho1)
-    f, e = (getattr(d, n) for n in test_pair(method, g.is_flat)[:2])
+    f, e = (getattr(d, n) for n in test_pair(route, g.is_flat)[:2])
     _, factors = factorisation(R)
     Q = factors[find_Q(factors)].poly
     check_irreducible_curve(d.F1, g.h2, rho1)

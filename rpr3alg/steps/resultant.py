@@ -11,8 +11,11 @@ from pathlib import Path
 
 import flint
 
+from ..algebra import resultant_interpolated
+from ..core.artifacts import read_poly, write_poly, write_sidecar
 from ..core.errors import DegenerateError
-from ..core.polys import fmpq
+from ..core.exact import canonical_decimal
+from ..core.polys import SLICE, degrees, fmpq, normalize
 
 ROUTES = {"paper": ("F1", "E1"), "kernel": ("J", "K")}
 
@@ -27,44 +30,6 @@ def resultant_direct(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly) -> flint.fmpq_mpo
     return f.resultant(g, "a")
 
 
-def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
-                           param: str = "h") -> flint.fmpq_mpoly:
-    """``Res_a(f, g)`` by evaluation at integer values of ``param`` and interpolation.
-
-    The Sylvester determinant bounds the degree in ``param``:
-    ``deg_a(f) deg_p(g) + deg_a(g) deg_p(f)``. At each of that many plus one points where the
-    leading coefficients in ``a`` do not vanish identically (so the specialised resultant is the
-    specialisation of the resultant), a bivariate resultant is taken; Newton interpolation then
-    gives the exact result, identical to :func:`resultant_direct`.
-    """
-    ctx = f.context()
-    ia = ctx.variable_to_index("a")
-    ip = ctx.variable_to_index(param)
-    m, n = f.degrees()[ia], g.degrees()[ia]
-    bound = int(m * g.degrees()[ip] + n * f.degrees()[ip])
-    points, values = [], []
-    k = 0
-    while len(points) <= bound:
-        # 0, 1, -1, 2, -2, ...: small points keep the numbers small
-        x = (k + 1) // 2 * (1 if k % 2 else -1)
-        k += 1
-        fx, gx = f.subs({param: flint.fmpq(x)}), g.subs({param: flint.fmpq(x)})
-        if fx.degrees()[ia] != m or gx.degrees()[ia] != n:
-            continue
-        points.append(x)
-        values.append(fx.resultant(gx, "a"))
-    # Newton divided differences, then the Newton form expanded by Horner's rule
-    coef = list(values)
-    for j in range(1, len(points)):
-        for i in range(len(points) - 1, j - 1, -1):
-            coef[i] = (coef[i] - coef[i - 1]) * flint.fmpq(1, points[i] - points[i - j])
-    p = ctx.gens()[ip]
-    out = coef[-1]
-    for i in range(len(points) - 2, -1, -1):
-        out = out * (p - points[i]) + coef[i]
-    return out
-
-
 def resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, rho1: Fraction,
               algorithm: str = "interpolate") -> flint.fmpq_mpoly:
     """``Res_a(f, g)`` at ``rho1``: a polynomial in ``t`` and ``h``."""
@@ -77,9 +42,6 @@ def resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, rho1: Fraction,
 
 
 def run(derive_dir: str, rho1: Fraction, method: str, out: str) -> dict:
-    from ..core.artifacts import read_poly, write_poly, write_sidecar
-    from ..core.exact import canonical_decimal
-    from ..core.polys import SLICE, degrees, normalize
     f_name, g_name = ROUTES[method]
     ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly"]
     f, g = (read_poly(p, SLICE) for p in ins)

@@ -13,12 +13,16 @@ A drop of the degree of ``Q(t, h)`` in ``t`` means a root at ``t = infinity``
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 from fractions import Fraction
+from pathlib import Path
 
 import flint
+import pandas as pd
 
-from ..core.balls import arb_q, h_ball, half_angle_to_degrees, refine_real_root, squarefree_part, working_digits
+from ..algebra import rational_sqrt
+from ..core.artifacts import read_poly, write_sidecar, write_table
+from ..core.balls import (arb_q, ball_from_text, ball_text, display, h_ball, half_angle_to_degrees,
+                          radius, refine_real_root, squarefree_part, working_digits)
 from ..core.errors import CertificationError
 from ..core.polys import SLICE, fmpq, univariate
 
@@ -84,7 +88,7 @@ def real_roots_of_Q(Q: flint.fmpq_mpoly, h2: Fraction, digits: int) -> list[Real
         h = h_ball(h2)
         e, o = split_in_h(Q, h2)
         roots: list[RealRoot] = []
-        hq = _rational_sqrt(h2)
+        hq = rational_sqrt(h2)
         if hq is not None:  # h rational (e.g. a flat platform): Q(t, h) is exact
             exact = e + o * fmpq(hq)
             roots = [RealRoot(t, m) for t, m in _real_roots(exact, digits)]
@@ -114,22 +118,11 @@ def real_roots_of_Q(Q: flint.fmpq_mpoly, h2: Fraction, digits: int) -> list[Real
         return roots
 
 
-def _rational_sqrt(x: Fraction) -> Fraction | None:
-    import math
-    n, d = x.numerator, x.denominator
-    rn, rd = math.isqrt(n), math.isqrt(d)
-    return Fraction(rn, rd) if rn * rn == n and rd * rd == d else None
-
-
 def _eval_poly(p: flint.fmpq_poly, x: flint.arb) -> flint.arb:
     return flint.arb_poly([arb_q(c) for c in p.coeffs()])(x) if p.degree() >= 0 else flint.arb(0)
 
 
 def run(Q_path: str, h2: Fraction, digits: int, out: str, method: str = "paper") -> dict:
-    import pandas as pd
-
-    from ..core.artifacts import read_poly, write_sidecar, write_table
-    from ..core.balls import ball_text, display, radius
     Q = read_poly(Q_path, SLICE)
     roots = real_roots_of_Q(Q, h2, digits)
     with working_digits(digits):
@@ -149,7 +142,5 @@ def run(Q_path: str, h2: Fraction, digits: int, out: str, method: str = "paper")
 
 def read_roots(path: str) -> list[flint.arb | None]:
     """The root balls of a ``roots.csv`` (None for ``t = infinity``)."""
-    import pandas as pd
-    from ..core.balls import ball_from_text
     frame = pd.read_csv(path, dtype=str, keep_default_na=False)
     return [None if t == "inf" else ball_from_text(t) for t in frame["t"]]

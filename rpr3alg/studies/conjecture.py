@@ -25,48 +25,30 @@ from __future__ import annotations
 import random
 import sys
 from fractions import Fraction
+from pathlib import Path
 
 import flint
+import pandas as pd
 
-from ..core.errors import CertificationError, ConfigError, DegenerateError
+from ..core.artifacts import write_atomic, write_sidecar, write_table
+from ..core.balls import BivariateBalls, arb_q, chart_angle, h_ball, working_digits
+from ..core.errors import CertificationError, DegenerateError
+from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
-
-#: Ranges of the random geometries (decimals with two digits) and slices; those of the
-#: property tests of the pipeline, so that both explore the same space.
-GEOMETRY_RANGES = {"A2x": (0.5, 20), "A3x": (-10, 20), "A3y": (0.5, 20),
-                   "d1": (0.5, 25), "d2": (0.5, 25), "d3": (0.5, 25)}
-RHO1_RANGE = (0.2, 40)
+from ..core.polys import degree
+from ..steps.backsub import candidates_at, lazy_slice_tables, subresultant_couple, test_pair
+from ..steps.cusps import triple_solution_check
+from ..steps.derive import derived
+from ..steps.direct_kinematics import squared_leg_lengths
+from ..steps.factor import factorisation, find_Q
+from ..steps.resultant import resultant
+from ..steps.roots import real_roots_of_Q
+from .sampling import batch_pairs, random_geometry, random_rho1
 
 COLUMNS = ["pair", "geometry", "A2x", "A3x", "A3y", "d1", "d2", "d3", "rho1", "factor",
            "degree_t", "degree_h", "multiplicity", "is_Q", "real_roots", "candidates",
            "certified_common", "zero_leg", "cusps", "not_cusps", "undecided", "shared_with_Q",
            "cusp_theta1_deg", "note"]
-
-
-def _dec(rng: random.Random, lo: float, hi: float) -> str:
-    return f"{rng.uniform(lo, hi):.2f}"
-
-
-def random_geometry(rng: random.Random, name: str) -> Geometry:
-    """A random geometry whose six parameters are decimals with two digits (closing triangles,
-    base not collinear: draws that fail the geometry's checks are drawn again)."""
-    while True:
-        vals = {k: _dec(rng, lo, hi) for k, (lo, hi) in GEOMETRY_RANGES.items()}
-        try:
-            return Geometry.from_text(name, vals)
-        except ConfigError:
-            continue
-
-
-def random_rho1(rng: random.Random) -> Fraction:
-    return Fraction(_dec(rng, *RHO1_RANGE))
-
-
-def random_case(seed: int) -> tuple[Geometry, Fraction]:
-    """One geometry and one slice from ``seed`` (the pipeline's property tests use these)."""
-    rng = random.Random(seed)
-    g = random_geometry(rng, f"random{seed}")
-    return g, random_rho1(rng)
 
 
 def study_cases(seed: int, geometries: int, slices: int) -> list[tuple[int, Geometry, Fraction]]:
@@ -99,12 +81,6 @@ def examine_factor(f, Q_tab, tables, F1, E1, h2: Fraction, g: Geometry, rho1: Fr
                    digits: int, dk) -> dict:
     """Steps 5, 6 and 7 on the real roots of one factor ``f`` of the resultant (``Q_tab``:
     ``Q`` as a ball table in ``t``, to tell a cusp shared with ``Q``; None for ``Q`` itself)."""
-    from ..steps.backsub import candidates_at, subresultant_couple
-    from ..core.balls import chart_angle, h_ball
-    from ..steps.cusps import triple_solution_check
-    from ..steps.direct_kinematics import squared_leg_lengths
-    from ..core.polys import degree
-    from ..steps.roots import real_roots_of_Q
     rec = dict(EMPTY_RECORD)
     if degree(f, "t") <= 0:
         rec["note"] = "constant in tan(theta1/2)"
@@ -174,16 +150,11 @@ def examine_pair(g: Geometry, rho1: Fraction, digits: int = 30) -> list[dict]:
 
 
 def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
-    from ..steps.backsub import lazy_slice_tables, test_pair
-    from ..core.balls import BivariateBalls, arb_q, h_ball, working_digits
-    from ..steps.factor import factorisation, find_Q
-    from ..steps.pipeline import derived
-    from ..steps.resultant import resultant
     d = derived(g)
     R = resultant(d.F1, d.E1, rho1)
     _, factors = factorisation(R)
-    base = {"geometry": g.name, **{k: _text(v) for k, v in g.values().items()},
-            "rho1": _text(rho1)}
+    base = {"geometry": g.name, **{k: canonical_decimal(v) for k, v in g.values().items()},
+            "rho1": canonical_decimal(rho1)}
     try:
         iq = find_Q(factors)
     except DegenerateError as exc:
@@ -202,17 +173,6 @@ def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
                          "degree_h": fac.degree_h, "multiplicity": fac.multiplicity,
                          "is_Q": k == iq, **rec})
     return rows
-
-
-def _text(x: Fraction) -> str:
-    from ..core.exact import canonical_decimal
-    return canonical_decimal(x)
-
-
-def batch_pairs(cases: list, batch: int, batches: int) -> list:
-    """The contiguous share of ``cases`` of batch ``batch`` (0-based) of ``batches``."""
-    n = len(cases)
-    return cases[batch * n // batches:(batch + 1) * n // batches]
 
 
 def exceptions(frame):
@@ -254,29 +214,23 @@ def verdict(frame, seed: int) -> str:
 
 def run_batch(seed: int, geometries: int, slices: int, batch: int, batches: int, digits: int,
               out: str) -> dict:
-    import pandas as pd
-
-    from ..core.artifacts import write_sidecar, write_table
     cases = batch_pairs(study_cases(seed, geometries, slices), batch, batches)
     rows = []
     for n, (pair, g, rho1) in enumerate(cases, 1):
         for r in examine_pair(g, rho1, digits):
             rows.append({"pair": pair, **r})
-        print(f"conjecture batch {batch}: pair {n}/{len(cases)} ({g.name}, rho1 = {_text(rho1)})",
-              file=sys.stderr, flush=True)
+        print(f"conjecture batch {batch}: pair {n}/{len(cases)} ({g.name}, "
+              f"rho1 = {canonical_decimal(rho1)})", file=sys.stderr, flush=True)
     write_table(out, pd.DataFrame(rows, columns=COLUMNS))
     params = {"seed": seed, "geometries": geometries, "slices": slices, "batch": batch,
               "batches": batches, "digits": digits}
-    write_sidecar(_sidecar(out), "conjecture", params, inputs=[], outputs=[out],
+    write_sidecar(Path(out).with_suffix(".json"), "conjecture", params, inputs=[], outputs=[out],
                   summary={"pairs": len(cases), "factors": len(rows)})
     return {"pairs": len(cases)}
 
 
 def run_merge(batch_paths: list[str], seed: int, out: str, out_exceptions: str,
               out_verdict: str) -> str:
-    import pandas as pd
-
-    from ..core.artifacts import write_atomic, write_sidecar, write_table
     frame = pd.concat([pd.read_csv(p, dtype={"rho1": str, "cusp_theta1_deg": str, "note": str},
                                    keep_default_na=False) for p in batch_paths])
     frame = frame.sort_values(["pair", "factor"], kind="stable").reset_index(drop=True)
@@ -286,7 +240,7 @@ def run_merge(batch_paths: list[str], seed: int, out: str, out_exceptions: str,
     write_atomic(out_verdict, line + "\n")
     by_factor = (frame.groupby(["degree_t", "degree_h", "multiplicity", "is_Q"])
                  [["real_roots", "candidates", "zero_leg", "cusps", "not_cusps", "undecided"]].sum())
-    write_sidecar(_sidecar(out), "conjecture", {"seed": seed}, inputs=batch_paths,
+    write_sidecar(Path(out).with_suffix(".json"), "conjecture", {"seed": seed}, inputs=batch_paths,
                   outputs=[out, out_exceptions, out_verdict],
                   summary={"pairs": int(frame["pair"].nunique()),
                            "exceptions": int(len(exceptions(frame))),
@@ -295,7 +249,3 @@ def run_merge(batch_paths: list[str], seed: int, out: str, out_exceptions: str,
                                                for k, row in by_factor.iterrows()}})
     return line
 
-
-def _sidecar(path: str):
-    from pathlib import Path
-    return Path(path).with_suffix(".json")

@@ -14,8 +14,23 @@ import math
 import random
 import sys
 from fractions import Fraction
+from pathlib import Path
 
+import numpy as np
+import pandas as pd
+
+from ..core.artifacts import write_atomic, write_sidecar, write_table
+from ..core.balls import ball_text, display
+from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
+from ..core.scale import round_outward
+from ..maps.curves import curves_table, trace_singular_curve
+from ..plot import CUSP_COLOUR, circle_cusps, mpl, plot_joint_curves, save
+from ..steps.derive import derived
+from ..steps.pipeline import analyse_slice
+from ..sweeps.critical import critical_values
+from ..sweeps.sweep import symbolic_Q
+from .sampling import GEOMETRY_RANGES, batch_pairs, random_geometry
 
 COLUMNS = ["geometry", "A2x", "A3x", "A3y", "d1", "d2", "d3", "rho1_from", "rho1_to",
            "intervals", "critical_values", "primes", "max_cusps", "best_rho1_lo",
@@ -24,8 +39,7 @@ COLUMNS = ["geometry", "A2x", "A3x", "A3y", "d1", "d2", "d3", "rho1_from", "rho1
 
 def study_geometries(seed: int, n: int, named: list[Geometry]) -> list[Geometry]:
     """The named geometries, then ``n`` random ones drawn from ``seed`` (the ranges of
-    :mod:`rpr3alg.studies.conjecture`)."""
-    from .conjecture import random_geometry
+    :mod:`rpr3alg.studies.sampling`)."""
     rng = random.Random(seed)
     return list(named) + [random_geometry(rng, f"m{seed}_{i}") for i in range(n)]
 
@@ -33,9 +47,6 @@ def study_geometries(seed: int, n: int, named: list[Geometry]) -> list[Geometry]
 def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction, digits: int = 30) -> dict:
     """The maximum cusp count over the slices ``rho1`` in ``[start, stop]`` of ``g``, from one
     certified slice per interval between consecutive candidate critical values."""
-    from ..sweeps.critical import critical_values
-    from ..core.exact import canonical_decimal
-    from ..sweeps.sweep import symbolic_Q
     crit, gaps, _, primes = critical_values(g, start, stop, digits, symbolic_Q(g))
     visited = [gp for gp in gaps if gp is not None]
     best = max(visited, key=lambda gp: gp[1])   # the first interval reaching the maximum
@@ -45,7 +56,8 @@ def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction, digits: int =
             "rho1_from": canonical_decimal(start), "rho1_to": canonical_decimal(stop),
             "intervals": len(visited), "critical_values": len(crit), "primes": primes,
             "max_cusps": best[1], "best_rho1_lo": _dec(widest[2], "floor"),
-            "best_rho1_hi": _dec(widest[3], "ceil"), "best_rho1": canonical_decimal(shortest_decimal_between(widest[2], widest[3])),
+            "best_rho1_hi": _dec(widest[3], "ceil"),
+            "best_rho1": canonical_decimal(shortest_decimal_between(widest[2], widest[3])),
             "counts_seen": " ".join(str(c) for c in sorted({gp[1] for gp in visited}))}
 
 
@@ -55,7 +67,6 @@ def shortest_decimal_between(a: Fraction, b: Fraction) -> Fraction:
     >>> shortest_decimal_between(Fraction("28.0949"), Fraction("28.1074"))
     Fraction(281, 10)
     """
-    import math
     k = 0
     while True:
         d = Fraction(math.floor(a * 10**k) + 1, 10**k)
@@ -66,19 +77,11 @@ def shortest_decimal_between(a: Fraction, b: Fraction) -> Fraction:
 
 def _dec(x: Fraction, rounding: str) -> str:
     """``x`` rounded outward to 15 decimals (a display of an exact interval end)."""
-    import math
-    from ..core.exact import canonical_decimal
-    k = 10**15
-    y = math.floor(x * k) if rounding == "floor" else math.ceil(x * k)
-    return canonical_decimal(Fraction(y, k))
+    return canonical_decimal(round_outward(x, Fraction(1, 10**15), up=rounding == "ceil"))
 
 
 def run_batch(seed: int, n: int, named: list[Geometry], start: Fraction, stop: Fraction,
               batch: int, batches: int, digits: int, out: str) -> dict:
-    import pandas as pd
-
-    from ..core.artifacts import write_sidecar, write_table
-    from .conjecture import batch_pairs
     geos = batch_pairs(study_geometries(seed, n, named), batch, batches)
     rows = []
     for k, g in enumerate(geos, 1):
@@ -87,7 +90,7 @@ def run_batch(seed: int, n: int, named: list[Geometry], start: Fraction, stop: F
               f"{rows[-1]['max_cusps']} cusps at most ({rows[-1]['intervals']} intervals)",
               file=sys.stderr, flush=True)
     write_table(out, pd.DataFrame(rows, columns=COLUMNS))
-    write_sidecar(_sidecar(out), "max_cusps",
+    write_sidecar(Path(out).with_suffix(".json"), "max_cusps",
                   {"seed": seed, "geometries": n, "named": [g.name for g in named],
                    "from": str(start), "to": str(stop), "batch": batch, "batches": batches,
                    "digits": digits}, outputs=[out], summary={"geometries": len(rows)})
@@ -96,7 +99,6 @@ def run_batch(seed: int, n: int, named: list[Geometry], start: Fraction, stop: F
 
 def prove_maximum(g: Geometry, rho1: Fraction, digits: int = 60):
     """The certified cusps of the slice ``rho1`` of ``g`` by the full exact pipeline."""
-    from ..steps.pipeline import analyse_slice
     return analyse_slice(g, rho1, method="paper", digits=digits).cusps
 
 
@@ -104,13 +106,6 @@ def run_merge(batch_paths: list[str], geometries: dict[str, Geometry], digits: i
               out_cusps: str, out_verdict: str, figure_dir: str, max_figures: int = 4) -> str:
     """The study's table, the proving cusps of the geometries reaching the maximum, their
     slices drawn, and the verdict."""
-    from pathlib import Path
-
-    import pandas as pd
-
-    from ..core.artifacts import write_atomic, write_sidecar, write_table
-    from ..core.balls import ball_text, display
-    from ..core.exact import parse_decimal
     frame = pd.concat([pd.read_csv(p, dtype=str, keep_default_na=False) for p in batch_paths])
     frame["max_cusps"] = frame["max_cusps"].astype(int)
     frame = frame.reset_index(drop=True)
@@ -152,15 +147,14 @@ def run_merge(batch_paths: list[str], geometries: dict[str, Geometry], digits: i
     if any(k != top for k in proved.values()):
         line += " (WARNING: the exact pipeline disagrees with the sweep count on a best slice)"
     write_atomic(out_verdict, line + "\n")
-    write_sidecar(_sidecar(out), "max_cusps", {"digits": digits}, inputs=batch_paths,
-                  outputs=[out, out_cusps, out_verdict, *figures],
+    write_sidecar(Path(out).with_suffix(".json"), "max_cusps", {"digits": digits},
+                  inputs=batch_paths, outputs=[out, out_cusps, out_verdict, *figures],
                   summary={"geometries": len(frame), "maximum": top, "proved": proved})
     return line
 
 
 def coverage(frame) -> str:
     """What part of the design space a study covered (for its verdict)."""
-    from .conjecture import GEOMETRY_RANGES
     random_ = int(frame["geometry"].str.match(r"m\d+_\d+$").sum())
     ranges = ", ".join(f"{k} in [{lo:g}, {hi:g}]" for k, (lo, hi) in GEOMETRY_RANGES.items())
     return (f"{len(frame) - random_} named and {random_} random geometries (drawn with {ranges}), "
@@ -169,18 +163,14 @@ def coverage(frame) -> str:
 
 def maximum_figure(g: Geometry, rho1: Fraction, cusps, stem) -> list:
     """The joint slice of a geometry reaching the maximum: its singular curve and the cusps."""
-    from ..maps.curves import curves_table, trace_singular_curve
-    from ..maps.figures import CUSP_COLOUR, _mpl, _plot_joint_curves, _save
-    from ..steps.pipeline import derived
-    plt = _mpl()
+    plt = mpl()
     curves = curves_table(trace_singular_curve(derived(g).F1, g, rho1, 0.05), g, rho1)
     fig = plt.figure(figsize=(9.0, 6.0))
     ax = fig.add_axes([0.08, 0.1, 0.58, 0.8])
-    _plot_joint_curves(ax, curves)
+    plot_joint_curves(ax, curves)
     r2 = [float(c.rho2.mid()) for c in cusps]
     r3 = [float(c.rho3.mid()) for c in cusps]
-    ax.scatter(r2, r3, s=90, facecolors="none", edgecolors=CUSP_COLOUR, linewidths=1.5,
-               zorder=5)
+    circle_cusps(ax, r2, r3)
     for i, (x, y) in enumerate(zip(r2, r3), 1):
         ax.annotate(str(i), (x, y), xytext=(5, 5), textcoords="offset points",
                     color=CUSP_COLOUR, fontsize=8)
@@ -189,17 +179,13 @@ def maximum_figure(g: Geometry, rho1: Fraction, cusps, stem) -> list:
     ax.set_ylabel(r"$\rho_3$")
     ax.set_title(f"{g.name}: {len(cusps)} certified cusps at $\\rho_1 = {float(rho1):.12g}$",
                  fontsize=10)
-    paths = _save(fig, stem)
-    plt.close(fig)
-    return paths
+    return save(fig, stem)
 
 
 def _zoom_close_cusps(fig, ax, curves, r2: list[float], r3: list[float], limit: int = 2) -> None:
     """Insets on the closest pairs of cusps (closer than 2% of the picture, where they print as
     one), each at the scale of its pair: the closest first, then the next pair not already
     apart in an inset, so nested clusters get one inset per level."""
-    import numpy as np
-    from ..maps.figures import CUSP_COLOUR, _plot_joint_curves
     span = max(float(np.ptp(curves["rho2"])), float(np.ptp(curves["rho3"])), 1e-9)
     pairs = sorted((math.hypot(r2[i] - r2[j], r3[i] - r3[j]), i, j)
                    for i in range(len(r2)) for j in range(i + 1, len(r2)))
@@ -213,9 +199,8 @@ def _zoom_close_cusps(fig, ax, curves, r2: list[float], r3: list[float], limit: 
         w = max(3 * d, 1e-7 * span)
         ins = fig.add_axes([0.74, 0.55 - 0.45 * len(shown), 0.24, 0.35])
         shown.append((cx, cy, w))
-        _plot_joint_curves(ins, curves, lw=1.0)
-        ins.scatter(r2, r3, s=80, facecolors="none", edgecolors=CUSP_COLOUR, linewidths=1.5,
-                    zorder=5)
+        plot_joint_curves(ins, curves, lw=1.0)
+        circle_cusps(ins, r2, r3, s=80)
         inside = [k for k in range(len(r2)) if abs(r2[k] - cx) < w and abs(r3[k] - cy) < w]
         for k in inside:
             ins.annotate(str(k + 1), (r2[k], r3[k]), xytext=(4, 4), textcoords="offset points",
@@ -226,7 +211,3 @@ def _zoom_close_cusps(fig, ax, curves, r2: list[float], r3: list[float], limit: 
         ins.ticklabel_format(useOffset=False)
         ins.tick_params(labelsize=6)
 
-
-def _sidecar(path: str):
-    from pathlib import Path
-    return Path(path).with_suffix(".json")

@@ -17,20 +17,31 @@ clustering), it falls back to the exact pipeline of :func:`rpr3alg.steps.pipelin
 """
 from __future__ import annotations
 
+import multiprocessing as mp
+import sys
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
+from pathlib import Path
 
 import flint
+import pandas as pd
 
-from ..steps.backsub import backsubstitute
-from ..core.balls import BivariateBalls, arb_q, h_ball, is_real_root, working_digits
-from ..steps.cusps import CuspCheck, triple_solution_check
+from ..algebra import resultant_interpolated
+from ..core.artifacts import read_poly, write_poly, write_polys, write_sidecar, write_table
+from ..core.balls import (BivariateBalls, arb_q, display, h_ball, is_real_root, radius,
+                          working_digits)
+from ..core.checks import digits_setting, geometry_argument, leg_length
 from ..core.errors import CertificationError, DegenerateError
-from ..steps.factor import factorisation
+from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
-from ..core.polys import degree
-from ..steps.resultant import resultant_interpolated
+from ..core.polys import SLICE, degree, degrees
+from ..plot import CURVE_COLOUR, CUSP_COLOUR, mpl, save
+from ..steps.backsub import backsubstitute
+from ..steps.cusps import CuspCheck, cusp_label, triple_solution_check
+from ..steps.derive import derived
+from ..steps.factor import factorisation
+from ..steps.pipeline import analyse_slice
 
 
 @lru_cache(maxsize=16)
@@ -38,7 +49,6 @@ def symbolic_factors(g: Geometry) -> tuple[flint.fmpq_mpoly, tuple[flint.fmpq_mp
     """``Q(t, h, rho1)``, the factor of ``Res_a(J, K)`` of degree 24 in ``t`` that involves
     ``rho1``, and the other irreducible factors of that resultant, with ``h`` and ``rho1``
     symbolic."""
-    from ..steps.pipeline import derived
     d = derived(g)
     R = resultant_interpolated(d.J, d.K, param="r")
     _, factors = factorisation(R)
@@ -58,7 +68,7 @@ def symbolic_Q(g: Geometry) -> flint.fmpq_mpoly:
 class SweepSlice:
     rho1: Fraction
     cusps: list[CuspCheck]
-    route: str  # "symbolic Q" or "exact pipeline" (fallback)
+    technique: str  # "symbolic Q" or "exact pipeline" (fallback)
 
 
 class Sweeper:
@@ -66,7 +76,6 @@ class Sweeper:
     already at hand, e.g. read from its artifact)."""
 
     def __init__(self, g: Geometry, digits: int = 30, Q: flint.fmpq_mpoly | None = None):
-        from ..steps.pipeline import derived
         self.g = g
         self.digits = digits
         self.d = derived(g)
@@ -81,7 +90,6 @@ class Sweeper:
                 return SweepSlice(rho1, self._fast(rho1), "symbolic Q")
             except (ValueError, CertificationError):
                 pass
-        from ..steps.pipeline import analyse_slice
         return SweepSlice(rho1, analyse_slice(self.g, rho1, "kernel", self.digits).cusps,
                           "exact pipeline")
 
@@ -108,20 +116,18 @@ def _init_worker(g: Geometry, digits: int, Q: flint.fmpq_mpoly | None = None) ->
 
 def _count(rho1: Fraction) -> tuple[Fraction, int, str]:
     s = _WORKER.slice(rho1)
-    return rho1, len(s.cusps), s.route
+    return rho1, len(s.cusps), s.technique
 
 
 def sweep_counts(g: Geometry, rho1s: list[Fraction], digits: int = 30,
                  workers: int = 1) -> list[tuple[Fraction, int, str]]:
     """Certified number of cusps of every slice, in the order given; ``workers`` processes."""
-    from ..core.checks import digits_setting, geometry_argument, leg_length
     g = geometry_argument(g)
     rho1s = [leg_length(r, f"rho1s[{k}]") for k, r in enumerate(rho1s)]
     digits = digits_setting(digits, "digits")
     if workers <= 1:
         _init_worker(g, digits)
         return [_count(r) for r in rho1s]
-    import multiprocessing as mp
     symbolic_Q(g)  # computed once, inherited by the forked workers
     ctx = mp.get_context("fork")
     with ctx.Pool(workers, initializer=_init_worker, initargs=(g, digits)) as pool:
@@ -137,10 +143,6 @@ def sweep_values(start: Fraction, stop: Fraction, step: Fraction) -> list[Fracti
 
 
 def run_symbolic_Q(g: Geometry, out: str, out_cofactors: str) -> dict:
-    from pathlib import Path
-
-    from ..core.artifacts import write_poly, write_polys, write_sidecar
-    from ..core.polys import degrees
     Q, cofactors = symbolic_factors(g)
     write_poly(out, "Q(t, h, rho1)", Q, "the degree-24 factor of Res_a(J, K) with rho1 symbolic")
     write_polys(out_cofactors, "cofactor", cofactors,
@@ -158,23 +160,13 @@ CUSP_COLUMNS = ["rho1", "cusp", "alpha_deg", "theta1_deg", "rho2", "rho3", "radi
 def run_batch(g: Geometry, Q_path: str, start: Fraction, stop: Fraction, step: Fraction,
               batch: int, batches: int, digits: int, out: str, out_cusps: str) -> dict:
     """One batch of a sweep: every ``batches``-th slice, starting with the ``batch``-th."""
-    import sys
-    from pathlib import Path
-
-    import pandas as pd
-
-    from ..core.artifacts import read_poly, write_sidecar, write_table
-    from ..core.balls import display, radius, working_digits
-    from ..steps.cusps import cusp_label
-    from ..core.exact import canonical_decimal
-    from ..core.polys import SLICE
     values = sweep_values(start, stop, step)[batch::batches]
     sw = Sweeper(g, digits, read_poly(Q_path, SLICE))
     rows, cusp_rows = [], []
     for k, r in enumerate(values):
         s = sw.slice(r)
         text = canonical_decimal(r)
-        rows.append({"rho1": text, "cusps": len(s.cusps), "route": s.route})
+        rows.append({"rho1": text, "cusps": len(s.cusps), "route": s.technique})
         with working_digits(digits):
             for i, c in enumerate(s.cusps):
                 vals = (c.alpha_deg, c.theta1_deg, c.rho2, c.rho3)
@@ -198,11 +190,6 @@ def run_batch(g: Geometry, Q_path: str, start: Fraction, stop: Fraction, step: F
 def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps: str,
               critical_path: str | None = None) -> dict:
     """Concatenate the batches in the order of ``rho1``."""
-    from pathlib import Path
-
-    import pandas as pd
-
-    from ..core.artifacts import write_sidecar, write_table
     key = lambda col: col.map(Fraction)  # noqa: E731  exact order of the decimal text
     sweep = pd.concat([pd.read_csv(p, dtype=str) for p in batch_paths], ignore_index=True)
     sweep = sweep.sort_values("rho1", key=key, kind="stable").reset_index(drop=True)
@@ -224,15 +211,14 @@ def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps
 def sweep_figure(sweep, stem, critical=None) -> list:
     """The certified number of cusps per slice as a step function of ``rho1`` (PNG and SVG),
     with the critical values (exact, from the discriminant) marked."""
-    from ..maps.figures import _mpl, _save
-    plt = _mpl()
+    plt = mpl()
     r = sweep["rho1"].map(lambda x: float(Fraction(x))).to_numpy()
     n = sweep["cusps"].astype(int).to_numpy()
     fig, ax = plt.subplots(figsize=(7.0, 3.2))
-    ax.step(r, n, where="mid", color="#1f4e9c", lw=1.2, label="sweep (certified slices)")
+    ax.step(r, n, where="mid", color=CUSP_COLOUR, lw=1.2, label="sweep (certified slices)")
     if critical is not None and len(critical):
         xs = critical["rho1_lo"].map(lambda x: float(Fraction(x))).to_numpy()
-        ax.vlines(xs, -0.5, int(n.max()) + 2, colors="#c0392b", lw=0.6, alpha=0.7,
+        ax.vlines(xs, -0.5, int(n.max()) + 2, colors=CURVE_COLOUR, lw=0.6, alpha=0.7,
                   label=f"critical values ({len(xs)})")
         ax.legend(fontsize=7, loc="upper left")
     ax.set_xlabel(r"$\rho_1$ (length units)")
@@ -241,6 +227,4 @@ def sweep_figure(sweep, stem, critical=None) -> list:
     ax.set_title(f"Certified cusp count of {len(n)} slices; critical values from the "
                  "discriminant of Q", fontsize=9)
     ax.grid(alpha=0.3)
-    paths = _save(fig, stem)
-    plt.close(fig)
-    return paths
+    return save(fig, stem)

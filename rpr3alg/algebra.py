@@ -1,0 +1,260 @@
+"""Generic exact algorithms the stages share: resultants by evaluation and interpolation, the
+multi-modular discriminant of a polynomial over a quadratic field ``Q(h)``, ``h^2 = h2``
+(residues modulo primes in which ``h2`` is a square, joined by the Chinese remainder theorem up
+to a proven bound), the certified real roots of a norm, and the first subresultant of two ball
+polynomials.
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import flint
+
+from .core.balls import arb_q
+from .core.errors import CertificationError
+
+#: A cap on the primes of :func:`discriminant_parts` (about 124k bits; 233 suffice for the
+#: paper's manipulator).
+MAX_PRIMES = 2000
+
+
+# --- resultants by interpolation ----------------------------------------------------------------
+
+def newton_interpolation(points: list[int], values: list, x):
+    """The polynomial of degree ``< len(points)`` taking ``values`` at the integer ``points``,
+    as a polynomial in ``x`` (a generator of the values' ring): Newton's divided differences,
+    then the Newton form expanded by Horner's rule."""
+    coef = list(values)
+    for j in range(1, len(points)):
+        for i in range(len(points) - 1, j - 1, -1):
+            coef[i] = (coef[i] - coef[i - 1]) * flint.fmpq(1, points[i] - points[i - j])
+    out = coef[-1]
+    for i in range(len(points) - 2, -1, -1):
+        out = out * (x - points[i]) + coef[i]
+    return out
+
+
+def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
+                           param: str = "h", var: str = "a") -> flint.fmpq_mpoly:
+    """``Res_var(f, g)`` by evaluation at integer values of ``param`` and interpolation.
+
+    The Sylvester determinant bounds the degree in ``param``:
+    ``deg_var(f) deg_p(g) + deg_var(g) deg_p(f)``. At each of that many plus one points where
+    the leading coefficients in ``var`` do not vanish identically (so the specialised resultant
+    is the specialisation of the resultant), a resultant with one variable fewer is taken;
+    Newton interpolation then gives the exact result, identical to ``f.resultant(g, var)``.
+    """
+    ctx = f.context()
+    iv = ctx.variable_to_index(var)
+    ip = ctx.variable_to_index(param)
+    m, n = f.degrees()[iv], g.degrees()[iv]
+    bound = int(m * g.degrees()[ip] + n * f.degrees()[ip])
+    points, values = [], []
+    k = 0
+    while len(points) <= bound:
+        # 0, 1, -1, 2, -2, ...: small points keep the numbers small
+        x = (k + 1) // 2 * (1 if k % 2 else -1)
+        k += 1
+        fx, gx = f.subs({param: flint.fmpq(x)}), g.subs({param: flint.fmpq(x)})
+        if fx.degrees()[iv] != m or gx.degrees()[iv] != n:
+            continue
+        points.append(x)
+        values.append(fx.resultant(gx, var))
+    return newton_interpolation(points, values, ctx.gens()[ip])
+
+
+# --- polynomials over Q(h), h^2 = h2 --------------------------------------------------------------
+
+def rational_sqrt(x: Fraction) -> Fraction | None:
+    """The square root of ``x >= 0`` when it is rational, else None."""
+    n, d = x.numerator, x.denominator
+    rn, rd = math.isqrt(n), math.isqrt(d)
+    return Fraction(rn, rd) if rn * rn == n and rd * rd == d else None
+
+
+def split_in_root(p: flint.fmpq_mpoly, h2: Fraction, keep: tuple[str, ...], root: str = "h"):
+    """``p = e + h o`` modulo ``h^2 = h2`` (``h`` the variable ``root``), as integer dicts over
+    the exponents of the variables ``keep``, scaled by a common integer so that all
+    coefficients are integers."""
+    ctx = p.context()
+    ih = ctx.variable_to_index(root)
+    idx = [ctx.variable_to_index(v) for v in keep]
+    e, o = {}, {}
+    for exps, c in p.terms():
+        k = int(exps[ih])
+        v = Fraction(int(c.p), int(c.q)) * h2 ** (k // 2)
+        tgt = e if k % 2 == 0 else o
+        key = tuple(int(exps[i]) for i in idx)
+        tgt[key] = tgt.get(key, 0) + v
+    den = math.lcm(*(v.denominator for v in list(e.values()) + list(o.values())), 1)
+    return ({k: int(v * den) for k, v in e.items()}, {k: int(v * den) for k, v in o.items()})
+
+
+def int_poly(d: dict) -> flint.fmpz_poly:
+    """An integer polynomial from ``{degree: coefficient}``."""
+    return flint.fmpz_poly([d.get(k, 0) for k in range(max(d, default=-1) + 1)])
+
+
+def leading_coefficient(p: flint.fmpq_mpoly, var: str) -> flint.fmpq_mpoly:
+    """The terms of ``p`` of the highest degree in ``var`` (the leading coefficient times that
+    power of ``var``)."""
+    ctx = p.context()
+    it = ctx.variable_to_index(var)
+    n = max(int(e[it]) for e, _ in p.terms())
+    return ctx.from_dict({e: c for e, c in p.terms() if int(e[it]) == n})
+
+
+def norm_real_roots(A: flint.fmpz_poly, B: flint.fmpz_poly, h2: Fraction, lo: Fraction,
+                    hi: Fraction) -> list[flint.arb]:
+    """Certified real roots in ``[lo, hi]`` of the norm ``A^2 - h2 B^2`` of ``A + h B`` (those
+    of ``A + h B`` and of its conjugate), sorted; every root not provably outside is kept."""
+    N = A * A * h2.denominator - B * B * h2.numerator
+    out = []
+    if N.degree() <= 0:
+        return out
+    _, factors = N.factor_squarefree()
+    for f, _m in factors:
+        if f.degree() < 1:
+            continue
+        for z, _ in f.complex_roots():
+            # keep every real root not provably outside [lo, hi] (a superset is harmless)
+            if z.imag.is_zero() and not (z.real < arb_q(lo) or z.real > arb_q(hi)):
+                out.append(z.real)
+    out.sort(key=lambda r: float(r.mid()))
+    return out
+
+
+# --- the multi-modular discriminant ---------------------------------------------------------------
+
+def prev_prime(n: int) -> int:
+    """The largest prime below ``n``."""
+    n -= 1
+    while not flint.fmpz(n).is_prime():
+        n -= 1
+    return n
+
+
+def primes_with_sqrt(h2: Fraction, start: int = 1 << 62):
+    """Primes ``p = 3 mod 4`` below ``start`` in which ``h2`` is a nonzero square (or ``h2``
+    is 0), downwards, with ``s = sqrt(h2) mod p``."""
+    p = start
+    while True:
+        p = prev_prime(p)
+        if p % 4 != 3 or h2.denominator % p == 0:
+            continue
+        if h2 == 0:
+            yield p, 0
+            continue
+        if h2.numerator % p == 0:
+            continue
+        x = h2.numerator % p * pow(h2.denominator % p, -1, p) % p
+        if pow(x, (p - 1) // 2, p) == 1:
+            yield p, pow(x, (p + 1) // 4, p)
+
+
+def crt_into(acc: dict, mod_vals: dict, M: int, p: int) -> None:
+    """Update the symmetric CRT residues ``acc`` (modulo ``M``) with values modulo ``p``."""
+    inv = pow(M % p, -1, p)
+    newM = M * p
+    for k in set(acc) | set(mod_vals):
+        old = acc.get(k, 0)
+        x = old + M * (((mod_vals.get(k, 0) - old) * inv) % p)
+        if x > newM // 2:
+            x -= newM
+        acc[k] = x
+
+
+def resultant_bound(e: dict, o: dict) -> int:
+    """A bound on the coefficients of ``R(h, x) = Res_t(P, dP/dt)``, ``P = e + h o`` (dicts
+    over the exponents ``(t, x)``, as :func:`split_in_root` gives them).
+
+    Hadamard's inequality on the Sylvester matrix at any point of the unit torus
+    ``|h| = |x| = 1``, where an entry ``c_k(h, x)`` is at most its l1 norm, bounds ``|R|``
+    there; by Cauchy's estimate every coefficient of ``R`` is at most that maximum."""
+    n = max(k[0] for k in list(e) + list(o))
+    l1 = [0] * (n + 1)
+    for part in (e, o):
+        for (kt, _), c in part.items():
+            l1[kt] += abs(c)
+    rows_p = sum(x * x for x in l1)                            # n - 1 rows of P
+    rows_dp = sum((k * x) ** 2 for k, x in enumerate(l1))       # n rows of P'
+    return math.isqrt(rows_p ** (n - 1) * rows_dp ** n) + 1
+
+
+def discriminant_parts(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t", param: str = "r",
+                       max_primes: int = MAX_PRIMES
+                       ) -> tuple[flint.fmpz_poly, flint.fmpz_poly, int]:
+    """``A, B`` in ``Z[x]`` (``x`` the variable ``param``) with ``Res_t(P, dP/dt) = c (A(x) +
+    h B(x))`` modulo ``h^2 = h2`` (``t`` the variable ``var``; ``P`` in ``t``, ``x`` and
+    ``h``; ``c`` a positive rational; the resultant is the discriminant times the leading
+    coefficient, so its roots are those of both), by multi-modular resultants; also the number
+    of primes used.
+
+    Exact, not probabilistic: with ``den P = e + h o`` (``e, o`` integer), ``R = Res_t(den P,
+    den P')`` has degree at most ``K' = 2 deg_t P - 1`` in ``h``; ``A = d^K sum R_2k h2^k`` and
+    ``B = d^K sum R_2k+1 h2^k`` (``h2 = n / d``, ``K = K' // 2``) are integer polynomials whose
+    coefficients are at most ``H sum_k n^k d^(K - k)``, ``H`` of :func:`resultant_bound`. The
+    CRT runs until the product of the primes exceeds twice that bound; past ``max_primes``
+    primes it gives up with a :class:`CertificationError`."""
+    e, o = split_in_root(P, h2, (var, param))
+    n_t = max(k[0] for k in list(e) + list(o))
+    K = (2 * n_t - 1) // 2
+    num, den = h2.numerator, h2.denominator
+    bound = resultant_bound(e, o) * sum(num ** k * den ** (K - k) for k in range(K + 1))
+    A: dict = {}
+    B: dict = {}
+    M, used = 1, 0
+    for p, s in primes_with_sqrt(h2):
+        if M > 2 * bound:
+            break
+        if used >= max_primes:
+            raise CertificationError(
+                f"the discriminant of a polynomial of degree {n_t} in {var} needs more than "
+                f"{max_primes} primes of 62 bits")
+        ctx = flint.nmod_mpoly_ctx.get((var, param), modulus=p, ordering="lex")
+        res = []
+        for sg in (s, p - s):
+            terms = {k: c % p for k, c in e.items()}
+            for k, c in o.items():
+                terms[k] = (terms.get(k, 0) + c * sg) % p
+            Pp = ctx.from_dict({k: c for k, c in terms.items() if c})
+            res.append(Pp.resultant(Pp.derivative(var), var) if Pp.degrees()[0] == n_t else None)
+        if res[0] is None or res[1] is None:
+            continue   # the leading coefficient vanishes mod p: an unlucky prime
+        scale = pow(den, K, p)
+        inv2 = pow(2, -1, p)
+        a = {int(ex[1]): int(c) * inv2 * scale % p for ex, c in (res[0] + res[1]).terms()}
+        if s:
+            inv2s = pow(2 * s, -1, p)
+            b = {int(ex[1]): int(c) * inv2s * scale % p for ex, c in (res[0] - res[1]).terms()}
+        else:
+            b = {}
+        crt_into(A, a, M, p)
+        crt_into(B, b, M, p)
+        M *= p
+        used += 1
+    return int_poly(A), int_poly(B), used
+
+
+# --- ball polynomials -----------------------------------------------------------------------------
+
+def first_subresultant(f: flint.acb_poly, g: flint.acb_poly) -> tuple[flint.acb, flint.acb]:
+    """Coefficients ``(s11, s10)`` of the first subresultant of ``f`` and ``g`` (degrees ``m``,
+    ``n``), from the determinants of the Sylvester submatrices."""
+    m, n = f.degree(), g.degree()
+    fc = list(reversed(f.coeffs()))  # leading coefficient first
+    gc = list(reversed(g.coeffs()))
+    width = m + n - 1
+    rows = []
+    for i in range(n - 1):
+        rows.append([flint.acb(0)] * i + fc + [flint.acb(0)] * (width - i - m - 1))
+    for i in range(m - 1):
+        rows.append([flint.acb(0)] * i + gc + [flint.acb(0)] * (width - i - n - 1))
+    size = m + n - 2
+
+    def det_with(last_col: int) -> flint.acb:
+        cols = list(range(size - 1)) + [last_col]
+        return flint.acb_mat([[row[c] for c in cols] for row in rows]).det()
+
+    return det_with(size - 1), det_with(size)

@@ -21,6 +21,7 @@ from pathlib import Path
 import flint
 import pandas as pd
 
+from .core.checks import DEFAULT_DIGITS
 from .core.artifacts import write_poly
 from .core.balls import arb_q, h_ball, working_digits
 from .core.geometry import Geometry
@@ -112,19 +113,25 @@ def slice_pictures_time(g: Geometry, rho1: Fraction, d, roots_cusps) -> float:
         t = Path(tmp)
         write_poly(t / "F1.poly", "F1", d.F1, "")
         write_poly(t / "DK.poly", "DK", d.DK, "")
-        curves.run(tmp, g, rho1, 0.05, str(t / "curves.csv"))
-        modes.run(str(t / "DK.poly"), str(t / "curves.csv"), g, rho1, (0, 50, 0, 50), 201, 181,
-                  str(t / "modes.csv"), str(t / "regions.csv"), str(t / "config_regions.csv"),
-                  str(t / "config_modes.csv"))
+        curves.run(F1=str(t / "F1.poly"), geometry=g, rho1=rho1, tolerance=None,
+                   table=str(t / "curves.csv"), sidecar=str(t / "curves.json"))
+        modes.run(DK=str(t / "DK.poly"), curves=str(t / "curves.csv"), geometry=g, rho1=rho1,
+                  raster={"box": None, "resolution": 201, "config_resolution": 181},
+                  modes=str(t / "modes.csv"), regions=str(t / "regions.csv"),
+                  config_regions=str(t / "config_regions.csv"),
+                  config_modes=str(t / "config_modes.csv"), sidecar=str(t / "modes.json"))
         rows = [{"cusp": cusp_label(i), "alpha_deg": float(c.alpha_deg.mid()),
                  "theta1_deg": float(c.theta1_deg.mid()), "rho2": float(c.rho2.mid()),
                  "rho3": float(c.rho3.mid())}
                 for i, c in enumerate(sorted((c for c in roots_cusps if c.is_cusp),
                                              key=lambda c: float(c.theta1_deg.mid())))]
         pd.DataFrame(rows).to_csv(t / "cusps.csv", index=False)
-        figures.run(g, rho1, str(t / "modes.csv"), str(t / "config_regions.csv"),
-                    str(t / "config_modes.csv"), str(t / "curves.csv"), str(t / "cusps.csv"),
-                    str(t / "DK.poly"), tmp)
+        figures.run(modes=str(t / "modes.csv"), config_regions=str(t / "config_regions.csv"),
+                    config_modes=str(t / "config_modes.csv"), curves=str(t / "curves.csv"),
+                    cusps=str(t / "cusps.csv"), DK=str(t / "DK.poly"), geometry=g, rho1=rho1,
+                    joint_png=str(t / "joint.png"), joint_svg=str(t / "joint.svg"),
+                    config_png=str(t / "config.png"), config_svg=str(t / "config.svg"),
+                    sidecar=str(t / "figures.json"))
     return time.perf_counter() - t0
 
 
@@ -132,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m rpr3alg.bench", description=__doc__)
     ap.add_argument("--rho1", default="14.98")
     ap.add_argument("--repeat", type=int, default=3, help="runs per figure (median)")
-    ap.add_argument("--digits", type=int, default=90)
+    ap.add_argument("--digits", type=int, default=DEFAULT_DIGITS)
     ap.add_argument("--sweep", type=int, default=1000, help="slices in the throughput sweep")
     ap.add_argument("--no-pari", action="store_true")
     ap.add_argument("--no-critical", action="store_true", help="skip the critical-value stage")

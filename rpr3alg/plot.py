@@ -69,6 +69,19 @@ def circle_cusps(ax, x, y, s=90, linewidths=1.5):
                zorder=5)
 
 
+def stem_of(png: str | Path, svg: str | Path) -> Path:
+    """The stem of a figure declared as its two files (``joint.png``, ``joint.svg``): what
+    :func:`save` writes, so that a stage writes exactly the files its rule declares.
+
+    >>> stem_of("results/g/rho1_28.1/joint.png", "results/g/rho1_28.1/joint.svg").name
+    'joint'
+    """
+    png, svg = Path(png), Path(svg)
+    if (png.suffix, svg.suffix) != (".png", ".svg") or png.with_suffix("") != svg.with_suffix(""):
+        raise ValueError(f"{png} and {svg} are not the .png and .svg of one figure")
+    return png.with_suffix("")
+
+
 def save(fig, stem: Path, exts: tuple[str, ...] = ("png", "svg")) -> list[Path]:
     """``fig`` as ``stem.png`` and ``stem.svg`` (or ``exts``), without dates or software
     versions in the files, written atomically; then the figure is closed."""

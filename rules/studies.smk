@@ -65,7 +65,7 @@ rule max_cusps_batch:
         seed=lambda wc: SETTINGS.max_cusps.seed,
         geometries=lambda wc: SETTINGS.max_cusps.geometries,
         include=lambda wc: included_geometries(),
-        range=lambda wc: f"{SETTINGS.max_cusps.start}:{SETTINGS.max_cusps.stop}",
+        rho1_range=lambda wc: f"{SETTINGS.max_cusps.start}:{SETTINGS.max_cusps.stop}",
         batch=wildcard("batch"),
         batches=lambda wc: SETTINGS.max_cusps.batches,
         digits=lambda wc: SETTINGS.max_cusps.digits,

@@ -31,7 +31,7 @@ rule sweep_batch:
         **stage_outputs("sweep_batch"),
     params:
         geometry=geometry_json,
-        range=sweep_range,
+        rho1_range=sweep_range,
         batch=wildcard("batch"),
         batches=SETTINGS.sweep_batches,
         digits=lambda wc: SWEEPS[wc.geometry].digits,
@@ -59,7 +59,7 @@ rule critical:
         **stage_outputs("critical", reports={"table": dict(caption="../report/critical.rst", category="Sweeps", subcategory="{geometry}")}),
     params:
         geometry=geometry_json,
-        range=lambda wc: f"{SWEEPS[wc.geometry].start}:{SWEEPS[wc.geometry].stop}",
+        rho1_range=lambda wc: f"{SWEEPS[wc.geometry].start}:{SWEEPS[wc.geometry].stop}",
         digits=lambda wc: SWEEPS[wc.geometry].digits,
         code=stage_hash("critical"),
     log:
@@ -80,7 +80,7 @@ rule sweep:
     message:
         "sweep: merge the batches of {wildcards.geometry}, draw the counts"
     input:
-        **stage_inputs("sweep", batches=sweep_batches("sweep_batch", "batch"), batch_cusps=sweep_batches("sweep_batch", "cusps")),
+        **stage_inputs("sweep", batches=sweep_batches("sweep_batch", "table"), batch_cusps=sweep_batches("sweep_batch", "cusps")),
     output:
         **stage_outputs("sweep", reports={"png": dict(caption="../report/sweep.rst", category="Sweeps", subcategory="{geometry}")}),
     params:
@@ -108,7 +108,7 @@ rule surface:
         **stage_outputs("surface", reports={"png": dict(caption="../report/surface.rst", category="Sweeps", subcategory="{geometry}")}),
     params:
         geometry=geometry_json,
-        range=surface_range,
+        rho1_range=surface_range,
         code=stage_hash("surface"),
     log:
         "results/{geometry}/logs/surface.log",

@@ -23,7 +23,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
-from pathlib import Path
 
 import flint
 import numpy as np
@@ -394,27 +393,28 @@ def cusp_clearance(cusp, curves, arc: float) -> float:
     return float(d[far].min()) if far.any() else math.inf
 
 
-def run(derive_dir: str, g: Geometry, rho1: Fraction, tol, out: str) -> dict:
-    """The stage: ``tol`` (length units; Fraction, decimal text or float) None means
+def run(F1: str, geometry: Geometry, rho1: Fraction, tolerance, table: str,
+        sidecar: str) -> dict:
+    """The stage: ``tolerance`` (length units; Fraction, decimal text or float) None means
     :func:`default_tolerance`; the sidecar records the tolerance used and
     ``tolerance_source``. Raises :class:`LimitError` (and writes nothing) if a branch reaches
     the step cap."""
+    g, tol, out, F1_path = geometry, tolerance, table, F1
     rho1 = Fraction(rho1)
     if tol is None:
         tol, source = default_tolerance(g, rho1), TOLERANCE_DEFAULT
     else:
         tol, source = _as_fraction(tol), "config"
-    F1_path = Path(derive_dir) / "F1.poly"
     branches = trace_singular_curve(read_poly(F1_path, SLICE), g, rho1, tol)
-    table = curves_table(branches, g, rho1)
-    write_table(out, table)
+    frame = curves_table(branches, g, rho1)
+    write_table(out, frame)
     summary = {"branches": len(branches), "closed": sum(b.closed for b in branches),
-               "points": len(table), "step_cap": step_cap(g, rho1, tol)}
+               "points": len(frame), "step_cap": step_cap(g, rho1, tol)}
     try:
         tol_text = canonical_decimal(tol)
     except ValueError:
         tol_text = f"{tol.numerator}/{tol.denominator}"
-    write_sidecar(Path(out).with_suffix(".json"), "curves",
+    write_sidecar(sidecar, "curves",
                   {"rho1": canonical_decimal(rho1), "tolerance": tol_text,
                    "tolerance_source": source}, inputs=[F1_path],
                   outputs=[out], summary=summary)

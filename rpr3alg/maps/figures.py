@@ -20,9 +20,10 @@ from matplotlib.patches import Patch, Rectangle
 
 from ..core.artifacts import read_poly, write_sidecar
 from ..core.exact import canonical_decimal
-from ..core.polys import DK
+from ..core.geometry import Geometry
+from ..core.polys import DK as DK_RING
 from ..plot import (CUSP_COLOUR, GREYS, circle_cusps, mpl, plot_cspace_curves, plot_joint_curves,
-                    save, show_modes)
+                    save, show_modes, stem_of)
 from .curves import cusp_clearance
 from .modes import count_modes_float
 
@@ -129,18 +130,23 @@ def cspace_figure(rho1: Fraction, curves, cspace_modes, cspace_regions, cusps,
     return save(fig, stem)
 
 
-def run(g, rho1: Fraction, modes_path: str, config_path: str, config_modes_path: str,
-        curves_path: str, cusps_path: str, dk_path: str, outdir: str) -> dict:
+def run(modes: str, config_regions: str, config_modes: str, curves: str, cusps: str, DK: str,
+        geometry: Geometry, rho1: Fraction, joint_png: str, joint_svg: str, config_png: str,
+        config_svg: str, sidecar: str) -> dict:
+    """The stage: the joint figure (Fig. 4) and the configuration-space figure (Fig. 3)."""
+    g = geometry
+    modes_path, config_path, config_modes_path = modes, config_regions, config_modes
+    curves_path, cusps_path, dk_path = curves, cusps, DK
     modes = pd.read_csv(modes_path)
     curves = pd.read_csv(curves_path)
     cusps = pd.read_csv(cusps_path)
     cspace_regions = pd.read_csv(config_path)
     cspace_modes = pd.read_csv(config_modes_path)
-    DKpoly = read_poly(dk_path, DK)
-    out = Path(outdir)
-    paths = joint_figure(g, rho1, modes, curves, cusps, DKpoly, out / "joint")
-    paths += cspace_figure(rho1, curves, cspace_modes, cspace_regions, cusps, out / "config")
-    write_sidecar(out / "figures.json", "figures", {"rho1": canonical_decimal(rho1)},
+    DKpoly = read_poly(dk_path, DK_RING)
+    paths = joint_figure(g, rho1, modes, curves, cusps, DKpoly, stem_of(joint_png, joint_svg))
+    paths += cspace_figure(rho1, curves, cspace_modes, cspace_regions, cusps,
+                           stem_of(config_png, config_svg))
+    write_sidecar(sidecar, "figures", {"rho1": canonical_decimal(rho1)},
                   inputs=[modes_path, config_path, config_modes_path, curves_path, cusps_path,
                           dk_path],
                   outputs=paths, summary={"files": [p.name for p in paths]})
@@ -176,12 +182,14 @@ def panel_figure(slices: list[tuple[Fraction, object, object, object]], title: s
     return save(fig, stem)
 
 
-def run_panel(rho1s: list[Fraction], modes_paths: list[str], curves_paths: list[str],
-              cusps_paths: list[str], title: str, stem: str) -> dict:
+def run_panel(modes: list[str], curves: list[str], cusps: list[str], rho1: list[Fraction],
+              title: str, png: str, svg: str, sidecar: str) -> dict:
+    """The stage ``panel``: small multiples of the slices ``rho1`` of a geometry."""
+    rho1s, modes_paths, curves_paths, cusps_paths = rho1, modes, curves, cusps
     slices = [(r, pd.read_csv(m), pd.read_csv(c), pd.read_csv(k))
               for r, m, c, k in zip(rho1s, modes_paths, curves_paths, cusps_paths)]
-    paths = panel_figure(slices, title, Path(stem))
-    write_sidecar(Path(stem).with_suffix(".json"), "panel", {"rho1": [str(r) for r in rho1s]},
+    paths = panel_figure(slices, title, stem_of(png, svg))
+    write_sidecar(sidecar, "panel", {"rho1": [str(r) for r in rho1s]},
                   inputs=modes_paths + curves_paths + cusps_paths, outputs=paths,
                   summary={"slices": len(slices)})
     return {"files": [str(p) for p in paths]}

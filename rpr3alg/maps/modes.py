@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
-from pathlib import Path
 
 import flint
 import numpy as np
@@ -25,7 +24,7 @@ from ..core.artifacts import read_poly, write_sidecar, write_table
 from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal, fraction_text
 from ..core.geometry import Geometry
-from ..core.polys import DK, fmpq
+from ..core.polys import DK as DK_RING, fmpq
 from ..core.scale import decimals_for, default_box, length_scale, sqrt_bounds
 from ..steps.direct_kinematics import count_assembly_modes, degenerate_sextic_reason
 from .curves import joint_coordinates
@@ -432,17 +431,21 @@ def curve_in_box(points: np.ndarray, box: tuple) -> bool:
                  & (p[:, 1] <= hi3)).any())
 
 
-def run(dk_path: str, curves_path: str, g: Geometry, rho1: Fraction, box: tuple | None,
-        resolution: int, config_resolution: int, out_modes: str, out_regions: str,
-        out_config: str, out_config_modes: str) -> dict:
-    """The stage: ``box`` None means :func:`default_box` (the sidecar records the box used and
-    ``box_source``)."""
+def run(DK: str, curves: str, geometry: Geometry, rho1: Fraction, raster: dict, modes: str,
+        regions: str, config_regions: str, config_modes: str, sidecar: str) -> dict:
+    """The stage: ``raster`` holds ``box`` (None means :func:`default_box`; the sidecar records
+    the box used and ``box_source``), ``resolution`` and ``config_resolution``."""
+    g, dk_path, curves_path = geometry, DK, curves
+    out_modes, out_regions, out_config, out_config_modes = (modes, regions, config_regions,
+                                                            config_modes)
+    box, resolution, config_resolution = (raster["box"], raster["resolution"],
+                                          raster["config_resolution"])
     rho1 = Fraction(rho1)
     if box is None:
         box, source = default_box(g, rho1), BOX_DEFAULT
     else:
         box, source = tuple(Fraction(x) for x in box), "config"
-    DKpoly = read_poly(dk_path, DK)
+    DKpoly = read_poly(dk_path, DK_RING)
     curves = pd.read_csv(curves_path)
     nd = decimals_for(length_scale(g, rho1))
     joint_pts = curves[["rho2", "rho3"]].to_numpy(dtype=float)
@@ -472,7 +475,7 @@ def run(dk_path: str, curves_path: str, g: Geometry, rho1: Fraction, box: tuple 
     write_table(out_config, pd.DataFrame(rows))
     summary = {"regions": len(regions), "mode_counts": sorted({r.modes for r in regions}),
                "config_regions": len(cregions), "curve_in_box": curve_in_box(joint_pts, box)}
-    write_sidecar(Path(out_modes).with_suffix(".json"), "modes",
+    write_sidecar(sidecar, "modes",
                   {"rho1": canonical_decimal(rho1), "box": box_text(box), "box_source": source,
                    "resolution": resolution, "config_resolution": config_resolution},
                   inputs=[dk_path, curves_path],

@@ -174,9 +174,12 @@ def render(verts, faces, chains, stem) -> list:
     return save(fig, stem, ("png",))   # an SVG of ~30k triangles would be ~10 MB
 
 
-def run(derive_dir: str, sweep_cusps_path: str, g: Geometry, lo: Fraction, hi: Fraction,
-        step: Fraction, out_ply: str) -> dict:
-    F1_path = Path(derive_dir) / "F1.poly"
+def run(F1: str, cusps: str, geometry: Geometry, rho1_range: tuple[Fraction, ...], ply: str,
+        cusp_curve: str, png: str, sidecar: str) -> dict:
+    """The stage: the singularity surface over ``range`` (``from:to:step``) as a mesh, the
+    curve of the cusps of the sweep, a rendered view."""
+    g, F1_path, sweep_cusps_path, out_ply, cusp_csv = geometry, F1, cusps, ply, cusp_curve
+    lo, hi, step = rho1_range
     F1 = read_poly(F1_path, SLICE)
     n = int((hi - lo) / step)
     rho1s = [lo + k * step for k in range(n + 1)]
@@ -185,10 +188,9 @@ def run(derive_dir: str, sweep_cusps_path: str, g: Geometry, lo: Fraction, hi: F
     chains = cusp_polylines(pd.read_csv(sweep_cusps_path, dtype=str))
     rows = [{"chain": i + 1, "rho1": p[0], "rho2": p[1], "rho3": p[2]}
             for i, c in enumerate(chains) for p in c]
-    cusp_csv = Path(out_ply).with_name("cusp_curve.csv")
     write_table(cusp_csv, pd.DataFrame(rows, columns=["chain", "rho1", "rho2", "rho3"]))
-    paths = render(verts, faces, chains, Path(out_ply).with_suffix(""))
-    write_sidecar(Path(out_ply).with_suffix(".json"), "surface",
+    paths = render(verts, faces, chains, Path(png).with_suffix(""))
+    write_sidecar(sidecar, "surface",
                   {"from": str(lo), "to": str(hi), "step": str(step)},
                   inputs=[F1_path, sweep_cusps_path], outputs=[out_ply, cusp_csv] + paths,
                   summary={"vertices": len(verts), "triangles": len(faces),

@@ -28,8 +28,9 @@ from ..core.artifacts import read_poly, write_atomic, write_sidecar, write_table
 from ..core.errors import DegenerateError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
-from ..core.polys import DK
-from ..plot import CUSP_COLOUR, mpl, plot_cspace_curves, plot_joint_curves, save, show_modes
+from ..core.polys import DK as DK_RING
+from ..plot import (CUSP_COLOUR, mpl, plot_cspace_curves, plot_joint_curves, save, show_modes,
+                    stem_of)
 from ..steps.direct_kinematics import assembly_modes
 from .curves import cusp_clearance, joint_coordinates
 from .modes import count_modes_float
@@ -287,11 +288,12 @@ def _draw_manipulator(ax, g: Geometry, row, colour, label):
 
 
 def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps, cusp: str,
-            stem) -> list:
+            stems: dict[str, Path], gif: str | Path) -> list:
     """Loop over the joint slice, path over the singular curves in (alpha, theta1), the
-    manipulator at the start and the end, and a GIF of the motion."""
+    manipulator at the start and the end, and a GIF of the motion; ``stems``: the stems of the
+    figures ``joint``, ``config`` and ``manipulator`` (see :func:`rpr3alg.plot.stem_of`),
+    ``gif`` the animation's path."""
     plt = mpl()
-    stem = Path(stem)
     paths = []
     # 1. the loop in the joint slice
     fig, ax = plt.subplots(figsize=(6.0, 5.6))
@@ -316,7 +318,7 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
     ax.set_ylabel(r"$\rho_3$ (length units)")
     ax.set_title(f"Loop around cusp {cusp}, $\\rho_1 = {float(rho1):g}$")
     ax.legend(loc="upper left", fontsize=8)
-    paths += save(fig, stem.with_name(stem.name + "_joint"))
+    paths += save(fig, stems["joint"])
     # 2. the tracked path in (alpha, theta1)
     fig, ax = plt.subplots(figsize=(6.0, 5.6))
     plot_cspace_curves(ax, curves)
@@ -332,7 +334,7 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
     ax.set_ylabel(r"$\theta_1$ (degrees)")
     ax.set_title("Tracked path over the singular curves")
     ax.legend(fontsize=8, loc="lower left")
-    paths += save(fig, stem.with_name(stem.name + "_config"))
+    paths += save(fig, stems["config"])
     # 3. the manipulator at the start and at the end
     fig, ax = plt.subplots(figsize=(6.0, 5.6))
     _draw_manipulator(ax, g, table.iloc[0], "#2c3e50", "start")
@@ -342,9 +344,9 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
     ax.set_ylabel("y (length units)")
     ax.set_title(f"Two assembly modes joined by the loop around cusp {cusp}")
     ax.legend(fontsize=8)
-    paths += save(fig, stem.with_name(stem.name + "_manipulator"))
+    paths += save(fig, stems["manipulator"])
     # 4. the animation
-    paths.append(animation(g, table, stem.with_name(stem.name + ".gif")))
+    paths.append(animation(g, table, Path(gif)))
     return paths
 
 
@@ -377,12 +379,19 @@ def animation(g: Geometry, table, path, frames: int = 48):
     return path
 
 
-def run(g: Geometry, rho1: Fraction, cusp: str, radius: float, contrast: bool,
-        curves_path: str, cusps_path: str, dk_path: str, out: str) -> dict:
-    """Write ``trajectory_{cusp}.csv``, its summary, the contrast loop and the figures."""
+def run(curves: str, cusps: str, DK: str, geometry: Geometry, rho1: Fraction, cusp: str,
+        radius: Fraction, contrast: bool, table: str, contrast_table: str, summary: str, gif: str,
+        joint_png: str, joint_svg: str, config_png: str, config_svg: str, manipulator_png: str,
+        manipulator_svg: str, sidecar: str) -> dict:
+    """The stage: the loop around ``cusp`` (``table``), its summary, the contrast loop around no
+    cusp (``contrast_table``, empty when ``contrast`` is false), the figures and the GIF."""
+    g, curves_path, cusps_path, dk_path, out, spath = geometry, curves, cusps, DK, table, summary
+    radius = float(radius)             # display geometry: the loop is traced in floats
+    stems = {"joint": stem_of(joint_png, joint_svg), "config": stem_of(config_png, config_svg),
+             "manipulator": stem_of(manipulator_png, manipulator_svg)}
     curves = pd.read_csv(curves_path)
     cusps = pd.read_csv(cusps_path)
-    DKpoly = read_poly(dk_path, DK)
+    DKpoly = read_poly(dk_path, DK_RING)
     row = cusps[cusps["cusp"] == cusp]
     if row.empty:
         raise DegenerateError(f"the slice rho1 = {canonical_decimal(rho1)} has no cusp {cusp} "
@@ -390,25 +399,24 @@ def run(g: Geometry, rho1: Fraction, cusp: str, radius: float, contrast: bool,
     c = row.iloc[0]
     res = change_mode_around(g, rho1, curves, (c.rho2, c.rho3),
                              (math.radians(c.alpha_deg), math.radians(c.theta1_deg)), radius)
-    table = path_table(g, rho1, res.path)
-    write_table(out, table)
-    summary = summary_of(g, rho1, res)
-    outs = [Path(out)]
+    frame = path_table(g, rho1, res.path)
+    write_table(out, frame)
+    result = summary_of(g, rho1, res)
+    outs = [out]
     ctable = None
     if contrast:
         cres = contrast_loop(g, rho1, curves, cusps[["rho2", "rho3"]].to_numpy(), radius,
                              (c.rho2, c.rho3))
         ctable = path_table(g, rho1, cres.path)
-        cpath = Path(out).with_name(Path(out).stem + "_contrast.csv")
-        write_table(cpath, ctable)
-        outs.append(cpath)
-        summary["contrast"] = summary_of(g, rho1, cres)
-    stem = Path(out).with_suffix("")
-    outs += figures(g, rho1, table, ctable, curves, DKpoly, cusps, cusp, stem)
-    spath = Path(out).with_name(Path(out).stem + "_summary.json")
-    write_atomic(spath, json.dumps(summary, indent=2, sort_keys=True) + "\n")
-    write_sidecar(Path(out).with_suffix(".json"), "trajectory",
+        write_table(contrast_table, ctable)
+        outs.append(contrast_table)
+        result["contrast"] = summary_of(g, rho1, cres)
+    else:                              # declared by the rule: written, empty
+        write_table(contrast_table, frame.iloc[:0])
+    outs += figures(g, rho1, frame, ctable, curves, DKpoly, cusps, cusp, stems, gif)
+    write_atomic(spath, json.dumps(result, indent=2, sort_keys=True) + "\n")
+    write_sidecar(sidecar, "trajectory",
                   {"rho1": canonical_decimal(rho1), "cusp": cusp, "radius": radius,
                    "contrast": contrast}, inputs=[curves_path, cusps_path, dk_path],
-                  outputs=outs + [spath], summary=summary)
-    return summary
+                  outputs=outs + [spath], summary=result)
+    return result

@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import lru_cache
-from pathlib import Path
 from typing import Callable
 
 import flint
@@ -28,6 +27,7 @@ from ..core.balls import (BivariateBalls, arb_q, ball_text, chart_angle, choose_
                           h_ball, is_real_root, to_degrees, working_digits)
 from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal
+from ..core.geometry import Geometry
 from ..core.polys import SLICE, degree, fmpq, reverse_in
 from .resultant import ROUTES
 from .roots import read_roots
@@ -195,9 +195,15 @@ COLUMNS = ["root", "candidate", "real", "alpha_deg", "E1_contains_0", "verdict",
            "chart", "a", "E1"]
 
 
-def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, out: str) -> dict:
+def run(F1: str, E1: str, J: str, K: str, roots: str, geometry: Geometry, rho1: Fraction,
+        digits: int, method: str, table: str, sidecar: str) -> dict:
+    """The stage: for each root of ``Q``, the roots alpha of the route's test pair and the
+    verdict of the cusp condition on each."""
+    h2 = geometry.h2
+    roots_path = roots
     f_name, g_name, note = test_pair(method, h2 == 0)
-    ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly", Path(roots_path)]
+    derived = {"F1": F1, "E1": E1, "J": J, "K": K}
+    ins = [derived[f_name], derived[g_name], roots_path]
     f, g = (read_poly(p, SLICE) for p in ins[:2])
     check_irreducible_curve(f, h2, rho1)
     with working_digits(digits):
@@ -214,10 +220,10 @@ def run(derive_dir: str, roots_path: str, rho1, h2, digits: int, method: str, ou
                 "method": c.technique, "chart": c.chart,
                 "a": ball_text(c.a.real if c.real else c.a, digits + 5),
                 "E1": ball_text(c.E1, 10)})
-    write_table(out, pd.DataFrame(rows, columns=COLUMNS))
+    write_table(table, pd.DataFrame(rows, columns=COLUMNS))
     summary = {"candidates": len(res.candidates), "couples": len(res.couples),
                "test": f"{f_name} = 0 and {g_name} = 0", "note": note}
-    write_sidecar(Path(out).with_suffix(".json"), "backsub",
+    write_sidecar(sidecar, "backsub",
                   {"rho1": canonical_decimal(rho1), "method": method, "precision_digits": digits},
-                  inputs=ins, outputs=[out], summary=summary)
+                  inputs=ins, outputs=[table], summary=summary)
     return summary

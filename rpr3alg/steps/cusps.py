@@ -9,7 +9,7 @@ and the other three outside it.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
+from fractions import Fraction
 
 import flint
 import pandas as pd
@@ -21,7 +21,7 @@ from ..core.balls import (arb_q, ball_from_text, ball_text, chart_angle, display
 from ..core.errors import CertificationError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
-from ..core.polys import DK
+from ..core.polys import DK as DK_RING
 from .direct_kinematics import leg_lengths, pellet_count, sextic_at
 from .roots import read_roots
 
@@ -114,11 +114,14 @@ def cusp_label(i: int) -> str:
     return s
 
 
-def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_path: str,
-        out_cusps: str, out_rejected: str, method: str = "paper") -> dict:
-    """Check every couple; write ``cusps.csv`` (ordered by theta1) and ``rejected.csv``."""
+def run(couples: str, roots: str, DK: str, geometry: Geometry, rho1: Fraction, digits: int,
+        method: str, cusps: str, rejected: str, sidecar: str) -> dict:
+    """The stage: check every couple; write ``cusps.csv`` (ordered by theta1) and
+    ``rejected.csv``."""
+    g = geometry
+    couples_path, roots_path, dk_path, out_cusps, out_rejected = couples, roots, DK, cusps, rejected
     couples = pd.read_csv(couples_path, dtype=str, keep_default_na=False)
-    sextic = read_poly(dk_path, DK)
+    sextic = read_poly(dk_path, DK_RING)
     cusps, rejected = [], []
     with working_digits(digits):
         roots = read_roots(roots_path)
@@ -155,7 +158,7 @@ def run(g: Geometry, rho1, digits: int, couples_path: str, roots_path: str, dk_p
     write_table(out_cusps, pd.DataFrame(rows, columns=CUSP_COLUMNS))
     write_table(out_rejected, pd.DataFrame(rejected, columns=REJECTED_COLUMNS))
     summary = {"cusps": len(rows), "rejected": len(rejected)}
-    write_sidecar(Path(out_cusps).with_suffix(".json"), "cusps",
+    write_sidecar(sidecar, "cusps",
                   {"geometry": g.as_text(), "rho1": canonical_decimal(rho1),
                    "precision_digits": digits, "method": method},
                   inputs=[couples_path, roots_path, dk_path], outputs=[out_cusps, out_rejected],

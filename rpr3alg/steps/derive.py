@@ -15,7 +15,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from pathlib import Path
 
 import flint
 import sympy as sp
@@ -465,21 +464,21 @@ def equations_text(g: Geometry) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run(g: Geometry, outdir: str) -> dict:
-    """Write ``F1``, ``E1``, ``J``, ``K``, ``DK`` and ``equations.txt`` under ``outdir``."""
-    out = Path(outdir)
+def run(geometry: Geometry, F1: str, E1: str, J: str, K: str, DK: str, equations: str,
+        sidecar: str) -> dict:
+    """The stage: write ``F1``, ``E1``, ``J``, ``K``, ``DK``, the printed derivation and the
+    sidecar."""
+    g = geometry
     d = derive(g)
     paths = []
-    for name in ("F1", "E1", "J", "K", "DK"):
-        path = out / f"{name}.poly"
+    for name, path in (("F1", F1), ("E1", E1), ("J", J), ("K", K), ("DK", DK)):
         write_poly(path, name, getattr(d, name), DESCRIPTIONS[name])
         paths.append(path)
-    eq = out / "equations.txt"
-    write_atomic(eq, equations_text(g))
-    paths.append(eq)
+    write_atomic(equations, equations_text(g))
+    paths.append(equations)
     summary = {n: {"degrees": degrees(getattr(d, n)), "terms": len(getattr(d, n))}
                for n in ("F1", "E1", "J", "K", "DK")}
     summary["stripped_factors"] = d.stripped
-    write_sidecar(out / "derive.json", "derive", {"geometry": g.as_text(), "name": g.name,
+    write_sidecar(sidecar, "derive", {"geometry": g.as_text(), "name": g.name,
                   "p": str(g.p), "h2": str(g.h2)}, outputs=paths, summary=summary)
     return summary

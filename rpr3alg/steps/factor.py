@@ -6,7 +6,6 @@ where no single such factor exists, the stage says so plainly rather than guessi
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import flint
 import pandas as pd
@@ -57,8 +56,9 @@ def find_Q(factors: list[Factor]) -> int:
     return cands[0]
 
 
-def run(resultant_path: str, out_table: str, out_Q: str, method: str = "paper") -> dict:
-    R = read_poly(resultant_path, SLICE)
+def run(resultant: str, method: str, table: str, Q: str, sidecar: str) -> dict:
+    """The stage: the factors of the resultant (18) and ``Q``."""
+    R = read_poly(resultant, SLICE)
     c, factors = factorisation(R)
     iq = find_Q(factors)
     frame = pd.DataFrame({
@@ -70,13 +70,12 @@ def run(resultant_path: str, out_table: str, out_Q: str, method: str = "paper") 
         "is_Q": [i == iq for i in range(len(factors))],
         "polynomial": [str(f.poly) for f in factors],
     })
-    write_table(out_table, frame)
+    write_table(table, frame)
     summary = {"factors": len(factors), "content": str(c),
                "degree_check": sum(f.degree_t * f.multiplicity for f in factors),
                "Q": {"factor": iq + 1, "degree_t": factors[iq].degree_t,
                      "degree_h": factors[iq].degree_h}}
-    write_poly(out_Q, "Q", factors[iq].poly, "the degree-24 factor Q of (18)")
-    write_sidecar(Path(out_table).with_suffix(".json"), "factor", {"method": method},
-                  inputs=[resultant_path],
-                  outputs=[out_table, out_Q], summary=summary)
+    write_poly(Q, "Q", factors[iq].poly, "the degree-24 factor Q of (18)")
+    write_sidecar(sidecar, "factor", {"method": method}, inputs=[resultant],
+                  outputs=[table, Q], summary=summary)
     return summary

@@ -15,7 +15,8 @@ from fractions import Fraction
 import flint
 
 from ..core.balls import arb_q, h_ball, working_digits
-from ..core.checks import digits_setting, geometry_argument, leg_length, route_setting
+from ..core.checks import (DEFAULT_DIGITS, digits_setting, geometry_argument, leg_length,
+                           route_setting)
 from ..core.geometry import Geometry
 from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
 from .cusps import CuspCheck, triple_solution_check
@@ -41,7 +42,7 @@ class SliceResult:
 
 
 def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper",
-                  digits: int = 90) -> SliceResult:
+                  digits: int = DEFAULT_DIGITS) -> SliceResult:
     """Steps 1-7 for the slice ``rho1`` of geometry ``g``.
 
     ``rho1`` is exact: a Fraction, an int or decimal text (``"14.98"``); a binary float is

@@ -7,7 +7,6 @@ slice's exact value, ``h`` stays symbolic (the factor form needs it, step 3).
 from __future__ import annotations
 
 from fractions import Fraction
-from pathlib import Path
 
 import flint
 
@@ -41,15 +40,17 @@ def resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, rho1: Fraction,
     return R
 
 
-def run(derive_dir: str, rho1: Fraction, method: str, out: str) -> dict:
+def run(F1: str, E1: str, J: str, K: str, rho1: Fraction, method: str, poly: str,
+        sidecar: str) -> dict:
+    """The stage: the resultant of the route's pair (F1, E1 or J, K) at ``rho1``."""
     f_name, g_name = ROUTES[method]
-    ins = [Path(derive_dir) / f"{f_name}.poly", Path(derive_dir) / f"{g_name}.poly"]
+    ins = [{"F1": F1, "E1": E1, "J": J, "K": K}[n] for n in (f_name, g_name)]
     f, g = (read_poly(p, SLICE) for p in ins)
     R = normalize(resultant(f, g, rho1))
-    write_poly(out, "resultant", R, f"Res_a({f_name}, {g_name}) at rho1 = "
+    write_poly(poly, "resultant", R, f"Res_a({f_name}, {g_name}) at rho1 = "
                f"{canonical_decimal(rho1)} (route {method})")
     summary = {"degrees": degrees(R), "terms": len(R)}
-    write_sidecar(Path(out).with_suffix(".json"), "resultant",
+    write_sidecar(sidecar, "resultant",
                   {"rho1": canonical_decimal(rho1), "method": method}, inputs=ins,
-                  outputs=[out], summary=summary)
+                  outputs=[poly], summary=summary)
     return summary

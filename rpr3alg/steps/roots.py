@@ -14,7 +14,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from pathlib import Path
 
 import flint
 import pandas as pd
@@ -24,6 +23,7 @@ from ..core.artifacts import read_poly, write_sidecar, write_table
 from ..core.balls import (arb_q, ball_from_text, ball_text, display, h_ball, half_angle_to_degrees,
                           radius, refine_real_root, squarefree_part, working_digits)
 from ..core.errors import CertificationError
+from ..core.geometry import Geometry
 from ..core.polys import SLICE, fmpq, univariate
 
 
@@ -122,8 +122,10 @@ def _eval_poly(p: flint.fmpq_poly, x: flint.arb) -> flint.arb:
     return flint.arb_poly([arb_q(c) for c in p.coeffs()])(x) if p.degree() >= 0 else flint.arb(0)
 
 
-def run(Q_path: str, h2: Fraction, digits: int, out: str, method: str = "paper") -> dict:
-    Q = read_poly(Q_path, SLICE)
+def run(Q: str, geometry: Geometry, digits: int, method: str, table: str, sidecar: str) -> dict:
+    """The stage: the certified real roots of ``Q`` at the geometry's exact ``h``."""
+    h2 = geometry.h2
+    Q_path, Q = Q, read_poly(Q, SLICE)
     roots = real_roots_of_Q(Q, h2, digits)
     with working_digits(digits):
         rows = []
@@ -133,9 +135,10 @@ def run(Q_path: str, h2: Fraction, digits: int, out: str, method: str = "paper")
                          "multiplicity": rt.multiplicity,
                          "t": "inf" if rt.t is None else ball_text(rt.t, digits + 5)})
     frame = pd.DataFrame(rows, columns=["root", "theta1_deg", "theta1_radius", "multiplicity", "t"])
-    write_table(out, frame)
-    write_sidecar(Path(out).with_suffix(".json"), "roots",
-                  {"h2": str(h2), "precision_digits": digits, "method": method}, inputs=[Q_path], outputs=[out],
+    write_table(table, frame)
+    write_sidecar(sidecar, "roots",
+                  {"h2": str(h2), "precision_digits": digits, "method": method}, inputs=[Q_path],
+                  outputs=[table],
                   summary={"real_roots": len(roots)})
     return {"real_roots": len(roots)}
 

@@ -25,11 +25,11 @@ from __future__ import annotations
 import random
 import sys
 from fractions import Fraction
-from pathlib import Path
 
 import flint
 import pandas as pd
 
+from ..core.checks import SWEEP_DIGITS
 from ..core.artifacts import write_atomic, write_sidecar, write_table
 from ..core.balls import BivariateBalls, arb_q, chart_angle, h_ball, working_digits
 from ..core.errors import CertificationError, DegenerateError
@@ -135,7 +135,7 @@ def examine_factor(f, Q_tab, tables, F1, E1, h2: Fraction, g: Geometry, rho1: Fr
     return rec
 
 
-def examine_pair(g: Geometry, rho1: Fraction, digits: int = 30) -> list[dict]:
+def examine_pair(g: Geometry, rho1: Fraction, digits: int = SWEEP_DIGITS) -> list[dict]:
     """One row per factor of ``Res_a(F1, E1)`` (paper route) of the slice ``rho1`` of ``g``;
     a pair with undecided candidates is examined again at three times the digits."""
     rows = _examine_pair(g, rho1, digits)
@@ -175,7 +175,7 @@ def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
     return rows
 
 
-def exceptions(frame):
+def exception_rows(frame):
     """Rows that contradict the conjecture: a factor other than Q with a genuine cusp that is
     not a root of Q, or Q with a false cusp (a couple whose triple-solution check fails)."""
     other = (~frame["is_Q"]) & (frame["cusps"] > frame["shared_with_Q"])
@@ -183,11 +183,11 @@ def exceptions(frame):
     return frame[other | false_Q]
 
 
-def verdict(frame, seed: int) -> str:
+def study_verdict(frame, seed: int) -> str:
     """The one-line verdict of a study."""
     pairs = frame["pair"].nunique()
     geos = frame["geometry"].nunique()
-    ex = exceptions(frame)
+    ex = exception_rows(frame)
     q = frame[frame["is_Q"]]
     other = frame[~frame["is_Q"]]
     undecided = int(frame["undecided"].sum())
@@ -212,8 +212,10 @@ def verdict(frame, seed: int) -> str:
     return head + f". VERDICT: {len(ex)} counterexample rows (see exceptions.csv)"
 
 
-def run_batch(seed: int, geometries: int, slices: int, batch: int, batches: int, digits: int,
-              out: str) -> dict:
+def run_conjecture_batch(seed: int, geometries: int, slices: int, batch: int, batches: int,
+                         digits: int, table: str, sidecar: str) -> dict:
+    """The stage ``conjecture_batch``: the pairs of batch ``batch``, every factor examined."""
+    out = table
     cases = batch_pairs(study_cases(seed, geometries, slices), batch, batches)
     rows = []
     for n, (pair, g, rho1) in enumerate(cases, 1):
@@ -224,28 +226,32 @@ def run_batch(seed: int, geometries: int, slices: int, batch: int, batches: int,
     write_table(out, pd.DataFrame(rows, columns=COLUMNS))
     params = {"seed": seed, "geometries": geometries, "slices": slices, "batch": batch,
               "batches": batches, "digits": digits}
-    write_sidecar(Path(out).with_suffix(".json"), "conjecture", params, inputs=[], outputs=[out],
+    write_sidecar(sidecar, "conjecture", params, inputs=[], outputs=[out],
                   summary={"pairs": len(cases), "factors": len(rows)})
     return {"pairs": len(cases)}
 
 
-def run_merge(batch_paths: list[str], seed: int, out: str, out_exceptions: str,
-              out_verdict: str) -> str:
+def run(batches: list[str], seed: int, table: str, exceptions: str, verdict: str,
+        sidecar: str) -> str:
+    """The stage ``conjecture``: the batches merged, the exceptions, the verdict (printed on
+    the run's output too)."""
+    batch_paths, out, out_exceptions, out_verdict = batches, table, exceptions, verdict
     frame = pd.concat([pd.read_csv(p, dtype={"rho1": str, "cusp_theta1_deg": str, "note": str},
                                    keep_default_na=False) for p in batch_paths])
     frame = frame.sort_values(["pair", "factor"], kind="stable").reset_index(drop=True)
     write_table(out, frame[COLUMNS])
-    write_table(out_exceptions, exceptions(frame)[COLUMNS])
-    line = verdict(frame, seed)
+    write_table(out_exceptions, exception_rows(frame)[COLUMNS])
+    line = study_verdict(frame, seed)
     write_atomic(out_verdict, line + "\n")
     by_factor = (frame.groupby(["degree_t", "degree_h", "multiplicity", "is_Q"])
                  [["real_roots", "candidates", "zero_leg", "cusps", "not_cusps", "undecided"]].sum())
-    write_sidecar(Path(out).with_suffix(".json"), "conjecture", {"seed": seed}, inputs=batch_paths,
+    write_sidecar(sidecar, "conjecture", {"seed": seed}, inputs=batch_paths,
                   outputs=[out, out_exceptions, out_verdict],
                   summary={"pairs": int(frame["pair"].nunique()),
-                           "exceptions": int(len(exceptions(frame))),
+                           "exceptions": int(len(exception_rows(frame))),
                            "by_factor_shape": {" ".join(str(x) for x in k): {c: int(v) for c, v in
                                                                                 row.items()}
                                                for k, row in by_factor.iterrows()}})
+    print(line, flush=True)             # the verdict, on the terminal of the run
     return line
 

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..core.checks import SWEEP_DIGITS
 from ..core.artifacts import write_atomic, write_sidecar, write_table
 from ..core.balls import ball_text, display
 from ..core.exact import canonical_decimal, parse_decimal
@@ -44,7 +45,8 @@ def study_geometries(seed: int, n: int, named: list[Geometry]) -> list[Geometry]
     return list(named) + [random_geometry(rng, f"m{seed}_{i}") for i in range(n)]
 
 
-def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction, digits: int = 30) -> dict:
+def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction,
+                     digits: int = SWEEP_DIGITS) -> dict:
     """The maximum cusp count over the slices ``rho1`` in ``[start, stop]`` of ``g``, from one
     certified slice per interval between consecutive candidate critical values."""
     crit, gaps, _, primes = critical_values(g, start, stop, digits, symbolic_Q(g))
@@ -80,8 +82,13 @@ def _dec(x: Fraction, rounding: str) -> str:
     return canonical_decimal(round_outward(x, Fraction(1, 10**15), up=rounding == "ceil"))
 
 
-def run_batch(seed: int, n: int, named: list[Geometry], start: Fraction, stop: Fraction,
-              batch: int, batches: int, digits: int, out: str) -> dict:
+def run_max_cusps_batch(seed: int, geometries: int, include: list[Geometry],
+                        rho1_range: tuple[Fraction, ...], batch: int, batches: int, digits: int,
+                        table: str, sidecar: str) -> dict:
+    """The stage ``max_cusps_batch``: the geometries of batch ``batch``, each over every count
+    interval of ``rho1_range`` (``from:to``)."""
+    n, named, out = geometries, include, table
+    start, stop = rho1_range
     geos = batch_pairs(study_geometries(seed, n, named), batch, batches)
     rows = []
     for k, g in enumerate(geos, 1):
@@ -90,7 +97,7 @@ def run_batch(seed: int, n: int, named: list[Geometry], start: Fraction, stop: F
               f"{rows[-1]['max_cusps']} cusps at most ({rows[-1]['intervals']} intervals)",
               file=sys.stderr, flush=True)
     write_table(out, pd.DataFrame(rows, columns=COLUMNS))
-    write_sidecar(Path(out).with_suffix(".json"), "max_cusps",
+    write_sidecar(sidecar, "max_cusps",
                   {"seed": seed, "geometries": n, "named": [g.name for g in named],
                    "from": str(start), "to": str(stop), "batch": batch, "batches": batches,
                    "digits": digits}, outputs=[out], summary={"geometries": len(rows)})
@@ -102,31 +109,34 @@ def prove_maximum(g: Geometry, rho1: Fraction, digits: int = 60):
     return analyse_slice(g, rho1, method="paper", digits=digits).cusps
 
 
-def run_merge(batch_paths: list[str], geometries: dict[str, Geometry], digits: int, out: str,
-              out_cusps: str, out_verdict: str, figure_dir: str, max_figures: int = 4) -> str:
-    """The study's table, the proving cusps of the geometries reaching the maximum, their
-    slices drawn, and the verdict."""
+def run(batches: list[str], include: list[Geometry], digits: int, table: str, cusps: str,
+        verdict: str, sidecar: str, figures: str, max_figures: int = 4) -> str:
+    """The stage ``max_cusps``: the study's table, the proving cusps of the geometries reaching
+    the maximum, their slices drawn (in the folder ``figures``), and the verdict (printed on the
+    run's output too)."""
+    batch_paths, out, out_cusps, out_verdict, figure_dir = batches, table, cusps, verdict, figures
+    geometries = {g.name: g for g in include}
     frame = pd.concat([pd.read_csv(p, dtype=str, keep_default_na=False) for p in batch_paths])
     frame["max_cusps"] = frame["max_cusps"].astype(int)
     frame = frame.reset_index(drop=True)
     write_table(out, frame[COLUMNS])
     top = int(frame["max_cusps"].max())
     best = frame[frame["max_cusps"] == top]
-    rows, figures = [], []
+    rows, drawn = [], []
     for r in best.head(max_figures).itertuples(index=False):
         g = geometries.get(r.geometry) or Geometry.from_text(
             r.geometry, {k: getattr(r, k) for k in ("A2x", "A3x", "A3y", "d1", "d2", "d3")})
         rho1 = parse_decimal(r.best_rho1, "best_rho1")
-        cusps = prove_maximum(g, rho1, digits)
-        for i, c in enumerate(cusps):
+        proving = prove_maximum(g, rho1, digits)
+        for i, c in enumerate(proving):
             rows.append({"geometry": g.name, "rho1": r.best_rho1, "cusp": i + 1,
                          "alpha_deg": display(c.alpha_deg), "theta1_deg": display(c.theta1_deg),
                          "rho2": display(c.rho2), "rho3": display(c.rho3),
                          "multiplicity": c.multiplicity,
                          "rho2_ball": ball_text(c.rho2, 25), "rho3_ball": ball_text(c.rho3, 25)})
         stem = Path(figure_dir) / f"{g.name}_rho1_{r.best_rho1}"
-        figures += [str(p) for p in maximum_figure(g, rho1, cusps, stem)]
-        print(f"max-cusps: {g.name} at rho1 = {r.best_rho1}: {len(cusps)} certified cusps",
+        drawn += [str(p) for p in maximum_figure(g, rho1, proving, stem)]
+        print(f"max-cusps: {g.name} at rho1 = {r.best_rho1}: {len(proving)} certified cusps",
               file=sys.stderr, flush=True)
     write_table(out_cusps, pd.DataFrame(rows, columns=["geometry", "rho1", "cusp", "alpha_deg",
                                                        "theta1_deg", "rho2", "rho3",
@@ -147,9 +157,10 @@ def run_merge(batch_paths: list[str], geometries: dict[str, Geometry], digits: i
     if any(k != top for k in proved.values()):
         line += " (WARNING: the exact pipeline disagrees with the sweep count on a best slice)"
     write_atomic(out_verdict, line + "\n")
-    write_sidecar(Path(out).with_suffix(".json"), "max_cusps", {"digits": digits},
-                  inputs=batch_paths, outputs=[out, out_cusps, out_verdict, *figures],
+    write_sidecar(sidecar, "max_cusps", {"digits": digits},
+                  inputs=batch_paths, outputs=[out, out_cusps, out_verdict, *drawn],
                   summary={"geometries": len(frame), "maximum": top, "proved": proved})
+    print(line, flush=True)             # the verdict, on the terminal of the run
     return line
 
 

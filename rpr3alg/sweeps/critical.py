@@ -31,7 +31,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from pathlib import Path
 
 import flint
 import pandas as pd
@@ -39,7 +38,7 @@ import pandas as pd
 from ..algebra import (discriminant_parts, int_poly, leading_coefficient, norm_real_roots,
                        split_in_root)
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
-from ..core.checks import digits_setting, geometry_argument, leg_length
+from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
 from ..core.errors import ConfigError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
@@ -114,7 +113,7 @@ def filter_candidates(Q: flint.fmpq_mpoly, cofactors, h2: Fraction, lo: Fraction
     return out
 
 
-def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q=None,
+def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = SWEEP_DIGITS, Q=None,
                     cofactors=None):
     """Every ``rho1`` in ``[lo, hi]`` where the number of cusps changes, and the gaps between
     candidates: ``(sample, certified count at the sample, gap_lo, gap_hi)``, or None for a gap
@@ -161,8 +160,11 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = 30, Q
 DECIMAL_30 = Fraction(1, 10**30)   # the grain of the enclosures written to the table
 
 
-def run(g: Geometry, Q_path: str, cofactors_path: str, lo: Fraction, hi: Fraction, digits: int,
-        out: str) -> dict:
+def run(Q: str, cofactors: str, geometry: Geometry, rho1_range: tuple[Fraction, ...],
+        digits: int, table: str, sidecar: str) -> dict:
+    """The stage: every critical value of ``rho1`` in ``rho1_range`` (``from:to``)."""
+    g, Q_path, cofactors_path, out = geometry, Q, cofactors, table
+    lo, hi = rho1_range
     crit, gaps, cands, primes = critical_values(g, lo, hi, digits, read_poly(Q_path, SLICE),
                                                 read_polys(cofactors_path, SLICE))
     rows = []
@@ -174,7 +176,7 @@ def run(g: Geometry, Q_path: str, cofactors_path: str, lo: Fraction, hi: Fractio
                      "width": f"{float(hi_t - lo_t):.1e}", "kind": c.kind})
     write_table(out, pd.DataFrame(rows, columns=["rho1_lo", "rho1_hi", "cusps_before",
                                                  "cusps_after", "width", "kind"]))
-    write_sidecar(Path(out).with_suffix(".json"), "critical",
+    write_sidecar(sidecar, "critical",
                   {"geometry": g.as_text(), "from": str(lo), "to": str(hi), "digits": digits},
                   inputs=[Q_path, cofactors_path], outputs=[out],
                   summary={"critical_values": len(rows), "candidates": len(cands),

@@ -22,7 +22,6 @@ import sys
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
-from pathlib import Path
 
 import flint
 import pandas as pd
@@ -31,12 +30,12 @@ from ..algebra import resultant_interpolated
 from ..core.artifacts import read_poly, write_poly, write_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, display, h_ball, is_real_root, radius,
                           working_digits)
-from ..core.checks import digits_setting, geometry_argument, leg_length
+from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
 from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import SLICE, degree, degrees
-from ..plot import CURVE_COLOUR, CUSP_COLOUR, mpl, save
+from ..plot import CURVE_COLOUR, CUSP_COLOUR, mpl, save, stem_of
 from ..steps.backsub import backsubstitute
 from ..steps.cusps import CuspCheck, cusp_label, triple_solution_check
 from ..steps.derive import derived
@@ -75,7 +74,7 @@ class Sweeper:
     """Per-geometry precomputation for fast certified slices (``Q``: the symbolic ``Q`` if
     already at hand, e.g. read from its artifact)."""
 
-    def __init__(self, g: Geometry, digits: int = 30, Q: flint.fmpq_mpoly | None = None):
+    def __init__(self, g: Geometry, digits: int = SWEEP_DIGITS, Q: flint.fmpq_mpoly | None = None):
         self.g = g
         self.digits = digits
         self.d = derived(g)
@@ -119,7 +118,7 @@ def _count(rho1: Fraction) -> tuple[Fraction, int, str]:
     return rho1, len(s.cusps), s.technique
 
 
-def sweep_counts(g: Geometry, rho1s: list[Fraction], digits: int = 30,
+def sweep_counts(g: Geometry, rho1s: list[Fraction], digits: int = SWEEP_DIGITS,
                  workers: int = 1) -> list[tuple[Fraction, int, str]]:
     """Certified number of cusps of every slice, in the order given; ``workers`` processes."""
     g = geometry_argument(g)
@@ -142,12 +141,16 @@ def sweep_values(start: Fraction, stop: Fraction, step: Fraction) -> list[Fracti
     return [start + k * step for k in range(n + 1)]
 
 
-def run_symbolic_Q(g: Geometry, out: str, out_cofactors: str) -> dict:
+def run_sweep_Q(J: str, K: str, geometry: Geometry, Q: str, cofactors: str,
+                sidecar: str) -> dict:
+    """The stage ``sweep_Q``: ``Q(t, h, rho1)`` and the other factors of ``Res_a(J, K)``, with
+    ``rho1`` symbolic (computed from the geometry: ``J``, ``K`` are the derive stage's)."""
+    g, out, out_cofactors = geometry, Q, cofactors
     Q, cofactors = symbolic_factors(g)
     write_poly(out, "Q(t, h, rho1)", Q, "the degree-24 factor of Res_a(J, K) with rho1 symbolic")
     write_polys(out_cofactors, "cofactor", cofactors,
                 "another irreducible factor of Res_a(J, K) with rho1 symbolic")
-    write_sidecar(Path(out).with_suffix(".json"), "symbolic_Q", {"geometry": g.as_text()},
+    write_sidecar(sidecar, "symbolic_Q", {"geometry": g.as_text()},
                   outputs=[out, out_cofactors],
                   summary={"degrees": degrees(Q), "terms": len(Q), "cofactors": len(cofactors)})
     return {"degrees": degrees(Q)}
@@ -157,9 +160,12 @@ SWEEP_COLUMNS = ["rho1", "cusps", "route"]
 CUSP_COLUMNS = ["rho1", "cusp", "alpha_deg", "theta1_deg", "rho2", "rho3", "radius"]
 
 
-def run_batch(g: Geometry, Q_path: str, start: Fraction, stop: Fraction, step: Fraction,
-              batch: int, batches: int, digits: int, out: str, out_cusps: str) -> dict:
-    """One batch of a sweep: every ``batches``-th slice, starting with the ``batch``-th."""
+def run_sweep_batch(Q: str, geometry: Geometry, rho1_range: tuple[Fraction, ...], batch: int,
+                    batches: int, digits: int, table: str, cusps: str, sidecar: str) -> dict:
+    """The stage ``sweep_batch``: every ``batches``-th slice of ``rho1_range``
+    (``from:to:step``), starting with the ``batch``-th."""
+    g, Q_path, out, out_cusps = geometry, Q, table, cusps
+    start, stop, step = rho1_range
     values = sweep_values(start, stop, step)[batch::batches]
     sw = Sweeper(g, digits, read_poly(Q_path, SLICE))
     rows, cusp_rows = [], []
@@ -180,16 +186,19 @@ def run_batch(g: Geometry, Q_path: str, start: Fraction, stop: Fraction, step: F
                   flush=True)
     write_table(out, pd.DataFrame(rows, columns=SWEEP_COLUMNS))
     write_table(out_cusps, pd.DataFrame(cusp_rows, columns=CUSP_COLUMNS))
-    write_sidecar(Path(out).with_suffix(".json"), "sweep_batch",
+    write_sidecar(sidecar, "sweep_batch",
                   {"geometry": g.as_text(), "from": str(start), "to": str(stop),
                    "step": str(step), "batch": batch, "batches": batches, "digits": digits},
                   inputs=[Q_path], outputs=[out, out_cusps], summary={"slices": len(rows)})
     return {"slices": len(rows)}
 
 
-def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps: str,
-              critical_path: str | None = None) -> dict:
-    """Concatenate the batches in the order of ``rho1``."""
+def run(batches: list[str], batch_cusps: list[str], critical: str, sweep: str, cusps: str,
+        png: str, svg: str, sidecar: str) -> dict:
+    """The stage ``sweep``: the batches concatenated in the order of ``rho1``, the counts drawn
+    with the critical values marked."""
+    batch_paths, cusp_paths, critical_path, out, out_cusps = (batches, batch_cusps, critical,
+                                                              sweep, cusps)
     key = lambda col: col.map(Fraction)  # noqa: E731  exact order of the decimal text
     sweep = pd.concat([pd.read_csv(p, dtype=str) for p in batch_paths], ignore_index=True)
     sweep = sweep.sort_values("rho1", key=key, kind="stable").reset_index(drop=True)
@@ -199,8 +208,8 @@ def run_merge(batch_paths: list[str], cusp_paths: list[str], out: str, out_cusps
     write_table(out_cusps, cusps)
     counts = sweep["cusps"].astype(int)
     critical = pd.read_csv(critical_path, dtype=str) if critical_path else None
-    figure = sweep_figure(sweep, Path(out).with_name("sweep_counts"), critical)
-    write_sidecar(Path(out).with_suffix(".json"), "sweep", {},
+    figure = sweep_figure(sweep, stem_of(png, svg), critical)
+    write_sidecar(sidecar, "sweep", {},
                   inputs=batch_paths + cusp_paths + ([critical_path] if critical_path else []),
                   outputs=[out, out_cusps] + figure,
                   summary={"slices": len(sweep), "max_cusps": int(counts.max()),

@@ -602,13 +602,6 @@ def _curves_and_modes(cfg: Mapping):
     return tol, box, res, cres
 
 
-def geometry_from_json(text: str) -> Geometry:
-    """The geometry a rule passes as JSON text (see :meth:`Settings.geometry_json`)."""
-    d = json.loads(text)
-    name = d.pop("name")
-    return Geometry.from_text(name, d)
-
-
 def check_results_geometries(st: Settings, results: str | Path = "results") -> None:
     """Refuse a config whose geometry ``NAME`` differs from the one that made
     ``results/NAME/`` (recorded by the derive stage in ``results/NAME/derive/derive.json``):

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Callable
 
-from ..core.checks import leg_length, route
+from ..core.checks import leg_length, route_setting
 from ..core.exact import parse_decimal
 from ..core.geometry import Geometry
 
@@ -54,17 +54,21 @@ def rho1(text: str) -> Fraction:
 
 
 def decimal(text: str) -> Fraction:
+    """An exact number: decimal text, or ``p/q`` as the rules write the config's rationals."""
+    if "/" in text:
+        num, _, den = text.partition("/")
+        return Fraction(int(num), int(den))
     return parse_decimal(text, "value")
 
 
 def decimal_or_auto(text: str) -> Fraction | None:
-    """``auto`` (the stage's default, from the slice) or a decimal."""
-    return None if text == "auto" else parse_decimal(text, "value")
+    """``auto`` (the stage's default, from the slice) or an exact number."""
+    return None if text == "auto" else decimal(text)
 
 
 def decimal_range(text: str) -> tuple[Fraction, ...]:
-    """``from:to`` or ``from:to:step`` as exact decimal text."""
-    return tuple(parse_decimal(x, "range") for x in text.split(":"))
+    """``from:to`` or ``from:to:step``, exact numbers."""
+    return tuple(decimal(x) for x in text.split(":"))
 
 
 def raster(text: str) -> dict:
@@ -109,7 +113,7 @@ class Stage:
 GEO = Param(geometry, help="the geometry as JSON of its decimal text")
 RHO1 = Param(rho1, help="the slice's rho1 (decimal text)")
 DIGITS = Param(int, help="decimal digits of the certified balls")
-ROUTE = Param(route, help="paper (McAree's condition) or kernel (the kernel's tangency)")
+ROUTE = Param(route_setting, help="paper (McAree's condition) or kernel (the kernel's tangency)")
 
 
 def _derive(*names: str) -> dict[str, tuple]:
@@ -209,20 +213,20 @@ STAGES: dict[str, Stage] = {
     "sweep_batch": Stage(
         "sweeps.sweep", "one batch of certified slices of a sweep",
         inputs={"Q": ("sweep_Q", "Q")},
-        outputs={"batch": f"{SWEEP}/batch_{{batch}}.csv", "cusps": f"{SWEEP}/cusps_{{batch}}.csv",
+        outputs={"table": f"{SWEEP}/batch_{{batch}}.csv", "cusps": f"{SWEEP}/cusps_{{batch}}.csv",
                  "sidecar": f"{SWEEP}/batch_{{batch}}.json"},
-        params={"geometry": GEO, "range": Param(decimal_range, help="from:to:step"),
+        params={"geometry": GEO, "rho1_range": Param(decimal_range, help="from:to:step"),
                 "batch": Param(int), "batches": Param(int), "digits": DIGITS}),
     "critical": Stage(
         "sweeps.critical", "exact critical values of rho1, where the cusp count changes",
         inputs={"Q": ("sweep_Q", "Q"), "cofactors": ("sweep_Q", "cofactors")},
         outputs={"table": f"{GEOMETRY}/critical_rho1.csv",
                  "sidecar": f"{GEOMETRY}/critical_rho1.json"},
-        params={"geometry": GEO, "range": Param(decimal_range, help="from:to"),
+        params={"geometry": GEO, "rho1_range": Param(decimal_range, help="from:to"),
                 "digits": DIGITS}),
     "sweep": Stage(
         "sweeps.sweep", "merge the batches of a sweep, draw the counts",
-        inputs={"batches": ("sweep_batch", "batch", "many"),
+        inputs={"batches": ("sweep_batch", "table", "many"),
                 "batch_cusps": ("sweep_batch", "cusps", "many"),
                 "critical": ("critical", "table")},
         outputs={"sweep": f"{GEOMETRY}/sweep.csv", "cusps": f"{GEOMETRY}/sweep_cusps.csv",
@@ -233,7 +237,7 @@ STAGES: dict[str, Stage] = {
         inputs={"F1": ("derive", "F1"), "cusps": ("sweep", "cusps")},
         outputs={"ply": f"{GEOMETRY}/surface.ply", "cusp_curve": f"{GEOMETRY}/cusp_curve.csv",
                  "png": f"{GEOMETRY}/surface.png", "sidecar": f"{GEOMETRY}/surface.json"},
-        params={"geometry": GEO, "range": Param(decimal_range, help="from:to:step")}),
+        params={"geometry": GEO, "rho1_range": Param(decimal_range, help="from:to:step")}),
     # studies over many geometries
     "conjecture_batch": Stage(
         "studies.conjecture", "the paper's conjecture on every factor of the resultant, a batch",
@@ -255,7 +259,7 @@ STAGES: dict[str, Stage] = {
                  "sidecar": f"{STUDIES}/max_cusps/batch_{{batch}}.json"},
         params={"seed": Param(int), "geometries": Param(int),
                 "include": Param(geometries, help="named geometries as a JSON list"),
-                "range": Param(decimal_range, help="from:to"), "batch": Param(int),
+                "rho1_range": Param(decimal_range, help="from:to"), "batch": Param(int),
                 "batches": Param(int), "digits": DIGITS}),
     "max_cusps": Stage(
         "studies.max_cusps", "merge a maximum-cusp study, prove and draw its maxima",

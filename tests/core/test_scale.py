@@ -27,11 +27,14 @@ def stages(g, rho1, d, tmp):
     if g.name not in _stages:
         write_poly(tmp / "F1.poly", "F1", d.F1, "F1")
         write_poly(tmp / "DK.poly", "DK", d.DK, "DK")
-        c = curves.run(str(tmp), g, rho1, None, str(tmp / "curves.csv"))
+        c = curves.run(F1=str(tmp / "F1.poly"), geometry=g, rho1=rho1, tolerance=None,
+                       table=str(tmp / "curves.csv"), sidecar=str(tmp / "curves.json"))
         outs = [str(tmp / n) for n in ("modes.csv", "regions.csv", "config_regions.csv",
                                        "config_modes.csv")]
-        m = modes.run(str(tmp / "DK.poly"), str(tmp / "curves.csv"), g, rho1, None, 61, 61,
-                      *outs)
+        m = modes.run(DK=str(tmp / "DK.poly"), curves=str(tmp / "curves.csv"), geometry=g,
+                      rho1=rho1, raster={"box": None, "resolution": 61, "config_resolution": 61},
+                      **dict(zip(("modes", "regions", "config_regions", "config_modes"), outs)),
+                      sidecar=str(tmp / "modes.json"))
         _stages[g.name] = {
             "curves_summary": c, "modes_summary": m,
             "curves": pd.read_csv(tmp / "curves.csv"), "modes": pd.read_csv(outs[0]),

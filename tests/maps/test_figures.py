@@ -57,9 +57,12 @@ def test_panel_of_slices(tmp_path, paper, paper_derived, analysed, traced):
     """Fig. 5 as small multiples: one file, one axes per slice, titled with the cusp count."""
     from rpr3alg.maps.figures import run_panel
     dirs = [_slice_files(tmp_path, paper, paper_derived, analysed, traced, r) for r in ("14.98", "27")]
-    out = run_panel([Fraction("14.98"), Fraction(27)], [str(d / "modes.csv") for d in dirs],
-                    [str(d / "curves.csv") for d in dirs], [str(d / "cusps.csv") for d in dirs],
-                    "test panel", str(tmp_path / "panel"))
+    out = run_panel(modes=[str(d / "modes.csv") for d in dirs],
+                    curves=[str(d / "curves.csv") for d in dirs],
+                    cusps=[str(d / "cusps.csv") for d in dirs],
+                    rho1=[Fraction("14.98"), Fraction(27)], title="test panel",
+                    png=str(tmp_path / "panel.png"), svg=str(tmp_path / "panel.svg"),
+                    sidecar=str(tmp_path / "panel.json"))
     svg = (tmp_path / "panel.svg").read_text()
     assert len(out["files"]) == 2 and "6 cusps" in svg and "8 cusps" in svg
 

@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 
 from rpr3alg.core.balls import working_digits
-from rpr3alg.studies.conjecture import (COLUMNS, batch_pairs, examine_pair, exceptions, study_cases,
-                                verdict)
+from rpr3alg.studies.conjecture import (COLUMNS, batch_pairs, examine_pair, exception_rows,
+                                        study_cases, study_verdict)
 from rpr3alg.steps.pipeline import analyse_slice
 
 from ..helpers import DATA
@@ -104,17 +104,17 @@ def test_verdict_reports_counterexamples():
     good = pd.DataFrame([{**base, "pair": 0, "factor": 1, "is_Q": True, "real_roots": 2,
                           "cusps": 2},
                          {**base, "pair": 0, "factor": 2, "real_roots": 2, "not_cusps": 2}])
-    assert len(exceptions(good)) == 0
-    assert "the conjecture holds" in verdict(good, 1)
+    assert len(exception_rows(good)) == 0
+    assert "the conjecture holds" in study_verdict(good, 1)
     bad = pd.concat([good, pd.DataFrame([{**base, "pair": 1, "factor": 2, "real_roots": 1,
                                           "cusps": 1}])])
-    assert len(exceptions(bad)) == 1 and "1 counterexample" in verdict(bad, 1)
+    assert len(exception_rows(bad)) == 1 and "1 counterexample" in study_verdict(bad, 1)
     false_q = pd.DataFrame([{**base, "pair": 0, "factor": 1, "is_Q": True, "real_roots": 2,
                              "cusps": 1, "not_cusps": 1}])
-    assert len(exceptions(false_q)) == 1
+    assert len(exception_rows(false_q)) == 1
     shared = pd.DataFrame([{**base, "pair": 0, "factor": 2, "real_roots": 1, "cusps": 1,
                             "shared_with_Q": 1}])
-    assert len(exceptions(shared)) == 0
+    assert len(exception_rows(shared)) == 0
 
 
 def test_small_random_study_holds_and_is_consistent():
@@ -126,5 +126,5 @@ def test_small_random_study_holds_and_is_consistent():
         q = [x for x in rows if x["pair"] == pair and x["is_Q"]][0]
         assert q["cusps"] == len(analyse_slice(g, r, "kernel", 30).cusps)
     frame = pd.DataFrame(rows)
-    assert len(exceptions(frame)) == 0
+    assert len(exception_rows(frame)) == 0
     assert frame["undecided"].sum() == 0

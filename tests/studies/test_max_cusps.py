@@ -6,7 +6,7 @@ from fractions import Fraction
 import pandas as pd
 import pytest
 
-from rpr3alg.studies.max_cusps import run_batch, run_merge, study_geometries
+from rpr3alg.studies.max_cusps import run, run_max_cusps_batch, study_geometries
 from rpr3alg.sweeps.sweep import Sweeper, sweep_values
 
 LO, HI = Fraction("27.9"), Fraction("28.3")
@@ -16,7 +16,8 @@ LO, HI = Fraction("27.9"), Fraction("28.3")
 def batch(paper, tmp_path_factory):
     """One batch: the paper's manipulator, then one seeded random geometry, on [27.9, 28.3]."""
     out = tmp_path_factory.mktemp("max_cusps") / "batch_0.csv"
-    run_batch(2, 1, [paper], LO, HI, 0, 1, 30, str(out))
+    run_max_cusps_batch(seed=2, geometries=1, include=[paper], rho1_range=(LO, HI), batch=0,
+                        batches=1, digits=30, table=str(out), sidecar=str(out.with_suffix(".json")))
     return out
 
 
@@ -44,9 +45,9 @@ def test_study_geometries_named_first_then_seeded(paper, second):
 
 
 def test_merge_proves_and_draws_the_maximum(paper, batch, tmp_path):
-    line = run_merge([str(batch)], {"paper": paper}, 40, str(tmp_path / "max.csv"),
-                     str(tmp_path / "cusps.csv"), str(tmp_path / "verdict.txt"),
-                     str(tmp_path / "figures"))
+    line = run(batches=[str(batch)], include=[paper], digits=40, table=str(tmp_path / "max.csv"),
+               cusps=str(tmp_path / "cusps.csv"), verdict=str(tmp_path / "verdict.txt"),
+               sidecar=str(tmp_path / "max.json"), figures=str(tmp_path / "figures"))
     assert "maximum 10 cusps" in line and "MORE THAN EIGHT CUSPS FOUND AND PROVED" in line
     assert "WARNING" not in line
     cusps = pd.read_csv(tmp_path / "cusps.csv")

@@ -22,6 +22,7 @@ import flint
 import pandas as pd
 
 from .core.checks import DEFAULT_DIGITS
+from .workflow.config import CONTRACT
 from .core.artifacts import write_poly
 from .core.balls import arb_q, h_ball, working_digits
 from .core.geometry import Geometry
@@ -42,6 +43,10 @@ PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", 
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
            "peak_memory_mb": 1024.0, "pari_ratio": 2.0, "pictures_s": 10.0}
 
+
+# the default rasters of the config contract
+RESOLUTION = int(CONTRACT["modes.resolution"].default)
+C_RESOLUTION = int(CONTRACT["modes.config_resolution"].default)
 
 def _median_time(fn, repeat: int) -> tuple[float, object]:
     times, out = [], None
@@ -116,7 +121,7 @@ def slice_pictures_time(g: Geometry, rho1: Fraction, d, roots_cusps) -> float:
         curves.run(F1=str(t / "F1.poly"), geometry=g, rho1=rho1, tolerance=None,
                    table=str(t / "curves.csv"), sidecar=str(t / "curves.json"))
         modes.run(DK=str(t / "DK.poly"), curves=str(t / "curves.csv"), geometry=g, rho1=rho1,
-                  raster={"box": None, "resolution": 201, "config_resolution": 181},
+                  raster={"box": None, "resolution": RESOLUTION, "config_resolution": C_RESOLUTION},
                   modes=str(t / "modes.csv"), regions=str(t / "regions.csv"),
                   config_regions=str(t / "config_regions.csv"),
                   config_modes=str(t / "config_modes.csv"), sidecar=str(t / "modes.json"))

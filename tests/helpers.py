@@ -40,3 +40,24 @@ def workflow_artifacts(w: Path) -> dict[str, bytes]:
         if p.is_file() and "logs" not in rel.parts and "benchmarks" not in rel.parts:
             out[str(rel)] = p.read_bytes()
     return out
+
+
+def stage_outputs(stage: str, folder, **wildcards) -> dict[str, str]:
+    """The outputs of ``stage`` (named as its run() keywords) as files of ``folder``, with the
+    registry's file names (``wildcards`` fill names such as ``trajectory_{cusp}.csv``)."""
+    from pathlib import Path
+
+    from rpr3alg.workflow.stages import STAGES
+    return {name: str(Path(folder) / Path(pattern).name.format(**wildcards))
+            for name, pattern in STAGES[stage].outputs.items()}
+
+
+def stage_command(stage: str, folder, *limits: str, **values) -> list[str]:
+    """``python -m rpr3alg [limits] <stage> ...``: ``values`` for its inputs and parameters
+    (lists for the ones that take several), its outputs as files of ``folder``."""
+    import sys
+    argv = [sys.executable, "-m", "rpr3alg", *limits, stage]
+    for name, value in {**values, **stage_outputs(stage, folder)}.items():
+        argv.append("--" + name.replace("_", "-"))
+        argv += [str(v) for v in value] if isinstance(value, list) else [str(value)]
+    return argv

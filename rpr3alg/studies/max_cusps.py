@@ -175,7 +175,7 @@ def coverage(frame) -> str:
 def maximum_figure(g: Geometry, rho1: Fraction, cusps, stem) -> list:
     """The joint slice of a geometry reaching the maximum: its singular curve and the cusps."""
     plt = mpl()
-    curves = curves_table(trace_singular_curve(derived(g).F1, g, rho1, 0.05), g, rho1)
+    curves = curves_table(trace_singular_curve(derived(g).F1, g, rho1), g, rho1)  # its tolerance
     fig = plt.figure(figsize=(9.0, 6.0))
     ax = fig.add_axes([0.08, 0.1, 0.58, 0.8])
     plot_joint_curves(ax, curves)

@@ -238,16 +238,20 @@ def _textify(v: Any) -> Any:
     return v
 
 
-@dataclass(frozen=True)
-class Slice:
-    """A slice of the joint space: a geometry and a value of ``rho1``."""
-
-    geometry: str
-    rho1: Fraction
+class _AtSlice:
+    """What names a slice (``geometry``, ``rho1``) has its folder's text of ``rho1``."""
 
     @property
     def rho1_text(self) -> str:
         return canonical_decimal(self.rho1)
+
+
+@dataclass(frozen=True)
+class Slice(_AtSlice):
+    """A slice of the joint space: a geometry and a value of ``rho1``."""
+
+    geometry: str
+    rho1: Fraction
 
 
 @dataclass(frozen=True)
@@ -266,7 +270,7 @@ class Sweep:
 
 
 @dataclass(frozen=True)
-class Trajectory:
+class Trajectory(_AtSlice):
     """A loop of the joint slice around a cusp (named as in the slice's ``cusps.csv``)."""
 
     geometry: str
@@ -274,10 +278,6 @@ class Trajectory:
     cusp: str
     radius: Fraction
     contrast: bool = True
-
-    @property
-    def rho1_text(self) -> str:
-        return canonical_decimal(self.rho1)
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ import pytest
 from rpr3alg.core.balls import arb_q, h_ball, specialize, working_digits
 from rpr3alg.maps.curves import curves_table, trace_singular_curve
 
-from ..helpers import TOL
+from ..helpers import TOL, stage_outputs
 
 
 @pytest.mark.parametrize("rho1", ["14.98", "0.05", "27"])
@@ -107,13 +107,13 @@ def test_curves_run_records_the_tolerance_it_used(tmp_path, paper, paper_derived
     from rpr3alg.core.artifacts import write_poly
     from rpr3alg.maps.curves import default_tolerance, run
     write_poly(tmp_path / "F1.poly", "F1", paper_derived.F1, "F1")
-    out = str(tmp_path / "curves.csv")
+    outs = stage_outputs("curves", tmp_path)
     rho1 = Fraction("0.05")
-    run(str(tmp_path), paper, rho1, None, out)
+    run(F1=str(tmp_path / "F1.poly"), geometry=paper, rho1=rho1, tolerance=None, **outs)
     side = json.loads((tmp_path / "curves.json").read_text())
     assert Fraction(side["parameters"]["tolerance"]) == default_tolerance(paper, rho1)
     assert side["parameters"]["tolerance_source"].startswith("default")
-    run(str(tmp_path), paper, rho1, "0.25", out)
+    run(F1=str(tmp_path / "F1.poly"), geometry=paper, rho1=rho1, tolerance="0.25", **outs)
     side = json.loads((tmp_path / "curves.json").read_text())
     assert side["parameters"]["tolerance"] == "0.25"
     assert side["parameters"]["tolerance_source"] == "config"

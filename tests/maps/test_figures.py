@@ -8,15 +8,18 @@ from rpr3alg.core.artifacts import write_poly, write_table
 from rpr3alg.maps.figures import crowded_cusps
 from rpr3alg.maps.modes import run as modes_run
 
+from ..helpers import stage_outputs
+
 
 def _slice_files(tmp_path, paper, paper_derived, analysed, traced, rho1):
     d = tmp_path / rho1
     d.mkdir()
     write_table(d / "curves.csv", traced(paper, rho1))
     write_poly(d / "DK.poly", "DK", paper_derived.DK, "direct kinematics")
-    modes_run(str(d / "DK.poly"), str(d / "curves.csv"), paper, Fraction(rho1), (0, 50, 0, 50),
-              101, 91, str(d / "modes.csv"), str(d / "regions.csv"),
-              str(d / "config_regions.csv"), str(d / "config_modes.csv"))
+    modes_run(DK=str(d / "DK.poly"), curves=str(d / "curves.csv"), geometry=paper,
+              rho1=Fraction(rho1), raster={"box": (0, 50, 0, 50), "resolution": 101,
+                                           "config_resolution": 91},
+              **stage_outputs("modes", d))
     rows = [{"cusp": cusps_stage.cusp_label(i), "alpha_deg": float(c.alpha_deg.mid()),
              "theta1_deg": float(c.theta1_deg.mid()), "rho2": float(c.rho2.mid()),
              "rho3": float(c.rho3.mid())} for i, c in enumerate(analysed(paper, rho1).cusps)]
@@ -29,16 +32,17 @@ def test_figures_written_and_deterministic(tmp_path, paper, paper_derived, analy
 
     from rpr3alg.maps.figures import run
     d = _slice_files(tmp_path, paper, paper_derived, analysed, traced, "14.98")
-    args = (paper, Fraction("14.98"), str(d / "modes.csv"), str(d / "config_regions.csv"),
-            str(d / "config_modes.csv"), str(d / "curves.csv"), str(d / "cusps.csv"),
-            str(d / "DK.poly"))
-    run(*args, str(d))
+    args = dict(geometry=paper, rho1=Fraction("14.98"), modes=str(d / "modes.csv"),
+                config_regions=str(d / "config_regions.csv"),
+                config_modes=str(d / "config_modes.csv"), curves=str(d / "curves.csv"),
+                cusps=str(d / "cusps.csv"), DK=str(d / "DK.poly"), **stage_outputs("figures", d))
+    run(**args)
     first = {p.name: p.read_bytes() for p in d.glob("*.png")} | \
             {p.name: p.read_bytes() for p in d.glob("*.svg")}
     assert set(first) == {"joint.png", "joint.svg", "config.png", "config.svg"}
     assert mpimg.imread(d / "joint.png").shape[0] > 500
     assert b"<svg" in first["config.svg"] and "cusp A (zoom)" in first["joint.svg"].decode()
-    run(*args, str(d))
+    run(**args)
     again = {p.name: p.read_bytes() for p in list(d.glob("*.png")) + list(d.glob("*.svg"))}
     assert again == first
 
@@ -95,13 +99,13 @@ def test_panel_axes_follow_each_slice_box(tmp_path, paper, traced, monkeypatch):
     """Slices with different boxes: each axes spans its own box and is labelled."""
     from rpr3alg.maps import figures
     seen = []
-    real_save = figures._save
+    real_save = figures.save
 
     def keep(fig, stem, *a, **k):
         seen.extend((ax.get_xlim(), ax.get_ylim(), ax.get_xlabel(), ax.get_ylabel())
                     for ax in fig.axes if ax.axison)
         return real_save(fig, stem, *a, **k)
-    monkeypatch.setattr(figures, "_save", keep)
+    monkeypatch.setattr(figures, "save", keep)
     boxes = [(0, 53, 0, 51), (67, 133, 70, 131)]
     slices = [(Fraction(r), _constant_modes(b, 11, 2), traced(paper, r),
                pd.DataFrame(columns=CUSP_COLUMNS)) for r, b in zip(("17", "100"), boxes)]

@@ -9,7 +9,7 @@ from rpr3alg.steps.direct_kinematics import count_assembly_modes
 from rpr3alg.core.errors import CertificationError
 from rpr3alg.maps.modes import cspace_raster, joint_raster
 
-from ..helpers import scaled_geometry
+from ..helpers import scaled_geometry, stage_outputs
 
 _cache = {}
 
@@ -329,10 +329,11 @@ def test_modes_run_records_the_box_it_used(tmp_path, paper, paper_derived, trace
     from rpr3alg.maps.modes import run as modes_run
     write_table(tmp_path / "curves.csv", traced(paper, "14.98"))
     write_poly(tmp_path / "DK.poly", "DK", paper_derived.DK, "direct kinematics")
-    outs = [str(tmp_path / n) for n in ("modes.csv", "regions.csv", "config_regions.csv",
-                                        "config_modes.csv")]
-    args = (str(tmp_path / "DK.poly"), str(tmp_path / "curves.csv"), paper, Fraction("14.98"))
-    modes_run(*args, None, 81, 31, *outs)
+    files = stage_outputs("modes", tmp_path)
+    outs = [files[n] for n in ("modes", "regions", "config_regions", "config_modes")]
+    args = dict(DK=str(tmp_path / "DK.poly"), curves=str(tmp_path / "curves.csv"), geometry=paper,
+                rho1=Fraction("14.98"), **files)
+    modes_run(**args, raster={"box": None, "resolution": 81, "config_resolution": 31})
     side = json.loads((tmp_path / "modes.json").read_text())["parameters"]
     box = default_box(paper, Fraction("14.98"))
     assert [Fraction(x) for x in side["box"]] == list(box)
@@ -342,7 +343,8 @@ def test_modes_run_records_the_box_it_used(tmp_path, paper, paper_derived, trace
     assert (table["rho3"].min(), table["rho3"].max()) == (float(box[2]), float(box[3]))
     regions = pd.read_csv(outs[1])
     assert {2, 4, 6} <= set(regions["modes"])          # as with the box [0, 50, 0, 50]
-    modes_run(*args, ("1", "40", "2.5", "45"), 41, 31, *outs)   # a user's box still wins
+    modes_run(**args, raster={"box": ("1", "40", "2.5", "45"), "resolution": 41,
+                              "config_resolution": 31})   # a user's box still wins
     side = json.loads((tmp_path / "modes.json").read_text())["parameters"]
     assert side["box"] == ["1", "40", "2.5", "45"] and side["box_source"] == "config"
     assert pd.read_csv(outs[0])["rho3"].min() == 2.5

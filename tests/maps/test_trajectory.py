@@ -9,6 +9,8 @@ import pytest
 from rpr3alg.steps.cusps import cusp_label
 from rpr3alg.maps.trajectory import change_mode_around, contrast_loop, leg_length_error, summary_of
 
+from ..helpers import stage_outputs
+
 
 def _cusps(analysed, g, rho1):
     return pd.DataFrame([{"cusp": cusp_label(i), "alpha_deg": float(c.alpha_deg.mid()),
@@ -85,9 +87,10 @@ def test_trajectory_stage_writes_data_figures_and_animation(tmp_path, analysed, 
     write_table(tmp_path / "curves.csv", traced(paper, "14.98"))
     _cusps(analysed, paper, "14.98").to_csv(tmp_path / "cusps.csv", index=False)
     write_poly(tmp_path / "DK.poly", "DK", paper_derived.DK, "")
-    summary = run(paper, Fraction("14.98"), "B", 0.5, True, str(tmp_path / "curves.csv"),
-                  str(tmp_path / "cusps.csv"), str(tmp_path / "DK.poly"),
-                  str(tmp_path / "trajectory_B.csv"))
+    summary = run(curves=str(tmp_path / "curves.csv"), cusps=str(tmp_path / "cusps.csv"),
+                  DK=str(tmp_path / "DK.poly"), geometry=paper, rho1=Fraction("14.98"), cusp="B",
+                  radius=Fraction(1, 2), contrast=True,
+                  **stage_outputs("trajectory", tmp_path, cusp="B"))
     assert summary["mode_changed"] and not summary["contrast"]["mode_changed"]
     table = pd.read_csv(tmp_path / "trajectory_B.csv")
     assert list(table.columns[:6]) == ["s", "rho1", "rho2", "rho3", "alpha_deg", "theta1_deg"]

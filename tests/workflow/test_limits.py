@@ -2,17 +2,16 @@
 naming the limit, instead of taking the machine."""
 import json
 import subprocess
-import sys
 import time
 
-from ..helpers import PAPER, ROOT
+from ..helpers import PAPER, ROOT, stage_command
 
 GEOMETRY = json.dumps({"name": "paper", **PAPER})
 
 
 def _derive(tmp_path, *limits):
-    return subprocess.run([sys.executable, "-m", "rpr3alg", *limits, "derive", "--geometry",
-                           GEOMETRY, "--outdir", str(tmp_path / "derive")],
+    (tmp_path / "derive").mkdir(exist_ok=True)
+    return subprocess.run(stage_command("derive", tmp_path / "derive", *limits, geometry=GEOMETRY),
                           capture_output=True, text=True, cwd=ROOT, timeout=300)
 
 

@@ -23,3 +23,27 @@ rule cusps:
         runtime=10,
     shell:
         stage_shell("cusps")
+
+
+rule table:
+    message:
+        "table: the cusps of {wildcards.geometry} rho1={wildcards.rho1} as a LaTeX table"
+    input:
+        **stage_inputs("table"),
+    output:
+        **stage_outputs("table"),
+    params:
+        rho1=wildcard("rho1"),
+        code=stage_hash("table"),
+    log:
+        "results/{geometry}/logs/rho1_{rho1}/table.log",
+    benchmark:
+        "results/{geometry}/benchmarks/rho1_{rho1}/table.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        stage_shell("table")

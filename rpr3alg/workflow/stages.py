@@ -181,6 +181,11 @@ STAGES: dict[str, Stage] = {
                  "config_png": f"{SLICE}/config.png", "config_svg": f"{SLICE}/config.svg",
                  "sidecar": f"{SLICE}/figures.json"},
         params={"geometry": GEO, "rho1": RHO1}),
+    "table": Stage(
+        "maps.table", "the certified cusps as a LaTeX table (the layout of the paper's Table 1)",
+        inputs={"cusps": ("cusps", "cusps")},
+        outputs={"tex": f"{SLICE}/cusps.tex", "sidecar": f"{SLICE}/table.json"},
+        params={"rho1": RHO1}),
     "trajectory": Stage(
         "maps.trajectory", "a loop around a cusp: a change of assembly mode without singularity",
         inputs={"curves": ("curves", "table"), "cusps": ("cusps", "cusps"),

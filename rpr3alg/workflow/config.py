@@ -350,10 +350,7 @@ def _entries(cfg: Mapping, name: str, kind: str, what: str, geometries: Mapping)
         key = f"{name}[{i}]"
         if not isinstance(e, Mapping):
             raise ConfigError(key, e, f"must be a mapping {what}")
-        for k in e:
-            if k not in allowed:
-                raise ConfigError(f"{key}.{k}", e[k], f"is not a {kind} key (expected "
-                                  f"{', '.join(allowed)})")
+        _known_keys(e, key, allowed, f"a {kind} key")
         missing = [k for k in required if k not in e]
         if missing:
             both = "both " if len(required) == 2 else ""
@@ -571,11 +568,17 @@ def _sub_mapping(cfg: Mapping, key: str, defaults: Mapping) -> dict:
     sub = cfg.get(key) or {}
     if not isinstance(sub, Mapping):
         raise ConfigError(key, sub, f"must be a mapping with keys {', '.join(defaults)}")
-    for k in sub:
-        if k not in defaults:
-            raise ConfigError(f"{key}.{k}", sub[k], f"is not a key of {key} (expected "
-                              f"{', '.join(defaults)})")
+    _known_keys(sub, key, tuple(defaults), f"a key of {key}")
     return {**defaults, **sub}
+
+
+def _known_keys(entry: Mapping, key: str, allowed: tuple[str, ...], what: str) -> None:
+    """Refuse a key of the config entry ``key`` that is not one of ``allowed`` (a typo such as
+    ``rho_1``), saying which keys are."""
+    for k in entry:
+        if k not in allowed:
+            raise ConfigError(f"{key}.{k}", entry[k], f"is not {what} (expected "
+                              f"{', '.join(allowed)})")
 
 
 def _curves_and_modes(cfg: Mapping):

@@ -29,7 +29,8 @@ from .core.geometry import Geometry
 from .core.polys import degrees
 from .maps import curves, figures, modes
 from .steps.backsub import backsubstitute, test_pair
-from .steps.cusps import cusp_label, triple_solution_check
+from .steps.cusps import cusp_label
+from .steps.direct_kinematics import triple_solution_check
 from .steps.derive import clear_caches, derive
 from .steps.factor import factorisation, find_Q
 from .steps.pipeline import analyse_slice

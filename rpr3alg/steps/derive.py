@@ -240,6 +240,15 @@ def strip_half_angle(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, i
     return normalize(p), {"1+a^2": ka, "1+t^2": kt, "h": kh, "rho1": kr}
 
 
+def strip_monomials(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
+    """Remove the monomial factors ``h^k`` and ``rho1^k`` only (see :func:`strip_half_angle`),
+    keeping the formal degrees in ``a`` and ``t``; normalise."""
+    hh, rr = SLICE.gens()[2], SLICE.gens()[3]
+    p, kh = strip_factor(p, hh)
+    p, kr = strip_factor(p, rr)
+    return normalize(p), {"h": kh, "rho1": kr}
+
+
 # --- the derived polynomials ------------------------------------------------------------------
 
 @dataclass
@@ -250,6 +259,7 @@ class Derived:
     E1: flint.fmpq_mpoly   # (17): McAree's condition (13)
     J: flint.fmpq_mpoly    # kernel route: det of d(rho2^2, rho3^2)/d(theta1, alpha)
     K: flint.fmpq_mpoly    # kernel route: the kernel vector tangent to the singular curve
+    K2: flint.fmpq_mpoly   # the same with the second row (rho3^2): completeness of Q
     DK: flint.fmpq_mpoly   # direct kinematics sextic in tan(alpha/2)
     stripped: dict[str, dict[str, int]]
 
@@ -308,24 +318,38 @@ def _d_alpha(e: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
     return -SA * e.derivative("ca") + CA * e.derivative("sa")
 
 
+# Trigonometric degree of each kernel piece in (cos theta1, sin theta1) and in (cos alpha,
+# sin alpha). The kernel polynomials keep their factors 1+a^2, 1+t^2 (none for a generic
+# geometry), so their formal degree in a and in t is twice this: the coefficient of that power
+# is the polynomial on the circle alpha = 180 (theta1 = 180) degrees, where the tan-half
+# parameter is infinite (used by the completeness proof).
+KERNEL_TRIG_DEGREES = {"J": 2, "K": 3, "K2": 3}
+KERNEL_FORMAL_DEGREES = {n: 2 * d for n, d in KERNEL_TRIG_DEGREES.items()}
+
+
 @lru_cache(maxsize=None)
-def _kernel_pieces() -> tuple[flint.fmpq_mpoly, flint.fmpq_mpoly]:
-    """``J`` and ``K`` of the kernel route in slice coordinates, geometry symbolic."""
+def _kernel_pieces() -> tuple[flint.fmpq_mpoly, flint.fmpq_mpoly, flint.fmpq_mpoly]:
+    """``J``, ``K`` and ``K2`` of the kernel route in slice coordinates, geometry symbolic."""
     sub = slice_substitution(None)
     f2 = to_pieces(sub[X[1]] ** 2 + sub[Y[1]] ** 2)
     f3 = to_pieces(sub[X[2]] ** 2 + sub[Y[2]] ** 2)
     Jk = _d_theta1(f2) * _d_alpha(f3) - _d_alpha(f2) * _d_theta1(f3)
     Kk = _d_theta1(Jk) * _d_alpha(f2) - _d_alpha(Jk) * _d_theta1(f2)
-    return Jk, Kk
+    K2k = _d_theta1(Jk) * _d_alpha(f3) - _d_alpha(Jk) * _d_theta1(f3)
+    return Jk, Kk, K2k
 
 
-def kernel_condition(g: Geometry) -> tuple[tuple[flint.fmpq_mpoly, dict], tuple[flint.fmpq_mpoly, dict]]:
+def kernel_condition(g: Geometry) -> dict[str, tuple[flint.fmpq_mpoly, dict[str, int]]]:
     """The kernel-tangency route: ``J = det d(f2, f3)/d(theta1, alpha)`` with ``f_i = rho_i^2``,
     and ``K = grad J . (df2/dalpha, -df2/dtheta1)``, the condition for the kernel of the map
     ``(theta1, alpha) -> (rho2^2, rho3^2)`` to be tangent to its singular curve (a cusp of a
-    map between planes)."""
-    Jk, Kk = (p.subs(geometry_values(g)) for p in _kernel_pieces())
-    return strip_half_angle(tan_half(Jk, 2, 2)), strip_half_angle(tan_half(Kk, 3, 3))
+    map between planes) wherever the first row of its Jacobian does not vanish; ``K2`` is the
+    same condition with the second row, ``grad J . (df3/dalpha, -df3/dtheta1)``. Each with the
+    factors stripped from it."""
+    pieces = (p.subs(geometry_values(g)) for p in _kernel_pieces())
+    return {name: strip_monomials(tan_half(p, KERNEL_TRIG_DEGREES[name],
+                                           KERNEL_TRIG_DEGREES[name]))
+            for name, p in zip(("J", "K", "K2"), pieces)}
 
 
 @lru_cache(maxsize=None)
@@ -400,9 +424,10 @@ def derive(g: Geometry) -> Derived:
     """All polynomials of geometry ``g`` (``h`` and ``rho1`` symbolic)."""
     F1, sF = singular_curve(g)
     E1, sE = cusp_condition(g)
-    (J, sJ), (K, sK) = kernel_condition(g)
-    return Derived(F1=F1, E1=E1, J=J, K=K, DK=direct_kinematics(g),
-                   stripped={"F1": sF, "E1": sE, "J": sJ, "K": sK})
+    kernel = kernel_condition(g)
+    stripped = {"F1": sF, "E1": sE, **{n: s for n, (_p, s) in kernel.items()}}
+    return Derived(F1=F1, E1=E1, **{n: p for n, (p, _s) in kernel.items()},
+                   DK=direct_kinematics(g), stripped=stripped)
 
 
 @lru_cache(maxsize=32)
@@ -419,6 +444,7 @@ DESCRIPTIONS = {
     "E1": "(17): McAree's cusp condition (13), u = first row, v = first column of (11)",
     "J": "kernel route: det d(rho2^2, rho3^2)/d(theta1, alpha) (the singular curve)",
     "K": "kernel route: grad J . (d rho2^2/d alpha, -d rho2^2/d theta1) (kernel tangent to J = 0)",
+    "K2": "second row: grad J . (d rho3^2/d alpha, -d rho3^2/d theta1) (completeness of Q)",
     "DK": "direct kinematics: degree-6 polynomial in tan(alpha/2) for squared leg lengths R1..R3",
 }
 
@@ -464,20 +490,20 @@ def equations_text(g: Geometry) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run(geometry: Geometry, F1: str, E1: str, J: str, K: str, DK: str, equations: str,
+def run(geometry: Geometry, F1: str, E1: str, J: str, K: str, K2: str, DK: str, equations: str,
         sidecar: str) -> dict:
-    """The stage: write ``F1``, ``E1``, ``J``, ``K``, ``DK``, the printed derivation and the
-    sidecar."""
+    """The stage: write ``F1``, ``E1``, ``J``, ``K``, ``K2``, ``DK``, the printed derivation and
+    the sidecar."""
     g = geometry
     d = derive(g)
     paths = []
-    for name, path in (("F1", F1), ("E1", E1), ("J", J), ("K", K), ("DK", DK)):
+    for name, path in (("F1", F1), ("E1", E1), ("J", J), ("K", K), ("K2", K2), ("DK", DK)):
         write_poly(path, name, getattr(d, name), DESCRIPTIONS[name])
         paths.append(path)
     write_atomic(equations, equations_text(g))
     paths.append(equations)
     summary = {n: {"degrees": degrees(getattr(d, n)), "terms": len(getattr(d, n))}
-               for n in ("F1", "E1", "J", "K", "DK")}
+               for n in ("F1", "E1", "J", "K", "K2", "DK")}
     summary["stripped_factors"] = d.stripped
     write_sidecar(sidecar, "derive", {"geometry": g.as_text(), "name": g.name,
                   "p": str(g.p), "h2": str(g.h2)}, outputs=paths, summary=summary)

@@ -17,7 +17,8 @@ from functools import lru_cache
 import flint
 import sympy as sp
 
-from ..core.balls import arb_q, evaluate, h_ball, is_real_root, specialize, working_digits
+from ..core.balls import (arb_q, chart_angle, evaluate, h_ball, is_real_root, reversed_poly,
+                          rotated_poly, specialize, to_degrees, working_digits)
 from ..core.checks import leg_length
 from ..core.errors import CertificationError
 from ..core.geometry import Geometry
@@ -224,3 +225,78 @@ def degenerate_sextic_reason(g: Geometry, rho1: Fraction) -> str | None:
             "the linear system for B1 is singular whatever the legs, as for congruent base and "
             "platform (the paper's references 9-10, where whole curves of the slice are "
             "singular). rpr3alg does not count the assembly modes of such a geometry")
+
+
+# --- the triple-solution check of step 7 ------------------------------------------------------
+
+@dataclass
+class CuspCheck:
+    """The verdict of the triple-solution check on one couple."""
+
+    a: flint.arb
+    t: flint.arb | None
+    alpha_deg: flint.arb
+    theta1_deg: flint.arb
+    rho2: flint.arb
+    rho3: flint.arb
+    multiplicity: int            # roots of the sextic in the disk (3 for a cusp)
+    disk_radius: flint.arb
+
+    @property
+    def is_cusp(self) -> bool:
+        return self.multiplicity == 3
+
+
+def disk_radii(digits: int, a: flint.arb) -> list[flint.arb]:
+    """Radii of the inclusion disks to try, relative to ``max(1, |a|)``: far above the cluster
+    radius ``~10^(-digits/3)`` of a triple root known to ``10^-digits``, far below the distance
+    to the other roots. The first, ``10^(-digits/6)``, decides in the cases met so far."""
+    scale = max(flint.arb(1), abs(a).upper())
+    return [flint.arb(10) ** (-max(digits // k, 2)) * scale for k in (6, 5, 8, 12)]
+
+
+def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb | None,
+                          digits: int, sextic: flint.fmpq_mpoly | None = None,
+                          chart: str = "a") -> CuspCheck:
+    """Run Pellet's test on the sextic at the joint values of the couple ``(a, t)``.
+
+    ``chart = "1/a"`` when ``a`` holds ``cot(alpha/2)`` (alpha near 180 degrees): the test then
+    runs on the reversed sextic; ``"a+90"`` when ``a`` holds ``tan((alpha - 90 deg)/2)``: on the
+    rotated sextic; ``t = None`` is ``theta1 = 180`` degrees. Raises
+    :class:`CertificationError` when no disk radius decides the number of roots (the balls are
+    too wide: raise ``precision_digits``)."""
+    h = h_ball(g.h2)
+    alpha = chart_angle(a, chart)
+    theta1 = flint.arb.pi() if t is None else 2 * t.atan()
+    rho2, rho3 = leg_lengths(g, rho1, alpha, theta1)
+    r1 = arb_q(rho1)
+    f = sextic_at(g, h, r1 * r1, rho2 * rho2, rho3 * rho3, sextic)
+    if chart == "1/a":
+        f = reversed_poly(f, 6)
+    elif chart == "a+90":
+        f = rotated_poly(f, 6)
+    # Pellet's count is a proof for each disk: 3 roots in a disk far smaller than the distance
+    # to the others (and far larger than the ball of a) is the triple solution; fewer than 3
+    # in a disk larger than the cluster radius 10^(-digits/3) proves there is none. More than 3
+    # proves nothing (a fourth solution close by, as near congruent designs have): a smaller
+    # disk may still separate it, else the precision is not enough.
+    more: list[tuple[int, flint.arb]] = []       # disks holding more than 3: no verdict
+    for disk in disk_radii(digits, a):
+        k = pellet_count(f, flint.acb(a), disk)
+        if k is not None and k <= 3:
+            return CuspCheck(a=a, t=t, alpha_deg=to_degrees(alpha), theta1_deg=to_degrees(theta1),
+                             rho2=rho2, rho3=rho3, multiplicity=k, disk_radius=disk)
+        if k is not None:
+            more.append((k, disk))
+    where = (f"alpha = {float(to_degrees(alpha).mid()):.6f} deg, "
+             f"theta1 = {float(to_degrees(theta1).mid()):.6f} deg")
+    if more:
+        k, disk = min(more, key=lambda kr: kr[1])
+        raise CertificationError(
+            f"triple-solution check undecided at {where} with {digits} digits: {k} solutions of "
+            f"the direct kinematics lie within {float(disk.mid()):.1e} of the couple (a "
+            "fourth one too close to tell from the three of a cusp, as in designs near a "
+            "congruent or similar base and platform); raise precision_digits")
+    raise CertificationError(
+        f"triple-solution check undecided at {where} with {digits} digits; raise "
+        "precision_digits")

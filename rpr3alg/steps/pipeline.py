@@ -6,6 +6,8 @@
 >>> res = analyse_slice(g, Fraction("14.98"), method="kernel", digits=40)
 >>> len(res.cusps)
 6
+>>> res.completeness().proved        # no cusp outside Q: proved, not conjectured
+True
 """
 from __future__ import annotations
 
@@ -19,8 +21,9 @@ from ..core.checks import (DEFAULT_DIGITS, digits_setting, geometry_argument, le
                            route_setting)
 from ..core.geometry import Geometry
 from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
-from .cusps import CuspCheck, triple_solution_check
+from .completeness import Completeness, prove_slice
 from .derive import derived
+from .direct_kinematics import CuspCheck, triple_solution_check
 from .factor import Factor, factorisation, find_Q
 from .resultant import ROUTES, resultant
 from .roots import RealRoot, real_roots_of_Q
@@ -34,11 +37,21 @@ class SliceResult:
     roots: list[RealRoot]
     backsub: Backsub
     checks: list[CuspCheck]
+    geometry: Geometry
+    rho1: Fraction
+    digits: int
 
     @property
     def cusps(self) -> list[CuspCheck]:
         return sorted((c for c in self.checks if c.is_cusp),
                       key=lambda c: float(c.theta1_deg.mid()))
+
+    def completeness(self) -> Completeness:
+        """The proof that no cusp of the slice lies outside ``Q`` (or what it could not decide),
+        :func:`rpr3alg.steps.completeness.prove_slice`."""
+        d = derived(self.geometry)
+        return prove_slice(self.geometry, self.rho1, d.J, d.K, d.K2, d.DK, self.Q,
+                           [r.t for r in self.roots], self.digits)
 
 
 def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper",
@@ -64,4 +77,4 @@ def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper"
         bs = backsubstitute(f, e, [r.t for r in roots], h_ball(g.h2), arb_q(rho1), digits)
         checks = [triple_solution_check(g, rho1, c.a.real, roots[c.root].t, digits, d.DK,
                                         c.chart) for c in bs.couples]
-    return SliceResult(R, factors, Q, roots, bs, checks)
+    return SliceResult(R, factors, Q, roots, bs, checks, g, rho1, digits)

@@ -37,7 +37,7 @@ from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import degree
 from ..steps.backsub import candidates_at, lazy_slice_tables, subresultant_couple, test_pair
-from ..steps.cusps import triple_solution_check
+from ..steps.direct_kinematics import triple_solution_check
 from ..steps.derive import derived
 from ..steps.direct_kinematics import squared_leg_lengths
 from ..steps.factor import factorisation, find_Q

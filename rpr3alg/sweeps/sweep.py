@@ -37,7 +37,8 @@ from ..core.geometry import Geometry
 from ..core.polys import SLICE, degree, degrees
 from ..plot import CURVE_COLOUR, CUSP_COLOUR, mpl, save, stem_of
 from ..steps.backsub import backsubstitute
-from ..steps.cusps import CuspCheck, cusp_label, triple_solution_check
+from ..steps.cusps import cusp_label
+from ..steps.direct_kinematics import CuspCheck, triple_solution_check
 from ..steps.derive import derived
 from ..steps.factor import factorisation
 from ..steps.pipeline import analyse_slice

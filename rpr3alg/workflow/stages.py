@@ -124,7 +124,7 @@ STAGES: dict[str, Stage] = {
     # the paper's algorithm, Section 4.2, steps 1-7
     "derive": Stage(
         "steps.derive", "derive F1, E1, J, K and the direct kinematics (equations (1)-(17))",
-        outputs={**{n: f"{DERIVE}/{n}.poly" for n in ("F1", "E1", "J", "K", "DK")},
+        outputs={**{n: f"{DERIVE}/{n}.poly" for n in ("F1", "E1", "J", "K", "K2", "DK")},
                  "equations": f"{DERIVE}/equations.txt", "sidecar": f"{DERIVE}/derive.json"},
         params={"geometry": GEO}),
     "resultant": Stage(
@@ -151,9 +151,9 @@ STAGES: dict[str, Stage] = {
     "cusps": Stage(
         "steps.cusps", "the triple-solution check (step 7)",
         inputs={"couples": ("backsub", "table"), "roots": ("roots", "table"),
-                "DK": ("derive", "DK")},
+                **_derive("DK", "J", "K", "K2"), "Q": ("factor", "Q")},
         outputs={"cusps": f"{SLICE}/cusps.csv", "rejected": f"{SLICE}/rejected.csv",
-                 "sidecar": f"{SLICE}/cusps.json"},
+                 "completeness": f"{SLICE}/completeness.csv", "sidecar": f"{SLICE}/cusps.json"},
         params={"geometry": GEO, "rho1": RHO1, "digits": DIGITS, "method": ROUTE}),
     # the slice as a designer reads it (Figs. 3 and 4)
     "curves": Stage(

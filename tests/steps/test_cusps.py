@@ -8,7 +8,8 @@ import pandas as pd
 import pytest
 
 from rpr3alg.core.balls import arb_q, h_ball, specialize, working_digits
-from rpr3alg.steps.cusps import cusp_label, triple_solution_check
+from rpr3alg.steps.cusps import cusp_label
+from rpr3alg.steps.direct_kinematics import triple_solution_check
 from rpr3alg.steps.direct_kinematics import pellet_count, sextic_at
 
 from ..helpers import DATA

@@ -1,6 +1,7 @@
 """Real Snakemake runs of small configs in a temporary copy of the workflow."""
 from __future__ import annotations
 
+import json
 import math
 import os
 import shutil
@@ -66,8 +67,13 @@ def test_small_config_gives_table_1_and_second_run_has_nothing_to_do(tmp_path):
     # every stage left its artifact, sidecar, log and benchmark
     d = w / "results/paper/rho1_14.98"
     for name in ("resultant.poly", "resultant.json", "factors.csv", "Q.poly", "roots.csv",
-                 "couples.csv", "cusps.csv", "rejected.csv", "cusps.json"):
+                 "couples.csv", "cusps.csv", "rejected.csv", "completeness.csv", "cusps.json"):
         assert (d / name).exists(), name
+    # complete by proof: every candidate decided, every cusp from Q
+    summary = json.loads((d / "cusps.json").read_text())["summary"]
+    assert summary["complete"] == "proved" and summary["undecided"] == []
+    assert set(cusps["factor"]) == {"Q"}
+    assert set(pd.read_csv(d / "completeness.csv")["decided"]) == {"yes"}
     assert (w / "results/paper/logs/rho1_14.98/cusps.log").read_text().strip()
     assert (w / "results/paper/benchmarks/rho1_14.98/resultant.tsv").exists()
     again = _run(w, "--cores", "2", "--configfile", cfg, "-n")

@@ -37,6 +37,7 @@ from .steps.pipeline import analyse_slice
 from .steps.resultant import at_slice, resultant, resultant_direct
 from .steps.roots import real_roots_of_Q
 from .studies.conjecture import examine_pair, study_cases
+from .sweeps.completeness import range_completeness
 from .sweeps.critical import critical_values
 from .sweeps.sweep import symbolic_factors, symbolic_Q, sweep_counts
 
@@ -206,8 +207,21 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  whole certified slice, {route:6s} route  {t:8.3f} s   {len(res.cusps)} cusps "
               f"(target <= {TARGETS[key]} s: {_verdict(t, TARGETS[key])})")
 
+        if route == "paper":
+            t_paper = t
+    res = analyse_slice(g, rho1, "kernel", args.digits)
+    t_proof, comp = _median_time(res.completeness, rep)
+    print(f"  completeness proof of the slice       {t_proof:8.3f} s   "
+          f"{'proved' if comp.proved else 'not proved'} (target <= the paper-route slice, "
+          f"{t_paper:.3f} s: {_verdict(t_proof, t_paper)})")
+
     t_sym, _ = _median_time(lambda: (symbolic_factors.cache_clear(), symbolic_Q(g)), 1)
     print(f"  symbolic Q(t, h, rho1), once per geometry {t_sym:6.3f} s")
+    Q_sym, cofactors = symbolic_factors(g)
+    t_range, (verdict, table) = _median_time(
+        lambda: range_completeness(g, Fraction(1, 20), Fraction(50), Q_sym, list(cofactors)), 1)
+    print(f"  completeness over rho1 in [0.05, 50]  {t_range:8.3f} s   {verdict} "
+          f"({table['rho1'].nunique()} exceptional values, each decided)")
     rho1s = [Fraction(k, 20) for k in range(1, args.sweep + 1)]  # 0.05, 0.10, ..., 50
     for workers in (1, 2):
         rate = sweep_throughput(g, rho1s, 30, workers)

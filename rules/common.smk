@@ -208,7 +208,8 @@ def all_targets():
         out.append(path("panel", "png", geometry=geometry))
     for s in SETTINGS.sweeps:
         out += [path(stage, output, geometry=s.geometry) for stage, output in
-                (("sweep", "sweep"), ("sweep", "png"), ("critical", "table"), ("surface", "ply"))]
+                (("sweep", "sweep"), ("sweep", "png"), ("critical", "table"),
+                 ("completeness", "table"), ("surface", "ply"))]
     if SETTINGS.conjecture:
         out.append(path("conjecture", "verdict"))
     if SETTINGS.max_cusps:

@@ -76,6 +76,32 @@ rule critical:
         stage_shell("critical")
 
 
+rule completeness:
+    message:
+        "completeness: no cusp outside Q for every rho1 of the sweep's range, {wildcards.geometry}"
+    input:
+        **stage_inputs("completeness"),
+    output:
+        **stage_outputs("completeness"),
+    params:
+        geometry=geometry_json,
+        rho1_range=lambda wc: f"{SWEEPS[wc.geometry].start}:{SWEEPS[wc.geometry].stop}",
+        digits=lambda wc: SWEEPS[wc.geometry].digits,
+        code=stage_hash("completeness"),
+    log:
+        "results/{geometry}/logs/completeness.log",
+    benchmark:
+        "results/{geometry}/benchmarks/completeness.tsv"
+    conda:
+        "../envs/rpr3alg.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    shell:
+        stage_shell("completeness")
+
+
 rule sweep:
     message:
         "sweep: merge the batches of {wildcards.geometry}, draw the counts"

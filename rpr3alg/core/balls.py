@@ -36,8 +36,11 @@ def working_digits(digits: int) -> Iterator[int]:
         flint.ctx.prec = old
 
 
-def arb_q(x: Fraction | int | flint.fmpq) -> flint.arb:
-    """An exact rational as a ball (exact when it is dyadic, else a tight enclosure)."""
+def arb_q(x: Fraction | int | flint.fmpq | flint.arb) -> flint.arb:
+    """An exact rational as a ball (exact when it is dyadic, else a tight enclosure); a ball
+    (e.g. an algebraic ``rho1`` enclosed) is returned as it is."""
+    if isinstance(x, flint.arb):
+        return x
     if not isinstance(x, flint.fmpq):
         x = Fraction(x)
         x = flint.fmpq(x.numerator, x.denominator)

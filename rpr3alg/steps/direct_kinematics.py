@@ -86,6 +86,14 @@ def leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
     return R2.sqrt(), R3.sqrt()
 
 
+def _sqrt_nonnegative(x: flint.arb) -> flint.arb:
+    """``sqrt(x)`` for a ball around a square (a ball reaching below 0 from rounding, at a leg
+    of length 0, gives ``[0, sqrt(upper)]`` instead of nan)."""
+    if x > 0:
+        return x.sqrt()
+    return flint.arb(0).union(x.upper().sqrt() if x.upper() > 0 else flint.arb(0))
+
+
 def squared_leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
                         ) -> tuple[flint.arb, flint.arb]:
     """``(rho2^2, rho3^2)`` of ``(alpha, theta1)`` in the slice ``rho1``, equation (9)."""
@@ -268,9 +276,11 @@ def triple_solution_check(g: Geometry, rho1, a: flint.arb, t: flint.arb | None,
     h = h_ball(g.h2)
     alpha = chart_angle(a, chart)
     theta1 = flint.arb.pi() if t is None else 2 * t.atan()
-    rho2, rho3 = leg_lengths(g, rho1, alpha, theta1)
+    R2, R3 = squared_leg_lengths(g, rho1, alpha, theta1)
+    rho2, rho3 = _sqrt_nonnegative(R2), _sqrt_nonnegative(R3)
     r1 = arb_q(rho1)
-    f = sextic_at(g, h, r1 * r1, rho2 * rho2, rho3 * rho3, sextic)
+    # the squared lengths themselves: a leg of length 0 (B_i = A_i) keeps a finite ball
+    f = sextic_at(g, h, r1 * r1, R2, R3, sextic)
     if chart == "1/a":
         f = reversed_poly(f, 6)
     elif chart == "a+90":

@@ -37,9 +37,9 @@ from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import degree
 from ..steps.backsub import candidates_at, lazy_slice_tables, subresultant_couple, test_pair
-from ..steps.direct_kinematics import triple_solution_check
+from ..steps.completeness import prove_slice
 from ..steps.derive import derived
-from ..steps.direct_kinematics import squared_leg_lengths
+from ..steps.direct_kinematics import squared_leg_lengths, triple_solution_check
 from ..steps.factor import factorisation, find_Q
 from ..steps.resultant import resultant
 from ..steps.roots import real_roots_of_Q
@@ -48,7 +48,7 @@ from .sampling import batch_pairs, random_geometry, random_rho1
 COLUMNS = ["pair", "geometry", "A2x", "A3x", "A3y", "d1", "d2", "d3", "rho1", "factor",
            "degree_t", "degree_h", "multiplicity", "is_Q", "real_roots", "candidates",
            "certified_common", "zero_leg", "cusps", "not_cusps", "undecided", "shared_with_Q",
-           "cusp_theta1_deg", "note"]
+           "cusp_theta1_deg", "complete", "note"]
 
 
 def study_cases(seed: int, geometries: int, slices: int) -> list[tuple[int, Geometry, Fraction]]:
@@ -159,7 +159,8 @@ def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
         iq = find_Q(factors)
     except DegenerateError as exc:
         return [{**base, "factor": 0, "degree_t": 0, "degree_h": 0, "multiplicity": 0,
-                 "is_Q": False, **EMPTY_RECORD, "undecided": 1, "note": str(exc)}]
+                 "is_Q": False, **EMPTY_RECORD, "undecided": 1, "complete": "not proved",
+                 "note": str(exc)}]
     f_name, e_name, _ = test_pair("paper", g.is_flat)
     F1, E1 = getattr(d, f_name), getattr(d, e_name)
     rows = []
@@ -172,7 +173,12 @@ def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
             rows.append({**base, "factor": k + 1, "degree_t": fac.degree_t,
                          "degree_h": fac.degree_h, "multiplicity": fac.multiplicity,
                          "is_Q": k == iq, **rec})
-    return rows
+        # the conjecture as a theorem for this pair: no cusp outside Q, by proof
+        Q = factors[iq].poly
+        comp = prove_slice(g, rho1, d.J, d.K, d.K2, d.DK, Q,
+                           [x.t for x in real_roots_of_Q(Q, g.h2, digits)], digits)
+    complete = "proved" if comp.proved and not comp.outside_Q else "not proved"
+    return [{**r, "complete": complete} for r in rows]
 
 
 def exception_rows(frame):
@@ -199,6 +205,11 @@ def study_verdict(frame, seed: int) -> str:
             f"({int(other['zero_leg'].sum())} of them with a leg of length 0), "
             f"{int(other['cusps'].sum() - other['shared_with_Q'].sum())} genuine cusps; "
             f"undecided: {undecided}")
+    pair_proofs = frame.groupby("pair")["complete"].first()
+    proved = int((pair_proofs == "proved").sum())
+    head += (f"; completeness (no cusp outside Q) proved on {proved} of {pairs} pairs"
+             + ("" if proved == pairs else
+                f", not proved on pairs {', '.join(str(p) for p in pair_proofs.index[pair_proofs != 'proved'])}"))
     if len(ex) == 0 and undecided == 0:
         return head + ". VERDICT: the conjecture holds on every pair (every cusp comes from Q, " \
                       "every real root of Q is a cusp)"

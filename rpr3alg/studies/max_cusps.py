@@ -30,12 +30,13 @@ from ..plot import CUSP_COLOUR, circle_cusps, mpl, plot_joint_curves, save
 from ..steps.derive import derived
 from ..steps.pipeline import analyse_slice
 from ..sweeps.critical import critical_values
-from ..sweeps.sweep import symbolic_Q
+from ..sweeps.completeness import range_completeness
+from ..sweeps.sweep import symbolic_factors
 from .sampling import GEOMETRY_RANGES, batch_pairs, random_geometry
 
 COLUMNS = ["geometry", "A2x", "A3x", "A3y", "d1", "d2", "d3", "rho1_from", "rho1_to",
            "intervals", "critical_values", "primes", "max_cusps", "best_rho1_lo",
-           "best_rho1_hi", "best_rho1", "counts_seen"]
+           "best_rho1_hi", "best_rho1", "counts_seen", "complete"]
 
 
 def study_geometries(seed: int, n: int, named: list[Geometry]) -> list[Geometry]:
@@ -49,7 +50,9 @@ def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction,
                      digits: int = SWEEP_DIGITS) -> dict:
     """The maximum cusp count over the slices ``rho1`` in ``[start, stop]`` of ``g``, from one
     certified slice per interval between consecutive candidate critical values."""
-    crit, gaps, _, primes = critical_values(g, start, stop, digits, symbolic_Q(g))
+    Q, cofactors = symbolic_factors(g)
+    crit, gaps, _, primes = critical_values(g, start, stop, digits, Q)
+    complete, _table = range_completeness(g, start, stop, Q, list(cofactors), digits)
     visited = [gp for gp in gaps if gp is not None]
     best = max(visited, key=lambda gp: gp[1])   # the first interval reaching the maximum
     # the widest interval of the maximal count is the easiest slice to look at
@@ -60,7 +63,8 @@ def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction,
             "max_cusps": best[1], "best_rho1_lo": _dec(widest[2], "floor"),
             "best_rho1_hi": _dec(widest[3], "ceil"),
             "best_rho1": canonical_decimal(shortest_decimal_between(widest[2], widest[3])),
-            "counts_seen": " ".join(str(c) for c in sorted({gp[1] for gp in visited}))}
+            "counts_seen": " ".join(str(c) for c in sorted({gp[1] for gp in visited})),
+            "complete": complete}
 
 
 def shortest_decimal_between(a: Fraction, b: Fraction) -> Fraction:
@@ -153,7 +157,9 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
                         for n, k in proved.items())
             + "); " + ("MORE THAN EIGHT CUSPS FOUND AND PROVED" if top > 8 else
                        "no slice with more than eight cusps in the explored space")
-            + f"; explored: {coverage(frame)}")
+            + f"; explored: {coverage(frame)}; counts complete by proof (no cusp outside Q "
+            f"for every rho1 of the range) on {int(complete_by_proof(frame).sum())} of "
+            f"{len(frame)} geometries")
     if any(k != top for k in proved.values()):
         line += " (WARNING: the exact pipeline disagrees with the sweep count on a best slice)"
     write_atomic(out_verdict, line + "\n")
@@ -162,6 +168,11 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
                   summary={"geometries": len(frame), "maximum": top, "proved": proved})
     print(line, flush=True)             # the verdict, on the terminal of the run
     return line
+
+
+def complete_by_proof(frame):
+    """The geometries whose counts are proved complete over the whole range."""
+    return frame["complete"] == "proved for every rho1 of the range"
 
 
 def coverage(frame) -> str:

@@ -23,9 +23,12 @@ another factor of the resultant or the resultant vanishes identically (see
 :func:`filter_candidates`); those values are candidates too.
 
 The CRT stops at a proven bound (:func:`rpr3alg.algebra.discriminant_parts`): the candidate
-polynomials are exact. What is not computed: a quadruple direct-kinematic root inside a gap is
-excluded by a genericity argument (two cusps merging, a double root of ``Q``). The stage gives up
-with a clear error past :data:`rpr3alg.algebra.MAX_PRIMES` primes.
+polynomials are exact. A quadruple direct-kinematic root inside a gap would need ``J`` and ``K``
+tangent there, a multiple root of ``Res_a(J, K)`` over a root of ``Q``: a root of the
+discriminant or of ``Res_t(Q, G)``, both candidates. That the counts are the cusps (no cusp
+outside ``Q``) is proved by the ``completeness`` stage (:mod:`rpr3alg.sweeps.completeness`),
+whose verdict the sidecar repeats. The stage gives up with a clear error past
+:data:`rpr3alg.algebra.MAX_PRIMES` primes.
 """
 from __future__ import annotations
 
@@ -44,6 +47,7 @@ from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import SLICE, degree
 from ..core.scale import round_outward
+from .completeness import read_range_verdict
 from .sweep import Sweeper, symbolic_factors
 
 
@@ -160,9 +164,10 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = SWEEP
 DECIMAL_30 = Fraction(1, 10**30)   # the grain of the enclosures written to the table
 
 
-def run(Q: str, cofactors: str, geometry: Geometry, rho1_range: tuple[Fraction, ...],
-        digits: int, table: str, sidecar: str) -> dict:
-    """The stage: every critical value of ``rho1`` in ``rho1_range`` (``from:to``)."""
+def run(Q: str, cofactors: str, completeness: str, geometry: Geometry,
+        rho1_range: tuple[Fraction, ...], digits: int, table: str, sidecar: str) -> dict:
+    """The stage: every critical value of ``rho1`` in ``rho1_range`` (``from:to``), and whether
+    the counts are complete by proof (the ``completeness`` stage's verdict over the range)."""
     g, Q_path, cofactors_path, out = geometry, Q, cofactors, table
     lo, hi = rho1_range
     crit, gaps, cands, primes = critical_values(g, lo, hi, digits, read_poly(Q_path, SLICE),
@@ -178,8 +183,9 @@ def run(Q: str, cofactors: str, geometry: Geometry, rho1_range: tuple[Fraction, 
                                                  "cusps_after", "width", "kind"]))
     write_sidecar(sidecar, "critical",
                   {"geometry": g.as_text(), "from": str(lo), "to": str(hi), "digits": digits},
-                  inputs=[Q_path, cofactors_path], outputs=[out],
+                  inputs=[Q_path, cofactors_path, completeness], outputs=[out],
                   summary={"critical_values": len(rows), "candidates": len(cands),
+                           "complete": read_range_verdict(completeness),
                            "primes": primes,
                            "crt_stopping": "product of the primes above twice a Hadamard bound",
                            "candidate_kinds": sorted({k for _, k in cands})})

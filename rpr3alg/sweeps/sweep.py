@@ -42,6 +42,7 @@ from ..steps.direct_kinematics import CuspCheck, triple_solution_check
 from ..steps.derive import derived
 from ..steps.factor import factorisation
 from ..steps.pipeline import analyse_slice
+from .completeness import read_range_verdict
 
 
 @lru_cache(maxsize=16)
@@ -194,10 +195,11 @@ def run_sweep_batch(Q: str, geometry: Geometry, rho1_range: tuple[Fraction, ...]
     return {"slices": len(rows)}
 
 
-def run(batches: list[str], batch_cusps: list[str], critical: str, sweep: str, cusps: str,
-        png: str, svg: str, sidecar: str) -> dict:
+def run(batches: list[str], batch_cusps: list[str], critical: str, completeness: str,
+        sweep: str, cusps: str, png: str, svg: str, sidecar: str) -> dict:
     """The stage ``sweep``: the batches concatenated in the order of ``rho1``, the counts drawn
-    with the critical values marked."""
+    with the critical values marked; whether the counts are complete by proof (the
+    ``completeness`` stage over the same range)."""
     batch_paths, cusp_paths, critical_path, out, out_cusps = (batches, batch_cusps, critical,
                                                               sweep, cusps)
     key = lambda col: col.map(Fraction)  # noqa: E731  exact order of the decimal text
@@ -210,11 +212,13 @@ def run(batches: list[str], batch_cusps: list[str], critical: str, sweep: str, c
     counts = sweep["cusps"].astype(int)
     critical = pd.read_csv(critical_path, dtype=str) if critical_path else None
     figure = sweep_figure(sweep, stem_of(png, svg), critical)
+    complete = read_range_verdict(completeness) if completeness else "not checked"
     write_sidecar(sidecar, "sweep", {},
-                  inputs=batch_paths + cusp_paths + ([critical_path] if critical_path else []),
+                  inputs=batch_paths + cusp_paths + [p for p in (critical_path, completeness) if p],
                   outputs=[out, out_cusps] + figure,
                   summary={"slices": len(sweep), "max_cusps": int(counts.max()),
-                           "fallbacks": int((sweep["route"] != "symbolic Q").sum())})
+                           "fallbacks": int((sweep["route"] != "symbolic Q").sum()),
+                           "complete": complete})
     return {"slices": len(sweep)}
 
 

@@ -100,7 +100,8 @@ def test_proved_non_cusps_are_double_roots_by_a_second_route(paper):
 
 def test_verdict_reports_counterexamples():
     base = {c: 0 for c in COLUMNS}
-    base.update(geometry="g", rho1="1", cusp_theta1_deg="", note="", is_Q=False)
+    base.update(geometry="g", rho1="1", cusp_theta1_deg="", note="", is_Q=False,
+                complete="proved")
     good = pd.DataFrame([{**base, "pair": 0, "factor": 1, "is_Q": True, "real_roots": 2,
                           "cusps": 2},
                          {**base, "pair": 0, "factor": 2, "real_roots": 2, "not_cusps": 2}])
@@ -128,3 +129,15 @@ def test_small_random_study_holds_and_is_consistent():
     frame = pd.DataFrame(rows)
     assert len(exception_rows(frame)) == 0
     assert frame["undecided"].sum() == 0
+    # every pair proved complete (the conjecture as a theorem), and the verdict says so
+    assert set(frame["complete"]) == {"proved"}
+    assert "completeness (no cusp outside Q) proved on 4 of 4 pairs" in study_verdict(frame, 11)
+
+
+def test_verdict_names_the_pairs_not_proved():
+    base = {c: 0 for c in COLUMNS}
+    base.update(geometry="g", rho1="1", cusp_theta1_deg="", note="", is_Q=True, real_roots=2,
+                cusps=2, factor=1)
+    frame = pd.DataFrame([{**base, "pair": 0, "complete": "proved"},
+                          {**base, "pair": 1, "complete": "not proved"}])
+    assert "proved on 1 of 2 pairs, not proved on pairs 1" in study_verdict(frame, 1)

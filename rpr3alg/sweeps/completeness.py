@@ -1,0 +1,424 @@
+"""Stage ``completeness``: no cusp outside ``Q`` for every ``rho1`` of a range, by proof.
+
+The per-slice proof (:mod:`rpr3alg.steps.completeness`) decides a slice by exact tests at one
+``rho1``. Here ``rho1`` stays symbolic. Its steps fail only where a polynomial in ``rho1``
+vanishes, so the ``rho1`` where a cusp outside ``Q`` is possible at all are the real roots in the
+range of finitely many exact polynomials (at the real ``h``, through their norms
+``e^2 - h^2 o^2``):
+
+- for each factor ``G`` of ``Res_a(J, K)`` other than ``Q`` and each factor ``F`` of
+  ``Res_a(J, K2) / Q^m``: ``Res_t(G, F)``, the ``rho1`` where they share a root (a point with
+  ``J = K = K2 = 0`` needs one); a ``G`` or ``F`` free of ``t``, where a resultant vanishes for
+  every ``theta1``;
+- on the circles ``theta1 = 180``, ``alpha = 180`` degrees: for each factor ``G`` of the top
+  coefficient of ``J``, the common roots of ``Res(G, K there)`` and ``Res(G, K2 there)``;
+  at the corner, the common roots of ``J``, ``K``, ``K2`` there.
+
+A pair that vanishes for every ``rho1`` (a factor shared by both resultants) is excluded only
+when it has no real root at all (``t^2 + 1``); otherwise the range is not proved. Outside the
+candidates listed, every point of every slice where three modes meet lies over a root of
+``Q``; with the critical values (``critical_rho1.csv``: a double root of ``Q`` or a root shared
+with another factor, where the single transversal point over a root of ``Q`` can fail) this
+proves the cusp-count table of the range.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import flint
+import pandas as pd
+
+from ..algebra import rational_sqrt, resultant_interpolated, split_in_root
+from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
+from ..core.balls import (BivariateBalls, arb_q, ball_text, choose_chart, display, h_ball,
+                          is_real_root, refine_real_root, working_digits)
+from ..core.errors import CertificationError
+from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
+from ..core.exact import canonical_decimal
+from ..core.geometry import Geometry
+from ..core.polys import DK as DK_RING
+from ..core.polys import SLICE, degree, normalize, strip_factor
+from ..steps.completeness import has_real_root
+from ..steps.derive import KERNEL_FORMAL_DEGREES, derived
+from ..steps.direct_kinematics import triple_solution_check
+
+COLUMNS = ["rho1", "rho1_ball", "where", "condition", "decided", "verdict"]
+
+
+def norm_in_rho1(p: flint.fmpq_mpoly, h2: Fraction) -> flint.fmpz_poly | None:
+    """``p(h, rho1)`` at the real ``h`` as an integer polynomial in ``rho1`` whose real roots
+    include those of ``p`` (its norm, or ``p`` itself for a rational ``h``); None when ``p``
+    vanishes at the real ``h`` for every ``rho1``."""
+    e, o = split_in_root(p, Fraction(h2), keep=("r",))
+    n = max([k[0] for k in list(e) + list(o)], default=0)
+    E = flint.fmpz_poly([e.get((k,), 0) for k in range(n + 1)])
+    O = flint.fmpz_poly([o.get((k,), 0) for k in range(n + 1)])
+    h2 = Fraction(h2)
+    root = rational_sqrt(h2)
+    if E.is_zero() and O.is_zero():
+        return None
+    N = (E * root.denominator + O * root.numerator if root is not None
+         else E * E * h2.denominator - O * O * h2.numerator)
+    return None if N.is_zero() else N
+
+
+def roots_in(N: flint.fmpz_poly, lo: Fraction, hi: Fraction) -> list[flint.arb]:
+    """Certified real roots of ``N`` that are not provably outside ``[lo, hi]``, refined to
+    the working precision."""
+    if N.degree() < 1:
+        return []
+    out = []
+    for f, _m in N.factor()[1]:
+        if f.degree() < 1:
+            continue
+        digits = _digits()
+        # the norms have large coefficients: refine with their size in guard digits
+        guard = max(len(str(abs(c))) for c in f.coeffs())
+        for z, _k in f.complex_roots():
+            if z.imag.is_zero() and not (z.real < arb_q(lo) or z.real > arb_q(hi)):
+                with working_digits(digits + guard):
+                    x = refine_real_root(flint.fmpq_poly(f), z.real, digits)
+                out.append(x)
+    return sorted(out, key=lambda x: float(x.mid()))
+
+
+def _digits() -> int:
+    return max(int(flint.ctx.prec * 0.30103) - 10, 15)
+
+
+def _common(ps: list[flint.fmpz_poly | None]) -> flint.fmpz_poly | None:
+    """The gcd of the norms that do not vanish identically (None: all do)."""
+    live = [p for p in ps if p is not None]
+    if not live:
+        return None
+    g = live[0]
+    for p in live[1:]:
+        g = g.gcd(p)
+    return g
+
+
+def _top(p: flint.fmpq_mpoly, var: str, name: str) -> flint.fmpq_mpoly:
+    d = KERNEL_FORMAL_DEGREES[name]
+    i = p.context().variable_to_index(var)
+    return p.context().from_dict({tuple(0 if j == i else e for j, e in enumerate(ex)): c
+                                  for ex, c in p.terms() if int(ex[i]) == d})
+
+
+@dataclass
+class Exception_:
+    """A value of ``rho1`` where the exact tests cannot exclude a cusp outside ``Q``."""
+
+    rho1: flint.arb
+    where: str           # the chart and the factor (or point)
+    condition: str       # which exact test fails there
+    line: tuple | None   # (chart, factor G): the vertical lines to decide, None for a point
+    verdict: str = ""    # the decision at that rho1 (balls), or why there is none
+    decided: bool = False
+    cusps: list = field(default_factory=list)
+
+
+class _Range:
+    def __init__(self, g: Geometry, lo: Fraction, hi: Fraction):
+        self.g, self.lo, self.hi = g, lo, hi
+        self.found: list[Exception_] = []
+        self.unproved: list[str] = []
+        self.chart = "first chart"
+
+    def add(self, N: flint.fmpz_poly | None, where: str, condition: str,
+            line: flint.fmpq_mpoly | None = None) -> None:
+        """The roots of ``N`` in the range as candidates; ``N`` None: every rho1 is one."""
+        where = f"{self.chart}: {where}"
+        if N is None:
+            self.unproved.append(f"{where}: {condition} for every rho1")
+            return
+        self.found += [Exception_(x, where, condition,
+                                  None if line is None else (self.chart, line))
+                       for x in roots_in(N, self.lo, self.hi)]
+
+
+def _name(p: flint.fmpq_mpoly) -> str:
+    s = str(p)
+    return s if len(s) <= 60 else f"(degree {degree(p, 't')} in t, {len(p)} terms)"
+
+
+def affine(rg: _Range, Q: flint.fmpq_mpoly, cofactors: list[flint.fmpq_mpoly],
+           R2: flint.fmpq_mpoly) -> None:
+    """The other factors of ``Res_a(J, K)`` against those of ``Res_a(J, K2) / Q^m``."""
+    h2 = rg.g.h2
+    R2p, m = strip_factor(R2, normalize(Q))
+    if m == 0:
+        rg.unproved.append("Q does not divide Res_a(J, K2)")
+        return
+    F = [normalize(f) for f, _k in R2p.factor()[1]]
+    for G in cofactors:
+        G = normalize(G)
+        where = f"factor {_name(G)} of Res_a(J, K)"
+        if degree(G, "t") < 1:
+            rg.add(norm_in_rho1(G, h2), where, "Res_a(J, K) vanishes for every theta1")
+            continue
+        if degree(G, "r") < 1 and not has_real_root(G, "t", h2):
+            continue        # no real root at any rho1 (t^2 + 1)
+        for Fj in F:
+            if degree(Fj, "t") < 1:
+                continue    # below
+            R = G.resultant(Fj, "t")
+            cond = f"a common root with the factor {_name(Fj)} of Res_a(J, K2) / Q"
+            rg.add(None if R.is_zero() else norm_in_rho1(R, h2), where, cond, line=G)
+    for Fj in F:
+        if degree(Fj, "t") < 1:
+            rg.add(norm_in_rho1(Fj, h2), f"factor {_name(Fj)} of Res_a(J, K2) / Q",
+                   "Res_a(J, K2) vanishes for every theta1")
+
+
+def rotated(p: flint.fmpq_mpoly, formal: dict[str, int]) -> flint.fmpq_mpoly:
+    """``p`` in the chart turned by 90 degrees in ``alpha`` and ``theta1``: ``a = (1 + a')/(1 - a')``
+    (``a' = tan((alpha - 90 deg)/2)``), the same in ``t``, denominators cleared at the formal
+    degrees ``formal`` (``{"a": da, "t": dt}``; a variable not in it is left alone). The circles
+    ``alpha, theta1 = 180`` of the first chart are at ``a' = 1``, ``t' = 1`` here.
+
+    >>> a, t, h, r = SLICE.gens()
+    >>> rotated(a, {"a": 1})
+    a + 1
+    """
+    ctx = p.context()
+    gens = dict(zip(ctx.names(), ctx.gens()))
+    pw = {}
+    for v, d in formal.items():
+        u = gens[v]
+        plus = [ctx.constant(1)]
+        minus = [ctx.constant(1)]
+        for _ in range(d):
+            plus.append(plus[-1] * (1 + u))
+            minus.append(minus[-1] * (1 - u))
+        pw[v] = (plus, minus, d, ctx.variable_to_index(v))
+    out = ctx.constant(0)
+    for exps, c in p.terms():
+        rest = [0 if any(i == w[3] for w in pw.values()) else int(e) for i, e in enumerate(exps)]
+        term = ctx.from_dict({tuple(rest): c})
+        for plus, minus, d, i in pw.values():
+            k = int(exps[i])
+            term = term * plus[k] * minus[d - k]
+        out += term
+    return out
+
+
+def _chart(rg: _Range, Q, cofactors, J, K, K2) -> None:
+    """The affine part of a chart: its cusp factor ``Q`` and the other factors."""
+    affine(rg, Q, cofactors, resultant_interpolated(J, K2, param="r"))
+
+
+def _point(rg: _Range, J, K, K2, top: str, var: str, value: int, where: str) -> None:
+    """A point on a circle of the first chart (``top`` infinite, ``var`` at ``value``) that
+    the rotated chart misses too: where ``J``, ``K`` and ``K2`` all vanish there."""
+    vals = [_top(p, top, n).subs({var: flint.fmpq(value)})
+            for p, n in ((J, "J"), (K, "K"), (K2, "K2"))]
+    rg.add(_common([norm_in_rho1(v, rg.g.h2) for v in vals]), where,
+           "J, K and K2 vanish there")
+
+
+def prove_range(g: Geometry, lo, hi, Q: flint.fmpq_mpoly, cofactors: list[flint.fmpq_mpoly],
+                J: flint.fmpq_mpoly, K: flint.fmpq_mpoly, K2: flint.fmpq_mpoly
+                ) -> tuple[list[tuple[flint.arb, str, str]], list[str]]:
+    """The candidate ``rho1`` of ``[lo, hi]`` where a cusp outside ``Q`` is possible (balls,
+    with where and why), and what could not be reduced to finitely many values.
+
+    Two charts cover the torus but for two points: the first (``tan`` of the half angles) misses
+    the circles ``alpha = 180`` and ``theta1 = 180``, the second (both angles turned by 90
+    degrees) holds them, and misses ``(alpha, theta1) = (180, -90)`` and ``(-90, 180)``."""
+    g = geometry_argument(g)
+    lo, hi = leg_length(lo, "from"), leg_length(hi, "to")
+    rg = _Range(g, lo, hi)
+    _chart(rg, Q, cofactors, J, K, K2)
+    rg.chart = "turned chart"
+    # the second chart: its own Q (Q turned) among the factors of its resultant
+    turned = {n: rotated(p, {"a": KERNEL_FORMAL_DEGREES[n], "t": KERNEL_FORMAL_DEGREES[n]})
+              for n, p in (("J", J), ("K", K), ("K2", K2))}
+    Q1 = normalize(rotated(Q, {"t": degree(Q, "t")}))
+    R1 = resultant_interpolated(turned["J"], turned["K"], param="r")
+    others = [normalize(f) for f, _m in R1.factor()[1]]
+    if Q1 not in others:
+        rg.unproved.append("the turned chart: Q turned is not a factor of its Res_a(J, K)")
+    else:
+        _chart(rg, Q1, [f for f in others if f != Q1], turned["J"], turned["K"], turned["K2"])
+    rg.chart = "both charts miss"
+    _point(rg, J, K, K2, "a", "t", -1, "point alpha = 180, theta1 = -90")
+    _point(rg, J, K, K2, "t", "a", -1, "point alpha = -90, theta1 = 180")
+    rg.found.sort(key=lambda c: (float(c.rho1.mid()), c.where, c.condition))
+    return rg.found, rg.unproved
+
+
+# --- each exceptional rho1 decided with balls -------------------------------------------------
+
+def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly,
+           digits: int) -> None:
+    """Decide an exception at its ``rho1`` (a ball): every real point of ``J = 0`` on every
+    vertical line ``theta1 = const`` where its factor vanishes, by the triple-solution test
+    (Pellet's test holds for every polynomial of the ball family). Sets ``verdict``."""
+    if e.line is None:
+        e.verdict = "a single point: not decided with balls"
+        return
+    chart, G = e.line
+    h = h_ball(g.h2)
+    us = _ball_real_roots(BivariateBalls(G, "t", "a", {"h": h, "r": e.rho1}).at(0), digits)
+    if us is None:
+        e.verdict = f"the roots of {_name(G)} cannot be isolated at this rho1"
+        return
+    J_tab = BivariateBalls(J, "a", "t", {"h": h, "r": e.rho1})
+    n, cusps = 0, []
+    for u in us:
+        t = u if chart == "first chart" else _turned_to_first(u)
+        if t is False:
+            e.verdict = "a line near theta1 = 180 in the turned chart: not decided with balls"
+            return
+        f = J_tab.at(t) if t is not None else _top_ball(J, e.rho1, h)
+        charted = choose_chart(f, f, KERNEL_FORMAL_DEGREES["J"], KERNEL_FORMAL_DEGREES["J"])
+        aa = None if charted is None else _ball_real_roots(charted[0], digits)
+        if aa is None:
+            e.verdict = "J has a multiple root on the line: its points cannot be isolated"
+            return
+        for a in aa:
+            try:
+                chk = triple_solution_check(g, e.rho1, a, t, digits, DK, charted[2])
+            except CertificationError as exc:
+                e.verdict = f"triple-solution test undecided: {exc}"
+                return
+            n += 1
+            if chk.is_cusp:
+                cusps.append(chk)
+    e.decided = True
+    e.verdict = (f"{n} real point(s) of J = 0 on {len(us)} line(s), decided by the "
+                 f"triple-solution test at this rho1 (a ball): "
+                 + (f"{len(cusps)} cusp(s) outside Q" if cusps else "no cusp"))
+    e.cusps = cusps
+
+
+def decide_all(g: Geometry, found: list[Exception_], J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly,
+               digits: int) -> None:
+    """:func:`decide` each exception; a line of the turned chart that is a line of the first
+    chart (its factor the turned factor of the first chart's, at the same rho1) takes the first
+    chart's decision: the vertical lines ``theta1 = const`` are the same sets in both charts."""
+    for e in found:
+        if e.line is not None and e.line[0] == "first chart":
+            decide(g, e, J, DK, digits)
+    for e in found:
+        if e.line is None or e.line[0] == "first chart":
+            if e.line is None:
+                decide(g, e, J, DK, digits)
+            continue
+        G1 = normalize(e.line[1])
+        same = [f for f in found if f.line is not None and f.line[0] == "first chart"
+                and f.decided and f.rho1.overlaps(e.rho1)
+                and normalize(rotated(f.line[1], {"t": degree(f.line[1], "t")})) == G1]
+        if same:
+            e.decided, e.cusps = True, list(same[0].cusps)
+            e.verdict = f"the lines of {same[0].where}, decided there: {same[0].verdict}"
+        else:
+            decide(g, e, J, DK, digits)
+
+
+def _ball_real_roots(f: flint.acb_poly, digits: int) -> list[flint.arb] | None:
+    if f.degree() < 1:
+        return []
+    if f.coeffs()[-1].contains(0):
+        return None
+    try:
+        zs = f.roots(tol=flint.arb(10) ** (-digits), maxprec=flint.ctx.prec * 4)
+    except ValueError:
+        return None
+    return [z.real for z in zs if is_real_root(z, zs)]
+
+
+def _turned_to_first(u: flint.arb):
+    """``t = tan(theta1/2)`` of ``t' = tan((theta1 - 90 deg)/2)``: ``(1 + t')/(1 - t')``; None
+    for ``theta1 = 180`` (``t' = 1``), False when the ball cannot tell."""
+    d = 1 - u
+    if d.is_zero():
+        return None
+    if d.contains(0):
+        return False
+    return (1 + u) / d
+
+
+def _top_ball(J: flint.fmpq_mpoly, rho1: flint.arb, h: flint.arb) -> flint.acb_poly:
+    """``J`` on the line ``theta1 = 180`` as a ball polynomial in ``a``."""
+    top = _top(J, "t", "J")
+    return BivariateBalls(top, "a", "t", {"h": h, "r": rho1}).at(0)
+
+
+def completeness_table(found: list[Exception_], unproved: list[str], digits: int
+                       ) -> pd.DataFrame:
+    """The rows of ``completeness_rho1.csv``: each exceptional value with its decision, then
+    what was not reduced to finitely many values (``rho1 = every``)."""
+    rows = [{"rho1": display(e.rho1), "rho1_ball": ball_text(e.rho1, digits), "where": e.where,
+             "condition": e.condition, "decided": "yes" if e.decided else "no",
+             "verdict": e.verdict} for e in found]
+    rows += [{"rho1": "every", "rho1_ball": "", "where": u, "condition": "",
+              "decided": "no", "verdict": "not reduced to finitely many rho1"} for u in unproved]
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def read_range_verdict(path: str) -> str:
+    """:func:`range_verdict` of a ``completeness_rho1.csv``."""
+    return range_verdict(pd.read_csv(path, dtype=str, keep_default_na=False))
+
+
+def range_verdict(table: pd.DataFrame) -> str:
+    """The range's verdict from its table (``completeness_rho1.csv``): every exceptional
+    ``rho1`` decided, and whether a cusp outside ``Q`` was found at one."""
+    if (table["rho1"] == "every").any():
+        return "not proved"
+    if (table["decided"] != "yes").any():
+        return "proved except at the undecided rho1 listed"
+    if table["verdict"].str.contains("outside Q").any():
+        return "proved: cusps outside Q only at the listed rho1"
+    return "proved for every rho1 of the range"
+
+
+def range_completeness(g: Geometry, lo, hi, Q: flint.fmpq_mpoly,
+                       cofactors: list[flint.fmpq_mpoly], digits: int = SWEEP_DIGITS
+                       ) -> tuple[str, pd.DataFrame]:
+    """The verdict and the table of :func:`prove_range` over ``[lo, hi]``, each exceptional
+    value decided (``Q``, ``cofactors``: :func:`rpr3alg.sweeps.sweep.symbolic_factors`).
+
+    >>> from rpr3alg.core.geometry import Geometry
+    >>> from rpr3alg.sweeps.sweep import symbolic_factors
+    >>> g = Geometry.from_text("second", {"A2x": "3", "A3x": "1.1", "A3y": "2.7", "d1": "1.3",
+    ...                                   "d2": "0.9", "d3": "0.4"})
+    >>> range_completeness(g, "0.05", "5", *symbolic_factors(g))[0]
+    'proved for every rho1 of the range'
+    """
+    g = geometry_argument(g)
+    d = derived(g)
+    with working_digits(digits_setting(digits)):
+        found, unproved = prove_range(g, lo, hi, Q, list(cofactors), d.J, d.K, d.K2)
+        decide_all(g, found, d.J, d.DK, digits)
+        frame = completeness_table(found, unproved, digits)
+    return range_verdict(frame), frame
+
+
+def run(Q: str, cofactors: str, J: str, K: str, K2: str, DK: str, geometry: Geometry,
+        rho1_range: tuple[Fraction, ...], digits: int, table: str, sidecar: str) -> dict:
+    """The stage: ``completeness_rho1.csv`` (the exceptional values, each decided) and the
+    verdict in the sidecar ``completeness.json``."""
+    lo, hi = rho1_range[:2]
+    Jp, Kp, K2p = (read_poly(p, SLICE) for p in (J, K, K2))
+    with working_digits(digits):
+        found, unproved = prove_range(geometry, lo, hi, read_poly(Q, SLICE),
+                                      read_polys(cofactors, SLICE), Jp, Kp, K2p)
+        sextic = read_poly(DK, DK_RING)
+        decide_all(geometry, found, Jp, sextic, digits)
+        frame = completeness_table(found, unproved, digits)
+    write_table(table, frame)
+    summary = {"complete": range_verdict(frame), "from": canonical_decimal(lo),
+               "to": canonical_decimal(hi), "exceptions": len(found),
+               "undecided": sum(1 for e in found if not e.decided),
+               "cusps_outside_Q": sum(len(e.cusps) for e in found), "unproved": unproved,
+               "with": "critical_rho1.csv: at every rho1 of the range that is not a critical "
+                       "candidate, each real root of Q carries exactly one cusp, and no other "
+                       "cusp exists"}
+    write_sidecar(sidecar, "completeness",
+                  {"geometry": geometry.as_text(), "from": str(lo), "to": str(hi),
+                   "digits": digits}, inputs=[Q, cofactors, J, K, K2, DK], outputs=[table],
+                  summary=summary)
+    return summary

@@ -1,0 +1,96 @@
+"""The completeness proof over a range of rho1 (rho1 symbolic), and its agreement with the
+per-slice proofs."""
+from __future__ import annotations
+
+import random
+from fractions import Fraction
+
+import flint
+import pandas as pd
+import pytest
+
+from rpr3alg.core.balls import working_digits
+from rpr3alg.core.polys import SLICE
+from rpr3alg.steps.derive import KERNEL_FORMAL_DEGREES, derived
+from rpr3alg.steps.pipeline import analyse_slice
+from rpr3alg.sweeps.completeness import (completeness_table, decide_all, prove_range,
+                                         range_verdict, rotated)
+from rpr3alg.sweeps.sweep import symbolic_factors
+
+a, t, h, r = SLICE.gens()
+
+
+def _range(g, lo: str, hi: str):
+    d = derived(g)
+    Q, cofactors = symbolic_factors(g)
+    with working_digits(30):
+        found, unproved = prove_range(g, Fraction(lo), Fraction(hi), Q, list(cofactors),
+                                      d.J, d.K, d.K2)
+        decide_all(g, found, d.J, d.DK, 30)
+    return found, unproved
+
+
+def verdict_of(found, unproved) -> str:
+    return range_verdict(completeness_table(found, unproved, 30))
+
+
+def test_the_turned_chart_is_the_same_function(paper):
+    """``rotated`` at (a', t') equals the original at a = (1+a')/(1-a'), t = (1+t')/(1-t'),
+    times (1-a')^da (1-t')^dt: checked on J at a random rational point."""
+    J = derived(paper).J.subs({"r": flint.fmpq(749, 50), "h": flint.fmpq(3)})
+    Jt = rotated(J, {"a": KERNEL_FORMAL_DEGREES["J"], "t": KERNEL_FORMAL_DEGREES["J"]})
+    u, v = flint.fmpq(2, 7), flint.fmpq(-3, 5)
+    lhs = Jt.subs({"a": u, "t": v})
+    rhs = (J.subs({"a": (1 + u) / (1 - u), "t": (1 + v) / (1 - v)})
+           * (1 - u) ** KERNEL_FORMAL_DEGREES["J"] * (1 - v) ** KERNEL_FORMAL_DEGREES["J"])
+    assert lhs == rhs
+
+
+def test_paper_is_complete_for_every_rho1_of_section_5(paper):
+    found, unproved = _range(paper, "0.05", "50")
+    assert unproved == []
+    assert verdict_of(found, unproved) == "proved for every rho1 of the range"
+    # the exceptional values: two points where a leg has length 0 (or grad rho2^2 = 0) on the
+    # same line theta1 = const; each decided by the triple-solution test at that rho1
+    values = sorted({round(float(e.rho1.mid()), 6) for e in found})
+    assert values and all(e.decided and not e.cusps for e in found)
+    assert 18.284026 in values
+
+
+def test_exceptional_values_agree_with_the_slices_around_them(paper):
+    """The per-slice proof of rational slices just around each exceptional value is proved
+    too (the exact tests fail only at the value itself)."""
+    found, _ = _range(paper, "0.05", "50")
+    for x in sorted({Fraction(str(round(float(e.rho1.mid()), 4))) for e in found})[:3]:
+        for s in (x - Fraction(1, 1000), x + Fraction(1, 1000)):
+            assert analyse_slice(paper, s, "kernel", 30).completeness().proved
+
+
+def test_flat_platform_is_complete_over_its_range(second):
+    found, unproved = _range(second, "0.05", "5")
+    assert unproved == [] and verdict_of(found, unproved).startswith("proved")
+
+
+@pytest.mark.parametrize("seed", [3, 11])
+def test_random_geometries_range_and_slices_agree(seed):
+    """A random geometry over [1, 30]: the range verdict is proved, and random rational slices
+    of the range are each proved by the per-slice proof (two routes to the same statement)."""
+    from rpr3alg.studies.sampling import random_case
+    g, _ = random_case(seed)
+    found, unproved = _range(g, "1", "30")
+    assert unproved == []
+    assert verdict_of(found, unproved) == "proved for every rho1 of the range"
+    rng = random.Random(seed)
+    for _ in range(3):
+        rho1 = Fraction(rng.randrange(100, 3000), 100)
+        assert analyse_slice(g, rho1, "kernel", 30).completeness().proved
+
+
+def test_range_verdict_reads_the_table():
+    def frame(*rows):
+        return pd.DataFrame(rows, columns=["rho1", "decided", "verdict"])
+    assert range_verdict(frame()) == "proved for every rho1 of the range"
+    assert range_verdict(frame(("6.1", "yes", "no cusp"))) == "proved for every rho1 of the range"
+    assert range_verdict(frame(("6.1", "no", "undecided"))).startswith("proved except")
+    assert range_verdict(frame(("every", "no", "x"))) == "not proved"
+    assert "outside Q" in range_verdict(frame(("6.1", "yes", "1 cusp(s) outside Q")))

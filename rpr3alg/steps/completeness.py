@@ -132,7 +132,7 @@ def _univariate_ball(p: flint.fmpq_mpoly, var: str, values: dict) -> flint.acb_p
     return BivariateBalls(p, var, other, values).at(0)
 
 
-def _real_roots(f: flint.acb_poly, digits: int) -> list[flint.arb] | None:
+def isolated_real_roots(f: flint.acb_poly, digits: int) -> list[flint.arb] | None:
     """The certified real roots of a ball polynomial, or None when they cannot be isolated
     (a multiple root, or a leading coefficient whose ball contains 0)."""
     if f.degree() < 1:
@@ -241,13 +241,13 @@ def affine_factors(s: _Slice, Q: flint.fmpq_mpoly) -> tuple[list[Candidate], str
 def _decide_lines(s: _Slice, where: str, G: flint.fmpq_mpoly) -> Candidate:
     """Every real point of ``J = 0`` over every real root of ``G`` (the affine chart), by the
     triple-solution test."""
-    ts = _real_roots(_univariate_ball(G, "t", {"h": s.h}), s.digits)
+    ts = isolated_real_roots(_univariate_ball(G, "t", {"h": s.h}), s.digits)
     if ts is None:
         return Candidate(where, "its real roots cannot be isolated at this precision", False)
     J_tab = BivariateBalls(s.J, "a", "t", s.values)
     points = []
     for t in ts:
-        aa = _real_roots(J_tab.at(t), s.digits)
+        aa = isolated_real_roots(J_tab.at(t), s.digits)
         if aa is None:
             return Candidate(where, "J has a multiple root (or loses its degree) over a real "
                              "root: its points cannot be isolated", False)
@@ -287,7 +287,7 @@ def circle(s: _Slice, var: str) -> Candidate:
         if reason is not None:
             verdicts.append(f"{_factor_name(G)}: {reason}")
             continue
-        roots = _real_roots(_univariate_ball(G, other, {"h": s.h}), s.digits)
+        roots = isolated_real_roots(_univariate_ball(G, other, {"h": s.h}), s.digits)
         if roots is None:
             return Candidate(where, f"the real roots of {_factor_name(G)} cannot be isolated",
                              False)

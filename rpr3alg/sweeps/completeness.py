@@ -32,14 +32,14 @@ import pandas as pd
 from ..algebra import rational_sqrt, resultant_interpolated, split_in_root
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, ball_text, choose_chart, display, h_ball,
-                          is_real_root, refine_real_root, working_digits)
+                          refine_real_root, working_digits)
 from ..core.errors import CertificationError
 from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
 from ..core.polys import SLICE, degree, normalize, strip_factor
-from ..steps.completeness import has_real_root
+from ..steps.completeness import has_real_root, isolated_real_roots
 from ..steps.derive import KERNEL_FORMAL_DEGREES, derived
 from ..steps.direct_kinematics import triple_solution_check
 
@@ -260,7 +260,7 @@ def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly
         return
     chart, G = e.line
     h = h_ball(g.h2)
-    us = _ball_real_roots(BivariateBalls(G, "t", "a", {"h": h, "r": e.rho1}).at(0), digits)
+    us = isolated_real_roots(BivariateBalls(G, "t", "a", {"h": h, "r": e.rho1}).at(0), digits)
     if us is None:
         e.verdict = f"the roots of {_name(G)} cannot be isolated at this rho1"
         return
@@ -273,7 +273,7 @@ def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly
             return
         f = J_tab.at(t) if t is not None else _top_ball(J, e.rho1, h)
         charted = choose_chart(f, f, KERNEL_FORMAL_DEGREES["J"], KERNEL_FORMAL_DEGREES["J"])
-        aa = None if charted is None else _ball_real_roots(charted[0], digits)
+        aa = None if charted is None else isolated_real_roots(charted[0], digits)
         if aa is None:
             e.verdict = "J has a multiple root on the line: its points cannot be isolated"
             return
@@ -315,18 +315,6 @@ def decide_all(g: Geometry, found: list[Exception_], J: flint.fmpq_mpoly, DK: fl
             e.verdict = f"the lines of {same[0].where}, decided there: {same[0].verdict}"
         else:
             decide(g, e, J, DK, digits)
-
-
-def _ball_real_roots(f: flint.acb_poly, digits: int) -> list[flint.arb] | None:
-    if f.degree() < 1:
-        return []
-    if f.coeffs()[-1].contains(0):
-        return None
-    try:
-        zs = f.roots(tol=flint.arb(10) ** (-digits), maxprec=flint.ctx.prec * 4)
-    except ValueError:
-        return None
-    return [z.real for z in zs if is_real_root(z, zs)]
 
 
 def _turned_to_first(u: flint.arb):

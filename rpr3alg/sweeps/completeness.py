@@ -1,25 +1,27 @@
 """Stage ``completeness``: no cusp outside ``Q`` for every ``rho1`` of a range, by proof.
 
 The per-slice proof (:mod:`rpr3alg.steps.completeness`) decides a slice by exact tests at one
-``rho1``. Here ``rho1`` stays symbolic. Its steps fail only where a polynomial in ``rho1``
+``rho1``. Here ``rho1`` stays symbolic. Its tests fail only where a polynomial in ``rho1``
 vanishes, so the ``rho1`` where a cusp outside ``Q`` is possible at all are the real roots in the
 range of finitely many exact polynomials (at the real ``h``, through their norms
-``e^2 - h^2 o^2``):
+``e^2 - h^2 o^2``), for each factor ``G`` of ``Res_a(J, K)`` other than ``Q``:
 
-- for each factor ``G`` of ``Res_a(J, K)`` other than ``Q`` and each factor ``F`` of
-  ``Res_a(J, K2) / Q^m``: ``Res_t(G, F)``, the ``rho1`` where they share a root (a point with
-  ``J = K = K2 = 0`` needs one); a ``G`` or ``F`` free of ``t``, where a resultant vanishes for
-  every ``theta1``;
-- on the circles ``theta1 = 180``, ``alpha = 180`` degrees: for each factor ``G`` of the top
-  coefficient of ``J``, the common roots of ``Res(G, K there)`` and ``Res(G, K2 there)``;
-  at the corner, the common roots of ``J``, ``K``, ``K2`` there.
+- ``Res_t(G, F)`` for each factor ``F`` of ``Res_a(J, K2) / Q^m`` (a point with
+  ``J = K = K2 = 0`` over a root of ``G`` needs a common root);
+- ``Res_t(G, Q)`` (a root of ``Q`` on a line of ``G``: there the single point of ``J = K = 0``
+  over the root of ``Q`` can fail);
+- a ``G`` or ``F`` free of ``t`` (a resultant vanishing for every ``theta1``).
 
-A pair that vanishes for every ``rho1`` (a factor shared by both resultants) is excluded only
-when it has no real root at all (``t^2 + 1``); otherwise the range is not proved. Outside the
-candidates listed, every point of every slice where three modes meet lies over a root of
-``Q``; with the critical values (``critical_rho1.csv``: a double root of ``Q`` or a root shared
-with another factor, where the single transversal point over a root of ``Q`` can fail) this
-proves the cusp-count table of the range.
+This in two charts of the torus: the tan-half chart misses the circles ``alpha = 180`` and
+``theta1 = 180`` degrees, the chart with both angles turned by 90 degrees holds them (its own
+``Q`` is ``Q`` turned) and misses two points, checked apart. A pair that vanishes for every
+``rho1`` is excluded only when the factor has no real root at all (``t^2 + 1``); otherwise the
+range is not proved.
+
+Each exceptional value (a certified ball) is then decided at that ``rho1``
+(:func:`decide`): every real point of ``J = 0`` on the lines ``theta1 = const`` of the factor,
+by the triple-solution test with ``rho1`` a ball. With the critical values
+(``critical_rho1.csv``) this proves the cusp-count table of the range.
 """
 from __future__ import annotations
 
@@ -43,7 +45,7 @@ from ..steps.completeness import has_real_root, isolated_real_roots
 from ..steps.derive import KERNEL_FORMAL_DEGREES, derived
 from ..steps.direct_kinematics import triple_solution_check
 
-COLUMNS = ["rho1", "rho1_ball", "where", "condition", "decided", "verdict"]
+COLUMNS = ["rho1", "rho1_ball", "where", "condition", "decided", "cusps_outside_Q", "verdict"]
 
 
 def norm_in_rho1(p: flint.fmpq_mpoly, h2: Fraction) -> flint.fmpz_poly | None:
@@ -159,6 +161,10 @@ def affine(rg: _Range, Q: flint.fmpq_mpoly, cofactors: list[flint.fmpq_mpoly],
             continue
         if degree(G, "r") < 1 and not has_real_root(G, "t", h2):
             continue        # no real root at any rho1 (t^2 + 1)
+        # a root of Q on the factor's line: the single point over that root of Q can fail
+        R = G.resultant(normalize(Q), "t")
+        rg.add(None if R.is_zero() else norm_in_rho1(R, h2), where,
+               "a common root with Q (a cusp of Q on the factor's line)", line=G)
         for Fj in F:
             if degree(Fj, "t") < 1:
                 continue    # below
@@ -251,10 +257,12 @@ def prove_range(g: Geometry, lo, hi, Q: flint.fmpq_mpoly, cofactors: list[flint.
 # --- each exceptional rho1 decided with balls -------------------------------------------------
 
 def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly,
-           digits: int) -> None:
+           digits: int, Q: flint.fmpq_mpoly) -> None:
     """Decide an exception at its ``rho1`` (a ball): every real point of ``J = 0`` on every
     vertical line ``theta1 = const`` where its factor vanishes, by the triple-solution test
-    (Pellet's test holds for every polynomial of the ball family). Sets ``verdict``."""
+    (Pellet's test holds for every polynomial of the ball family). A cusp found on a line where
+    ``Q`` (of the first chart) is proved nonzero is outside ``Q``; on a line where ``Q`` may
+    vanish it may be a cusp of ``Q``, and the value stays undecided. Sets ``verdict``."""
     if e.line is None:
         e.verdict = "a single point: not decided with balls"
         return
@@ -265,8 +273,15 @@ def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly
         e.verdict = f"the roots of {_name(G)} cannot be isolated at this rho1"
         return
     J_tab = BivariateBalls(J, "a", "t", {"h": h, "r": e.rho1})
-    n, cusps = 0, []
-    for u in us:
+    Q_t = BivariateBalls(Q, "t", "a", {"h": h, "r": e.rho1}).at(0)
+    Q_top = Q_t.coeffs()[-1] if Q_t.coeffs() else flint.acb(0)
+    # the lines where Q may vanish; where Q and the factor share a root exactly (a root of
+    # Res_t(Q, G)) and G has all its roots real, the one such line is a root of Q
+    q_on = [_q_contains_0(Q_t, Q_top, u, chart) for u in us]
+    exact_q_line = (e.condition.startswith("a common root with Q") and sum(q_on) == 1
+                    and len(us) == degree(G, "t"))
+    n, outside, of_Q = 0, [], 0
+    for u, q_may_vanish in zip(us, q_on):
         t = u if chart == "first chart" else _turned_to_first(u)
         if t is False:
             e.verdict = "a line near theta1 = 180 in the turned chart: not decided with balls"
@@ -284,27 +299,45 @@ def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly
                 e.verdict = f"triple-solution test undecided: {exc}"
                 return
             n += 1
-            if chk.is_cusp:
-                cusps.append(chk)
+            if not chk.is_cusp:
+                continue
+            if not q_may_vanish:
+                outside.append(chk)        # Q is proved nonzero on this line
+            elif exact_q_line:
+                of_Q += 1                  # over a root of Q: a cusp of Q
+            else:
+                e.verdict = ("a cusp on a line where Q may vanish too (a cusp of Q, or one "
+                             "outside it: not decided with balls)")
+                return
+    e.cusps = outside
     e.decided = True
     e.verdict = (f"{n} real point(s) of J = 0 on {len(us)} line(s), decided by the "
                  f"triple-solution test at this rho1 (a ball): "
-                 + (f"{len(cusps)} cusp(s) outside Q" if cusps else "no cusp"))
-    e.cusps = cusps
+                 + (f"{len(outside)} cusp(s) outside Q" if outside else "no cusp outside Q")
+                 + (f" ({of_Q} cusp(s) of Q on the line where Q and the factor share a root)"
+                    if of_Q else ""))
+
+
+def _q_contains_0(Q_t: flint.acb_poly, Q_top: flint.acb, u: flint.arb, chart: str) -> bool:
+    """Whether ``Q`` (first chart) may vanish on the line of the root ``u`` of a factor."""
+    t = u if chart == "first chart" else _turned_to_first(u)
+    if t is False:
+        return True
+    return bool((Q_t(t) if t is not None else Q_top).contains(0))
 
 
 def decide_all(g: Geometry, found: list[Exception_], J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly,
-               digits: int) -> None:
+               digits: int, Q: flint.fmpq_mpoly) -> None:
     """:func:`decide` each exception; a line of the turned chart that is a line of the first
     chart (its factor the turned factor of the first chart's, at the same rho1) takes the first
     chart's decision: the vertical lines ``theta1 = const`` are the same sets in both charts."""
     for e in found:
         if e.line is not None and e.line[0] == "first chart":
-            decide(g, e, J, DK, digits)
+            decide(g, e, J, DK, digits, Q)
     for e in found:
         if e.line is None or e.line[0] == "first chart":
             if e.line is None:
-                decide(g, e, J, DK, digits)
+                decide(g, e, J, DK, digits, Q)
             continue
         G1 = normalize(e.line[1])
         same = [f for f in found if f.line is not None and f.line[0] == "first chart"
@@ -314,7 +347,7 @@ def decide_all(g: Geometry, found: list[Exception_], J: flint.fmpq_mpoly, DK: fl
             e.decided, e.cusps = True, list(same[0].cusps)
             e.verdict = f"the lines of {same[0].where}, decided there: {same[0].verdict}"
         else:
-            decide(g, e, J, DK, digits)
+            decide(g, e, J, DK, digits, Q)
 
 
 def _turned_to_first(u: flint.arb):
@@ -340,9 +373,10 @@ def completeness_table(found: list[Exception_], unproved: list[str], digits: int
     what was not reduced to finitely many values (``rho1 = every``)."""
     rows = [{"rho1": display(e.rho1), "rho1_ball": ball_text(e.rho1, digits), "where": e.where,
              "condition": e.condition, "decided": "yes" if e.decided else "no",
-             "verdict": e.verdict} for e in found]
-    rows += [{"rho1": "every", "rho1_ball": "", "where": u, "condition": "",
-              "decided": "no", "verdict": "not reduced to finitely many rho1"} for u in unproved]
+             "cusps_outside_Q": len(e.cusps), "verdict": e.verdict} for e in found]
+    rows += [{"rho1": "every", "rho1_ball": "", "where": u, "condition": "", "decided": "no",
+              "cusps_outside_Q": 0, "verdict": "not reduced to finitely many rho1"}
+             for u in unproved]
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
@@ -358,7 +392,7 @@ def range_verdict(table: pd.DataFrame) -> str:
         return "not proved"
     if (table["decided"] != "yes").any():
         return "proved except at the undecided rho1 listed"
-    if table["verdict"].str.contains("outside Q").any():
+    if table["cusps_outside_Q"].astype(int).gt(0).any():
         return "proved: cusps outside Q only at the listed rho1"
     return "proved for every rho1 of the range"
 
@@ -380,7 +414,7 @@ def range_completeness(g: Geometry, lo, hi, Q: flint.fmpq_mpoly,
     d = derived(g)
     with working_digits(digits_setting(digits)):
         found, unproved = prove_range(g, lo, hi, Q, list(cofactors), d.J, d.K, d.K2)
-        decide_all(g, found, d.J, d.DK, digits)
+        decide_all(g, found, d.J, d.DK, digits, Q)
         frame = completeness_table(found, unproved, digits)
     return range_verdict(frame), frame
 
@@ -391,11 +425,12 @@ def run(Q: str, cofactors: str, J: str, K: str, K2: str, DK: str, geometry: Geom
     verdict in the sidecar ``completeness.json``."""
     lo, hi = rho1_range[:2]
     Jp, Kp, K2p = (read_poly(p, SLICE) for p in (J, K, K2))
+    Qp = read_poly(Q, SLICE)
     with working_digits(digits):
-        found, unproved = prove_range(geometry, lo, hi, read_poly(Q, SLICE),
-                                      read_polys(cofactors, SLICE), Jp, Kp, K2p)
+        found, unproved = prove_range(geometry, lo, hi, Qp, read_polys(cofactors, SLICE),
+                                      Jp, Kp, K2p)
         sextic = read_poly(DK, DK_RING)
-        decide_all(geometry, found, Jp, sextic, digits)
+        decide_all(geometry, found, Jp, sextic, digits, Qp)
         frame = completeness_table(found, unproved, digits)
     write_table(table, frame)
     summary = {"complete": range_verdict(frame), "from": canonical_decimal(lo),

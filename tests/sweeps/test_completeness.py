@@ -26,7 +26,7 @@ def _range(g, lo: str, hi: str):
     with working_digits(30):
         found, unproved = prove_range(g, Fraction(lo), Fraction(hi), Q, list(cofactors),
                                       d.J, d.K, d.K2)
-        decide_all(g, found, d.J, d.DK, 30)
+        decide_all(g, found, d.J, d.DK, 30, Q)
     return found, unproved
 
 
@@ -88,9 +88,10 @@ def test_random_geometries_range_and_slices_agree(seed):
 
 def test_range_verdict_reads_the_table():
     def frame(*rows):
-        return pd.DataFrame(rows, columns=["rho1", "decided", "verdict"])
+        return pd.DataFrame(rows, columns=["rho1", "decided", "cusps_outside_Q", "verdict"])
     assert range_verdict(frame()) == "proved for every rho1 of the range"
-    assert range_verdict(frame(("6.1", "yes", "no cusp"))) == "proved for every rho1 of the range"
-    assert range_verdict(frame(("6.1", "no", "undecided"))).startswith("proved except")
-    assert range_verdict(frame(("every", "no", "x"))) == "not proved"
-    assert "outside Q" in range_verdict(frame(("6.1", "yes", "1 cusp(s) outside Q")))
+    assert range_verdict(frame(("6.1", "yes", "0", "no cusp outside Q"))) == \
+        "proved for every rho1 of the range"
+    assert range_verdict(frame(("6.1", "no", "0", "undecided"))).startswith("proved except")
+    assert range_verdict(frame(("every", "no", "0", "x"))) == "not proved"
+    assert "outside Q" in range_verdict(frame(("6.1", "yes", "1", "1 cusp(s) outside Q")))

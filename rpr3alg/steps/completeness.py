@@ -41,7 +41,8 @@ from fractions import Fraction
 import flint
 
 from ..algebra import first_subresultant, rational_sqrt, split_in_root
-from ..core.balls import BivariateBalls, arb_q, h_ball, is_real_root, to_degrees, working_digits
+from ..core.balls import (BivariateBalls, arb_q, chart_angle, choose_chart, h_ball, is_real_root,
+                          reversed_poly, rotated_poly, to_degrees, working_digits)
 from ..core.errors import CertificationError
 from ..core.geometry import Geometry
 from ..core.polys import degree, fmpq, normalize, strip_factor, univariate
@@ -143,7 +144,10 @@ def isolated_real_roots(f: flint.acb_poly, digits: int) -> list[flint.arb] | Non
         zs = f.roots(tol=flint.arb(10) ** (-digits), maxprec=flint.ctx.prec * 4)
     except ValueError:
         return None
-    return [z.real for z in zs if is_real_root(z, zs)]
+    real = [is_real_root(z, zs) for z in zs]
+    if any(z.imag.contains(0) and not ok for z, ok in zip(zs, real)):
+        return None                  # a root neither proved real nor proved not real
+    return [z.real for z, ok in zip(zs, real) if ok]
 
 
 # --- the proof ---------------------------------------------------------------------------------
@@ -157,30 +161,107 @@ class _Slice:
         self.J, self.K, self.K2 = (p.subs({"r": r}) for p in (J, K, K2))
         self.h = h_ball(g.h2)
         self.values = {"h": self.h, "r": arb_q(rho1)}
+        self.tabs = [BivariateBalls(p, "a", "t", self.values) for p in (self.J, self.K, self.K2)]
+        self.tops = [_univariate_ball(_top(p, "t", n), "a", self.values)
+                     for p, n in ((self.J, "J"), (self.K, "K"), (self.K2, "K2"))]
 
-    def check(self, a: flint.arb, t: flint.arb | None, chart: str = "a") -> CuspCheck | str:
-        """The triple-solution test at a point, or why it could not decide."""
+    def line(self, t: flint.arb | None) -> LineVerdict:
+        """:func:`decide_line` on the line ``t`` of this slice."""
+        return decide_line(self.g, self.rho1, t, *line_polys(self.tabs, t, self.tops),
+                           self.digits, self.DK)
+
+
+def first_row_nonzero(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb) -> bool:
+    """Whether ``grad rho2^2`` (the first row of the Jacobian) provably does not vanish."""
+    r = arb_q(rho1)
+    c1, s1, ca, sa = theta1.cos(), theta1.sin(), alpha.cos(), alpha.sin()
+    d1 = arb_q(g.d1)
+    x2, y2 = r * c1 + d1 * ca - arb_q(g.A2x), r * s1 + d1 * sa
+    d_alpha = 2 * d1 * (y2 * ca - x2 * sa)
+    d_theta = 2 * r * (y2 * c1 - x2 * s1)
+    return not (d_alpha.contains(0) and d_theta.contains(0))
+
+
+@dataclass
+class LineVerdict:
+    """Every real point of ``J = 0`` on one line ``theta1 = const``, decided or not."""
+
+    points: int = 0
+    cusps: list[CuspCheck] = field(default_factory=list)
+    undecided: list[str] = field(default_factory=list)
+    maybe: list[str] = field(default_factory=list)    # three in the disk, three at the point
+                                                      # not proved: a cusp, or a fold near one
+
+
+def decide_line(g: Geometry, rho1, t: flint.arb | None, fJ: flint.acb_poly, fK: flint.acb_poly,
+                fK2: flint.acb_poly, digits: int, DK) -> LineVerdict:
+    """Every real point of ``J = 0`` on the line ``theta1 = 2 atan(t)`` (``t`` None: 180
+    degrees); ``fJ``, ``fK``, ``fK2``: ``J``, ``K``, ``K2`` on the line, ball polynomials in
+    ``a`` at their formal degrees; ``rho1`` exact or a ball.
+
+    A point where ``K`` or ``K2`` is provably nonzero has at most two solutions (a fold). At the
+    others, Pellet's test counts the solutions in a small disk; fewer than three is proved, and
+    three (at most three) is a cusp only where three or more are proved too: the point is the
+    single common root of ``J`` and ``K`` on the line (first subresultant) and the first row of
+    the Jacobian does not vanish there; else it is a ``maybe``. Anything else is undecided,
+    never guessed."""
+    out = LineVerdict()
+    dJ, dK = KERNEL_FORMAL_DEGREES["J"], KERNEL_FORMAL_DEGREES["K"]
+    charted = choose_chart(fJ, fK, dJ, dK)
+    if charted is None:
+        out.undecided.append("J loses its degree in every chart of alpha on the line")
+        return out
+    fj, fk, chart = charted
+    fk2 = {"a": fK2, "1/a": reversed_poly(fK2, dK), "a+90": rotated_poly(fK2, dK)}[chart]
+    try:
+        zs = fj.roots(tol=flint.arb(10) ** (-digits), maxprec=flint.ctx.prec * 4)
+    except ValueError:
+        out.undecided.append("J has a multiple root on the line: its points cannot be isolated")
+        return out
+    s11, s10 = first_subresultant(fj, fk)
+    star = None if s11.contains(0) else -s10 / s11
+    theta1 = flint.arb.pi() if t is None else 2 * t.atan()
+    for z in zs:
+        if not is_real_root(z, zs):
+            if z.imag.contains(0):
+                out.undecided.append("a root of J on the line is neither proved real nor not")
+            continue
+        out.points += 1
+        if not fk(z).contains(0) or not fk2(z).contains(0):
+            continue                               # K or K2 nonzero: a fold, two solutions
+        where = (f"alpha = {float(to_degrees(chart_angle(z.real, chart)).mid()):.6f} deg, "
+                 f"theta1 = {float(to_degrees(theta1).mid()):.6f} deg")
         try:
-            return triple_solution_check(self.g, self.rho1, a, t, self.digits, self.DK, chart)
+            chk = triple_solution_check(g, rho1, z.real, t, digits, DK, chart)
         except CertificationError as exc:
-            return str(exc)
+            out.undecided.append(str(exc))
+            continue
+        if chk.multiplicity < 3:
+            continue
+        single = (star is not None and star.overlaps(z)
+                  and not any(star.overlaps(w) for w in zs if w is not z))
+        if single and first_row_nonzero(g, rho1, chart_angle(z.real, chart), theta1):
+            out.cusps.append(chk)
+        else:
+            out.maybe.append(f"three solutions within the disk at {where}, but three at the "
+                             "point itself are not proved (a fold close to a cusp?)")
+    return out
 
 
-def _decide_points(s: _Slice, where: str, points: list[tuple[flint.arb, flint.arb | None, str]]
-                   ) -> Candidate:
-    """Decide each point ``(a, t, chart)`` by the triple-solution test."""
-    found, undecided = [], []
-    for a, t, chart in points:
-        chk = s.check(a, t, chart)
-        if isinstance(chk, str):
-            undecided.append(chk)
-        elif chk.is_cusp:
-            found.append(chk)
+def line_polys(tabs, t: flint.arb | None, tops) -> list[flint.acb_poly]:
+    """``J``, ``K``, ``K2`` on the line ``t`` (``tabs``: their ball tables in ``a``; ``tops``:
+    their ball polynomials on ``theta1 = 180``)."""
+    return [tab.at(t) for tab in tabs] if t is not None else list(tops)
+
+
+def _candidate(where: str, lines: list[LineVerdict]) -> Candidate:
+    points = sum(v.points for v in lines)
+    cusps = [c for v in lines for c in v.cusps]
+    undecided = [u for v in lines for u in v.undecided + v.maybe]
     if undecided:
-        return Candidate(where, "triple-solution test undecided: " + undecided[0], False, found)
-    verdict = (f"{len(points)} real point(s) of J = 0 decided by the triple-solution test, "
-               f"{len(found)} cusp(s)")
-    return Candidate(where, verdict, True, found)
+        return Candidate(where, "undecided: " + undecided[0], False, cusps)
+    return Candidate(where, f"{points} real point(s) of J = 0 on {len(lines)} line(s) decided "
+                     f"by the triple-solution test, {len(cusps)} cusp(s)", True, cusps)
 
 
 def _exclude(G: flint.fmpq_mpoly, var: str, others: list[flint.fmpq_mpoly], h2: Fraction
@@ -200,9 +281,9 @@ def _exclude(G: flint.fmpq_mpoly, var: str, others: list[flint.fmpq_mpoly], h2: 
     return None
 
 
-def _factor_name(G: flint.fmpq_mpoly) -> str:
+def _factor_name(G: flint.fmpq_mpoly, var: str = "t") -> str:
     text = str(G)
-    return text if len(text) <= 60 else f"(degree {degree(G, 't')} in t, {len(G)} terms)"
+    return text if len(text) <= 60 else f"(degree {degree(G, var)} in {var}, {len(G)} terms)"
 
 
 def affine_factors(s: _Slice, Q: flint.fmpq_mpoly) -> tuple[list[Candidate], str | None]:
@@ -239,20 +320,11 @@ def affine_factors(s: _Slice, Q: flint.fmpq_mpoly) -> tuple[list[Candidate], str
 
 
 def _decide_lines(s: _Slice, where: str, G: flint.fmpq_mpoly) -> Candidate:
-    """Every real point of ``J = 0`` over every real root of ``G`` (the affine chart), by the
-    triple-solution test."""
+    """Every real point of ``J = 0`` over every real root of ``G``, by :func:`decide_line`."""
     ts = isolated_real_roots(_univariate_ball(G, "t", {"h": s.h}), s.digits)
     if ts is None:
         return Candidate(where, "its real roots cannot be isolated at this precision", False)
-    J_tab = BivariateBalls(s.J, "a", "t", s.values)
-    points = []
-    for t in ts:
-        aa = isolated_real_roots(J_tab.at(t), s.digits)
-        if aa is None:
-            return Candidate(where, "J has a multiple root (or loses its degree) over a real "
-                             "root: its points cannot be isolated", False)
-        points += [(a, t, "a") for a in aa]
-    return _decide_points(s, where, points)
+    return _candidate(where, [s.line(t) for t in ts])
 
 
 def _top(p: flint.fmpq_mpoly, var: str, name: str) -> flint.fmpq_mpoly:
@@ -277,7 +349,7 @@ def circle(s: _Slice, var: str) -> Candidate:
             return Candidate(where, "J vanishes on the whole circle", False)
         return Candidate(where, "J is not 0 on the circle (no singular point)", True)
     _c, fs = j.factor()
-    verdicts, points = [], []
+    verdicts, lines = [], []
     for G, _m in fs:
         if degree(G, other) < 1:
             if vanishes_at_h(G, h2):
@@ -285,18 +357,16 @@ def circle(s: _Slice, var: str) -> Candidate:
             continue
         reason = _exclude(G, other, [("K there", k), ("K2 there", k2)], h2)
         if reason is not None:
-            verdicts.append(f"{_factor_name(G)}: {reason}")
+            verdicts.append(f"{_factor_name(G, other)}: {reason}")
             continue
         roots = isolated_real_roots(_univariate_ball(G, other, {"h": s.h}), s.digits)
         if roots is None:
-            return Candidate(where, f"the real roots of {_factor_name(G)} cannot be isolated",
+            return Candidate(where, f"the real roots of {_factor_name(G, other)} cannot be isolated",
                              False)
-        if var == "t":
-            points += [(u, None, "a") for u in roots]
-        else:
-            points += [(arb_q(0), u, "1/a") for u in roots]
-    if points:
-        return _decide_points(s, where, points)
+        # the whole line theta1 = 180, or each line theta1 = const through a point alpha = 180
+        lines += [s.line(None)] if var == "t" else [s.line(u) for u in roots]
+    if lines:
+        return _candidate(where, lines[:1] if var == "t" else lines)
     return Candidate(where, "J, K and K2 have no common real point there; factors of J: "
                      + "; ".join(verdicts), True)
 
@@ -307,7 +377,7 @@ def corner(s: _Slice) -> Candidate:
     j = _top(_top(s.J, "t", "J"), "a", "J")
     if not vanishes_at_h(j, s.g.h2):
         return Candidate(where, "J is not 0 there (not singular)", True)
-    return _decide_points(s, where, [(arb_q(0), None, "1/a")])
+    return _candidate(where, [s.line(None)])
 
 
 def q_points(s: _Slice, roots: list) -> list[QPoint]:

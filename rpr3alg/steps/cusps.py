@@ -96,7 +96,7 @@ def run(couples: str, roots: str, DK: str, J: str, K: str, K2: str, Q: str, geom
     write_table(completeness, pd.DataFrame(comp_rows, columns=COMPLETENESS_COLUMNS))
     undecided = [f"{r['where']}: {r['verdict']}" for r in comp_rows if r["decided"] != "yes"]
     summary = {"cusps": len(rows), "rejected": len(rejected),
-               "outside_Q": sum(1 for r in rows if r["factor"] != "Q"),
+               "outside_Q": sum(1 for r in rows if not r["factor"].startswith("Q")),
                "complete": "not proved" if undecided else "proved", "undecided": undecided}
     write_sidecar(sidecar, "cusps",
                   {"geometry": g.as_text(), "rho1": canonical_decimal(rho1),

@@ -240,13 +240,12 @@ def strip_half_angle(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, i
     return normalize(p), {"1+a^2": ka, "1+t^2": kt, "h": kh, "rho1": kr}
 
 
-def strip_monomials(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
-    """Remove the monomial factors ``h^k`` and ``rho1^k`` only (see :func:`strip_half_angle`),
-    keeping the formal degrees in ``a`` and ``t``; normalise."""
-    hh, rr = SLICE.gens()[2], SLICE.gens()[3]
-    p, kh = strip_factor(p, hh)
-    p, kr = strip_factor(p, rr)
-    return normalize(p), {"h": kh, "rho1": kr}
+def strip_rho1(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
+    """Remove the factors ``rho1^k`` only (the slice ``rho1 = 0`` is no slice), keeping the
+    formal degrees in ``a`` and ``t`` and any factor ``h`` (a kernel condition vanishing for a
+    flat platform must stay visibly zero there); normalise."""
+    p, kr = strip_factor(p, SLICE.gens()[3])
+    return normalize(p), {"rho1": kr}
 
 
 # --- the derived polynomials ------------------------------------------------------------------
@@ -347,8 +346,8 @@ def kernel_condition(g: Geometry) -> dict[str, tuple[flint.fmpq_mpoly, dict[str,
     same condition with the second row, ``grad J . (df3/dalpha, -df3/dtheta1)``. Each with the
     factors stripped from it."""
     pieces = (p.subs(geometry_values(g)) for p in _kernel_pieces())
-    return {name: strip_monomials(tan_half(p, KERNEL_TRIG_DEGREES[name],
-                                           KERNEL_TRIG_DEGREES[name]))
+    return {name: strip_rho1(tan_half(p, KERNEL_TRIG_DEGREES[name],
+                                      KERNEL_TRIG_DEGREES[name]))
             for name, p in zip(("J", "K", "K2"), pieces)}
 
 

@@ -33,17 +33,15 @@ import pandas as pd
 
 from ..algebra import rational_sqrt, resultant_interpolated, split_in_root
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
-from ..core.balls import (BivariateBalls, arb_q, ball_text, choose_chart, display, h_ball,
+from ..core.balls import (BivariateBalls, arb_q, ball_text, display, evaluate, h_ball,
                           refine_real_root, working_digits)
-from ..core.errors import CertificationError
 from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
 from ..core.polys import SLICE, degree, normalize, strip_factor
-from ..steps.completeness import has_real_root, isolated_real_roots
+from ..steps.completeness import decide_line, has_real_root, isolated_real_roots, line_polys
 from ..steps.derive import KERNEL_FORMAL_DEGREES, derived
-from ..steps.direct_kinematics import triple_solution_check
 
 COLUMNS = ["rho1", "rho1_ball", "where", "condition", "decided", "cusps_outside_Q", "verdict"]
 
@@ -118,6 +116,7 @@ class Exception_:
     verdict: str = ""    # the decision at that rho1 (balls), or why there is none
     decided: bool = False
     cusps: list = field(default_factory=list)
+    witness: flint.fmpq_mpoly | None = None   # the polynomial in (h, rho1) behind the value
 
 
 class _Range:
@@ -128,14 +127,17 @@ class _Range:
         self.chart = "first chart"
 
     def add(self, N: flint.fmpz_poly | None, where: str, condition: str,
-            line: flint.fmpq_mpoly | None = None) -> None:
-        """The roots of ``N`` in the range as candidates; ``N`` None: every rho1 is one."""
+            line: flint.fmpq_mpoly | None = None, witness: flint.fmpq_mpoly | None = None
+            ) -> None:
+        """The roots of ``N`` in the range as candidates; ``N`` None: every rho1 is one.
+        ``witness``: the polynomial in ``(h, rho1)`` whose norm ``N`` is (its value at the real
+        ``h`` tells a root of it from one of its conjugate)."""
         where = f"{self.chart}: {where}"
         if N is None:
             self.unproved.append(f"{where}: {condition} for every rho1")
             return
         self.found += [Exception_(x, where, condition,
-                                  None if line is None else (self.chart, line))
+                                  None if line is None else (self.chart, line), witness=witness)
                        for x in roots_in(N, self.lo, self.hi)]
 
 
@@ -164,13 +166,13 @@ def affine(rg: _Range, Q: flint.fmpq_mpoly, cofactors: list[flint.fmpq_mpoly],
         # a root of Q on the factor's line: the single point over that root of Q can fail
         R = G.resultant(normalize(Q), "t")
         rg.add(None if R.is_zero() else norm_in_rho1(R, h2), where,
-               "a common root with Q (a cusp of Q on the factor's line)", line=G)
+               "a common root with Q (a cusp of Q on the factor's line)", line=G, witness=R)
         for Fj in F:
             if degree(Fj, "t") < 1:
                 continue    # below
             R = G.resultant(Fj, "t")
             cond = f"a common root with the factor {_name(Fj)} of Res_a(J, K2) / Q"
-            rg.add(None if R.is_zero() else norm_in_rho1(R, h2), where, cond, line=G)
+            rg.add(None if R.is_zero() else norm_in_rho1(R, h2), where, cond, line=G, witness=R)
     for Fj in F:
         if degree(Fj, "t") < 1:
             rg.add(norm_in_rho1(Fj, h2), f"factor {_name(Fj)} of Res_a(J, K2) / Q",
@@ -198,6 +200,9 @@ def rotated(p: flint.fmpq_mpoly, formal: dict[str, int]) -> flint.fmpq_mpoly:
             plus.append(plus[-1] * (1 + u))
             minus.append(minus[-1] * (1 - u))
         pw[v] = (plus, minus, d, ctx.variable_to_index(v))
+    for v, (_plus, _minus, d, i) in pw.items():
+        if degree(p, v) > d:
+            raise ValueError(f"degree {degree(p, v)} in {v} above the formal degree {d}")
     out = ctx.constant(0)
     for exps, c in p.terms():
         rest = [0 if any(i == w[3] for w in pw.values()) else int(e) for i, e in enumerate(exps)]
@@ -256,66 +261,76 @@ def prove_range(g: Geometry, lo, hi, Q: flint.fmpq_mpoly, cofactors: list[flint.
 
 # --- each exceptional rho1 decided with balls -------------------------------------------------
 
-def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly,
-           digits: int, Q: flint.fmpq_mpoly) -> None:
+def _at(p: flint.fmpq_mpoly, h: flint.arb, rho1: flint.arb) -> flint.acb:
+    """A polynomial of ``(h, rho1)`` (in the slice ring) at balls."""
+    return evaluate(p, [0, 0, h, rho1])
+
+
+def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
+           K2: flint.fmpq_mpoly, DK: flint.fmpq_mpoly, digits: int, Q: flint.fmpq_mpoly) -> None:
     """Decide an exception at its ``rho1`` (a ball): every real point of ``J = 0`` on every
-    vertical line ``theta1 = const`` where its factor vanishes, by the triple-solution test
-    (Pellet's test holds for every polynomial of the ball family). A cusp found on a line where
-    ``Q`` (of the first chart) is proved nonzero is outside ``Q``; on a line where ``Q`` may
-    vanish it may be a cusp of ``Q``, and the value stays undecided. Sets ``verdict``."""
+    line ``theta1 = const`` where its factor vanishes
+    (:func:`rpr3alg.steps.completeness.decide_line`, valid for every ``rho1`` of the ball). A
+    cusp found on a line where ``Q`` (first chart) is proved nonzero is outside ``Q``; on the
+    line where ``Q`` and the factor share a root exactly it is a cusp of ``Q``; anywhere else it
+    leaves the value undecided. Sets ``decided``, ``verdict`` and ``cusps``."""
     if e.line is None:
-        e.verdict = "a single point: not decided with balls"
+        e.verdict = ("a factor free of theta1 or a single point: not decided with balls (the "
+                     "resultant vanishes for every theta1 there)")
+        return
+    h = h_ball(g.h2)
+    exact_h = rational_sqrt(Fraction(g.h2)) is not None
+    if e.witness is not None and not _at(e.witness, h, e.rho1).contains(0):
+        e.decided = True
+        e.verdict = "a root of the norm for -h only (the conjugate): no exception at the real h"
         return
     chart, G = e.line
-    h = h_ball(g.h2)
     us = isolated_real_roots(BivariateBalls(G, "t", "a", {"h": h, "r": e.rho1}).at(0), digits)
     if us is None:
         e.verdict = f"the roots of {_name(G)} cannot be isolated at this rho1"
         return
-    J_tab = BivariateBalls(J, "a", "t", {"h": h, "r": e.rho1})
-    Q_t = BivariateBalls(Q, "t", "a", {"h": h, "r": e.rho1}).at(0)
+    values = {"h": h, "r": e.rho1}
+    tabs = [BivariateBalls(p, "a", "t", values) for p in (J, K, K2)]
+    tops = [BivariateBalls(_top(p, "t", n), "a", "t", values).at(0)
+            for p, n in ((J, "J"), (K, "K"), (K2, "K2"))]
+    Q_t = BivariateBalls(Q, "t", "a", values).at(0)
     Q_top = Q_t.coeffs()[-1] if Q_t.coeffs() else flint.acb(0)
-    # the lines where Q may vanish; where Q and the factor share a root exactly (a root of
-    # Res_t(Q, G)) and G has all its roots real, the one such line is a root of Q
+    # the lines where Q may vanish. Where Q and the factor share a root exactly (the witness
+    # is Res_t(G, Q), zero at the real h: h rational, or its conjugate proved nonzero) and all
+    # the factor's roots are real, the single such line is a root of Q.
     q_on = [_q_contains_0(Q_t, Q_top, u, chart) for u in us]
     exact_q_line = (e.condition.startswith("a common root with Q") and sum(q_on) == 1
-                    and len(us) == degree(G, "t"))
-    n, outside, of_Q = 0, [], 0
+                    and len(us) == degree(G, "t")
+                    and (exact_h or not _at(e.witness, -h, e.rho1).contains(0)))
+    points, outside, of_Q = 0, [], 0
     for u, q_may_vanish in zip(us, q_on):
         t = u if chart == "first chart" else _turned_to_first(u)
         if t is False:
             e.verdict = "a line near theta1 = 180 in the turned chart: not decided with balls"
             return
-        f = J_tab.at(t) if t is not None else _top_ball(J, e.rho1, h)
-        charted = choose_chart(f, f, KERNEL_FORMAL_DEGREES["J"], KERNEL_FORMAL_DEGREES["J"])
-        aa = None if charted is None else isolated_real_roots(charted[0], digits)
-        if aa is None:
-            e.verdict = "J has a multiple root on the line: its points cannot be isolated"
+        v = decide_line(g, e.rho1, t, *line_polys(tabs, t, tops), digits, DK)
+        if v.undecided:
+            e.verdict = "undecided: " + v.undecided[0]
             return
-        for a in aa:
-            try:
-                chk = triple_solution_check(g, e.rho1, a, t, digits, DK, charted[2])
-            except CertificationError as exc:
-                e.verdict = f"triple-solution test undecided: {exc}"
-                return
-            n += 1
-            if not chk.is_cusp:
-                continue
-            if not q_may_vanish:
-                outside.append(chk)        # Q is proved nonzero on this line
-            elif exact_q_line:
-                of_Q += 1                  # over a root of Q: a cusp of Q
-            else:
-                e.verdict = ("a cusp on a line where Q may vanish too (a cusp of Q, or one "
-                             "outside it: not decided with balls)")
-                return
+        points += v.points
+        if q_may_vanish and exact_q_line:
+            of_Q += len(v.cusps) + len(v.maybe)    # over a root of Q: not outside it
+            continue
+        if v.maybe:
+            e.verdict = "undecided: " + v.maybe[0]
+            return
+        if v.cusps and q_may_vanish:
+            e.verdict = ("a cusp on a line where Q may vanish too (a cusp of Q, or one outside "
+                         "it: not decided with balls)")
+            return
+        outside += v.cusps
     e.cusps = outside
     e.decided = True
-    e.verdict = (f"{n} real point(s) of J = 0 on {len(us)} line(s), decided by the "
+    e.verdict = (f"{points} real point(s) of J = 0 on {len(us)} line(s), decided by the "
                  f"triple-solution test at this rho1 (a ball): "
                  + (f"{len(outside)} cusp(s) outside Q" if outside else "no cusp outside Q")
-                 + (f" ({of_Q} cusp(s) of Q on the line where Q and the factor share a root)"
-                    if of_Q else ""))
+                 + (f" ({of_Q} point(s) with three solutions in the disk on the line where Q "
+                    "and the factor share a root: over a root of Q)" if of_Q else ""))
 
 
 def _q_contains_0(Q_t: flint.acb_poly, Q_top: flint.acb, u: flint.arb, chart: str) -> bool:
@@ -326,28 +341,29 @@ def _q_contains_0(Q_t: flint.acb_poly, Q_top: flint.acb, u: flint.arb, chart: st
     return bool((Q_t(t) if t is not None else Q_top).contains(0))
 
 
-def decide_all(g: Geometry, found: list[Exception_], J: flint.fmpq_mpoly, DK: flint.fmpq_mpoly,
-               digits: int, Q: flint.fmpq_mpoly) -> None:
+def decide_all(g: Geometry, found: list[Exception_], J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
+               K2: flint.fmpq_mpoly, DK: flint.fmpq_mpoly, digits: int, Q: flint.fmpq_mpoly
+               ) -> None:
     """:func:`decide` each exception; a line of the turned chart that is a line of the first
     chart (its factor the turned factor of the first chart's, at the same rho1) takes the first
     chart's decision: the vertical lines ``theta1 = const`` are the same sets in both charts."""
     for e in found:
         if e.line is not None and e.line[0] == "first chart":
-            decide(g, e, J, DK, digits, Q)
+            decide(g, e, J, K, K2, DK, digits, Q)
     for e in found:
         if e.line is None or e.line[0] == "first chart":
             if e.line is None:
-                decide(g, e, J, DK, digits, Q)
+                decide(g, e, J, K, K2, DK, digits, Q)
             continue
         G1 = normalize(e.line[1])
         same = [f for f in found if f.line is not None and f.line[0] == "first chart"
-                and f.decided and f.rho1.overlaps(e.rho1)
+                and f.decided and f.rho1.contains(e.rho1)
                 and normalize(rotated(f.line[1], {"t": degree(f.line[1], "t")})) == G1]
         if same:
             e.decided, e.cusps = True, list(same[0].cusps)
             e.verdict = f"the lines of {same[0].where}, decided there: {same[0].verdict}"
         else:
-            decide(g, e, J, DK, digits, Q)
+            decide(g, e, J, K, K2, DK, digits, Q)
 
 
 def _turned_to_first(u: flint.arb):
@@ -359,12 +375,6 @@ def _turned_to_first(u: flint.arb):
     if d.contains(0):
         return False
     return (1 + u) / d
-
-
-def _top_ball(J: flint.fmpq_mpoly, rho1: flint.arb, h: flint.arb) -> flint.acb_poly:
-    """``J`` on the line ``theta1 = 180`` as a ball polynomial in ``a``."""
-    top = _top(J, "t", "J")
-    return BivariateBalls(top, "a", "t", {"h": h, "r": rho1}).at(0)
 
 
 def completeness_table(found: list[Exception_], unproved: list[str], digits: int
@@ -414,7 +424,7 @@ def range_completeness(g: Geometry, lo, hi, Q: flint.fmpq_mpoly,
     d = derived(g)
     with working_digits(digits_setting(digits)):
         found, unproved = prove_range(g, lo, hi, Q, list(cofactors), d.J, d.K, d.K2)
-        decide_all(g, found, d.J, d.DK, digits, Q)
+        decide_all(g, found, d.J, d.K, d.K2, d.DK, digits, Q)
         frame = completeness_table(found, unproved, digits)
     return range_verdict(frame), frame
 
@@ -430,7 +440,7 @@ def run(Q: str, cofactors: str, J: str, K: str, K2: str, DK: str, geometry: Geom
         found, unproved = prove_range(geometry, lo, hi, Qp, read_polys(cofactors, SLICE),
                                       Jp, Kp, K2p)
         sextic = read_poly(DK, DK_RING)
-        decide_all(geometry, found, Jp, sextic, digits, Qp)
+        decide_all(geometry, found, Jp, Kp, K2p, sextic, digits, Qp)
         frame = completeness_table(found, unproved, digits)
     write_table(table, frame)
     summary = {"complete": range_verdict(frame), "from": canonical_decimal(lo),

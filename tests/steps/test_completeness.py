@@ -7,6 +7,7 @@ from __future__ import annotations
 import random
 from fractions import Fraction
 
+import flint
 import numpy as np
 import pytest
 
@@ -155,3 +156,21 @@ def test_a_dense_search_finds_no_cusp_the_proof_excludes(k):
             assert len(cusps), "a turning point where the proof says there is no cusp"
             assert np.hypot(*(cusps - at[i]).T).min() < 0.01 * scale, at[i]
     assert turns >= len(cusps) - 2   # the search is dense: it misses at most a close pair
+
+
+def test_a_fold_close_to_a_cusp_is_not_taken_for_one(paper):
+    """On the line theta1 = theta1(A) + 1e-5 rad (tan-half), the point of J = 0 near cusp A is a
+    fold: Pellet's disk there holds three solutions (the cusp is that close), so a count alone
+    would call it a cusp. K is nonzero there, so the line decision proves it a fold."""
+    from rpr3alg.core.balls import BivariateBalls, h_ball, working_digits
+    from rpr3alg.steps.completeness import decide_line
+    d = derived(paper)
+    rho1 = Fraction("14.98")
+    with working_digits(30):
+        h = h_ball(paper.h2)
+        vals = {"h": h, "r": flint.arb(flint.fmpq(749, 50))}
+        tabs = [BivariateBalls(p, "a", "t", vals) for p in (d.J, d.K, d.K2)]
+        cusp = analyse_slice(paper, rho1, "kernel", 30).cusps[0]
+        t = flint.arb((cusp.t.mid())) + flint.arb("1e-5")
+        v = decide_line(paper, rho1, t, *(tab.at(t) for tab in tabs), 30, d.DK)
+    assert v.points >= 1 and v.cusps == [] and v.undecided == [] and v.maybe == []

@@ -26,7 +26,7 @@ def _range(g, lo: str, hi: str):
     with working_digits(30):
         found, unproved = prove_range(g, Fraction(lo), Fraction(hi), Q, list(cofactors),
                                       d.J, d.K, d.K2)
-        decide_all(g, found, d.J, d.DK, 30, Q)
+        decide_all(g, found, d.J, d.K, d.K2, d.DK, 30, Q)
     return found, unproved
 
 

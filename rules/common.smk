@@ -128,6 +128,9 @@ def stage_shell(stage):
 
 
 SWEEPS = {s.geometry: s for s in SETTINGS.sweeps}
+# the range of the completeness proof of a geometry: its sweep's, or its completeness entry's
+PROOF_RANGES = {**{s.geometry: s for s in SETTINGS.sweeps},
+                **{c.geometry: c for c in SETTINGS.completeness}}
 
 
 def sweep_range(wildcards):
@@ -210,6 +213,8 @@ def all_targets():
         out += [path(stage, output, geometry=s.geometry) for stage, output in
                 (("sweep", "sweep"), ("sweep", "png"), ("critical", "table"),
                  ("completeness", "table"), ("surface", "ply"))]
+    for c in SETTINGS.completeness:
+        out.append(path("completeness", "table", geometry=c.geometry))
     if SETTINGS.conjecture:
         out.append(path("conjecture", "verdict"))
     if SETTINGS.max_cusps:

@@ -78,15 +78,15 @@ rule critical:
 
 rule completeness:
     message:
-        "completeness: no cusp outside Q for every rho1 of the sweep's range, {wildcards.geometry}"
+        "completeness: no cusp outside Q for every rho1 of the range, {wildcards.geometry}"
     input:
         **stage_inputs("completeness"),
     output:
         **stage_outputs("completeness"),
     params:
         geometry=geometry_json,
-        rho1_range=lambda wc: f"{SWEEPS[wc.geometry].start}:{SWEEPS[wc.geometry].stop}",
-        digits=lambda wc: SWEEPS[wc.geometry].digits,
+        rho1_range=lambda wc: f"{PROOF_RANGES[wc.geometry].start}:{PROOF_RANGES[wc.geometry].stop}",
+        digits=lambda wc: PROOF_RANGES[wc.geometry].digits,
         code=stage_hash("completeness"),
     log:
         "results/{geometry}/logs/completeness.log",

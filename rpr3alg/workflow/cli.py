@@ -81,7 +81,8 @@ def run(args: argparse.Namespace) -> object:
         st = check_config_files(args.files, args.workflow_config)
         print(f"config OK: {len(st.geometries)} geometr{'y' if len(st.geometries) == 1 else 'ies'}"
               f" ({', '.join(sorted(st.geometries))}), {len(st.slices)} slice(s), "
-              f"{len(st.sweeps)} sweep(s), {len(st.trajectories)} trajectory(ies), "
+              f"{len(st.sweeps)} sweep(s), {len(st.completeness)} completeness range(s), "
+              f"{len(st.trajectories)} trajectory(ies), "
               f"{len(st.panels)} panel(s), method {st.method}, {st.precision_digits} digits")
         return None
     if args.stage == "inspect":

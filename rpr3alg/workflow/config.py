@@ -73,6 +73,13 @@ CONTRACT: dict[str, Key] = {
     "sweeps[].digits": Key(str(SWEEP_DIGITS), "decimal digits of the sweep's balls",
                            *PRECISION_RANGE),
     "sweep_batches": Key("4", "jobs a sweep is split into", 1, 64),
+    "completeness": Key([], "completeness proved over a range of rho1 without a sweep: "
+                        "[{geometry, from, to}] (a sweep proves its own range)"),
+    "completeness[].geometry": Key(REQUIRED, "a geometry name (one range per geometry)"),
+    "completeness[].from": Key(REQUIRED, "the range's lowest rho1"),
+    "completeness[].to": Key(REQUIRED, "the range's highest rho1"),
+    "completeness[].digits": Key(str(SWEEP_DIGITS), "decimal digits of the exceptional values' "
+                                 "balls", *PRECISION_RANGE),
     "trajectories": Key([], "loops around cusps: [{geometry, rho1, cusp, radius, contrast}]"),
     "trajectories[].geometry": Key(REQUIRED, "a geometry name"),
     "trajectories[].rho1": Key(REQUIRED, "a slice of the config's slices"),
@@ -306,6 +313,16 @@ class MaxCuspsStudy:
     digits: int
 
 
+@dataclass(frozen=True)
+class RangeProof:
+    """The completeness proof over ``[start, stop]`` of ``rho1`` for one geometry."""
+
+    geometry: str
+    start: Fraction
+    stop: Fraction
+    digits: int = SWEEP_DIGITS
+
+
 @dataclass
 class Settings:
     geometries: dict[str, Geometry]
@@ -319,6 +336,7 @@ class Settings:
     config_resolution: int = int(CONTRACT["modes.config_resolution"].default)
     sweeps: list[Sweep] = field(default_factory=list)
     sweep_batches: int = int(CONTRACT["sweep_batches"].default)
+    completeness: list[RangeProof] = field(default_factory=list)
     trajectories: list[Trajectory] = field(default_factory=list)
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
     conjecture: ConjectureStudy | None = None
@@ -448,6 +466,7 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                   modes_resolution=res, config_resolution=cres,
                   sweeps=_sweeps(cfg, geometries),
                   sweep_batches=_int_setting(cfg.get("sweep_batches"), "sweep_batches"),
+                  completeness=_completeness(cfg, geometries),
                   trajectories=_trajectories(cfg, geometries),
                   panels=_panels(cfg, geometries),
                   conjecture=_conjecture(cfg), max_cusps=_max_cusps(cfg, geometries))
@@ -561,6 +580,29 @@ def _sweeps(cfg: Mapping, geometries: Mapping) -> list[Sweep]:
             raise ConfigError(f"{key}.geometry", s.geometry, "has a sweep already (one sweep "
                               "per geometry: widen its range instead)")
         out.append(s)
+    return out
+
+
+def _completeness(cfg: Mapping, geometries: Mapping) -> list[RangeProof]:
+    sweeps = {sw.get("geometry") for sw in (cfg.get("sweeps") or []) if isinstance(sw, Mapping)}
+    out: list[RangeProof] = []
+    for key, e in _entries(cfg, "completeness", "completeness", "{geometry, from, to}",
+                           geometries):
+        start = parse_decimal(e["from"], f"{key}.from")
+        stop = parse_decimal(e["to"], f"{key}.to")
+        if start <= 0:
+            raise ConfigError(f"{key}.from", e["from"], "must be a positive leg length")
+        if start >= stop:
+            raise ConfigError(f"{key}.from", e["from"], f"must be below to ({e['to']})")
+        if e["geometry"] in sweeps:
+            raise ConfigError(f"{key}.geometry", e["geometry"], "has a sweep, which proves "
+                              "completeness over its own range: drop this entry or widen the "
+                              "sweep")
+        if any(o.geometry == e["geometry"] for o in out):
+            raise ConfigError(f"{key}.geometry", e["geometry"], "has a range already (one per "
+                              "geometry: widen it instead)")
+        digits = _int_setting(e.get("digits"), f"{key}.digits", "completeness[].digits")
+        out.append(RangeProof(e["geometry"], start, stop, digits))
     return out
 
 

@@ -221,3 +221,27 @@ def test_check_config_names_the_file(tmp_path):
     q = subprocess.run([sys.executable, "-m", "rpr3alg", "check-config", str(tmp_path / "no.yaml")],
                        cwd=ROOT, capture_output=True, text=True)
     assert q.returncode == 2 and "no.yaml': does not exist" in q.stderr and "Traceback" not in q.stderr
+
+
+# --- issue 13: completeness over a range without a sweep ---------------------------------------
+
+def test_completeness_entries_are_exact_and_checked():
+    st = settings(_cfg(completeness=[{"geometry": "paper", "from": "0.05", "to": "50"}]))
+    (c,) = st.completeness
+    assert (c.geometry, c.start, c.stop, c.digits) == ("paper", Fraction(1, 20), Fraction(50), 30)
+    bad = [({"geometry": "paper", "from": "5", "to": "1"}, "completeness[0].from", "below to"),
+           ({"geometry": "paper", "from": "0", "to": "1"}, "completeness[0].from", "positive"),
+           ({"geometry": "nope", "from": "1", "to": "2"}, "completeness[0].geometry", "names no"),
+           ({"geometry": "paper", "from": "1"}, "completeness[0]", "needs"),
+           ({"geometry": "paper", "from": "1", "to": "2", "step": "1"}, "completeness[0]", "step")]
+    for entry, key, words in bad:
+        with pytest.raises(ConfigError) as err:
+            settings(_cfg(completeness=[entry]))
+        assert key in str(err.value) and words in str(err.value), str(err.value)
+
+
+def test_a_geometry_with_a_sweep_takes_its_range_from_the_sweep():
+    sweep = {"geometry": "paper", "rho1": {"from": "1", "to": "2", "step": "0.5"}}
+    with pytest.raises(ConfigError) as err:
+        settings(_cfg(sweeps=[sweep], completeness=[{"geometry": "paper", "from": "1", "to": "3"}]))
+    assert "completeness[0].geometry" in str(err.value) and "has a sweep" in str(err.value)

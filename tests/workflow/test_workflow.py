@@ -358,3 +358,21 @@ def test_a_changed_intermediate_is_refused_on_a_forced_rerun(tmp_path):
     log = (w / "results/paper/logs/rho1_17/roots.log").read_text()
     assert f"input {q.relative_to(w)} does not match its sidecar" in log, log
     assert "Traceback" not in log and not (d / "roots.csv").exists()
+
+
+def test_completeness_entry_proves_a_range_without_a_sweep(tmp_path):
+    """A ``completeness:`` entry runs the range proof alone (Q with rho1 symbolic, no sweep
+    batches): the paper's second manipulator over [0.05, 5], every rho1 proved."""
+    w = _workdir(tmp_path)
+    cfg = _write(w, "c.yaml", "geometries:\n  second: {A2x: 3, A3x: 1.1, A3y: 2.7, d1: 1.3, "
+                 "d2: 0.9, d3: 0.4}\nslices: []\ntrajectories: []\n"
+                 "completeness:\n  - {geometry: second, from: 0.05, to: 5}\n")
+    p = _run(w, "--cores", "2", "--configfile", cfg)
+    assert p.returncode == 0, p.stderr[-2000:]
+    d = w / "results" / "second"
+    summary = json.loads((d / "completeness.json").read_text())["summary"]
+    assert summary["complete"] == "proved for every rho1 of the range"
+    assert (summary["from"], summary["to"]) == ("0.05", "5")
+    table = pd.read_csv(d / "completeness_rho1.csv", dtype=str)
+    assert set(table["decided"]) <= {"yes"}
+    assert not (d / "sweep.csv").exists()

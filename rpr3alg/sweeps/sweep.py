@@ -42,7 +42,7 @@ from ..steps.direct_kinematics import CuspCheck, triple_solution_check
 from ..steps.derive import derived
 from ..steps.factor import factorisation
 from ..steps.pipeline import analyse_slice
-from .completeness import read_range_verdict
+from .completeness import range_verdict
 
 
 @lru_cache(maxsize=16)
@@ -211,8 +211,10 @@ def run(batches: list[str], batch_cusps: list[str], critical: str, completeness:
     write_table(out_cusps, cusps)
     counts = sweep["cusps"].astype(int)
     critical = pd.read_csv(critical_path, dtype=str) if critical_path else None
-    figure = sweep_figure(sweep, stem_of(png, svg), critical)
-    complete = read_range_verdict(completeness) if completeness else "not checked"
+    proof = (pd.read_csv(completeness, dtype=str, keep_default_na=False) if completeness
+             else None)
+    complete = range_verdict(proof) if proof is not None else "not checked"
+    figure = sweep_figure(sweep, stem_of(png, svg), critical, proof)
     write_sidecar(sidecar, "sweep", {},
                   inputs=batch_paths + cusp_paths + [p for p in (critical_path, completeness) if p],
                   outputs=[out, out_cusps] + figure,
@@ -222,9 +224,11 @@ def run(batches: list[str], batch_cusps: list[str], critical: str, completeness:
     return {"slices": len(sweep)}
 
 
-def sweep_figure(sweep, stem, critical=None) -> list:
+def sweep_figure(sweep, stem, critical=None, proof=None) -> list:
     """The certified number of cusps per slice as a step function of ``rho1`` (PNG and SVG),
-    with the critical values (exact, from the discriminant) marked."""
+    with the critical values (exact, from the discriminant) marked, and the completeness proof
+    (``proof``: the table of the ``completeness`` stage): its verdict in the title, its
+    exceptional values (each decided) as ticks under the axis."""
     plt = mpl()
     r = sweep["rho1"].map(lambda x: float(Fraction(x))).to_numpy()
     n = sweep["cusps"].astype(int).to_numpy()
@@ -235,10 +239,17 @@ def sweep_figure(sweep, stem, critical=None) -> list:
         ax.vlines(xs, -0.5, int(n.max()) + 2, colors=CURVE_COLOUR, lw=0.6, alpha=0.7,
                   label=f"critical values ({len(xs)})")
         ax.legend(fontsize=7, loc="upper left")
+    if proof is not None:
+        values = [float(Fraction(x)) for x in proof["rho1"] if x != "every"]
+        if values:
+            ax.plot(values, [-0.35] * len(values), "|", color=CUSP_COLOUR, ms=6, alpha=0.8,
+                    label=f"completeness: exceptional rho1, each decided ({len(set(values))})")
+            ax.legend(fontsize=7, loc="upper left")
     ax.set_xlabel(r"$\rho_1$ (length units)")
     ax.set_ylabel("number of cusps")
     ax.set_yticks(range(0, int(n.max()) + 3, 2))
+    verdict = "" if proof is None else f"\nno cusp outside Q: {range_verdict(proof)}"
     ax.set_title(f"Certified cusp count of {len(n)} slices; critical values from the "
-                 "discriminant of Q", fontsize=9)
+                 f"discriminant of Q{verdict}", fontsize=9)
     ax.grid(alpha=0.3)
     return save(fig, stem)

@@ -91,6 +91,29 @@ def split_in_root(p: flint.fmpq_mpoly, h2: Fraction, keep: tuple[str, ...], root
     return ({k: int(v * den) for k, v in e.items()}, {k: int(v * den) for k, v in o.items()})
 
 
+def norm_at_h(p: flint.fmpq_mpoly, h2: Fraction, var: str) -> flint.fmpz_poly | None:
+    """``p`` (in ``h`` and ``var`` only) at ``h = sqrt(h2)`` as an integer polynomial in ``var``
+    whose real roots include those of ``p``: its norm ``e^2 - h2 o^2`` (the roots of ``p`` at
+    ``-h`` too), or ``p`` itself scaled to integers when ``h`` is rational. None when ``p``
+    vanishes at the real ``h`` for every value of ``var``.
+
+    >>> h, r = flint.fmpq_mpoly_ctx.get(("h", "r"), "lex").gens()
+    >>> norm_at_h(r**2 - h, Fraction(2), "r")        # (r^2 - sqrt 2)(r^2 + sqrt 2)
+    x^4 + (-2)
+    >>> norm_at_h(r - h, Fraction(9, 4), "r"), norm_at_h(r * h - r, Fraction(1), "r")
+    (2*x + (-3), None)
+    """
+    e, o = split_in_root(p, Fraction(h2), keep=(var,))
+    E, O = (int_poly({k[0]: c for k, c in part.items()}) for part in (e, o))
+    if E.is_zero() and O.is_zero():
+        return None
+    h2 = Fraction(h2)
+    root = rational_sqrt(h2)
+    N = (E * root.denominator + O * root.numerator if root is not None
+         else E * E * h2.denominator - O * O * h2.numerator)
+    return None if N.is_zero() else N
+
+
 def int_poly(d: dict) -> flint.fmpz_poly:
     """An integer polynomial from ``{degree: coefficient}``."""
     return flint.fmpz_poly([d.get(k, 0) for k in range(max(d, default=-1) + 1)])

@@ -40,13 +40,13 @@ from fractions import Fraction
 
 import flint
 
-from ..algebra import first_subresultant, rational_sqrt, split_in_root
+from ..algebra import first_subresultant, norm_at_h, rational_sqrt, split_in_root
 from ..core.balls import (BivariateBalls, arb_q, chart_angle, choose_chart, h_ball, is_real_root,
                           reversed_poly, rotated_poly, to_degrees, working_digits)
 from ..core.errors import CertificationError
 from ..core.geometry import Geometry
 from ..core.polys import degree, fmpq, normalize, strip_factor, univariate
-from .direct_kinematics import CuspCheck, triple_solution_check
+from .direct_kinematics import CuspCheck, leg_vectors, triple_solution_check
 from .derive import KERNEL_FORMAL_DEGREES
 
 
@@ -111,17 +111,10 @@ def vanishes_at_h(p: flint.fmpq_mpoly, h2: Fraction) -> bool:
 
 def has_real_root(G: flint.fmpq_mpoly, var: str, h2: Fraction) -> bool:
     """Whether ``G(var, h)`` (no other variable) may have a real root at ``h = sqrt(h2)``: False is
-    a proof (its norm ``e^2 - h2 o^2``, whose roots include those of ``G``, has none)."""
-    e, o = split_in_root(G, Fraction(h2), keep=(var,))
-    n = max([k[0] for k in list(e) + list(o)], default=0)
-    E = flint.fmpz_poly([e.get((k,), 0) for k in range(n + 1)])
-    O = flint.fmpz_poly([o.get((k,), 0) for k in range(n + 1)])
-    h2 = Fraction(h2)
-    root = rational_sqrt(h2)
-    if root is None:
-        N = E * E * h2.denominator - O * O * h2.numerator
-    else:  # G itself at the rational h, scaled to integers
-        N = E * root.denominator + O * root.numerator
+    a proof (:func:`rpr3alg.algebra.norm_at_h`, whose roots include those of ``G``, has none)."""
+    N = norm_at_h(G, h2, var)
+    if N is None:
+        return True                  # G vanishes for every value of var
     if N.degree() < 1:
         return False
     return any(z.imag.is_zero() for z, _m in N.complex_roots())
@@ -161,9 +154,7 @@ class _Slice:
         self.J, self.K, self.K2 = (p.subs({"r": r}) for p in (J, K, K2))
         self.h = h_ball(g.h2)
         self.values = {"h": self.h, "r": arb_q(rho1)}
-        self.tabs = [BivariateBalls(p, "a", "t", self.values) for p in (self.J, self.K, self.K2)]
-        self.tops = [_univariate_ball(_top(p, "t", n), "a", self.values)
-                     for p, n in ((self.J, "J"), (self.K, "K"), (self.K2, "K2"))]
+        self.tabs, self.tops = line_tables(self.J, self.K, self.K2, self.values)
 
     def line(self, t: flint.arb | None) -> LineVerdict:
         """:func:`decide_line` on the line ``t`` of this slice."""
@@ -172,13 +163,12 @@ class _Slice:
 
 
 def first_row_nonzero(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb) -> bool:
-    """Whether ``grad rho2^2`` (the first row of the Jacobian) provably does not vanish."""
-    r = arb_q(rho1)
-    c1, s1, ca, sa = theta1.cos(), theta1.sin(), alpha.cos(), alpha.sin()
-    d1 = arb_q(g.d1)
-    x2, y2 = r * c1 + d1 * ca - arb_q(g.A2x), r * s1 + d1 * sa
-    d_alpha = 2 * d1 * (y2 * ca - x2 * sa)
-    d_theta = 2 * r * (y2 * c1 - x2 * s1)
+    """Whether ``grad rho2^2`` (the first row of the Jacobian) provably does not vanish:
+    ``d/dalpha = 2 L2 . d1 (-sin alpha, cos alpha)``, ``d/dtheta1 = 2 L2 . rho1 (-sin theta1,
+    cos theta1)`` with ``L2 = B2 - A2``."""
+    (x2, y2), _leg3 = leg_vectors(g, rho1, alpha, theta1)
+    d_alpha = 2 * arb_q(g.d1) * (y2 * alpha.cos() - x2 * alpha.sin())
+    d_theta = 2 * arb_q(rho1) * (y2 * theta1.cos() - x2 * theta1.sin())
     return not (d_alpha.contains(0) and d_theta.contains(0))
 
 
@@ -246,6 +236,17 @@ def decide_line(g: Geometry, rho1, t: flint.arb | None, fJ: flint.acb_poly, fK: 
             out.maybe.append(f"three solutions within the disk at {where}, but three at the "
                              "point itself are not proved (a fold close to a cusp?)")
     return out
+
+
+def line_tables(J: flint.fmpq_mpoly, K: flint.fmpq_mpoly, K2: flint.fmpq_mpoly, values: dict
+                ) -> tuple[list[BivariateBalls], list[flint.acb_poly]]:
+    """``J``, ``K``, ``K2`` as ball tables in ``a`` over the lines ``theta1 = const``, and as
+    ball polynomials in ``a`` on the line ``theta1 = 180`` (their top coefficients in ``t``);
+    ``values``: the balls of ``h`` and ``r``. For :func:`line_polys`."""
+    named = (("J", J), ("K", K), ("K2", K2))
+    tabs = [BivariateBalls(p, "a", "t", values) for _n, p in named]
+    tops = [_univariate_ball(top_coefficient(p, "t", n), "a", values) for n, p in named]
+    return tabs, tops
 
 
 def line_polys(tabs, t: flint.arb | None, tops) -> list[flint.acb_poly]:
@@ -327,7 +328,7 @@ def _decide_lines(s: _Slice, where: str, G: flint.fmpq_mpoly) -> Candidate:
     return _candidate(where, [s.line(t) for t in ts])
 
 
-def _top(p: flint.fmpq_mpoly, var: str, name: str) -> flint.fmpq_mpoly:
+def top_coefficient(p: flint.fmpq_mpoly, var: str, name: str) -> flint.fmpq_mpoly:
     """The coefficient of ``var^d`` (``d`` the formal degree): ``p`` on the circle where the
     tan-half parameter ``var`` is infinite."""
     d = KERNEL_FORMAL_DEGREES[name]
@@ -342,7 +343,7 @@ def circle(s: _Slice, var: str) -> Candidate:
     angle = "theta1" if var == "t" else "alpha"
     other = "a" if var == "t" else "t"
     where = f"circle {angle} = 180"
-    j, k, k2 = (_top(p, var, n) for p, n in ((s.J, "J"), (s.K, "K"), (s.K2, "K2")))
+    j, k, k2 = (top_coefficient(p, var, n) for p, n in ((s.J, "J"), (s.K, "K"), (s.K2, "K2")))
     h2 = s.g.h2
     if degree(j, other) < 1:
         if vanishes_at_h(j, h2):
@@ -374,7 +375,7 @@ def circle(s: _Slice, var: str) -> Candidate:
 def corner(s: _Slice) -> Candidate:
     """Step 3 at ``alpha = theta1 = 180`` degrees."""
     where = "corner alpha = theta1 = 180"
-    j = _top(_top(s.J, "t", "J"), "a", "J")
+    j = top_coefficient(top_coefficient(s.J, "t", "J"), "a", "J")
     if not vanishes_at_h(j, s.g.h2):
         return Candidate(where, "J is not 0 there (not singular)", True)
     return _candidate(where, [s.line(None)])

@@ -94,9 +94,10 @@ def _sqrt_nonnegative(x: flint.arb) -> flint.arb:
     return flint.arb(0).union(x.upper().sqrt() if x.upper() > 0 else flint.arb(0))
 
 
-def squared_leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
-                        ) -> tuple[flint.arb, flint.arb]:
-    """``(rho2^2, rho3^2)`` of ``(alpha, theta1)`` in the slice ``rho1``, equation (9)."""
+def leg_vectors(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
+                ) -> tuple[tuple[flint.arb, flint.arb], tuple[flint.arb, flint.arb]]:
+    """The leg vectors ``B2 - A2`` and ``B3 - A3`` of ``(alpha, theta1)`` in the slice ``rho1``
+    (equations (8)-(9)), as balls."""
     h = h_ball(g.h2)
     r = flint.arb(rho1) if not isinstance(rho1, Fraction) else arb_q(rho1)
     c1, s1, ca, sa = theta1.cos(), theta1.sin(), alpha.cos(), alpha.sin()
@@ -105,6 +106,13 @@ def squared_leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
     p = arb_q(g.p)
     x3 = r * c1 + p * ca - h * sa - arb_q(g.A3x)
     y3 = r * s1 + p * sa + h * ca - arb_q(g.A3y)
+    return (x2, y2), (x3, y3)
+
+
+def squared_leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
+                        ) -> tuple[flint.arb, flint.arb]:
+    """``(rho2^2, rho3^2)`` of ``(alpha, theta1)`` in the slice ``rho1``, equation (9)."""
+    (x2, y2), (x3, y3) = leg_vectors(g, rho1, alpha, theta1)
     return x2 * x2 + y2 * y2, x3 * x3 + y3 * y3
 
 

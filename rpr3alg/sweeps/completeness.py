@@ -31,7 +31,7 @@ from fractions import Fraction
 import flint
 import pandas as pd
 
-from ..algebra import rational_sqrt, resultant_interpolated, split_in_root
+from ..algebra import norm_at_h, rational_sqrt, resultant_interpolated
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, ball_text, display, evaluate, h_ball,
                           refine_real_root, working_digits)
@@ -40,27 +40,11 @@ from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
 from ..core.polys import SLICE, degree, normalize, strip_factor
-from ..steps.completeness import decide_line, has_real_root, isolated_real_roots, line_polys
+from ..steps.completeness import (decide_line, has_real_root, isolated_real_roots,
+                                  line_polys, line_tables, top_coefficient)
 from ..steps.derive import KERNEL_FORMAL_DEGREES, derived
 
 COLUMNS = ["rho1", "rho1_ball", "where", "condition", "decided", "cusps_outside_Q", "verdict"]
-
-
-def norm_in_rho1(p: flint.fmpq_mpoly, h2: Fraction) -> flint.fmpz_poly | None:
-    """``p(h, rho1)`` at the real ``h`` as an integer polynomial in ``rho1`` whose real roots
-    include those of ``p`` (its norm, or ``p`` itself for a rational ``h``); None when ``p``
-    vanishes at the real ``h`` for every ``rho1``."""
-    e, o = split_in_root(p, Fraction(h2), keep=("r",))
-    n = max([k[0] for k in list(e) + list(o)], default=0)
-    E = flint.fmpz_poly([e.get((k,), 0) for k in range(n + 1)])
-    O = flint.fmpz_poly([o.get((k,), 0) for k in range(n + 1)])
-    h2 = Fraction(h2)
-    root = rational_sqrt(h2)
-    if E.is_zero() and O.is_zero():
-        return None
-    N = (E * root.denominator + O * root.numerator if root is not None
-         else E * E * h2.denominator - O * O * h2.numerator)
-    return None if N.is_zero() else N
 
 
 def roots_in(N: flint.fmpz_poly, lo: Fraction, hi: Fraction) -> list[flint.arb]:
@@ -96,13 +80,6 @@ def _common(ps: list[flint.fmpz_poly | None]) -> flint.fmpz_poly | None:
     for p in live[1:]:
         g = g.gcd(p)
     return g
-
-
-def _top(p: flint.fmpq_mpoly, var: str, name: str) -> flint.fmpq_mpoly:
-    d = KERNEL_FORMAL_DEGREES[name]
-    i = p.context().variable_to_index(var)
-    return p.context().from_dict({tuple(0 if j == i else e for j, e in enumerate(ex)): c
-                                  for ex, c in p.terms() if int(ex[i]) == d})
 
 
 @dataclass
@@ -159,23 +136,23 @@ def affine(rg: _Range, Q: flint.fmpq_mpoly, cofactors: list[flint.fmpq_mpoly],
         G = normalize(G)
         where = f"factor {_name(G)} of Res_a(J, K)"
         if degree(G, "t") < 1:
-            rg.add(norm_in_rho1(G, h2), where, "Res_a(J, K) vanishes for every theta1")
+            rg.add(norm_at_h(G, h2, "r"), where, "Res_a(J, K) vanishes for every theta1")
             continue
         if degree(G, "r") < 1 and not has_real_root(G, "t", h2):
             continue        # no real root at any rho1 (t^2 + 1)
         # a root of Q on the factor's line: the single point over that root of Q can fail
         R = G.resultant(normalize(Q), "t")
-        rg.add(None if R.is_zero() else norm_in_rho1(R, h2), where,
+        rg.add(None if R.is_zero() else norm_at_h(R, h2, "r"), where,
                "a common root with Q (a cusp of Q on the factor's line)", line=G, witness=R)
         for Fj in F:
             if degree(Fj, "t") < 1:
                 continue    # below
             R = G.resultant(Fj, "t")
             cond = f"a common root with the factor {_name(Fj)} of Res_a(J, K2) / Q"
-            rg.add(None if R.is_zero() else norm_in_rho1(R, h2), where, cond, line=G, witness=R)
+            rg.add(None if R.is_zero() else norm_at_h(R, h2, "r"), where, cond, line=G, witness=R)
     for Fj in F:
         if degree(Fj, "t") < 1:
-            rg.add(norm_in_rho1(Fj, h2), f"factor {_name(Fj)} of Res_a(J, K2) / Q",
+            rg.add(norm_at_h(Fj, h2, "r"), f"factor {_name(Fj)} of Res_a(J, K2) / Q",
                    "Res_a(J, K2) vanishes for every theta1")
 
 
@@ -222,9 +199,9 @@ def _chart(rg: _Range, Q, cofactors, J, K, K2) -> None:
 def _point(rg: _Range, J, K, K2, top: str, var: str, value: int, where: str) -> None:
     """A point on a circle of the first chart (``top`` infinite, ``var`` at ``value``) that
     the rotated chart misses too: where ``J``, ``K`` and ``K2`` all vanish there."""
-    vals = [_top(p, top, n).subs({var: flint.fmpq(value)})
+    vals = [top_coefficient(p, top, n).subs({var: flint.fmpq(value)})
             for p, n in ((J, "J"), (K, "K"), (K2, "K2"))]
-    rg.add(_common([norm_in_rho1(v, rg.g.h2) for v in vals]), where,
+    rg.add(_common([norm_at_h(v, rg.g.h2, "r") for v in vals]), where,
            "J, K and K2 vanish there")
 
 
@@ -289,25 +266,24 @@ def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
     if us is None:
         e.verdict = f"the roots of {_name(G)} cannot be isolated at this rho1"
         return
+    # the lines in the first chart's t (None: theta1 = 180)
+    ts = us if chart == "first chart" else [_turned_to_first(u) for u in us]
+    if any(t is False for t in ts):
+        e.verdict = "a line near theta1 = 180 in the turned chart: not decided with balls"
+        return
     values = {"h": h, "r": e.rho1}
-    tabs = [BivariateBalls(p, "a", "t", values) for p in (J, K, K2)]
-    tops = [BivariateBalls(_top(p, "t", n), "a", "t", values).at(0)
-            for p, n in ((J, "J"), (K, "K"), (K2, "K2"))]
+    tabs, tops = line_tables(J, K, K2, values)
     Q_t = BivariateBalls(Q, "t", "a", values).at(0)
     Q_top = Q_t.coeffs()[-1] if Q_t.coeffs() else flint.acb(0)
     # the lines where Q may vanish. Where Q and the factor share a root exactly (the witness
     # is Res_t(G, Q), zero at the real h: h rational, or its conjugate proved nonzero) and all
     # the factor's roots are real, the single such line is a root of Q.
-    q_on = [_q_contains_0(Q_t, Q_top, u, chart) for u in us]
+    q_on = [bool((Q_t(t) if t is not None else Q_top).contains(0)) for t in ts]
     exact_q_line = (e.condition.startswith("a common root with Q") and sum(q_on) == 1
                     and len(us) == degree(G, "t")
                     and (exact_h or not _at(e.witness, -h, e.rho1).contains(0)))
     points, outside, of_Q = 0, [], 0
-    for u, q_may_vanish in zip(us, q_on):
-        t = u if chart == "first chart" else _turned_to_first(u)
-        if t is False:
-            e.verdict = "a line near theta1 = 180 in the turned chart: not decided with balls"
-            return
+    for t, q_may_vanish in zip(ts, q_on):
         v = decide_line(g, e.rho1, t, *line_polys(tabs, t, tops), digits, DK)
         if v.undecided:
             e.verdict = "undecided: " + v.undecided[0]
@@ -331,14 +307,6 @@ def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
                  + (f"{len(outside)} cusp(s) outside Q" if outside else "no cusp outside Q")
                  + (f" ({of_Q} point(s) with three solutions in the disk on the line where Q "
                     "and the factor share a root: over a root of Q)" if of_Q else ""))
-
-
-def _q_contains_0(Q_t: flint.acb_poly, Q_top: flint.acb, u: flint.arb, chart: str) -> bool:
-    """Whether ``Q`` (first chart) may vanish on the line of the root ``u`` of a factor."""
-    t = u if chart == "first chart" else _turned_to_first(u)
-    if t is False:
-        return True
-    return bool((Q_t(t) if t is not None else Q_top).contains(0))
 
 
 def decide_all(g: Geometry, found: list[Exception_], J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,

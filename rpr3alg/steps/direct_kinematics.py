@@ -83,7 +83,7 @@ def leg_lengths(g: Geometry, rho1, alpha: flint.arb, theta1: flint.arb
                 ) -> tuple[flint.arb, flint.arb]:
     """Inverse kinematics in the slice, equation (9): ``(rho2, rho3)`` of ``(alpha, theta1)``."""
     R2, R3 = squared_leg_lengths(g, rho1, alpha, theta1)
-    return R2.sqrt(), R3.sqrt()
+    return _sqrt_nonnegative(R2), _sqrt_nonnegative(R3)
 
 
 def _sqrt_nonnegative(x: flint.arb) -> flint.arb:

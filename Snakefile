@@ -24,6 +24,8 @@ include: "rules/modes.smk"
 include: "rules/figures.smk"
 include: "rules/sweep.smk"
 include: "rules/trajectory.smk"
+include: "rules/aspects.smk"
+include: "rules/connect.smk"
 include: "rules/panel.smk"
 include: "rules/studies.smk"
 

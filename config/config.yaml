@@ -12,3 +12,8 @@ precision_digits: 90
 # cusps.csv), with the contrast of a loop that encircles no cusp.
 trajectories:
   - {geometry: paper, rho1: 14.98, cusp: B, radius: 0.5, contrast: true}
+# Which assembly modes of a joint point reach which without a singularity (aspects and a
+# planner): within leg strokes [10, 30] in the slice, and with all three legs moving.
+connect:
+  - {geometry: paper, rho1: 14.98, rho2: 20, rho3: 20, limits: [10, 30]}
+  - {geometry: paper, rho1: 14.98, rho2: 20, rho3: 20, limits: [10, 30], motion: joint}

@@ -167,6 +167,26 @@ def trajectory_setting(name):
     return get
 
 
+CONNECT = {}     # (geometry, rho1 text) -> the slice's connect entries
+for _c in SETTINGS.connect:
+    CONNECT.setdefault((_c.geometry, _c.rho1_text), []).append(_c)
+
+
+def connect_points(wc):
+    """The connect entries of a slice as JSON text, for the shell."""
+    return json.dumps([c.as_json() for c in CONNECT[(wc.geometry, wc.rho1)]], sort_keys=True)
+
+
+def connect_limits(wc):
+    """The distinct strokes of a slice's connect entries (JSON), for its aspects."""
+    seen = []
+    for c in CONNECT[(wc.geometry, wc.rho1)]:
+        lim = c.as_json()["limits"]
+        if lim is not None and lim not in seen:
+            seen.append(lim)
+    return json.dumps(seen)
+
+
 def panel_inputs(stage, output):
     """The per-slice files a geometry's panel needs (``output`` of ``stage`` of each slice)."""
     def files(wildcards):
@@ -207,6 +227,9 @@ def all_targets():
         if (tr.geometry, tr.rho1_text) in listed:
             out.append(path("trajectory", "table", geometry=tr.geometry, rho1=tr.rho1_text,
                             cusp=tr.cusp))
+    for geometry, rho1 in CONNECT:
+        out += [path("aspects", "table", geometry=geometry, rho1=rho1),
+                path("connect", "pairs", geometry=geometry, rho1=rho1)]
     for geometry in SETTINGS.panels:
         out.append(path("panel", "png", geometry=geometry))
     for s in SETTINGS.sweeps:

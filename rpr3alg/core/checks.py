@@ -6,12 +6,14 @@ Fraction(749, 50)
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from fractions import Fraction
 
 from .errors import ConfigError
 from .exact import parse_decimal
 from .geometry import Geometry
 
+MOTIONS = ("slice", "joint")           # a planned motion: rho1 fixed, or all three legs move
 METHODS = ("paper", "kernel")          # the routes (config key ``method``): McAree's condition,
                                        # or the kernel's tangency
 PRECISION_RANGE = (20, 2000)           # decimal digits of the certified balls
@@ -74,3 +76,69 @@ def geometry_argument(g: object) -> Geometry:
         raise ConfigError("geometry", g, "must be a rpr3alg.core.geometry.Geometry (build it with "
                           "Geometry.from_text(name, {'A2x': '15.91', ...}))")
     return g
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The stroke ``[lo, hi]`` of every leg (closed: a leg may reach its end)."""
+
+    lo: Fraction
+    hi: Fraction
+
+    def text(self) -> str:
+        from .exact import canonical_decimal
+        return f"{canonical_decimal(self.lo)}..{canonical_decimal(self.hi)}"
+
+    def contains(self, x: Fraction) -> bool:
+        """Strictly inside the stroke."""
+        return self.lo < x < self.hi
+
+
+def stroke_limits(value: object, key: str = "limits") -> Limits | None:
+    """Stroke limits from config text ``[lo, hi]`` (None: no limits), checked.
+
+    >>> stroke_limits(["10", "30"]).text()
+    '10..30'
+    >>> stroke_limits(["30", "10"])
+    Traceback (most recent call last):
+    ...
+    rpr3alg.core.errors.ConfigError: config key 'limits' = ['30', '10'] must be [rho_min, rho_max] with 0 <= rho_min < rho_max
+    """
+    if value is None or isinstance(value, Limits):
+        return value
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise ConfigError(key, value, "must be [rho_min, rho_max] (two leg lengths)")
+    lo, hi = (parse_decimal(v, f"{key}[{k}]") for k, v in enumerate(value))
+    if not 0 <= lo < hi:
+        raise ConfigError(key, value, "must be [rho_min, rho_max] with 0 <= rho_min < rho_max")
+    return Limits(lo, hi)
+
+
+def joint_point(rho1: object, rho2: object, rho3: object, limits: Limits | None,
+                motion: object = "slice", key: str = "connect"
+                ) -> tuple[Fraction, Fraction, Fraction]:
+    """A joint point whose modes are to be joined: positive leg lengths, strictly inside the
+    strokes (a motion within them starts there); ``motion: joint`` needs strokes with
+    ``rho_min > 0`` (``rho1`` is then a coordinate of the configuration space).
+
+    >>> joint_point("14.98", "20", "31", Limits(Fraction(10), Fraction(30)))
+    Traceback (most recent call last):
+    ...
+    rpr3alg.core.errors.ConfigError: config key 'connect.rho3' = '31' must lie strictly inside the strokes [10..30] (a motion within them starts there)
+    """
+    from .exact import canonical_decimal
+    if motion not in MOTIONS:
+        raise ConfigError(f"{key}.motion", motion, f"must be one of {', '.join(MOTIONS)}")
+    rho = tuple(leg_length(x, f"{key}.{k}") for x, k in ((rho1, "rho1"), (rho2, "rho2"),
+                                                         (rho3, "rho3")))
+    if limits is not None:
+        for x, k in zip(rho, ("rho1", "rho2", "rho3")):
+            if not limits.contains(x):
+                raise ConfigError(f"{key}.{k}", canonical_decimal(x),
+                                  f"must lie strictly inside the strokes [{limits.text()}] "
+                                  "(a motion within them starts there)")
+    if motion == "joint" and (limits is None or limits.lo <= 0):
+        raise ConfigError(f"{key}.limits", None if limits is None else limits.text(),
+                          "must be given, with rho_min > 0, for motion: joint (all three legs "
+                          "move within them)")
+    return rho

@@ -20,7 +20,8 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
-from ..core.checks import DEFAULT_DIGITS, METHODS, PRECISION_RANGE, SWEEP_DIGITS, whole_number
+from ..core.checks import (DEFAULT_DIGITS, METHODS, MOTIONS, PRECISION_RANGE, SWEEP_DIGITS, Limits,
+                           joint_point, stroke_limits, whole_number)
 from ..core.errors import ConfigError, ConfigFileError
 from ..core.exact import PERIODIC_REPEATS, canonical_decimal, is_periodic_text, parse_decimal
 from ..core.geometry import Geometry
@@ -86,6 +87,16 @@ CONTRACT: dict[str, Key] = {
     "trajectories[].cusp": Key(REQUIRED, "a cusp label (A, B, ...) of the slice's cusps.csv"),
     "trajectories[].radius": Key("0.5", "radius of the loop in the joint plane"),
     "trajectories[].contrast": Key(True, "also a loop of the same radius around no cusp"),
+    "connect": Key([], "joint points whose assembly modes are joined without singularity, "
+                   "within leg strokes: [{geometry, rho1, rho2, rho3, limits, motion}]"),
+    "connect[].geometry": Key(REQUIRED, "a geometry name"),
+    "connect[].rho1": Key(REQUIRED, "the point's rho1 (the results go to its slice's folder)"),
+    "connect[].rho2": Key(REQUIRED, "the point's rho2"),
+    "connect[].rho3": Key(REQUIRED, "the point's rho3"),
+    "connect[].limits": Key(None, "[rho_min, rho_max]: every leg stays inside during the "
+                            "motion; the point strictly inside (none: no limits)"),
+    "connect[].motion": Key(MOTIONS[0], "slice (rho1 fixed: the slice's torus) or joint (all "
+                            "three legs move; needs limits with rho_min > 0)", choices=MOTIONS),
     "panels": Key([], "small multiples of slices: [{geometry, rho1: [values]}]"),
     "panels[].geometry": Key(REQUIRED, "a geometry name (one panel per geometry)"),
     "panels[].rho1": Key(REQUIRED, "the slices of the panel"),
@@ -288,6 +299,25 @@ class Trajectory(_AtSlice):
 
 
 @dataclass(frozen=True)
+class Connect(_AtSlice):
+    """A joint point whose assembly modes are to be joined (``connect`` entry)."""
+
+    geometry: str
+    rho1: Fraction
+    rho2: Fraction
+    rho3: Fraction
+    limits: Limits | None = None
+    motion: str = MOTIONS[0]
+
+    def as_json(self) -> dict:
+        """The point as the connect stage reads it (exact text)."""
+        return {"rho2": canonical_decimal(self.rho2), "rho3": canonical_decimal(self.rho3),
+                "limits": None if self.limits is None else
+                [canonical_decimal(self.limits.lo), canonical_decimal(self.limits.hi)],
+                "motion": self.motion}
+
+
+@dataclass(frozen=True)
 class ConjectureStudy:
     """The conjecture study: every factor of the resultant on seeded random geometry-slice
     pairs (``geometries`` geometries with ``slices`` slices each)."""
@@ -338,6 +368,7 @@ class Settings:
     sweep_batches: int = int(CONTRACT["sweep_batches"].default)
     completeness: list[RangeProof] = field(default_factory=list)
     trajectories: list[Trajectory] = field(default_factory=list)
+    connect: list[Connect] = field(default_factory=list)
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
     conjecture: ConjectureStudy | None = None
     max_cusps: MaxCuspsStudy | None = None
@@ -468,6 +499,7 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                   sweep_batches=_int_setting(cfg.get("sweep_batches"), "sweep_batches"),
                   completeness=_completeness(cfg, geometries),
                   trajectories=_trajectories(cfg, geometries),
+                  connect=_connect(cfg, geometries),
                   panels=_panels(cfg, geometries),
                   conjecture=_conjecture(cfg), max_cusps=_max_cusps(cfg, geometries))
     return st
@@ -552,6 +584,20 @@ def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:
         if not isinstance(contrast, bool):
             raise ConfigError(f"{key}.contrast", contrast, "must be true or false")
         out.append(Trajectory(tr["geometry"], rho1, cusp, radius, contrast))
+    return out
+
+
+def _connect(cfg: Mapping, geometries: Mapping) -> list[Connect]:
+    out: list[Connect] = []
+    for key, e in _entries(cfg, "connect", "connect", "{geometry, rho1, rho2, rho3, limits, "
+                           "motion}", geometries):
+        limits = stroke_limits(e.get("limits"), f"{key}.limits")
+        motion = e.get("motion", _default("connect[].motion"))
+        rho = joint_point(e["rho1"], e["rho2"], e["rho3"], limits, motion, key)
+        c = Connect(e["geometry"], *rho, limits, motion)
+        if c in out:
+            raise ConfigError(key, dict(e), f"repeats connect[{out.index(c)}]")
+        out.append(c)
     return out
 
 

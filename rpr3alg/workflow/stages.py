@@ -78,6 +78,11 @@ def raster(text: str) -> dict:
             "resolution": int(d["resolution"]), "config_resolution": int(d["config_resolution"])}
 
 
+def json_value(text: str):
+    """A value given as JSON text (lists of entries, their numbers as exact text)."""
+    return json.loads(text)
+
+
 def boolean(text: str) -> bool:
     if text not in ("true", "false"):
         raise ValueError(f"{text!r} is not true or false")
@@ -200,6 +205,26 @@ STAGES: dict[str, Stage] = {
         params={"geometry": GEO, "rho1": RHO1, "cusp": Param(str, help="the cusp's label"),
                 "radius": Param(decimal, help="radius of the loop (joint plane)"),
                 "contrast": Param(boolean, help="true: also a loop around no cusp")}),
+    "aspects": Stage(
+        "maps.aspects", "the aspects of a slice: its singularity-free regions of (alpha, theta1), "
+        "without and within leg strokes",
+        inputs={"curves": ("curves", "table"), "regions": ("modes", "regions")},
+        outputs={"table": f"{SLICE}/aspects.csv", "region_aspects": f"{SLICE}/aspects_regions.csv",
+                 "png": f"{SLICE}/aspects.png", "svg": f"{SLICE}/aspects.svg",
+                 "sidecar": f"{SLICE}/aspects.json"},
+        params={"geometry": GEO, "rho1": RHO1,
+                "limits": Param(json_value, help="JSON list of the strokes [lo, hi] to cut by")}),
+    "connect": Stage(
+        "maps.connect", "which assembly modes of a joint point are joined without singularity, "
+        "within leg strokes, and by what motion",
+        inputs={"curves": ("curves", "table")},
+        outputs={"modes": f"{SLICE}/connect_modes.csv", "pairs": f"{SLICE}/connectivity.csv",
+                 "joint_aspects": f"{SLICE}/aspects_joint.csv", "motions": f"{SLICE}/connect",
+                 "png": f"{SLICE}/connect.png", "svg": f"{SLICE}/connect.svg",
+                 "gif": f"{SLICE}/connect.gif", "sidecar": f"{SLICE}/connect.json"},
+        params={"geometry": GEO, "rho1": RHO1,
+                "points": Param(json_value, help="JSON list of the slice's connect entries "
+                                "{rho2, rho3, limits, motion}")}),
     "panel": Stage(
         "maps.figures", "small multiples of slices (the paper's Fig. 5)",
         inputs={"modes": ("modes", "modes", "many"), "curves": ("curves", "table", "many"),

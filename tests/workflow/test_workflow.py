@@ -218,6 +218,16 @@ BAD_INPUTS = {
     "resolution not whole": ("modes: {resolution: 20.5}\n", "modes.resolution",
                              "whole number of pixels per side"),
     "a key twice": ("method: kernel\nmethod: paper\n", "bad.yaml", "defines the key 'method' twice"),
+    # issue 14: joint points of the planner
+    "connect point outside strokes": ("connect:\n  - {geometry: paper, rho1: 14.98, rho2: 20, "
+                                      "rho3: 35, limits: [10, 30]}\n", "connect[0].rho3",
+                                      "strictly inside the strokes"),
+    "connect joint without strokes": ("connect:\n  - {geometry: paper, rho1: 14.98, rho2: 20, "
+                                      "rho3: 20, motion: joint}\n", "connect[0].limits",
+                                      "for motion: joint"),
+    "connect strokes reversed": ("connect:\n  - {geometry: paper, rho1: 14.98, rho2: 20, "
+                                 "rho3: 20, limits: [30, 10]}\n", "connect[0].limits",
+                                 "0 <= rho_min < rho_max"),
     "too many slices": ("slices:\n" + "".join(f"  - {{geometry: paper, rho1: {k + 1}.5}}\n"
                                               for k in range(5001)), "slices", "use sweeps"),
 }

@@ -1,0 +1,505 @@
+"""The configuration space cut into cells: which regions are free of singularity, proved.
+
+A configuration of the manipulator is ``(rho1, alpha, theta1)``: ``B1 = rho1 (cos theta1,
+sin theta1)`` and the platform at angle ``alpha`` (equation (9)). In these coordinates the
+inverse kinematics is ``(rho1, alpha, theta1) -> (rho1, rho2, rho3)``, so its Jacobian
+determinant is that of the slice, ``det d(rho2, rho3)/d(alpha, theta1)``; ``(rho1, theta1)``
+are polar coordinates of ``B1`` (Jacobian ``rho1 > 0``), so its sign is the sign of the
+manipulator's Jacobian in ``(x, y, alpha)``. Zero exactly on the singular curve ``F1 = 0`` of a
+slice and on the singular surface of the joint space.
+
+With ``f_i = |B_i - A_i|^2`` the determinant of ``d(f2/2, f3/2)/d(alpha, theta1)`` is
+
+    Delta = (L2 . dL2/dalpha)(L3 . dL3/dtheta1) - (L2 . dL2/dtheta1)(L3 . dL3/dalpha),
+
+and ``det d(rho2, rho3)/d(alpha, theta1) = Delta / (rho2 rho3)``: the same sign wherever both
+legs have positive length, and ``Delta`` is a trigonometric polynomial (no square root), so it
+is what the cells are evaluated on. :class:`ConfigurationMap` evaluates it, with ``rho2^2`` and
+``rho3^2``, in floats on a grid (numpy) and in balls on a box (python-flint ``arb``), by the
+same formulas.
+
+A *free* point of sign ``s`` has ``s Delta > 0`` and every leg inside the stroke limits
+``[lo, hi]`` (when given). An *aspect* (Wenger and Chablat) is a connected component of the free
+points of one sign. Cells of a uniform grid are classified from float samples (a guess), and
+only balls prove anything:
+
+- a path of the planner is certified segment by segment: the box of each segment is free;
+- two modes are in *different* aspects when a **wall** of cells, each proved (in balls, by
+  bisection) to hold no free point of the sign, encloses the cells of one of them. A continuous
+  path leaving the union of the enclosed cells crosses its boundary, every point of which lies
+  in a closed wall cell (around a point, the cells touching it are face-connected, so one of
+  them is a face neighbour outside the enclosure): the path meets a point that is not free.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Iterable, Sequence
+
+import flint
+import numpy as np
+
+from ..core.balls import arb_q, h_ball, working_digits
+from ..core.checks import Limits
+from ..core.geometry import Geometry
+
+BOX_DIGITS = 20          # precision of the cell and segment balls (the boxes are wide anyway)
+MAX_SPLITS = 10          # bisections of a segment or cell before it counts as not proved
+
+
+class ConfigurationMap:
+    """``(rho1, alpha, theta1) -> (Delta, rho2^2, rho3^2)`` of a geometry, in floats and balls.
+
+    With ``phi = theta1 - alpha``, ``u = B2 - A2``, ``v = B3 - A3``, ``e = dB1/dtheta1``:
+    ``u . du/dalpha = d1 (rho1 sin phi + A2x sin alpha)``,
+    ``v . e = rho1 (-p sin phi + h cos phi + A3x sin theta1 - A3y cos theta1)``,
+    ``u . e = rho1 (-d1 sin phi + A2x sin theta1)``,
+    ``v . dv/dalpha = rho1 (p sin phi - h cos phi) + A3x (p sin alpha + h cos alpha)
+    - A3y (p cos alpha - h sin alpha)``.
+    """
+
+    def __init__(self, g: Geometry):
+        self.g = g
+        self.f = {k: float(getattr(g, k)) for k in ("A2x", "A3x", "A3y", "d1")}
+        self.f["p"], self.f["h"] = float(g.p), math.sqrt(float(g.h2))
+        self._balls: dict = {}
+        self._limits: dict = {}
+
+    # floats: grids of guesses and display columns
+    def floats(self, r, a, t):
+        f = self.f
+        d1, a2x, a3x, a3y, p, h = f["d1"], f["A2x"], f["A3x"], f["A3y"], f["p"], f["h"]
+        ca, sa, c1, s1 = np.cos(a), np.sin(a), np.cos(t), np.sin(t)
+        cp, sp = np.cos(t - a), np.sin(t - a)
+        Au = d1 * (r * sp + a2x * sa)
+        Bv = r * (-p * sp + h * cp + a3x * s1 - a3y * c1)
+        Cu = r * (-d1 * sp + a2x * s1)
+        Dv = r * (p * sp - h * cp) + a3x * (p * sa + h * ca) - a3y * (p * ca - h * sa)
+        R2 = r * r + d1 * d1 + a2x * a2x + 2 * r * d1 * cp - 2 * a2x * r * c1 - 2 * a2x * d1 * ca
+        R3 = (r * r + p * p + h * h + a3x * a3x + a3y * a3y + 2 * r * (p * cp + h * sp)
+              - 2 * r * (a3x * c1 + a3y * s1)
+              - 2 * (a3x * (p * ca - h * sa) + a3y * (p * sa + h * ca)))
+        return Au * Bv - Cu * Dv, R2, R3
+
+    def pose(self, r, a, t):
+        """Platform vertices ``B1, B2, B3`` (floats, for tables and drawings)."""
+        f = self.f
+        B1 = np.array([r * math.cos(t), r * math.sin(t)])
+        B2 = B1 + f["d1"] * np.array([math.cos(a), math.sin(a)])
+        B3 = B1 + np.array([f["p"] * math.cos(a) - f["h"] * math.sin(a),
+                            f["p"] * math.sin(a) + f["h"] * math.cos(a)])
+        return B1, B2, B3
+
+    # balls: the proofs
+    def _consts(self):
+        """The geometry as balls at the working precision (made once per precision)."""
+        prec = flint.ctx.prec
+        if self._balls.get("prec") != prec:
+            g = self.g
+            p, h = arb_q(g.p), h_ball(g.h2)
+            self._balls = {"prec": prec, "c": (arb_q(g.d1), arb_q(g.A2x), arb_q(g.A3x),
+                                               arb_q(g.A3y), p, h),
+                           "R3": p * p + h * h + arb_q(g.A3x ** 2 + g.A3y ** 2),
+                           "R2": arb_q(g.d1 ** 2 + g.A2x ** 2)}
+        return self._balls["c"]
+
+    def squared_limits(self, limits: "Limits"):
+        """``(lo^2, hi^2)`` as balls at the working precision."""
+        key = (flint.ctx.prec, limits)
+        if key not in self._limits:
+            self._limits[key] = (arb_q(limits.lo ** 2), arb_q(limits.hi ** 2))
+        return self._limits[key]
+
+    def balls(self, r: flint.arb, a: flint.arb, t: flint.arb):
+        """``(Delta, rho2^2, rho3^2)`` over the box ``r x a x t`` (balls)."""
+        d1, a2x, a3x, a3y, p, h = self._consts()
+        ca, sa, c1, s1 = a.cos(), a.sin(), t.cos(), t.sin()
+        ph = t - a
+        cp, sp = ph.cos(), ph.sin()
+        Au = d1 * (r * sp + a2x * sa)
+        Bv = r * (-p * sp + h * cp + a3x * s1 - a3y * c1)
+        Cu = r * (-d1 * sp + a2x * s1)
+        Dv = r * (p * sp - h * cp) + a3x * (p * sa + h * ca) - a3y * (p * ca - h * sa)
+        R2 = r * r + self._balls["R2"] + 2 * r * (d1 * cp - a2x * c1) - 2 * a2x * d1 * ca
+        R3 = (r * r + self._balls["R3"] + 2 * r * (p * cp + h * sp - a3x * c1 - a3y * s1)
+              - 2 * (a3x * (p * ca - h * sa) + a3y * (p * sa + h * ca)))
+        return Au * Bv - Cu * Dv, R2, R3
+
+
+def free_floats(D, R2, R3, sign: int, limits: Limits | None):
+    """Where float samples look free of sign ``sign`` (a guess, never a proof)."""
+    ok = sign * D > 0
+    if limits is not None:
+        lo2, hi2 = float(limits.lo) ** 2, float(limits.hi) ** 2
+        ok &= (R2 >= lo2) & (R2 <= hi2) & (R3 >= lo2) & (R3 <= hi2)
+    return ok
+
+
+def box_free(cm: ConfigurationMap, box, sign: int, limits: Limits | None) -> flint.arb | None:
+    """A proved lower bound of ``s det d(rho2, rho3)/d(alpha, theta1) = s Delta / (rho2 rho3)``
+    over the box if every point of the box is free of sign ``sign`` (with the legs, ``rho1``
+    included, inside the limits), else None."""
+    D, R2, R3 = cm.balls(*box)
+    sD = D * sign
+    if not sD > 0:
+        return None
+    if limits is not None:
+        lo2, hi2 = cm.squared_limits(limits)
+        R1 = box[0] * box[0]
+        if not (R1 >= lo2 and R1 <= hi2 and R2 >= lo2 and R2 <= hi2 and R3 >= lo2
+                and R3 <= hi2):
+            return None
+    return (flint.arb(sD.lower()) / (flint.arb(R2.upper()) * flint.arb(R3.upper())).sqrt())
+
+
+def box_blocked(cm: ConfigurationMap, box, sign: int, limits: Limits | None) -> bool:
+    """True if no point of the box is free of sign ``sign`` (proved on the whole box)."""
+    D, R2, R3 = cm.balls(*box)
+    if D * sign < 0:
+        return True
+    if limits is not None:
+        lo2, hi2 = cm.squared_limits(limits)
+        if R2 > hi2 or R2 < lo2 or R3 > hi2 or R3 < lo2:
+            return True
+    return False
+
+
+def _split(box):
+    """Halve the widest side of a box: ``rho1`` relative to its size, the angles in radians."""
+    r = box[0]
+    widths = [float(r.rad()) / max(float(abs(r.mid())), 1e-300)] + [float(x.rad()) for x in box[1:]]
+    k = int(np.argmax(widths))
+    x = box[k]
+    lo, mid, hi = flint.arb(x.lower()), flint.arb(x.mid()), flint.arb(x.upper())
+    a, b = list(box), list(box)
+    a[k], b[k] = lo.union(mid), mid.union(hi)
+    return tuple(a), tuple(b)
+
+
+def blocked_by_bisection(cm, box, sign, limits, depth: int = 4) -> bool:
+    """True if the box holds no free point of sign ``sign``: proved on the box or on each of
+    its halves, down to ``depth`` bisections."""
+    if box_blocked(cm, box, sign, limits):
+        return True
+    if depth == 0:
+        return False
+    return all(blocked_by_bisection(cm, b, sign, limits, depth - 1) for b in _split(box))
+
+
+# --- a path of exact points, proved free segment by segment --------------------------------------
+
+Point = tuple[Fraction, Fraction, Fraction]          # (rho1, alpha, theta1), exact
+
+
+def point_ball(p) -> tuple:
+    return tuple(x if isinstance(x, flint.arb) else arb_q(x) for x in p)
+
+
+def segment_box(p, q) -> tuple:
+    return tuple(a.union(b) for a, b in zip(point_ball(p), point_ball(q)))
+
+
+def certify_path(cm: ConfigurationMap, points: Sequence, sign: int, limits: Limits | None,
+                 max_splits: int = MAX_SPLITS):
+    """Prove a polygonal path free of sign ``sign``: the box of each segment is free (``s Delta
+    > 0`` and every leg inside the limits on the whole box). A segment whose box is not proved is
+    halved (exact midpoints), down to ``max_splits`` halvings. Points are exact rationals, or
+    balls at the two ends (the certified assembly modes).
+
+    Returns ``(points, lower)``: the refined points (each consecutive pair one proved box) and,
+    per segment, a proved lower bound of ``s det d(rho2, rho3)/d(alpha, theta1)`` (rounded down
+    to a float); or ``None`` if a segment was not proved.
+    """
+    out, lows = [points[0]], []
+    with working_digits(BOX_DIGITS):
+        for p, q in zip(points[:-1], points[1:]):
+            stack = [(p, q, 0)]
+            while stack:
+                a, b, k = stack.pop()
+                bound = box_free(cm, segment_box(a, b), sign, limits)
+                if bound is not None:
+                    out.append(b)
+                    lows.append(math.nextafter(float(bound.lower()), 0.0))
+                    continue
+                if k >= max_splits:
+                    return None
+                m = tuple(_mid(x) + (_mid(y) - _mid(x)) / 2 for x, y in zip(a, b))
+                stack.append((m, b, k + 1))
+                stack.append((a, m, k + 1))
+    return out, lows
+
+
+def _mid(x) -> Fraction:
+    """An exact rational at (or at the centre of) a coordinate."""
+    if isinstance(x, flint.arb):
+        return _arb_mid(x)
+    return Fraction(x)
+
+
+def _arb_mid(x: flint.arb) -> Fraction:
+    m, e = x.mid().man_exp()
+    return Fraction(int(m)) * Fraction(2) ** int(e)
+
+
+def exact(x: float, digits: int = 12) -> Fraction:
+    """A short exact decimal near a float (path vertices are exact points)."""
+    return Fraction(format(x, f".{digits}g"))
+
+
+# --- the grid ------------------------------------------------------------------------------------
+
+def components(mask: np.ndarray, periodic: Sequence[bool]) -> np.ndarray:
+    """Face-connected components of ``mask`` (``periodic[k]``: axis ``k`` wraps round): a label
+    per cell, -1 outside the mask, numbered in the raster order of each component's first cell.
+    A vectorised union-find (hook each root on the smaller, then compress).
+
+    >>> components(np.array([[1, 0, 1], [1, 0, 1]], bool), (False, True))
+    array([[ 0, -1,  0],
+           [ 0, -1,  0]])
+    >>> components(np.array([[1, 0, 1], [1, 0, 1]], bool), (False, False))
+    array([[ 0, -1,  1],
+           [ 0, -1,  1]])
+    """
+    mask = np.asarray(mask, bool)
+    n = mask.size
+    ids = np.arange(n).reshape(mask.shape)
+    us, vs = [], []
+    for ax, per in enumerate(periodic):
+        if mask.shape[ax] < 2:
+            continue
+        both = mask & np.roll(mask, -1, axis=ax)
+        if not per:
+            sl = [slice(None)] * mask.ndim
+            sl[ax] = -1
+            both[tuple(sl)] = False
+        us.append(ids[both])
+        vs.append(np.roll(ids, -1, axis=ax)[both])
+    parent = np.arange(n)
+    if us:
+        u, v = np.concatenate(us), np.concatenate(vs)
+        while True:
+            pu, pv = parent[u], parent[v]
+            ne = pu != pv
+            if not ne.any():
+                break
+            np.minimum.at(parent, np.maximum(pu, pv)[ne], np.minimum(pu, pv)[ne])
+            while True:
+                pp = parent[parent]
+                if np.array_equal(pp, parent):
+                    break
+                parent = pp
+    labels = -np.ones(n, dtype=np.int64)
+    roots = parent[mask.ravel()]
+    _, inv = np.unique(roots, return_inverse=True)
+    labels[mask.ravel()] = inv
+    return labels.reshape(mask.shape)
+
+
+def dilate(mask: np.ndarray, periodic: Sequence[bool]) -> np.ndarray:
+    """The mask and its face neighbours."""
+    out = mask.copy()
+    for ax, per in enumerate(periodic):
+        if mask.shape[ax] < 2:
+            continue
+        for step in (1, -1):
+            sh = np.roll(mask, step, axis=ax)
+            if not per:
+                sl = [slice(None)] * mask.ndim
+                sl[ax] = 0 if step == 1 else -1
+                sh[tuple(sl)] = False
+            out |= sh
+    return out
+
+
+@dataclass
+class Mode:
+    """An assembly mode located on the grid."""
+
+    point: tuple               # (rho1, alpha, theta1) balls
+    sign: int
+    cells: list                # the cells its ball touches
+
+
+class CellGrid:
+    """The configuration space of a slice (``rho1`` fixed: one layer) or of the joint space
+    within the limits (``rho1`` in ``[lo, hi]``: ``layers`` cells), times the torus
+    ``(alpha, theta1)`` in ``n x n`` cells, classified for both signs from float samples at the
+    cells' corners and centres."""
+
+    def __init__(self, g: Geometry, rho1, limits: Limits | None, n: int, layers: int = 1):
+        self.cm = ConfigurationMap(g)
+        self.limits, self.n = limits, n
+        if isinstance(rho1, tuple):                       # the joint space: [lo, hi]
+            self.r_lo, self.r_hi = rho1
+            self.layers = layers
+        else:
+            self.r_lo = self.r_hi = Fraction(rho1)
+            self.layers = 1
+        self.periodic = (False, True, True)
+        self.shape = (self.layers, n, n)
+        self.cell_area = (2 * math.pi / n) ** 2           # radians^2 per cell of a layer
+        self._nodes: dict = {}
+        self._classify()
+
+    # coordinates
+    def r_nodes(self) -> np.ndarray:
+        if self.r_lo == self.r_hi:
+            return np.array([float(self.r_lo)])
+        return np.array([float(self.r_lo + (self.r_hi - self.r_lo) * k / self.layers)
+                         for k in range(self.layers + 1)])
+
+    def angle(self, k) -> np.ndarray:
+        return -math.pi + np.asarray(k, float) * (2 * math.pi / self.n)
+
+    def _classify(self):
+        n = self.n
+        rn = self.r_nodes()
+        an = self.angle(np.arange(n + 1))
+        R, A, T = np.meshgrid(rn, an, an, indexing="ij")
+        Dn, R2n, R3n = self.cm.floats(R, A, T)
+        rc = rn if len(rn) == 1 else (rn[:-1] + rn[1:]) / 2
+        ac = self.angle(np.arange(n) + 0.5)
+        R, A, T = np.meshgrid(rc, ac, ac, indexing="ij")
+        self.center_values = self.cm.floats(R, A, T)
+        Dc, R2c, R3c = self.center_values
+        self.interior, self.open = {}, {}
+        for s in (1, -1):
+            fn = free_floats(Dn, R2n, R3n, s, self.limits)
+            fc = free_floats(Dc, R2c, R3c, s, self.limits)
+            corners = []
+            rl = [slice(0, 1)] if len(rn) == 1 else [slice(0, -1), slice(1, None)]
+            for a in rl:
+                for b in (slice(0, -1), slice(1, None)):
+                    for c in (slice(0, -1), slice(1, None)):
+                        corners.append(fn[a, b, c])
+            allc = np.logical_and.reduce(corners) & fc
+            anyc = np.logical_or.reduce(corners) | fc
+            self.interior[s] = allc           # every sample free: the planner's cells
+            self.open[s] = anyc               # some sample free: not walled off (a guess)
+
+    def cell_box(self, cell) -> tuple:
+        """The closed cell as a box of balls (at the working precision)."""
+        prec = flint.ctx.prec
+        if self._nodes.get("prec") != prec:
+            pi = flint.arb.pi()
+            ang = [-pi + 2 * pi * k / self.n for k in range(self.n + 1)]
+            if self.r_lo == self.r_hi:
+                rs = [arb_q(self.r_lo)] * 2
+            else:
+                w = (self.r_hi - self.r_lo) / self.layers
+                rs = [arb_q(self.r_lo + k * w) for k in range(self.layers + 1)]
+            self._nodes = {"prec": prec, "a": ang, "r": rs}
+        l, i, j = cell
+        ang, rs = self._nodes["a"], self._nodes["r"]
+        r = rs[0] if self.r_lo == self.r_hi else rs[l].union(rs[l + 1])
+        return r, ang[i].union(ang[i + 1]), ang[j].union(ang[j + 1])
+
+    def center(self, cell) -> Point:
+        """The centre of a cell as an exact short decimal point (for paths)."""
+        l, i, j = cell
+        if self.r_lo == self.r_hi:
+            r = self.r_lo
+        else:
+            r = self.r_lo + (self.r_hi - self.r_lo) * Fraction(2 * l + 1, 2 * self.layers)
+        return (r, exact(float(self.angle(i + 0.5))), exact(float(self.angle(j + 0.5))))
+
+    def cells_of(self, point) -> list:
+        """The cells a ball ``(rho1, alpha, theta1)`` touches (angles reduced to the torus)."""
+        out = []
+        r, a, t = point
+        h = 2 * math.pi / self.n
+        if self.r_lo == self.r_hi:
+            ls = [0]
+        else:
+            w = float(self.r_hi - self.r_lo) / self.layers
+            lo = (float(r.lower()) - float(self.r_lo)) / w
+            hi = (float(r.upper()) - float(self.r_lo)) / w
+            ls = sorted({min(max(int(math.floor(x)), 0), self.layers - 1) for x in (lo, hi)})
+        ks = []
+        for x in (a, t):
+            lo = (float(x.lower()) + math.pi) / h
+            hi = (float(x.upper()) + math.pi) / h
+            ks.append(sorted({int(math.floor(y + 1e-9 * s)) % self.n
+                              for y in (lo, hi) for s in (-1, 1)}))
+        for l in ls:
+            for i in ks[0]:
+                for j in ks[1]:
+                    out.append((l, i, j))
+        return out
+
+    # aspects: open components enclosed by proved walls
+    def enclose(self, sign: int, seeds: Iterable, rounds: int = 48):
+        """The open components of sign ``sign`` holding the seed cells, with their walls proved:
+        returns ``(labels, proved)``, ``proved[label]`` True when every wall cell of the component
+        is proved to hold no free point of the sign. A wall cell that cannot be proved joins the
+        open cells, and the labels are recomputed (at most ``rounds`` times)."""
+        open_ = self.open[sign].copy()
+        seeds = list(seeds)
+        for c in seeds:
+            open_[c] = True
+        done: dict[tuple, bool] = {}            # wall cells already decided
+        with working_digits(BOX_DIGITS):
+            for _ in range(rounds):
+                labels = components(open_, self.periodic)
+                wanted = sorted({int(labels[c]) for c in seeds if labels[c] >= 0})
+                failed = []
+                proved = {}
+                for lab in wanted:
+                    comp = labels == lab
+                    wall = dilate(comp, self.periodic) & ~comp
+                    ok = True
+                    for cell in map(tuple, np.argwhere(wall)):
+                        if cell not in done:
+                            done[cell] = blocked_by_bisection(self.cm, self.cell_box(cell), sign,
+                                                              self.limits)
+                        if not done[cell]:
+                            ok = False
+                            failed.append(cell)
+                    proved[lab] = ok
+                if not failed:
+                    break
+                for c in failed:
+                    open_[c] = True
+            self.open[sign] = open_
+        return labels, proved
+
+
+def bfs_path(mask: np.ndarray, start, goal, periodic) -> list | None:
+    """A shortest face-connected path of cells from ``start`` to ``goal`` inside ``mask``
+    (numpy wavefronts; ties broken in a fixed axis order, so the path is reproducible)."""
+    if not (mask[start] and mask[goal]):
+        return None
+    dist = -np.ones(mask.shape, dtype=np.int64)
+    dist[start] = 0
+    front = np.zeros(mask.shape, bool)
+    front[start] = True
+    k = 0
+    while dist[goal] < 0:
+        k += 1
+        front = dilate(front, periodic) & mask & (dist < 0)
+        if not front.any():
+            return None
+        dist[front] = k
+    path = [goal]
+    cur = goal
+    while dist[cur] > 0:
+        for ax in range(mask.ndim):
+            if mask.shape[ax] < 2:
+                continue
+            for step in (-1, 1):
+                nxt = list(cur)
+                nxt[ax] += step
+                if periodic[ax]:
+                    nxt[ax] %= mask.shape[ax]
+                elif not 0 <= nxt[ax] < mask.shape[ax]:
+                    continue
+                nxt = tuple(nxt)
+                if dist[nxt] == dist[cur] - 1:
+                    cur = nxt
+                    break
+            else:
+                continue
+            break
+        path.append(cur)
+    return path[::-1]

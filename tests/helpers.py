@@ -61,3 +61,139 @@ def stage_command(stage: str, folder, *limits: str, **values) -> list[str]:
         argv.append("--" + name.replace("_", "-"))
         argv += [str(v) for v in value] if isinstance(value, list) else [str(value)]
     return argv
+
+
+# --- issue 14: an independent check of planned motions and of the aspects ----------------------
+
+def pose_determinant_balls(g: Geometry, r, a, t):
+    """``(det d(f2/2, f3/2)/d(alpha, theta1), rho1^2, rho2^2, rho3^2)`` from the platform pose
+    built vertex by vertex (balls), not from the closed form the planner uses."""
+    import flint
+    from rpr3alg.core.balls import arb_q, h_ball
+    d1, p, h = arb_q(g.d1), arb_q(g.p), h_ball(g.h2)
+    A2, A3 = (arb_q(g.A2x), flint.arb(0)), (arb_q(g.A3x), arb_q(g.A3y))
+    B1 = (r * t.cos(), r * t.sin())
+    e = (-r * t.sin(), r * t.cos())                      # dB1/dtheta1 = dB2 = dB3
+    B2 = (B1[0] + d1 * a.cos(), B1[1] + d1 * a.sin())
+    dB2 = (-d1 * a.sin(), d1 * a.cos())                  # d/dalpha
+    B3 = (B1[0] + p * a.cos() - h * a.sin(), B1[1] + p * a.sin() + h * a.cos())
+    dB3 = (-p * a.sin() - h * a.cos(), p * a.cos() - h * a.sin())
+    u = (B2[0] - A2[0], B2[1] - A2[1])
+    v = (B3[0] - A3[0], B3[1] - A3[1])
+
+    def dot(x, y):
+        return x[0] * y[0] + x[1] * y[1]
+    det = dot(u, dB2) * dot(v, e) - dot(u, e) * dot(v, dB3)
+    return det, dot(B1, B1), dot(u, u), dot(v, v)
+
+
+def verify_motion_table(g: Geometry, table, rho: tuple, limits, sign: int, joint: bool) -> float:
+    """Re-verify a planned motion from its CSV alone (the exact vertex columns): the same joint
+    point at both ends, two different configurations, each segment's box with ``sign * det >
+    0`` and every leg inside the strokes. Returns the smallest ``|det|`` bound over the boxes
+    (of ``det d(rho2, rho3)/d(alpha, theta1)``). A box too wide for this formula's naive
+    interval evaluation is halved (exact midpoints), as the planner does."""
+    import math
+
+    import flint
+    from rpr3alg.core.balls import arb_q, working_digits
+    pts = [tuple(Fraction(str(x)) for x in row) for row in
+           table[["rho1_exact", "alpha_exact", "theta1_exact"]].itertuples(index=False)]
+    assert len(pts) >= 2
+    lowest = math.inf
+    with working_digits(40):
+        for k in (0, -1):                       # the ends: the joint point, to the balls' width
+            _, R1, R2, R3 = pose_determinant_balls(g, *(arb_q(x) for x in pts[k]))
+            for Rb, x in zip((R1, R2, R3), rho):
+                assert abs(float((Rb - arb_q(x) ** 2).mid())) < 1e-15 * float(x) ** 2
+        da = abs(math.remainder(float(pts[0][1] - pts[-1][1]), 2 * math.pi))
+        dt = abs(math.remainder(float(pts[0][2] - pts[-1][2]), 2 * math.pi))
+        assert max(da, dt) > 1e-6, "the motion ends where it starts"
+        if not joint:
+            assert all(p[0] == pts[0][0] for p in pts)
+        for p, q in zip(pts[:-1], pts[1:]):
+            stack = [(p, q, 0)]                 # the segment, halved where the box is too wide
+            while stack:
+                a, b, depth = stack.pop()
+                box = tuple(arb_q(x).union(arb_q(y)) for x, y in zip(a, b))
+                det, R1, R2, R3 = pose_determinant_balls(g, *box)
+                ok = det * sign > 0
+                if ok and limits is not None:
+                    lo2, hi2 = arb_q(limits.lo) ** 2, arb_q(limits.hi) ** 2
+                    ok = all(Rb >= lo2 and Rb <= hi2
+                             for Rb in ((R1, R2, R3) if joint else (R2, R3)))
+                if not ok:
+                    assert depth < 12, ("a segment of the motion is not free", p, q)
+                    m = tuple((x + y) / 2 for x, y in zip(a, b))
+                    stack += [(a, m, depth + 1), (m, b, depth + 1)]
+                    continue
+                bound = (det * sign).lower() / (flint.arb(R2.upper()) *
+                                                flint.arb(R3.upper())).sqrt()
+                lowest = min(lowest, float(bound.lower()))
+    return lowest
+
+
+def flood_fill_labels(g: Geometry, rho1, limits, n: int = 600):
+    """An independent labelling of the torus: the pixel centres of an ``n x n`` grid, free of
+    each sign by floats (the pose-built determinant, legs in the strokes), joined by a
+    breadth-first search over the 4 neighbours with the seam wrapped. Returns ``(labels,
+    sign_of_pixel, angles)``, labels -1 where no sign is free."""
+    import math
+    from collections import deque
+
+    import numpy as np
+    ang = -math.pi + (np.arange(n) + 0.5) * 2 * math.pi / n
+    A, T = np.meshgrid(ang, ang, indexing="ij")
+    r = float(rho1)
+    d1, p, h = float(g.d1), float(g.p), math.sqrt(float(g.h2))
+    B1 = (r * np.cos(T), r * np.sin(T))
+    e = (-r * np.sin(T), r * np.cos(T))
+    u = (B1[0] + d1 * np.cos(A) - float(g.A2x), B1[1] + d1 * np.sin(A))
+    du = (-d1 * np.sin(A), d1 * np.cos(A))
+    v = (B1[0] + p * np.cos(A) - h * np.sin(A) - float(g.A3x),
+         B1[1] + p * np.sin(A) + h * np.cos(A) - float(g.A3y))
+    dv = (-p * np.sin(A) - h * np.cos(A), p * np.cos(A) - h * np.sin(A))
+    det = ((u[0] * du[0] + u[1] * du[1]) * (v[0] * e[0] + v[1] * e[1])
+           - (u[0] * e[0] + u[1] * e[1]) * (v[0] * dv[0] + v[1] * dv[1]))
+    ok = np.ones_like(det, bool)
+    if limits is not None:
+        lo2, hi2 = float(limits.lo) ** 2, float(limits.hi) ** 2
+        for R in (u[0] ** 2 + u[1] ** 2, v[0] ** 2 + v[1] ** 2):
+            ok &= (R >= lo2) & (R <= hi2)
+    sign = np.where(ok, np.sign(det), 0).astype(int)
+    labels = -np.ones((n, n), int)
+    current = 0
+    for i0 in range(n):
+        for j0 in range(n):
+            if sign[i0, j0] == 0 or labels[i0, j0] >= 0:
+                continue
+            s = sign[i0, j0]
+            labels[i0, j0] = current
+            queue = deque([(i0, j0)])
+            while queue:
+                i, j = queue.popleft()
+                for a, b in (((i + 1) % n, j), ((i - 1) % n, j), (i, (j + 1) % n),
+                             (i, (j - 1) % n)):
+                    if labels[a, b] < 0 and sign[a, b] == s:
+                        labels[a, b] = current
+                        queue.append((a, b))
+            current += 1
+    return labels, sign, ang
+
+
+def flood_label_of(labels, sign, ang, alpha: float, theta1: float, s: int) -> int:
+    """The flood-fill label of the pixel of sign ``s`` nearest a configuration."""
+    import math
+
+    import numpy as np
+    n = len(ang)
+    h = 2 * math.pi / n
+    i0 = int((alpha + math.pi) // h) % n
+    j0 = int((theta1 + math.pi) // h) % n
+    for rad in range(4):
+        for di in range(-rad, rad + 1):
+            for dj in range(-rad, rad + 1):
+                i, j = (i0 + di) % n, (j0 + dj) % n
+                if sign[i, j] == s:
+                    return int(labels[i, j])
+    return -1

@@ -196,7 +196,8 @@ class LocatedMode:
     aspect: Aspect | None = None
 
     def point(self, rho1: Fraction) -> tuple:
-        return (arb_q(rho1), self.pose.alpha, self.pose.theta1)
+        """``(rho1, alpha, theta1)``: the exact leg length and the mode's balls."""
+        return (Fraction(rho1), self.pose.alpha, self.pose.theta1)
 
 
 def located_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction

@@ -407,7 +407,7 @@ class CellGrid:
     def cells_of(self, point) -> list:
         """The cells a ball ``(rho1, alpha, theta1)`` touches (angles reduced to the torus)."""
         out = []
-        r, a, t = point
+        r, a, t = point_ball(point)
         h = 2 * math.pi / self.n
         if self.r_lo == self.r_hi:
             ls = [0]

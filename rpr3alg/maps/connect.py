@@ -36,14 +36,17 @@ from ..core.checks import Limits, joint_point, leg_length, stroke_limits
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..plot import mpl, plot_cspace_curves, plot_joint_curves, save, stem_of
-from .aspects import (JOINT_RESOLUTIONS, SLICE_RESOLUTIONS, AspectMap, LocatedMode, aspect_map,
+from .aspects import (JOINT_RESOLUTIONS, MODE_DIGITS, SLICE_RESOLUTIONS, AspectMap, LocatedMode, aspect_map,
                       aspects_table, located_modes, mode_seeds)
 from .cells import (BOX_DIGITS, CellGrid, box_free, bfs_path, certify_path, components, exact,
                     segment_box)
 from .trajectory import animation
 
-MOTION_COLUMNS = ["step", "rho1", "rho2", "rho3", "alpha", "theta1", "alpha_deg", "theta1_deg",
-                  "B1x", "B1y", "B2x", "B2y", "B3x", "B3y", "det", "det_bound"]
+# the trajectory's columns, then the exact vertex (radians) and the proof's bound per segment
+MOTION_COLUMNS = ["step", "rho1", "rho2", "rho3", "alpha_deg", "theta1_deg", "B1x", "B1y",
+                  "B2x", "B2y", "B3x", "B3y", "det", "rho1_exact", "alpha_exact", "theta1_exact",
+                  "det_bound"]
+EXACT_COLUMNS = ("rho1_exact", "alpha_exact", "theta1_exact")
 
 
 @dataclass
@@ -90,11 +93,12 @@ def _unwrapped(grid: CellGrid, cells: list, start: tuple) -> list:
 
 def _shifted(end: tuple, near: tuple) -> tuple:
     """The ball ``end`` with its angles moved by whole turns next to the point ``near``."""
-    pi2 = 2 * flint.arb.pi()
     out = [end[0]]
-    for x, y in zip(end[1:], near[1:]):
-        k = round((float(y) - float(x.mid())) / (2 * math.pi))
-        out.append(x + k * pi2)
+    with working_digits(MODE_DIGITS):                  # keep the mode's own width
+        pi2 = 2 * flint.arb.pi()
+        for x, y in zip(end[1:], near[1:]):
+            k = round((float(y) - float(x.mid())) / (2 * math.pi))
+            out.append(x if k == 0 else x + k * pi2)
     return tuple(out)
 
 
@@ -217,8 +221,10 @@ def _coordinate(x) -> Fraction:
 
 
 def motion_table(g: Geometry, pair: Pair) -> pd.DataFrame:
-    """The proved polygon: each row a vertex, each pair of consecutive rows one proved box
-    (``det_bound``: its lower bound of ``|det d(rho2, rho3)/d(alpha, theta1)|``)."""
+    """The proved polygon: each row a vertex (exact in ``rho1_exact``, ``alpha_exact``,
+    ``theta1_exact``, radians; the end rows are the modes' ball centres), each pair of
+    consecutive rows one proved box (``det_bound``: its lower bound of
+    ``|det d(rho2, rho3)/d(alpha, theta1)|``, on the row that starts the segment)."""
     from .cells import ConfigurationMap
     cm = ConfigurationMap(g)
     rows = []
@@ -228,13 +234,13 @@ def motion_table(g: Geometry, pair: Pair) -> pd.DataFrame:
         D, R2, R3 = cm.floats(fr, fa, ft)
         B1, B2, B3 = cm.pose(fr, fa, ft)
         rows.append({"step": k, "rho1": fr, "rho2": math.sqrt(R2), "rho3": math.sqrt(R3),
-                     "alpha": _text(a), "theta1": _text(t),
+                     "rho1_exact": _text(r), "alpha_exact": _text(a), "theta1_exact": _text(t),
                      "alpha_deg": math.degrees(fa), "theta1_deg": math.degrees(ft),
                      "B1x": B1[0], "B1y": B1[1], "B2x": B2[0], "B2y": B2[1], "B3x": B3[0],
                      "B3y": B3[1], "det": D / math.sqrt(R2 * R3),
                      "det_bound": pair.bounds[k] if k < len(pair.bounds) else float("nan")})
     frame = pd.DataFrame(rows, columns=MOTION_COLUMNS)
-    num = [c for c in MOTION_COLUMNS if c not in ("alpha", "theta1", "step", "det_bound")]
+    num = [c for c in MOTION_COLUMNS if c not in (*EXACT_COLUMNS, "step", "det_bound")]
     frame[num] = frame[num].round(12)
     return frame
 

@@ -228,8 +228,9 @@ def all_targets():
             out.append(path("trajectory", "table", geometry=tr.geometry, rho1=tr.rho1_text,
                             cusp=tr.cusp))
     for geometry, rho1 in CONNECT:
-        out += [path("aspects", "table", geometry=geometry, rho1=rho1),
-                path("connect", "pairs", geometry=geometry, rho1=rho1)]
+        if (geometry, rho1) in listed:        # as trajectories: a study runs exactly its slices
+            out += [path("aspects", "table", geometry=geometry, rho1=rho1),
+                    path("connect", "pairs", geometry=geometry, rho1=rho1)]
     for geometry in SETTINGS.panels:
         out.append(path("panel", "png", geometry=geometry))
     for s in SETTINGS.sweeps:

@@ -90,7 +90,8 @@ CONTRACT: dict[str, Key] = {
     "connect": Key([], "joint points whose assembly modes are joined without singularity, "
                    "within leg strokes: [{geometry, rho1, rho2, rho3, limits, motion}]"),
     "connect[].geometry": Key(REQUIRED, "a geometry name"),
-    "connect[].rho1": Key(REQUIRED, "the point's rho1 (the results go to its slice's folder)"),
+    "connect[].rho1": Key(REQUIRED, "the point's rho1: a slice of the config's slices (the "
+                          "results go to its folder)"),
     "connect[].rho2": Key(REQUIRED, "the point's rho2"),
     "connect[].rho3": Key(REQUIRED, "the point's rho3"),
     "connect[].limits": Key(None, "[rho_min, rho_max]: every leg stays inside during the "

@@ -386,3 +386,45 @@ def test_completeness_entry_proves_a_range_without_a_sweep(tmp_path):
     table = pd.read_csv(d / "completeness_rho1.csv", dtype=str)
     assert set(table["decided"]) <= {"yes"}
     assert not (d / "sweep.csv").exists()
+
+
+def test_connect_entries_run_aspects_and_planner_byte_identically(tmp_path):
+    """``connect:`` entries of a listed slice (the second manipulator at rho1 = 5, a point with
+    four modes): aspects, pairs and motions, the same bytes whatever the hash seed and cores;
+    a motion's table re-verified from the file alone."""
+    from fractions import Fraction
+
+    from ..helpers import verify_motion_table
+    from rpr3alg.core.checks import Limits
+    from rpr3alg.core.geometry import Geometry
+    text = ("geometries:\n  second: {A2x: 3, A3x: 1.1, A3y: 2.7, d1: 1.3, d2: 0.9, d3: 0.4}\n"
+            "slices:\n  - {geometry: second, rho1: 5}\ntrajectories: []\nconnect:\n"
+            "  - {geometry: second, rho1: 5, rho2: 5.491, rho3: 2.518}\n"
+            "  - {geometry: second, rho1: 5, rho2: 5.491, rho3: 2.518, limits: [2, 7]}\n"
+            "  - {geometry: second, rho1: 5, rho2: 5.491, rho3: 2.518, limits: [2, 7], "
+            "motion: joint}\n")
+    runs = []
+    for k, (cores, seed) in enumerate((("1", "3"), ("2", "4242"))):
+        w = _workdir(tmp_path / f"run{k}")
+        cfg = _write(w, "c.yaml", text)
+        p = _run(w, "--cores", cores, "--configfile", cfg, env={"PYTHONHASHSEED": seed})
+        assert p.returncode == 0, p.stderr[-3000:]
+        runs.append(workflow_artifacts(w))
+    assert runs[0] == runs[1]
+    d = w / "results" / "second" / "rho1_5"
+    pairs = pd.read_csv(d / "connectivity.csv")
+    modes = pd.read_csv(d / "connect_modes.csv")
+    assert set(pairs["point"]) == {1, 2, 3} and len(modes) == 12
+    assert set(pairs["connected"]) <= {"yes", "no"}
+    assert (pd.read_csv(d / "aspects.csv")["separated"] == "proved").all()
+    g = Geometry.from_text("second", {"A2x": "3", "A3x": "1.1", "A3y": "2.7", "d1": "1.3",
+                                      "d2": "0.9", "d3": "0.4"})
+    rho = (Fraction(5), Fraction("5.491"), Fraction("2.518"))
+    for row in pairs[pairs.connected == "yes"].itertuples():
+        tab = pd.read_csv(d / row.path, dtype=str)
+        sign = 1 if modes[(modes.point == row.point) & (modes["mode"] == row.mode_i)
+                          ].det_sign.iloc[0] == "+" else -1
+        limits = None if row.point == 1 else Limits(Fraction(2), Fraction(7))
+        assert verify_motion_table(g, tab, rho, limits, sign, row.motion == "joint") > 0
+    assert (d / "connect.gif").stat().st_size > 1000
+    assert (w / "results/second/benchmarks/rho1_5/connect.tsv").exists()

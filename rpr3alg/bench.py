@@ -28,6 +28,8 @@ from .core.balls import arb_q, h_ball, working_digits
 from .core.geometry import Geometry
 from .core.polys import degrees
 from .maps import curves, figures, modes
+from .maps.aspects import aspects
+from .maps.connect import connectivity
 from .steps.backsub import backsubstitute, test_pair
 from .steps.cusps import cusp_label
 from .steps.direct_kinematics import triple_solution_check
@@ -43,7 +45,9 @@ from .sweeps.sweep import symbolic_factors, symbolic_Q, sweep_counts
 
 PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
-           "peak_memory_mb": 1024.0, "pari_ratio": 2.0, "pictures_s": 10.0}
+           "peak_memory_mb": 1024.0, "pari_ratio": 2.0, "pictures_s": 10.0,
+           "connect_slice_s": 5.0, "connect_joint_s": 60.0}
+CONNECT_POINT = ("20", "20", ["10", "30"])      # (rho2, rho3, strokes) at the bench's rho1
 
 
 # the default rasters of the config contract
@@ -150,6 +154,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sweep", type=int, default=1000, help="slices in the throughput sweep")
     ap.add_argument("--no-pari", action="store_true")
     ap.add_argument("--no-critical", action="store_true", help="skip the critical-value stage")
+    ap.add_argument("--no-connect", action="store_true", help="skip the aspects and the planner")
     ap.add_argument("--conjecture-pairs", type=int, default=20,
                     help="random geometry-slice pairs timed through the conjecture study")
     args = ap.parse_args(argv)
@@ -245,6 +250,19 @@ def main(argv: list[str] | None = None) -> int:
     t_fig = slice_pictures_time(g, rho1, d, roots_cusps=checks)
     print(f"  curves + modes + figures (default raster) {t_fig:5.2f} s (target <= "
           f"{TARGETS['pictures_s']} s: {_verdict(t_fig, TARGETS['pictures_s'])})")
+    if not args.no_connect:
+        r2, r3, lim = CONNECT_POINT
+        for motion, key in (("slice", "connect_slice_s"), ("joint", "connect_joint_s")):
+            def _plan():
+                amap = aspects(g, rho1, lim) if motion == "slice" else None
+                return amap, connectivity(g, rho1, r2, r3, lim, motion)
+            t, (amap, c) = _median_time(_plan, 1 if motion == "joint" else rep)
+            yes = sum(p.connected == "yes" for p in c.pairs)
+            what = (f"{len(amap.aspects)} aspects + " if amap else "") + \
+                f"{len(c.pairs)} pairs ({yes} joined, {len(c.amap.aspects)} aspects)"
+            print(f"  {'aspects and pairs of a point, slice' if motion == 'slice' else 'pairs of a point, legs all moving'}"
+                  f" {t:6.2f} s   {what}, strokes [{lim[0]}, {lim[1]}] (target <= "
+                  f"{TARGETS[key]:.0f} s: {_verdict(t, TARGETS[key])})")
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"  peak memory of this process           {peak:8.1f} MB  "
           f"(target < {TARGETS['peak_memory_mb']:.0f} MB: {_verdict(peak, TARGETS['peak_memory_mb'])})")

@@ -162,6 +162,7 @@ def aspects(g: Geometry, rho1, limits: Limits | None = None, seeds_of=None,
     >>> [a.sign for a in aspects(g, "14.98").aspects]     # two, one per sign of det
     [1, -1]
     """
+    limits = stroke_limits(limits)
     joint = isinstance(rho1, tuple)
     if joint:
         if limits is None or limits.lo <= 0:

@@ -12,6 +12,7 @@ def test_benchmark_prints_all_figures():
                   "factor", "roots", "backsub", "cusps", "whole certified slice, kernel",
                   "whole certified slice, paper", "symbolic Q", "certified sweep, 2 process",
                   "curves + modes + figures", "conjecture study, every factor",
+                  "aspects and pairs of a point, slice", "pairs of a point, legs all moving",
                   "peak memory"):
         assert label in out, label
     assert "6 cusps" in out and "degree 96 in t" in out

@@ -3,10 +3,13 @@
 A configuration of the manipulator is ``(rho1, alpha, theta1)``: ``B1 = rho1 (cos theta1,
 sin theta1)`` and the platform at angle ``alpha`` (equation (9)). In these coordinates the
 inverse kinematics is ``(rho1, alpha, theta1) -> (rho1, rho2, rho3)``, so its Jacobian
-determinant is that of the slice, ``det d(rho2, rho3)/d(alpha, theta1)``; ``(rho1, theta1)``
-are polar coordinates of ``B1`` (Jacobian ``rho1 > 0``), so its sign is the sign of the
-manipulator's Jacobian in ``(x, y, alpha)``. Zero exactly on the singular curve ``F1 = 0`` of a
-slice and on the singular surface of the joint space.
+determinant is that of the slice, ``det d(rho2, rho3)/d(alpha, theta1)``. The change to the
+platform's ``(x, y, alpha)`` has determinant ``-rho1 < 0`` (``(rho1, theta1)`` are polar
+coordinates of ``B1``, taken in the order ``(rho1, alpha, theta1)``), so the manipulator's
+Jacobian in ``(x, y, alpha)`` has the *opposite* sign, the same for every configuration: the
+sign classes, and so the aspects, are the same. Zero exactly on the singular curve ``F1 = 0``
+of a slice and on the singular surface of the joint space. ``det_sign`` in the tables is the
+sign of ``det d(rho2, rho3)/d(alpha, theta1)``.
 
 With ``f_i = |B_i - A_i|^2`` the determinant of ``d(f2/2, f3/2)/d(alpha, theta1)`` is
 
@@ -405,28 +408,27 @@ class CellGrid:
         return (r, exact(float(self.angle(i + 0.5))), exact(float(self.angle(j + 0.5))))
 
     def cells_of(self, point) -> list:
-        """The cells a ball ``(rho1, alpha, theta1)`` touches (angles reduced to the torus)."""
-        out = []
+        """The cells a ball ``(rho1, alpha, theta1)`` touches (angles reduced to the torus; a
+        point on a cell's side touches both cells)."""
         r, a, t = point_ball(point)
         h = 2 * math.pi / self.n
+
+        def span(lo: float, hi: float, count: int, wrap: bool) -> list[int]:
+            first, last = int(math.floor(lo - 1e-9)), int(math.floor(hi + 1e-9))
+            ks = range(first, last + 1)
+            if wrap:
+                return sorted({k % count for k in ks})
+            return sorted({min(max(k, 0), count - 1) for k in ks})
+
         if self.r_lo == self.r_hi:
             ls = [0]
         else:
             w = float(self.r_hi - self.r_lo) / self.layers
-            lo = (float(r.lower()) - float(self.r_lo)) / w
-            hi = (float(r.upper()) - float(self.r_lo)) / w
-            ls = sorted({min(max(int(math.floor(x)), 0), self.layers - 1) for x in (lo, hi)})
-        ks = []
-        for x in (a, t):
-            lo = (float(x.lower()) + math.pi) / h
-            hi = (float(x.upper()) + math.pi) / h
-            ks.append(sorted({int(math.floor(y + 1e-9 * s)) % self.n
-                              for y in (lo, hi) for s in (-1, 1)}))
-        for l in ls:
-            for i in ks[0]:
-                for j in ks[1]:
-                    out.append((l, i, j))
-        return out
+            ls = span((float(r.lower()) - float(self.r_lo)) / w,
+                      (float(r.upper()) - float(self.r_lo)) / w, self.layers, False)
+        ia = span((float(a.lower()) + math.pi) / h, (float(a.upper()) + math.pi) / h, self.n, True)
+        it = span((float(t.lower()) + math.pi) / h, (float(t.upper()) + math.pi) / h, self.n, True)
+        return [(l, i, j) for l in ls for i in ia for j in it]
 
     # aspects: open components enclosed by proved walls
     def enclose(self, sign: int, seeds: Iterable, rounds: int = 48):
@@ -440,7 +442,7 @@ class CellGrid:
             open_[c] = True
         done: dict[tuple, bool] = {}            # wall cells already decided
         with working_digits(BOX_DIGITS):
-            for _ in range(rounds):
+            for k in range(rounds):
                 labels = components(open_, self.periodic)
                 wanted = sorted({int(labels[c]) for c in seeds if labels[c] >= 0})
                 failed = []
@@ -457,7 +459,7 @@ class CellGrid:
                             ok = False
                             failed.append(cell)
                     proved[lab] = ok
-                if not failed:
+                if not failed or k == rounds - 1:    # the labels stay those of open_
                     break
                 for c in failed:
                     open_[c] = True

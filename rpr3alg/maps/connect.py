@@ -161,18 +161,23 @@ def decide(amap: AspectMap, modes: list[LocatedMode], rho1: Fraction) -> list[Pa
     grid = amap.grid
     pairs = []
     located = [amap.aspect_of(grid.cells_of(m.point(rho1)), m.sign) for m in modes]
+    labels = [{int(amap.labels[m.sign][c]) for c in grid.cells_of(m.point(rho1))} for m in modes]
     for x in range(len(modes)):
         for y in range(x + 1, len(modes)):
             mi, mj = modes[x], modes[y]
-            ai, aj = located[x], located[y]
-            ni, nj = (None if a is None else a.number for a in (ai, aj))
+            ni, nj = (None if a is None else a.number for a in (located[x], located[y]))
             if mi.sign != mj.sign:
                 pairs.append(Pair(mi.number, mj.number, "no", "the determinant's signs differ",
                                   ni, nj))
                 continue
-            if ai is not None and aj is not None and ai is not aj and ai.separated:
+            # apart when the open cells of the two modes carry different labels and either
+            # label's component has its wall proved (a mode's cells are open and touch: one
+            # label each)
+            proved = amap.proved[mi.sign]
+            if (len(labels[x]) == len(labels[y]) == 1 and labels[x] != labels[y]
+                    and any(proved.get(L, False) for L in labels[x] | labels[y])):
                 pairs.append(Pair(mi.number, mj.number, "no",
-                                  "different aspects: a proved wall encloses the first", ni, nj))
+                                  "different aspects: a proved wall encloses one of them", ni, nj))
                 continue
             proof, why = _motion(grid, amap, mi.point(rho1), mj.point(rho1), mi.sign)
             if proof is not None:
@@ -299,7 +304,8 @@ def figure(g: Geometry, rho1: Fraction, results: list, curves: pd.DataFrame, ste
                 rgb[img == a.number] = cmap((a.number - 1) % 20)[:3]
             ax0.imshow(np.transpose(rgb, (1, 0, 2)), origin="lower",
                        extent=(-180, 180, -180, 180), interpolation="nearest", alpha=0.6)
-        plot_cspace_curves(ax0, curves, lw=0.6)
+        if grid.layers == 1:              # the slice's own curves (rho1 moves in a joint motion)
+            plot_cspace_curves(ax0, curves, lw=0.6)
         for m in c.modes:
             a, t = (math.degrees(float(x.mid())) for x in (m.pose.alpha, m.pose.theta1))
             ax0.plot(a, t, "ko", ms=4)
@@ -318,8 +324,10 @@ def figure(g: Geometry, rho1: Fraction, results: list, curves: pd.DataFrame, ste
         ax0.set_ylabel(r"$\theta_1$ (degrees)")
         lim = "no limits" if c.limits is None else f"strokes [{c.limits.text()}]"
         yes = sum(p.connected == "yes" for p in c.pairs)
+        what = "aspects of the slice" if grid.layers == 1 else \
+            f"{len(c.amap.aspects)} aspects with rho1 free; projection"
         ax0.set_title(f"Point {k} ({c.motion}, {lim}): {len(c.modes)} modes, {yes} pairs "
-                      "joined", fontsize=10)
+                      f"joined\n({what})", fontsize=10)
         plot_joint_curves(ax1, curves, lw=0.6)
         ax1.plot(float(c.rho[1]), float(c.rho[2]), "k*", ms=10)
         if c.limits is not None:

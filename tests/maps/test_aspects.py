@@ -14,7 +14,7 @@ from rpr3alg.core.balls import arb_q, working_digits
 from rpr3alg.core.checks import Limits
 from rpr3alg.core.errors import ConfigError
 from rpr3alg.maps import aspects as aspects_stage
-from rpr3alg.maps.aspects import aspects, aspects_table, located_modes
+from rpr3alg.maps.aspects import aspects, located_modes
 from rpr3alg.studies.sampling import random_case
 
 from ..helpers import flood_fill_labels, flood_label_of, pose_determinant_balls

@@ -119,3 +119,18 @@ def test_a_cell_box_covers_its_closed_cell_at_the_seam(paper):
         r, a, t = grid.cell_box((0, 15, 0))
         assert a.contains(flint.arb.pi()) and a.contains(arb_q(Fraction(3)))
         assert t.contains(-flint.arb.pi())
+
+
+def test_a_ball_on_a_cell_side_touches_both_cells(paper):
+    """``cells_of`` returns every cell a ball touches: a rho1 on a layer node lies in two
+    layers, an angle on a node (or at +-pi) in two columns, a wide ball in all it spans."""
+    grid = CellGrid(paper, (Fraction(10), Fraction(20)), Limits(Fraction(10), Fraction(20)), 8,
+                    layers=12)
+    with working_digits(30):
+        pi = flint.arb.pi()
+        cells = grid.cells_of((Fraction(25, 2), pi / 4, -pi))
+        assert sorted({c[0] for c in cells}) == [2, 3]          # 12.5 = 10 + 3 * 10/12
+        assert sorted({c[1] for c in cells}) == [4, 5]          # pi/4 is the node 5 of 8
+        assert sorted({c[2] for c in cells}) == [0, 7]          # -pi = pi: the seam
+        wide = grid.cells_of((Fraction(15), flint.arb(0, 2.0), flint.arb(1)))
+        assert sorted({c[1] for c in wide}) == [1, 2, 3, 4, 5, 6]

@@ -90,16 +90,23 @@ def test_bad_config_fails_before_any_job(tmp_path):
     assert not (w / "results").exists()
 
 
-def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
-    cfg_text = ("geometries:\n" + PAPER_LINE + "method: kernel\nprecision_digits: 40\n"
-                "slices:\n  - {geometry: paper, rho1: 17}\n  - {geometry: paper, rho1: 27}\n")
+def _runs_across_seeds_and_cores(tmp_path: Path, cfg_text: str, settings) -> tuple[list, Path]:
+    """The workflow on ``cfg_text`` once per ``(cores, PYTHONHASHSEED)`` of ``settings``, each in
+    its own folder: the artifacts of each run, and the last run's folder."""
     runs = []
-    for k, (cores, seed) in enumerate((("1", "1"), ("2", "12345"))):
+    for k, (cores, seed) in enumerate(settings):
         w = _workdir(tmp_path / f"run{k}")
         cfg = _write(w, "my.yaml", cfg_text)
         p = _run(w, "--cores", cores, "--configfile", cfg, env={"PYTHONHASHSEED": seed})
-        assert p.returncode == 0, p.stderr
+        assert p.returncode == 0, p.stderr[-3000:]
         runs.append(workflow_artifacts(w))
+    return runs, w
+
+
+def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
+    cfg_text = ("geometries:\n" + PAPER_LINE + "method: kernel\nprecision_digits: 40\n"
+                "slices:\n  - {geometry: paper, rho1: 17}\n  - {geometry: paper, rho1: 27}\n")
+    runs, _ = _runs_across_seeds_and_cores(tmp_path, cfg_text, (("1", "1"), ("2", "12345")))
     assert runs[0].keys() == runs[1].keys() and len(runs[0]) > 10
     assert runs[0] == runs[1]
     # every stage that depends on the route records it
@@ -403,13 +410,7 @@ def test_connect_entries_run_aspects_and_planner_byte_identically(tmp_path):
             "  - {geometry: second, rho1: 5, rho2: 5.491, rho3: 2.518, limits: [2, 7]}\n"
             "  - {geometry: second, rho1: 5, rho2: 5.491, rho3: 2.518, limits: [2, 7], "
             "motion: joint}\n")
-    runs = []
-    for k, (cores, seed) in enumerate((("1", "3"), ("2", "4242"))):
-        w = _workdir(tmp_path / f"run{k}")
-        cfg = _write(w, "c.yaml", text)
-        p = _run(w, "--cores", cores, "--configfile", cfg, env={"PYTHONHASHSEED": seed})
-        assert p.returncode == 0, p.stderr[-3000:]
-        runs.append(workflow_artifacts(w))
+    runs, w = _runs_across_seeds_and_cores(tmp_path, text, (("1", "3"), ("2", "4242")))
     assert runs[0] == runs[1]
     d = w / "results" / "second" / "rho1_5"
     pairs = pd.read_csv(d / "connectivity.csv")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from itertools import accumulate, repeat
 
 import flint
 
@@ -205,14 +206,164 @@ def resultant_bound(e: dict, o: dict) -> int:
     return math.isqrt(rows_p ** (n - 1) * rows_dp ** n) + 1
 
 
+def primes_with_sqrt_and_roots(h2: Fraction, order: int, start: int = 1 << 62):
+    """Primes ``p = 1 mod order`` below ``start`` (``order`` a power of two) in which ``h2`` is
+    a nonzero square (or ``h2`` is 0), downwards, with ``s = sqrt(h2) mod p`` and a primitive
+    ``order``-th root of unity ``w`` mod ``p``: the points of an evaluation whose interpolation is
+    an inverse discrete Fourier transform."""
+    p = (start - 2) // order * order + 1
+    while p > order:
+        p -= order
+        if not flint.fmpz(p).is_prime() or h2.denominator % p == 0:
+            continue
+        if h2 == 0:
+            s = 0
+        else:
+            if h2.numerator % p == 0:
+                continue
+            x = h2.numerator % p * pow(h2.denominator % p, -1, p) % p
+            if pow(x, (p - 1) // 2, p) != 1:
+                continue
+            s = int(flint.nmod(x, p).sqrt())
+        a = 2
+        while pow(a, (p - 1) // 2, p) == 1:           # a non-residue: a^((p-1)/order) is
+            a += 1                                     # a primitive order-th root of unity
+        yield p, s, pow(a, (p - 1) // order, p)
+
+
+def crt_symmetric(residues: list[dict], primes: list[int]) -> dict:
+    """The integers ``x_k`` with ``|x_k| < M / 2`` and ``x_k = residues[i][k] mod primes[i]``
+    (``M`` the product of the primes), every ``k`` at once: ``x = sum_i r_i e_i mod M`` with
+    ``e_i = 1 mod p_i``, ``0`` modulo the other primes, as one integer matrix product.
+
+    >>> crt_symmetric([{0: 2, 1: 6}, {0: 3, 1: 0}], [7, 5])
+    {0: -12, 1: -15}
+    """
+    M = math.prod(primes)
+    keys = sorted(set().union(*residues))
+    basis = []
+    for p in primes:
+        rest = M // p
+        basis.append(rest * pow(rest % p, -1, p))
+    R = flint.fmpz_mat(len(keys), len(primes),
+                       [res.get(k, 0) for k in keys for res in residues])
+    X = R * flint.fmpz_mat(len(primes), 1, basis)
+    out = {}
+    for k, x in zip(keys, X.entries()):
+        x = int(x) % M
+        out[k] = x - M if x > M // 2 else x
+    return out
+
+
 def discriminant_parts(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t", param: str = "r",
                        max_primes: int = MAX_PRIMES
                        ) -> tuple[flint.fmpz_poly, flint.fmpz_poly, int]:
+    """``A, B`` in ``Z[x]`` with ``Res_t(P, dP/dt) = c (A(x) + h B(x))`` modulo ``h^2 = h2``,
+    and the number of primes used: the same exact polynomials as
+    :func:`discriminant_parts_bivariate` (same bound, same scaling), by univariate resultants.
+
+    Modulo each prime ``p = 1 mod 2^k`` (``2^k`` above the degree bound ``(2 deg_t P - 1)
+    deg_x P`` of the resultant in ``x``) the coefficients of ``P`` in ``t`` are evaluated at
+    the ``2^k``-th roots of unity (one matrix product), each specialisation's ``Res_t(P,
+    dP/dt)`` is a univariate ``nmod_poly`` resultant of degree ``deg_t P`` (valid: the leading
+    coefficient does not vanish at the point, else the prime is skipped), and the resultant's
+    coefficients come back by an inverse discrete Fourier transform (an evaluation at the
+    inverse roots). The Chinese remainder theorem (one integer matrix product) runs once the
+    product of the primes exceeds twice the proven bound of
+    :func:`discriminant_parts_bivariate`.
+    """
+    e, o = split_in_root(P, h2, (var, param))
+    n_t = max(k[0] for k in list(e) + list(o))
+    d_x = max(k[1] for k in list(e) + list(o))
+    K = (2 * n_t - 1) // 2
+    num, den = h2.numerator, h2.denominator
+    bound = resultant_bound(e, o) * sum(num ** k * den ** (K - k) for k in range(K + 1))
+    size = 1
+    while size <= (2 * n_t - 1) * d_x:
+        size *= 2
+    res_a, res_b, primes = [], [], []
+    M = 1
+    for p, s, w in primes_with_sqrt_and_roots(h2, size):
+        if M > 2 * bound:
+            break
+        if len(primes) >= max_primes:
+            raise CertificationError(
+                f"the discriminant of a polynomial of degree {n_t} in {var} needs more than "
+                f"{max_primes} primes of 62 bits")
+        # the points c w^j: a coset c != 1 where the leading coefficient vanishes at a root of
+        # unity (it has at most deg_x P roots), or skip the prime
+        for c in range(1, 9):
+            parts = _residues_by_fourier(e, o, n_t, d_x, p, s, w, size, c)
+            if parts is not None:
+                break
+        else:
+            continue
+        scale = pow(den, K, p)
+        ctx = flint.fmpz_mod_poly_ctx(p)
+        inverse_points = [1] * size                  # w^-k, k < size
+        w_inv = pow(w, -1, p)
+        for k in range(1, size):
+            inverse_points[k] = inverse_points[k - 1] * w_inv % p
+        shift = list(accumulate(repeat(pow(c, -1, p), size - 1), lambda a, b: a * b % p,
+                                initial=1))               # c^-k: R(c x) back to R(x)
+        factor_a = pow(size, -1, p) * pow(2, -1, p) * scale % p
+        res_a.append({k: int(v) * factor_a * shift[k] % p for k, v in
+                      enumerate(ctx(parts[0]).multipoint_evaluate(inverse_points)) if int(v)})
+        if s:
+            factor_b = pow(size, -1, p) * pow(2 * s, -1, p) * scale % p
+            res_b.append({k: int(v) * factor_b * shift[k] % p for k, v in
+                          enumerate(ctx(parts[1]).multipoint_evaluate(inverse_points)) if int(v)})
+        else:
+            res_b.append({})
+        primes.append(p)
+        M *= p
+    return int_poly(crt_symmetric(res_a, primes)), int_poly(crt_symmetric(res_b, primes)), \
+        len(primes)
+
+
+def _residues_by_fourier(e: dict, o: dict, n_t: int, d_x: int, p: int, s: int, w: int,
+                         size: int, c: int = 1) -> tuple[list[int], list[int]] | None:
+    """Modulo ``p``: the values at ``c w^j`` (``j < size``) of ``R(+s) + R(-s)`` and ``R(+s) -
+    R(-s)``, ``R(h) = Res_t(P, dP/dt)`` with ``P = e + h o``; None if the leading coefficient of
+    ``P`` in ``t`` vanishes at one of the points."""
+    Ce = flint.nmod_mat(d_x + 1, n_t + 1, p)
+    Co = flint.nmod_mat(d_x + 1, n_t + 1, p)
+    for (kt, kx), v in e.items():
+        Ce[kx, kt] = v % p
+    for (kt, kx), v in o.items():
+        Co[kx, kt] = v % p
+    # the Vandermonde matrix of the points c w^j: column i is c^i times the powers of w^i
+    columns = []
+    for i in range(d_x + 1):
+        ratio = pow(w, i, p)
+        columns += accumulate(repeat(ratio, size - 1), lambda a, b: a * b % p,
+                              initial=pow(c, i, p))
+    V = flint.nmod_mat(d_x + 1, size, columns, p).transpose()
+    values = []
+    width = n_t + 1
+    for sg in (s, p - s):
+        flat = (V * (Ce + Co * sg)).entries()      # row j: P(t) at the point w^j
+        vals = []
+        for j in range(0, size * width, width):
+            f = flint.nmod_poly(flat[j:j + width], p)
+            if f.degree() != n_t:
+                return None
+            vals.append(int(f.resultant(f.derivative())))
+        values.append(vals)
+    plus, minus = values
+    return ([(x + y) % p for x, y in zip(plus, minus)],
+            [(x - y) % p for x, y in zip(plus, minus)])
+
+
+def discriminant_parts_bivariate(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t",
+                                 param: str = "r", max_primes: int = MAX_PRIMES
+                                 ) -> tuple[flint.fmpz_poly, flint.fmpz_poly, int]:
     """``A, B`` in ``Z[x]`` (``x`` the variable ``param``) with ``Res_t(P, dP/dt) = c (A(x) +
     h B(x))`` modulo ``h^2 = h2`` (``t`` the variable ``var``; ``P`` in ``t``, ``x`` and
     ``h``; ``c`` a positive rational; the resultant is the discriminant times the leading
     coefficient, so its roots are those of both), by multi-modular resultants; also the number
-    of primes used.
+    of primes used. The reference route (one bivariate ``nmod_mpoly`` resultant per prime and
+    sign), kept to check :func:`discriminant_parts` against.
 
     Exact, not probabilistic: with ``den P = e + h o`` (``e, o`` integer), ``R = Res_t(den P,
     den P')`` has degree at most ``K' = 2 deg_t P - 1`` in ``h``; ``A = d^K sum R_2k h2^k`` and

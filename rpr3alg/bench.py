@@ -228,8 +228,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  completeness over rho1 in [0.05, 50]  {t_range:8.3f} s   {verdict} "
           f"({table['rho1'].nunique()} exceptional values, each decided)")
     rho1s = [Fraction(k, 20) for k in range(1, args.sweep + 1)]  # 0.05, 0.10, ..., 50
+    sweep_time = None
     for workers in (1, 2):
         rate = sweep_throughput(g, rho1s, 30, workers)
+        if workers == 1:
+            sweep_time = len(rho1s) / rate
         verdict = ("" if workers == 1 else f" (target >= {TARGETS['sweep_slices_per_s']:.0f} on "
                    f"2 cores: {_verdict(rate, TARGETS['sweep_slices_per_s'], True)})")
         print(f"  certified sweep, {workers} process(es), 30 digits {rate:7.1f} slices/s over "
@@ -237,8 +240,12 @@ def main(argv: list[str] | None = None) -> int:
     if not args.no_critical:
         t0 = time.perf_counter()
         crit, _, cands, primes = critical_values(g, Fraction(1, 20), Fraction(50))
-        print(f"  critical values of rho1 in [0.05, 50]   {time.perf_counter() - t0:6.2f} s   "
+        t_crit = time.perf_counter() - t0
+        print(f"  critical values of rho1 in [0.05, 50]   {t_crit:6.2f} s   "
               f"{len(crit)} critical values from {len(cands)} candidates ({primes} primes)")
+        ratio = t_crit / sweep_time
+        print(f"  critical values / the {len(rho1s)}-slice sweep on one process {ratio:6.2f}   "
+              f"(target <= 1: {_verdict(ratio, 1.0)})")
     if args.conjecture_pairs:
         cases = study_cases(1, args.conjecture_pairs, 1)
         t0 = time.perf_counter()

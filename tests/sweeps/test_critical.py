@@ -1,6 +1,8 @@
 """Exact critical values of rho1 (from the discriminant of Q) against a fine certified sweep."""
 from fractions import Fraction
 
+import pytest
+
 
 from rpr3alg.sweeps.critical import critical_values
 from rpr3alg.sweeps.sweep import sweep_counts
@@ -121,3 +123,40 @@ def test_multimodular_discriminant_is_exact_and_within_its_bound():
     assert [exact_a.get(k, 0) for k in range(A.degree() + 1)] == [int(c) for c in A.coeffs()]
     assert [exact_b.get(k, 0) for k in range(B.degree() + 1)] == [int(c) for c in B.coeffs()]
     assert primes >= 1
+
+
+@pytest.mark.parametrize("case", ["paper", "flat", "rational h", 4, 11])
+def test_fourier_discriminant_equals_the_bivariate_route(paper, second, case):
+    """Issue 15: the discriminant by univariate resultants at roots of unity (and one inverse
+    Fourier transform per prime) gives exactly the polynomials of the bivariate route, on the
+    paper's Q(t, h, rho1), the flat second manipulator (h = 0), a rational altitude and random
+    geometries."""
+    from rpr3alg.algebra import discriminant_parts, discriminant_parts_bivariate
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.studies.sampling import random_case
+    from rpr3alg.sweeps.sweep import symbolic_factors
+    if case == "paper":
+        g = paper
+    elif case == "flat":
+        g = second
+    elif case == "rational h":          # a 3-4-5 platform: h = 12/5
+        g = Geometry.from_text("right", {"A2x": "7", "A3x": "1", "A3y": "6", "d1": "5",
+                                         "d2": "4", "d3": "3"})
+        assert g.h2 == Fraction(144, 25)
+    else:
+        g = random_case(case)[0]
+    Q = symbolic_factors(g)[0]
+    new, old = discriminant_parts(Q, g.h2), discriminant_parts_bivariate(Q, g.h2)
+    assert new[0] == old[0] and new[1] == old[1]
+    assert new[0].degree() > 0
+
+
+def test_fourier_discriminant_skips_a_prime_where_the_leading_coefficient_vanishes():
+    """A leading coefficient in t that vanishes at a root of unity modulo some prime: those
+    primes are skipped, the result is still the reference's."""
+    from rpr3alg.algebra import discriminant_parts, discriminant_parts_bivariate
+    from rpr3alg.core.polys import SLICE
+    a, t, h, r = SLICE.gens()
+    Q = (r - 1) * t**3 + h * r * t**2 - 3 * t + r**2 + 2 * h     # lc(1) = 0 at every prime
+    h2 = Fraction(2)
+    assert discriminant_parts(Q, h2)[:2] == discriminant_parts_bivariate(Q, h2)[:2]

@@ -332,13 +332,12 @@ def _residues_by_fourier(e: dict, o: dict, n_t: int, d_x: int, p: int, s: int, w
         Ce[kx, kt] = v % p
     for (kt, kx), v in o.items():
         Co[kx, kt] = v % p
-    # the Vandermonde matrix of the points c w^j: column i is c^i times the powers of w^i
-    columns = []
-    for i in range(d_x + 1):
-        ratio = pow(w, i, p)
-        columns += accumulate(repeat(ratio, size - 1), lambda a, b: a * b % p,
-                              initial=pow(c, i, p))
-    V = flint.nmod_mat(d_x + 1, size, columns, p).transpose()
+    # the Vandermonde matrix of the points c w^j: entry (j, i) is c^i w^(i j mod size)
+    w_pow = list(accumulate(repeat(w, size - 1), lambda a, b: a * b % p, initial=1))
+    c_pow = [pow(c, i, p) for i in range(d_x + 1)]
+    V = flint.nmod_mat(size, d_x + 1, [w_pow[i * j % size] * c_pow[i] % p if c != 1 else
+                                       w_pow[i * j % size]
+                                       for j in range(size) for i in range(d_x + 1)], p)
     values = []
     width = n_t + 1
     for sg in (s, p - s):

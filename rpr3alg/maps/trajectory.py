@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import json
 import math
-import tempfile
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -351,31 +350,46 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
 
 
 def animation(g: Geometry, table, path, frames: int = 48):
-    """A GIF of the manipulator along the loop."""
-    # matplotlib's animation, loaded here only: the module mostly computes
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    """A GIF of the manipulator along a motion (12 frames a second): the figure is drawn once,
+    each frame moves the legs and the platform and is rendered once (Agg) into a frame of
+    Pillow's GIF writer."""
+    import io
+
+    from matplotlib.patches import Polygon
+    from PIL import Image
     plt = mpl()
-    fig, ax = plt.subplots(figsize=(4.8, 4.5))
+    fig, ax = plt.subplots(figsize=(4.8, 4.5), dpi=100)
     pts = np.concatenate([table[[f"B{i}x", f"B{i}y"]].to_numpy() for i in (1, 2, 3)] +
                          [[[0, 0], [float(g.A2x), 0], [float(g.A3x), float(g.A3y)]]])
     lo, hi = pts.min(axis=0) - 1, pts.max(axis=0) + 1
     idx = np.linspace(0, len(table) - 1, frames).astype(int)
-
-    def draw(k):
-        ax.clear()
-        _draw_manipulator(ax, g, table.iloc[idx[k]], "#e67e22", None)
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
-        ax.set_aspect("equal")
-        ax.set_title(f"rho2 = {table['rho2'].iloc[idx[k]]:.3f}, "
-                     f"rho3 = {table['rho3'].iloc[idx[k]]:.3f}", fontsize=9)
-    anim = FuncAnimation(fig, draw, frames=frames)
-    with tempfile.TemporaryDirectory() as d:
-        tmp = f"{d}/a.gif"
-        anim.save(tmp, writer=PillowWriter(fps=12))
-        data = open(tmp, "rb").read()
+    A = np.array([[0.0, 0.0], [float(g.A2x), 0.0], [float(g.A3x), float(g.A3y)]])
+    colour = "#e67e22"
+    ax.fill(A[:, 0], A[:, 1], facecolor="#dddddd", edgecolor="k", lw=1)
+    legs = [ax.plot([], [], color=colour, lw=2)[0] for _ in range(3)]
+    platform = Polygon(np.zeros((3, 2)), closed=True, facecolor=colour, alpha=0.35,
+                       edgecolor=colour, lw=1.5)
+    ax.add_patch(platform)
+    ax.plot(A[:, 0], A[:, 1], "ks", ms=5)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    title = ax.set_title("", fontsize=9)
+    images = []
+    for k in idx:
+        row = table.iloc[k]
+        B = np.array([[row.B1x, row.B1y], [row.B2x, row.B2y], [row.B3x, row.B3y]])
+        for line, a, b in zip(legs, A, B):
+            line.set_data([a[0], b[0]], [a[1], b[1]])
+        platform.set_xy(B)
+        title.set_text(f"rho2 = {row.rho2:.3f}, rho3 = {row.rho3:.3f}")
+        fig.canvas.draw()
+        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).convert("RGB"))
     plt.close(fig)
-    write_atomic(path, data)
+    buf = io.BytesIO()
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=83,
+                   loop=0)
+    write_atomic(path, buf.getvalue())
     return path
 
 

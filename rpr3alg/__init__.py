@@ -13,3 +13,12 @@ import os
 os.environ.setdefault("SYMPY_GROUND_TYPES", "python")
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    """``rpr3alg.Manipulator`` (the notebook API, :mod:`rpr3alg.notebook`), loaded when first
+    used so that ``import rpr3alg`` stays light for the stage commands."""
+    if name in ("Manipulator", "Slice"):
+        from . import notebook
+        return getattr(notebook, name)
+    raise AttributeError(f"module 'rpr3alg' has no attribute {name!r}")

@@ -54,6 +54,13 @@ def _in_box(frame, box) -> np.ndarray:
 
 
 def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) -> list[Path]:
+    """The paper's Fig. 4 (:func:`draw_joint`) as ``stem.png`` and ``stem.svg``."""
+    return save(draw_joint(g, rho1, modes, curves, cusps, DKpoly), stem)
+
+
+def draw_joint(g, rho1: Fraction, modes, curves, cusps, DKpoly):
+    """The joint slice: regions shaded by their number of assembly modes, the singular curves,
+    the cusps circled and labelled, a zoom on a cusp too crowded to read; the figure."""
     plt = mpl()
     r2, r3, box = _box_of(modes)
     grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
@@ -100,11 +107,17 @@ def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) ->
                                edgecolor=CUSP_COLOUR, lw=1.0, zorder=6))
         ax.annotate(f"zoom on {c.cusp}", (lr2[-1], lr3[-1]), xytext=(4, -2),
                     textcoords="offset points", fontsize=7, color=CUSP_COLOUR)
-    return save(fig, stem)
+    return fig
 
 
 def cspace_figure(rho1: Fraction, curves, cspace_modes, cspace_regions, cusps,
                   stem: Path) -> list[Path]:
+    """The paper's Fig. 3 (:func:`draw_cspace`) as ``stem.png`` and ``stem.svg``."""
+    return save(draw_cspace(rho1, curves, cspace_modes, cspace_regions, cusps), stem)
+
+
+def draw_cspace(rho1: Fraction, curves, cspace_modes, cspace_regions, cusps):
+    """The singular curves in ``(alpha, theta1)`` over the mode counts; the figure."""
     plt = mpl()
     fig, ax = plt.subplots(figsize=(6.4, 6.0))
     grid = cspace_modes.pivot(index="theta1_deg", columns="alpha_deg", values="modes").to_numpy()
@@ -127,7 +140,7 @@ def cspace_figure(rho1: Fraction, curves, cspace_modes, cspace_regions, cusps,
     ax.set_title(f"Singular curves (red) in $(\\alpha, \\theta_1)$, $\\rho_1 = {float(rho1):g}$;\n"
                  "shading and numbers: assembly modes of the configuration's leg lengths",
                  fontsize=9)
-    return save(fig, stem)
+    return fig
 
 
 def run(modes: str, config_regions: str, config_modes: str, curves: str, cusps: str, DK: str,

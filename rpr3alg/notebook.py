@@ -1,0 +1,225 @@
+"""A notebook-first API on top of the stages: the same ``run()`` of every stage, called in
+order into a results folder (a temporary one by default), so that every table and figure is the
+workflow's own artifact, with no Snakemake and no second implementation.
+
+>>> m = Manipulator.from_text("paper", A2x="15.91", A3x="0", A3y="10", d1="17.04",
+...                           d2="16.54", d3="20.84")
+>>> m
+Manipulator('paper', A2x=15.91, A3x=0, A3y=10, d1=17.04, d2=16.54, d3=20.84)
+>>> s = m.slice("14.98", method="kernel", digits=40)
+>>> len(s.cusps), s.complete
+(6, 'proved')
+>>> s
+Slice(paper, rho1 = 14.98, kernel route, 40 digits: 6 cusps, complete by proof)
+
+Inputs are checked as the config checks them (decimal text, positive lengths, a platform that
+closes, ...). Tables are pandas DataFrames read from the artifacts (exact text columns kept
+beside the floats); ``plot()`` and ``plot_cspace()`` return matplotlib figures drawn by the
+figures stage's own functions.
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import tempfile
+from fractions import Fraction
+from pathlib import Path
+
+import pandas as pd
+
+from .core.checks import (DEFAULT_DIGITS, SWEEP_DIGITS, digits_setting, geometry_argument,
+                          leg_length, route_setting, stroke_limits)
+from .core.exact import canonical_decimal
+from .core.geometry import PARAMETERS, Geometry
+from .workflow.config import CONTRACT
+from .workflow.stages import STAGES
+
+RASTER = {"box": None, "resolution": int(CONTRACT["modes.resolution"].default),
+          "config_resolution": int(CONTRACT["modes.config_resolution"].default)}
+
+
+def run_stage(stage: str, root: Path, values: dict, **wildcards) -> dict[str, Path]:
+    """Run one stage of the registry in ``root`` (its inputs are the registry's paths of the
+    stages before it, under ``root``): ``values`` holds its parameters; returns its outputs. A
+    stage whose sidecar exists already is not run again (the folder is this object's own)."""
+    st = STAGES[stage]
+    fmt = {k: str(v) for k, v in wildcards.items()}
+    outputs = {k: root / pattern.format(**fmt) for k, pattern in st.outputs.items()}
+    if not outputs["sidecar"].exists():
+        inputs = {k: str(root / STAGES[src[0]].outputs[src[1]].format(**fmt))
+                  for k, src in st.inputs.items()}
+        for p in outputs.values():
+            p.parent.mkdir(parents=True, exist_ok=True)
+        module = importlib.import_module(f"rpr3alg.{st.module}")
+        getattr(module, st.function(stage))(**inputs, **{k: values[k] for k in st.params},
+                                           **{k: str(v) for k, v in outputs.items()})
+    return outputs
+
+
+class Manipulator:
+    """A 3-RPR geometry, checked as the config checks it, with its slices, sweeps and critical
+    values as DataFrames. ``workdir``: where the artifacts go (a temporary folder by
+    default)."""
+
+    def __init__(self, geometry: Geometry, workdir: str | Path | None = None):
+        self.geometry = geometry_argument(geometry)
+        self._tmp = None
+        if workdir is None:
+            self._tmp = tempfile.TemporaryDirectory(prefix="rpr3alg-")
+            workdir = self._tmp.name
+        self.root = Path(workdir)
+
+    @classmethod
+    def from_text(cls, name: str = "manipulator", workdir: str | Path | None = None,
+                  **values) -> "Manipulator":
+        """``Manipulator.from_text("paper", A2x="15.91", ...)``: decimal text (or exact
+        numbers) for ``A2x, A3x, A3y, d1, d2, d3``."""
+        return cls(Geometry.from_text(name, values), workdir)
+
+    def __repr__(self) -> str:
+        vals = ", ".join(f"{k}={canonical_decimal(getattr(self.geometry, k))}"
+                         for k in PARAMETERS)
+        return f"Manipulator({self.geometry.name!r}, {vals})"
+
+    def _values(self) -> dict:
+        return {"geometry": self.geometry}
+
+    def _run(self, stage: str, values: dict, **wildcards) -> dict[str, Path]:
+        return run_stage(stage, self.root, {**self._values(), **values},
+                         geometry=self.geometry.name, **wildcards)
+
+    def slice(self, rho1, method: str = "paper", digits: int = DEFAULT_DIGITS) -> "Slice":
+        """The slice ``rho1`` (exact: decimal text, int or Fraction)."""
+        return Slice(self, leg_length(rho1, "rho1"), route_setting(method),
+                     digits_setting(digits))
+
+    def critical_values(self, start, stop, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
+        """Every ``rho1`` in ``[start, stop]`` where the cusp count changes (the critical stage's
+        ``critical_rho1.csv``), with the range's completeness verdict in ``attrs``."""
+        lo, hi = leg_length(start, "from"), leg_length(stop, "to")
+        values = {"rho1_range": (lo, hi), "digits": digits_setting(digits, "digits")}
+        self._run("derive", {})
+        self._run("sweep_Q", {})
+        comp = self._run("completeness", values)
+        out = self._run("critical", values)
+        frame = pd.read_csv(out["table"], dtype={"rho1_lo": str, "rho1_hi": str})
+        frame.attrs["complete"] = json.loads(comp["sidecar"].read_text())["summary"]["complete"]
+        return frame
+
+
+class Slice:
+    """One slice of a manipulator: the paper's algorithm (steps 1-7), the singular curves, the
+    regions of assembly modes and the figures, each computed when first asked for."""
+
+    def __init__(self, m: Manipulator, rho1: Fraction, method: str, digits: int):
+        self.manipulator, self.rho1, self.method, self.digits = m, rho1, method, digits
+        self.text = canonical_decimal(rho1)
+
+    def _run(self, stage: str) -> dict[str, Path]:
+        values = {"rho1": self.rho1, "method": self.method, "digits": self.digits,
+                  "tolerance": None, "raster": RASTER}
+        m = self.manipulator
+        for before in ("derive", "resultant", "factor", "roots", "backsub", "cusps", "curves",
+                       "modes", "figures"):
+            if before == stage:
+                break
+            if _needed(before, stage):
+                m._run(before, values, rho1=self.text)
+        return m._run(stage, values, rho1=self.text)
+
+    def __repr__(self) -> str:
+        head = (f"Slice({self.manipulator.geometry.name}, rho1 = {self.text}, {self.method} "
+                f"route, {self.digits} digits")
+        side = self.manipulator.root / STAGES["cusps"].outputs["sidecar"].format(
+            geometry=self.manipulator.geometry.name, rho1=self.text)
+        if not side.exists():
+            return head + ": not computed yet)"
+        c = self.complete
+        return head + f": {len(self.cusps)} cusps, " + \
+            ("complete by proof)" if c == "proved" else f"completeness {c})")
+
+    # tables
+    @property
+    def cusps(self) -> pd.DataFrame:
+        """``cusps.csv``: the certified cusps (17-digit display columns, the balls as text)."""
+        return pd.read_csv(self._run("cusps")["cusps"])
+
+    @property
+    def complete(self) -> str:
+        """``proved`` when no cusp lies outside ``Q`` (the slice's completeness proof)."""
+        return json.loads(self._run("cusps")["sidecar"].read_text())["summary"]["complete"]
+
+    @property
+    def curves(self) -> pd.DataFrame:
+        """``curves.csv``: the traced singular curves, branch by branch."""
+        return pd.read_csv(self._run("curves")["table"])
+
+    @property
+    def regions(self) -> pd.DataFrame:
+        """``regions.csv``: each region of the joint slice with its certified mode count and
+        exact sample point."""
+        return pd.read_csv(self._run("modes")["regions"],
+                           dtype={"sample_rho2": str, "sample_rho3": str})
+
+    # figures
+    def _figure_inputs(self):
+        from .core.artifacts import read_poly
+        from .core.polys import DK as DK_RING
+        modes = self._run("modes")
+        DK = self.manipulator.root / STAGES["derive"].outputs["DK"].format(
+            geometry=self.manipulator.geometry.name)
+        return modes, read_poly(DK, DK_RING)
+
+    def plot(self):
+        """The joint slice (the paper's Fig. 4; the figures stage's ``joint.png``)."""
+        from .maps.figures import draw_joint
+        modes, DK = self._figure_inputs()
+        return draw_joint(self.manipulator.geometry, self.rho1, pd.read_csv(modes["modes"]),
+                          self.curves, self.cusps, DK)
+
+    def plot_cspace(self):
+        """The configuration space (the paper's Fig. 3; the figures stage's ``config.png``)."""
+        from .maps.figures import draw_cspace
+        modes, _ = self._figure_inputs()
+        return draw_cspace(self.rho1, self.curves, pd.read_csv(modes["config_modes"]),
+                           pd.read_csv(modes["config_regions"]), self.cusps)
+
+    # at a joint point
+    def modes_at(self, rho2, rho3) -> pd.DataFrame:
+        """The certified assembly modes at ``(rho2, rho3)``: angles (degrees, and the balls as
+        text), ``B1`` and the sign of ``det d(rho2, rho3)/d(alpha, theta1)``."""
+        from .maps.aspects import located_modes
+        r2, r3 = leg_length(rho2, "rho2"), leg_length(rho3, "rho3")
+        rows = []
+        for m in located_modes(self.manipulator.geometry, self.rho1, r2, r3):
+            rows.append({"mode": m.number,
+                         "alpha_deg": float(m.pose.alpha.mid()) * 180 / 3.141592653589793,
+                         "theta1_deg": float(m.pose.theta1.mid()) * 180 / 3.141592653589793,
+                         "B1x": float(m.pose.x.mid()), "B1y": float(m.pose.y.mid()),
+                         "det_sign": "+" if m.sign > 0 else "-",
+                         "alpha": m.pose.alpha.str(20), "theta1": m.pose.theta1.str(20)})
+        return pd.DataFrame(rows)
+
+    def connectivity(self, rho2, rho3, limits=None, motion: str = "slice") -> pd.DataFrame:
+        """Which modes of ``(rho1, rho2, rho3)`` are joined without a singularity within the
+        strokes ``limits = [lo, hi]``: the connect stage's ``connectivity.csv`` rows (the proved
+        motions in ``attrs["motions"]``, one DataFrame per joined pair)."""
+        from .maps.connect import connectivity, motion_table, pair_rows
+        g = self.manipulator.geometry
+        c = connectivity(g, self.rho1, rho2, rho3, stroke_limits(limits), motion)
+        frame = pd.DataFrame(pair_rows(1, c, {}))
+        frame.attrs["motions"] = {(p.i, p.j): motion_table(g, p) for p in c.pairs
+                                  if p.connected == "yes"}
+        return frame
+
+
+def _needed(before: str, stage: str) -> bool:
+    """Whether ``before`` feeds ``stage`` (directly or not) in the registry."""
+    seen, todo = set(), [stage]
+    while todo:
+        s = todo.pop()
+        for src in STAGES[s].inputs.values():
+            if src[0] not in seen:
+                seen.add(src[0])
+                todo.append(src[0])
+    return before in seen

@@ -138,6 +138,14 @@ class Slice:
         return head + f": {len(self.cusps)} cusps, " + \
             ("complete by proof)" if c == "proved" else f"completeness {c})")
 
+    def artifacts(self, stage: str) -> dict[str, Path]:
+        """The files of a stage of this slice (``derive`` ... ``figures``), made if needed:
+        ``s.artifacts("figures")["joint_png"]`` is the workflow's ``joint.png``."""
+        if stage not in STAGES:
+            from .core.errors import ConfigError
+            raise ConfigError("stage", stage, f"is not a stage (stages: {', '.join(STAGES)})")
+        return self._run(stage)
+
     # tables
     @property
     def cusps(self) -> pd.DataFrame:

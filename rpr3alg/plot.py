@@ -23,8 +23,11 @@ CUSP_COLOUR = "#1f4e9c"
 def mpl():
     """``matplotlib.pyplot`` on the Agg backend, with the settings that make files
     deterministic (the backend is chosen before pyplot is first imported)."""
+    import os
+
     import matplotlib
-    matplotlib.use("Agg")
+    if not os.environ.get("MPLBACKEND", "").endswith("backend_inline"):
+        matplotlib.use("Agg")       # in a Jupyter kernel the inline backend (Agg too) stays
     import matplotlib.pyplot as plt
     matplotlib.rcParams.update({"svg.hashsalt": "rpr3alg", "font.size": 10,
                                 "savefig.dpi": 150})

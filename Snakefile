@@ -26,6 +26,7 @@ include: "rules/sweep.smk"
 include: "rules/trajectory.smk"
 include: "rules/aspects.smk"
 include: "rules/connect.smk"
+include: "rules/explorer.smk"
 include: "rules/panel.smk"
 include: "rules/studies.smk"
 

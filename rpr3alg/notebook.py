@@ -38,21 +38,27 @@ RASTER = {"box": None, "resolution": int(CONTRACT["modes.resolution"].default),
           "config_resolution": int(CONTRACT["modes.config_resolution"].default)}
 
 
-def run_stage(stage: str, root: Path, values: dict, **wildcards) -> dict[str, Path]:
+def run_stage(stage: str, root: Path, values: dict, many: dict | None = None,
+              made: dict | None = None, **wildcards) -> dict[str, Path]:
     """Run one stage of the registry in ``root`` (its inputs are the registry's paths of the
-    stages before it, under ``root``): ``values`` holds its parameters; returns its outputs. A
-    stage whose sidecar exists already is not run again (the folder is this object's own)."""
+    stages before it, under ``root``; ``many``: the lists of files of inputs that take several):
+    ``values`` holds its parameters; returns its outputs. ``made`` remembers what ran with which
+    parameters: the same stage with the same parameters is not run again, with others it is."""
     st = STAGES[stage]
     fmt = {k: str(v) for k, v in wildcards.items()}
     outputs = {k: root / pattern.format(**fmt) for k, pattern in st.outputs.items()}
-    if not outputs["sidecar"].exists():
-        inputs = {k: str(root / STAGES[src[0]].outputs[src[1]].format(**fmt))
-                  for k, src in st.inputs.items()}
+    key = (stage, tuple(sorted(fmt.items())))
+    params = repr(sorted((k, repr(values[k])) for k in st.params)) + repr(many)
+    if made is None or made.get(key) != params:
+        inputs = {k: (many or {}).get(k) or str(root / STAGES[src[0]].outputs[src[1]].format(
+            **fmt)) for k, src in st.inputs.items()}
         for p in outputs.values():
             p.parent.mkdir(parents=True, exist_ok=True)
         module = importlib.import_module(f"rpr3alg.{st.module}")
         getattr(module, st.function(stage))(**inputs, **{k: values[k] for k in st.params},
                                            **{k: str(v) for k, v in outputs.items()})
+        if made is not None:
+            made[key] = params
     return outputs
 
 
@@ -68,6 +74,7 @@ class Manipulator:
             self._tmp = tempfile.TemporaryDirectory(prefix="rpr3alg-")
             workdir = self._tmp.name
         self.root = Path(workdir)
+        self._made: dict = {}             # what ran with which parameters (run_stage)
 
     @classmethod
     def from_text(cls, name: str = "manipulator", workdir: str | Path | None = None,
@@ -84,14 +91,40 @@ class Manipulator:
     def _values(self) -> dict:
         return {"geometry": self.geometry}
 
-    def _run(self, stage: str, values: dict, **wildcards) -> dict[str, Path]:
-        return run_stage(stage, self.root, {**self._values(), **values},
+    def _run(self, stage: str, values: dict, many: dict | None = None,
+             **wildcards) -> dict[str, Path]:
+        return run_stage(stage, self.root, {**self._values(), **values}, many, self._made,
                          geometry=self.geometry.name, **wildcards)
 
     def slice(self, rho1, method: str = "paper", digits: int = DEFAULT_DIGITS) -> "Slice":
         """The slice ``rho1`` (exact: decimal text, int or Fraction)."""
         return Slice(self, leg_length(rho1, "rho1"), route_setting(method),
                      digits_setting(digits))
+
+    def sweep(self, start, stop, step, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
+        """The certified cusp count of every slice ``start, start + step, ..., <= stop`` (the
+        sweep stage's ``sweep.csv``; its cusps in ``attrs["cusps"]``), with the critical values
+        and the range's completeness (``attrs``), as a ``sweeps:`` entry of the config gives;
+        ``explorer()`` then writes its HTML page."""
+        lo, hi, st = (leg_length(x, k) for x, k in ((start, "from"), (stop, "to"),
+                                                     (step, "step")))
+        if lo > hi:
+            from .core.errors import ConfigError
+            raise ConfigError("from", start, f"must not exceed to ({stop})")
+        values = {"rho1_range": (lo, hi, st), "digits": digits_setting(digits, "digits"),
+                  "batch": 0, "batches": 1}
+        crit = self.critical_values(lo, hi, digits)
+        batch = self._run("sweep_batch", values, batch=0)
+        out = self._run("sweep", values, many={"batches": [str(batch["table"])],
+                                                "batch_cusps": [str(batch["cusps"])]})
+        frame = pd.read_csv(out["sweep"], dtype={"rho1": str})
+        frame.attrs.update(critical=crit, complete=crit.attrs["complete"],
+                           cusps=pd.read_csv(out["cusps"], dtype={"rho1": str}))
+        return frame
+
+    def explorer(self) -> Path:
+        """The HTML page of the last ``sweep()`` (``explorer.html``, self-contained)."""
+        return self._run("explorer", {})["html"]
 
     def critical_values(self, start, stop, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
         """Every ``rho1`` in ``[start, stop]`` where the cusp count changes (the critical stage's

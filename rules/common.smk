@@ -236,7 +236,7 @@ def all_targets():
     for s in SETTINGS.sweeps:
         out += [path(stage, output, geometry=s.geometry) for stage, output in
                 (("sweep", "sweep"), ("sweep", "png"), ("critical", "table"),
-                 ("completeness", "table"), ("surface", "ply"))]
+                 ("completeness", "table"), ("surface", "ply"), ("explorer", "html"))]
     for c in SETTINGS.completeness:
         out.append(path("completeness", "table", geometry=c.geometry))
     if SETTINGS.conjecture:

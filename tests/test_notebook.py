@@ -84,3 +84,21 @@ def test_critical_values_from_the_api_equal_the_stage_function():
     assert len(frame) == len(crit)
     assert list(frame.cusps_before) == [c.before for c in crit]
     assert frame.attrs["complete"] == "proved for every rho1 of the range"
+
+
+def test_sweep_and_explorer_from_the_api():
+    """The sweep of the API against slices of the API (two routes: Q with rho1 symbolic, and a
+    resultant per slice), its critical values and verdict, and the explorer page."""
+    m = rpr3alg.Manipulator.from_text("second", **SECOND)
+    sweep = m.sweep("0.5", "5", "0.5")
+    assert [Fraction(x) for x in sweep.rho1] == [Fraction(k, 2) for k in range(1, 11)]
+    for k in (0, 4, 9):
+        r = sweep.rho1.iloc[k]
+        assert len(m.slice(r, method="kernel", digits=30).cusps) == sweep.cusps.iloc[k], r
+    assert sweep.attrs["complete"] == "proved for every rho1 of the range"
+    assert len(sweep.attrs["cusps"]) == sweep.cusps.sum()
+    html = m.explorer().read_text()
+    assert '"sweep_slices":10' in html
+    # another range reruns what depends on it (not the files of the first)
+    other = m.critical_values("1", "2")
+    assert other.attrs["complete"] == "proved for every rho1 of the range"

@@ -271,6 +271,13 @@ STAGES: dict[str, Stage] = {
         outputs={"sweep": f"{GEOMETRY}/sweep.csv", "cusps": f"{GEOMETRY}/sweep_cusps.csv",
                  "png": f"{GEOMETRY}/sweep_counts.png", "svg": f"{GEOMETRY}/sweep_counts.svg",
                  "sidecar": f"{GEOMETRY}/sweep.json"}),
+    "explorer": Stage(
+        "maps.explorer", "one self-contained HTML page to explore a sweep: slices, cusps, "
+        "modes, critical values",
+        inputs={"sweep": ("sweep", "sweep"), "cusps": ("sweep", "cusps"),
+                "critical": ("critical", "table"), **_derive("F1", "DK")},
+        outputs={"html": f"{GEOMETRY}/explorer.html", "sidecar": f"{GEOMETRY}/explorer.json"},
+        params={"geometry": GEO}),
     "surface": Stage(
         "maps.surface", "the joint-space singularity surface as a mesh (Fig. 6)",
         inputs={"F1": ("derive", "F1"), "cusps": ("sweep", "cusps")},

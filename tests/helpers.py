@@ -184,8 +184,6 @@ def flood_fill_labels(g: Geometry, rho1, limits, n: int = 600):
 def flood_label_of(labels, sign, ang, alpha: float, theta1: float, s: int) -> int:
     """The flood-fill label of the pixel of sign ``s`` nearest a configuration."""
     import math
-
-    import numpy as np
     n = len(ang)
     h = 2 * math.pi / n
     i0 = int((alpha + math.pi) // h) % n

@@ -46,7 +46,11 @@ from .sweeps.sweep import symbolic_factors, symbolic_Q, sweep_counts
 PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
            "peak_memory_mb": 1024.0, "pari_ratio": 2.0, "pictures_s": 10.0,
-           "connect_slice_s": 5.0, "connect_joint_s": 60.0}
+           "connect_slice_s": 5.0, "connect_joint_s": 60.0,
+           # issue 15: what studies wait for
+           "workflow_ratio": 1.2, "small_job_s": 0.25, "resultant_job_pari_ratio": 0.25,
+           "trajectory_job_s": 3.0, "max_cusps_hours": 1.0}
+REPO = Path(__file__).resolve().parents[1]      # a source checkout (the workflow's files)
 CONNECT_POINT = ("20", "20", ["10", "30"])      # (rho2, rho3, strokes) at the bench's rho1
 
 
@@ -107,6 +111,89 @@ def _value_at(R: flint.fmpq_mpoly, t0: int, h0: int) -> str:
     return str(v.coeffs()[0]) if not v.is_zero() else "0"
 
 
+def _benchmark_seconds(path: Path) -> float:
+    """The wall time ``s`` of a Snakemake benchmark file."""
+    rows = [line.split("\t") for line in path.read_text().splitlines()]
+    return float(rows[1][rows[0].index("s")])
+
+
+def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None,
+                  digits: int) -> None:
+    """The rows of issue 15 that need the workflow: ``slices`` slices by ``snakemake --cores 2``
+    (cusps only) against the same slices by :func:`analyse_slice` in one process, the median
+    job of a stage that works 0.02 s (roots), the resultant job against PARI/GP, and the
+    trajectory job (the default loop around cusp B)."""
+    if not (REPO / "Snakefile").exists():
+        print("  workflow rows: skipped (no Snakefile next to the package: not a source checkout)")
+        return
+    rho1s = [rho1 + Fraction(k, 100) for k in range(slices)]
+    texts = [str(float(r)) if r.denominator in (1, 2, 4, 5, 10, 20, 25, 50, 100) else str(r)
+             for r in rho1s]
+    with tempfile.TemporaryDirectory() as d:
+        w = Path(d)
+        for name in ("Snakefile", "rules", "config", "envs", "profiles", "rpr3alg"):
+            src = REPO / name
+            (shutil.copytree if src.is_dir() else shutil.copy)(
+                src, w / name, **({"ignore": shutil.ignore_patterns("__pycache__")}
+                                  if src.is_dir() else {}))
+        geo = ", ".join(f"{k}: {v}" for k, v in PAPER.items())
+        cfg = (f"geometries:\n  paper: {{{geo}}}\nprecision_digits: {digits}\nslices:\n" +
+               "".join(f"  - {{geometry: paper, rho1: {t}}}\n" for t in texts) +
+               "trajectories:\n  - {geometry: paper, rho1: " + texts[0] +
+               ", cusp: B, radius: 0.5, contrast: true}\nconnect: []\n")
+        (w / "bench.yaml").write_text(cfg)
+        from .core.exact import canonical_decimal
+        targets = [f"results/paper/rho1_{canonical_decimal(r)}/cusps.csv" for r in rho1s]
+        def snake(*targets):            # the targets first: --configfile takes several files
+            subprocess.run([sys.executable, "-m", "snakemake", *targets, "--cores", "2", "-q",
+                            "--configfile", "bench.yaml"], cwd=w, check=True,
+                           capture_output=True, timeout=3600)
+        snake("results/paper/derive/derive.json")
+        t0 = time.perf_counter()
+        snake(*targets)
+        t_wf = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        for r in rho1s:
+            analyse_slice(g, r, "paper", digits)
+        t_in = time.perf_counter() - t0
+        ratio = t_wf / t_in
+        print(f"  {slices} slices, snakemake --cores 2, cusps only {t_wf:7.2f} s; in one process "
+              f"{t_in:.2f} s: ratio {ratio:.2f} (target <= {TARGETS['workflow_ratio']}: "
+              f"{_verdict(ratio, TARGETS['workflow_ratio'])})")
+        bench = w / "results/paper/benchmarks"
+        roots = statistics.median(_benchmark_seconds(p) for p in bench.glob("rho1_*/roots.tsv"))
+        print(f"  a 0.02 s stage (roots) as a job, median {roots:8.3f} s   (target <= "
+              f"{TARGETS['small_job_s']} s: {_verdict(roots, TARGETS['small_job_s'])})")
+        res = statistics.median(_benchmark_seconds(p)
+                                for p in bench.glob("rho1_*/resultant.tsv"))
+        if t_pari:
+            ratio = res / t_pari
+            print(f"  resultant job, median {res:.3f} s / PARI/GP {t_pari:.3f} s  {ratio:6.2f}   "
+                  f"(target <= {TARGETS['resultant_job_pari_ratio']}: "
+                  f"{_verdict(ratio, TARGETS['resultant_job_pari_ratio'])})")
+        else:
+            print(f"  resultant job, median {res:.3f} s (PARI/GP not measured: no ratio)")
+        table = f"results/paper/rho1_{canonical_decimal(rho1s[0])}/trajectory_B.csv"
+        snake(table)
+        t_tr = _benchmark_seconds(next(bench.glob("rho1_*/trajectory_B.tsv")))
+        print(f"  trajectory job (loop around cusp B)  {t_tr:8.2f} s   (target <= "
+              f"{TARGETS['trajectory_job_s']} s: {_verdict(t_tr, TARGETS['trajectory_job_s'])})")
+
+
+def max_cusps_estimate(geometries: int) -> None:
+    """The maximum-cusp study's time per geometry (seeded random geometries over [0.05, 50],
+    one process) and what 1000 geometries take on 2 cores."""
+    from .studies.max_cusps import geometry_maximum, study_geometries
+    t0 = time.perf_counter()
+    for cg in study_geometries(1, geometries, []):
+        geometry_maximum(cg, Fraction(1, 20), Fraction(50))
+    per = (time.perf_counter() - t0) / geometries
+    hours = per * 1000 / 2 / 3600
+    print(f"  maximum-cusp study, per geometry      {per:8.2f} s   ({geometries} random; 1000 on "
+          f"2 cores ~ {hours:.2f} h; target <= {TARGETS['max_cusps_hours']} h: "
+          f"{_verdict(hours, TARGETS['max_cusps_hours'])})")
+
+
 def sweep_throughput(g: Geometry, rho1s: list[Fraction], digits: int, workers: int) -> float:
     """Certified slices per second of :func:`rpr3alg.sweeps.sweep.sweep_counts` (symbolic ``Q``
     computed beforehand; every cusp through the triple-solution check)."""
@@ -155,6 +242,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-pari", action="store_true")
     ap.add_argument("--no-critical", action="store_true", help="skip the critical-value stage")
     ap.add_argument("--no-connect", action="store_true", help="skip the aspects and the planner")
+    ap.add_argument("--workflow-slices", type=int, default=20,
+                    help="slices of the workflow rows (0: skip them)")
+    ap.add_argument("--max-cusps-geometries", type=int, default=4,
+                    help="random geometries timed through the maximum-cusp study (0: skip)")
     ap.add_argument("--conjecture-pairs", type=int, default=20,
                     help="random geometry-slice pairs timed through the conjecture study")
     args = ap.parse_args(argv)
@@ -195,6 +286,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  cusps                                 {t_cusps:8.3f} s   "
           f"{sum(ch.is_cusp for ch in checks)} cusps")
 
+    t_pari = None
     if not args.no_pari:
         pari = pari_resultant(f, e, rep, (2, 3))
         if pari is None:
@@ -270,6 +362,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  {'aspects and pairs of a point, slice' if motion == 'slice' else 'pairs of a point, legs all moving'}"
                   f" {t:6.2f} s   {what}, strokes [{lim[0]}, {lim[1]}] (target <= "
                   f"{TARGETS[key]:.0f} s: {_verdict(t, TARGETS[key])})")
+    if args.workflow_slices:
+        workflow_rows(g, rho1, args.workflow_slices, t_pari, args.digits)
+    if args.max_cusps_geometries:
+        max_cusps_estimate(args.max_cusps_geometries)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"  peak memory of this process           {peak:8.1f} MB  "
           f"(target < {TARGETS['peak_memory_mb']:.0f} MB: {_verdict(peak, TARGETS['peak_memory_mb'])})")

@@ -5,7 +5,8 @@ import sys
 
 def test_benchmark_prints_all_figures():
     p = subprocess.run([sys.executable, "-m", "rpr3alg.bench", "--repeat", "1", "--sweep", "20",
-                        "--no-pari", "--no-critical", "--conjecture-pairs", "2"], capture_output=True, text=True, timeout=600)
+                        "--no-pari", "--no-critical", "--conjecture-pairs", "2",
+                        "--workflow-slices", "2", "--max-cusps-geometries", "1"], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     out = p.stdout
     for label in ("derive", "resultant (paper, interpolation in h)", "identical result",
@@ -13,6 +14,8 @@ def test_benchmark_prints_all_figures():
                   "whole certified slice, paper", "symbolic Q", "certified sweep, 2 process",
                   "curves + modes + figures", "conjecture study, every factor",
                   "aspects and pairs of a point, slice", "pairs of a point, legs all moving",
+                  "slices, snakemake --cores 2, cusps only", "a 0.02 s stage (roots) as a job",
+                  "resultant job, median", "trajectory job", "maximum-cusp study, per geometry",
                   "peak memory"):
         assert label in out, label
     assert "6 cusps" in out and "degree 96 in t" in out

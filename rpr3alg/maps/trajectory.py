@@ -350,9 +350,9 @@ def figures(g: Geometry, rho1: Fraction, table, contrast, curves, DKpoly, cusps,
 
 
 def animation(g: Geometry, table, path, frames: int = 48):
-    """A GIF of the manipulator along a motion (12 frames a second): the figure is drawn once,
-    each frame moves the legs and the platform and is rendered once (Agg) into a frame of
-    Pillow's GIF writer."""
+    """A GIF of the manipulator along a motion (12 frames a second): the still parts are drawn
+    once, each frame restores them and draws only the legs, the platform and the title (Agg
+    blitting) into a frame of Pillow's GIF writer."""
     import io
 
     from matplotlib.patches import Polygon
@@ -366,15 +366,18 @@ def animation(g: Geometry, table, path, frames: int = 48):
     A = np.array([[0.0, 0.0], [float(g.A2x), 0.0], [float(g.A3x), float(g.A3y)]])
     colour = "#e67e22"
     ax.fill(A[:, 0], A[:, 1], facecolor="#dddddd", edgecolor="k", lw=1)
-    legs = [ax.plot([], [], color=colour, lw=2)[0] for _ in range(3)]
+    legs = [ax.plot([], [], color=colour, lw=2, animated=True)[0] for _ in range(3)]
     platform = Polygon(np.zeros((3, 2)), closed=True, facecolor=colour, alpha=0.35,
-                       edgecolor=colour, lw=1.5)
+                       edgecolor=colour, lw=1.5, animated=True)
     ax.add_patch(platform)
-    ax.plot(A[:, 0], A[:, 1], "ks", ms=5)
+    joints = ax.plot(A[:, 0], A[:, 1], "ks", ms=5, animated=True)[0]
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_aspect("equal")
     title = ax.set_title("", fontsize=9)
+    title.set_animated(True)
+    fig.canvas.draw()                                    # the still parts, once
+    still = fig.canvas.copy_from_bbox(fig.bbox)
     images = []
     for k in idx:
         row = table.iloc[k]
@@ -383,8 +386,12 @@ def animation(g: Geometry, table, path, frames: int = 48):
             line.set_data([a[0], b[0]], [a[1], b[1]])
         platform.set_xy(B)
         title.set_text(f"rho2 = {row.rho2:.3f}, rho3 = {row.rho3:.3f}")
-        fig.canvas.draw()
-        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).convert("RGB"))
+        fig.canvas.restore_region(still)
+        for artist in (*legs, platform, joints, title):
+            ax.draw_artist(artist)
+        # a few colours suffice for a line drawing: the fast octree palette, 64 of them
+        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).convert("RGB")
+                      .quantize(colors=64, method=Image.Quantize.FASTOCTREE))
     plt.close(fig)
     buf = io.BytesIO()
     images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=83,

@@ -231,6 +231,19 @@ def primes_with_sqrt_and_roots(h2: Fraction, order: int, start: int = 1 << 62):
         yield p, s, pow(a, (p - 1) // order, p)
 
 
+def _discriminant_setting(P: flint.fmpq_mpoly, h2: Fraction, var: str, param: str):
+    """What both routes to the discriminant start from: ``den P = e + h o`` (integer dicts
+    over the exponents of ``(var, param)``), the degree ``n_t`` in ``var``, ``K`` (the power of
+    ``den h2`` that makes ``A`` and ``B`` integral) and the proven bound on their coefficients
+    (see :func:`discriminant_parts_bivariate`)."""
+    e, o = split_in_root(P, h2, (var, param))
+    n_t = max(k[0] for k in list(e) + list(o))
+    K = (2 * n_t - 1) // 2
+    num, den = h2.numerator, h2.denominator
+    bound = resultant_bound(e, o) * sum(num ** k * den ** (K - k) for k in range(K + 1))
+    return e, o, n_t, K, bound
+
+
 def crt_symmetric(residues: list[dict], primes: list[int]) -> dict:
     """The integers ``x_k`` with ``|x_k| < M / 2`` and ``x_k = residues[i][k] mod primes[i]``
     (``M`` the product of the primes), every ``k`` at once: ``x = sum_i r_i e_i mod M`` with
@@ -272,12 +285,9 @@ def discriminant_parts(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t", param:
     product of the primes exceeds twice the proven bound of
     :func:`discriminant_parts_bivariate`.
     """
-    e, o = split_in_root(P, h2, (var, param))
-    n_t = max(k[0] for k in list(e) + list(o))
+    e, o, n_t, K, bound = _discriminant_setting(P, h2, var, param)
     d_x = max(k[1] for k in list(e) + list(o))
-    K = (2 * n_t - 1) // 2
-    num, den = h2.numerator, h2.denominator
-    bound = resultant_bound(e, o) * sum(num ** k * den ** (K - k) for k in range(K + 1))
+    den = h2.denominator
     size = 1
     while size <= (2 * n_t - 1) * d_x:
         size *= 2
@@ -370,11 +380,8 @@ def discriminant_parts_bivariate(P: flint.fmpq_mpoly, h2: Fraction, var: str = "
     coefficients are at most ``H sum_k n^k d^(K - k)``, ``H`` of :func:`resultant_bound`. The
     CRT runs until the product of the primes exceeds twice that bound; past ``max_primes``
     primes it gives up with a :class:`CertificationError`."""
-    e, o = split_in_root(P, h2, (var, param))
-    n_t = max(k[0] for k in list(e) + list(o))
-    K = (2 * n_t - 1) // 2
-    num, den = h2.numerator, h2.denominator
-    bound = resultant_bound(e, o) * sum(num ** k * den ** (K - k) for k in range(K + 1))
+    e, o, n_t, K, bound = _discriminant_setting(P, h2, var, param)
+    den = h2.denominator
     A: dict = {}
     B: dict = {}
     M, used = 1, 0

@@ -22,7 +22,9 @@ import flint
 import pandas as pd
 
 from .core.checks import DEFAULT_DIGITS
+from .core.exact import canonical_decimal
 from .workflow.config import CONTRACT
+from .workflow.provenance import CHECKOUT, copy_workflow
 from .core.artifacts import write_poly
 from .core.balls import arb_q, h_ball, working_digits
 from .core.geometry import Geometry
@@ -50,7 +52,7 @@ TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 20
            # issue 15: what studies wait for
            "workflow_ratio": 1.2, "small_job_s": 0.25, "resultant_job_pari_ratio": 0.25,
            "trajectory_job_s": 3.0, "max_cusps_hours": 1.0}
-REPO = Path(__file__).resolve().parents[1]      # a source checkout (the workflow's files)
+
 CONNECT_POINT = ("20", "20", ["10", "30"])      # (rho2, rho3, strokes) at the bench's rho1
 
 
@@ -123,26 +125,19 @@ def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None
     (cusps only) against the same slices by :func:`analyse_slice` in one process, the median
     job of a stage that works 0.02 s (roots), the resultant job against PARI/GP, and the
     trajectory job (the default loop around cusp B)."""
-    if not (REPO / "Snakefile").exists():
+    if not (CHECKOUT / "Snakefile").exists():
         print("  workflow rows: skipped (no Snakefile next to the package: not a source checkout)")
         return
     rho1s = [rho1 + Fraction(k, 100) for k in range(slices)]
-    texts = [str(float(r)) if r.denominator in (1, 2, 4, 5, 10, 20, 25, 50, 100) else str(r)
-             for r in rho1s]
+    texts = [canonical_decimal(r) for r in rho1s]
     with tempfile.TemporaryDirectory() as d:
-        w = Path(d)
-        for name in ("Snakefile", "rules", "config", "envs", "profiles", "rpr3alg"):
-            src = REPO / name
-            (shutil.copytree if src.is_dir() else shutil.copy)(
-                src, w / name, **({"ignore": shutil.ignore_patterns("__pycache__")}
-                                  if src.is_dir() else {}))
+        w = copy_workflow(d)
         geo = ", ".join(f"{k}: {v}" for k, v in PAPER.items())
         cfg = (f"geometries:\n  paper: {{{geo}}}\nprecision_digits: {digits}\nslices:\n" +
                "".join(f"  - {{geometry: paper, rho1: {t}}}\n" for t in texts) +
                "trajectories:\n  - {geometry: paper, rho1: " + texts[0] +
                ", cusp: B, radius: 0.5, contrast: true}\nconnect: []\n")
         (w / "bench.yaml").write_text(cfg)
-        from .core.exact import canonical_decimal
         targets = [f"results/paper/rho1_{canonical_decimal(r)}/cusps.csv" for r in rho1s]
         def snake(*targets):            # the targets first: --configfile takes several files
             subprocess.run([sys.executable, "-m", "snakemake", *targets, "--cores", "2", "-q",

@@ -21,16 +21,23 @@ from __future__ import annotations
 
 import importlib
 import json
+import math
 import tempfile
 from fractions import Fraction
 from pathlib import Path
 
 import pandas as pd
 
+from .core.artifacts import read_poly
 from .core.checks import (DEFAULT_DIGITS, SWEEP_DIGITS, digits_setting, geometry_argument,
                           leg_length, route_setting, stroke_limits)
+from .core.errors import ConfigError
 from .core.exact import canonical_decimal
 from .core.geometry import PARAMETERS, Geometry
+from .core.polys import DK as DK_RING
+from .maps.aspects import located_modes
+from .maps.connect import connectivity, motion_table, pair_rows
+from .maps.figures import draw_cspace, draw_joint
 from .workflow.config import CONTRACT
 from .workflow.stages import STAGES
 
@@ -109,7 +116,6 @@ class Manipulator:
         lo, hi, st = (leg_length(x, k) for x, k in ((start, "from"), (stop, "to"),
                                                      (step, "step")))
         if lo > hi:
-            from .core.errors import ConfigError
             raise ConfigError("from", start, f"must not exceed to ({stop})")
         values = {"rho1_range": (lo, hi, st), "digits": digits_setting(digits, "digits"),
                   "batch": 0, "batches": 1}
@@ -175,7 +181,6 @@ class Slice:
         """The files of a stage of this slice (``derive`` ... ``figures``), made if needed:
         ``s.artifacts("figures")["joint_png"]`` is the workflow's ``joint.png``."""
         if stage not in STAGES:
-            from .core.errors import ConfigError
             raise ConfigError("stage", stage, f"is not a stage (stages: {', '.join(STAGES)})")
         return self._run(stage)
 
@@ -204,8 +209,6 @@ class Slice:
 
     # figures
     def _figure_inputs(self):
-        from .core.artifacts import read_poly
-        from .core.polys import DK as DK_RING
         modes = self._run("modes")
         DK = self.manipulator.root / STAGES["derive"].outputs["DK"].format(
             geometry=self.manipulator.geometry.name)
@@ -213,14 +216,12 @@ class Slice:
 
     def plot(self):
         """The joint slice (the paper's Fig. 4; the figures stage's ``joint.png``)."""
-        from .maps.figures import draw_joint
         modes, DK = self._figure_inputs()
         return draw_joint(self.manipulator.geometry, self.rho1, pd.read_csv(modes["modes"]),
                           self.curves, self.cusps, DK)
 
     def plot_cspace(self):
         """The configuration space (the paper's Fig. 3; the figures stage's ``config.png``)."""
-        from .maps.figures import draw_cspace
         modes, _ = self._figure_inputs()
         return draw_cspace(self.rho1, self.curves, pd.read_csv(modes["config_modes"]),
                            pd.read_csv(modes["config_regions"]), self.cusps)
@@ -229,13 +230,12 @@ class Slice:
     def modes_at(self, rho2, rho3) -> pd.DataFrame:
         """The certified assembly modes at ``(rho2, rho3)``: angles (degrees, and the balls as
         text), ``B1`` and the sign of ``det d(rho2, rho3)/d(alpha, theta1)``."""
-        from .maps.aspects import located_modes
         r2, r3 = leg_length(rho2, "rho2"), leg_length(rho3, "rho3")
         rows = []
         for m in located_modes(self.manipulator.geometry, self.rho1, r2, r3):
             rows.append({"mode": m.number,
-                         "alpha_deg": float(m.pose.alpha.mid()) * 180 / 3.141592653589793,
-                         "theta1_deg": float(m.pose.theta1.mid()) * 180 / 3.141592653589793,
+                         "alpha_deg": math.degrees(float(m.pose.alpha.mid())),
+                         "theta1_deg": math.degrees(float(m.pose.theta1.mid())),
                          "B1x": float(m.pose.x.mid()), "B1y": float(m.pose.y.mid()),
                          "det_sign": "+" if m.sign > 0 else "-",
                          "alpha": m.pose.alpha.str(20), "theta1": m.pose.theta1.str(20)})
@@ -245,7 +245,6 @@ class Slice:
         """Which modes of ``(rho1, rho2, rho3)`` are joined without a singularity within the
         strokes ``limits = [lo, hi]``: the connect stage's ``connectivity.csv`` rows (the proved
         motions in ``attrs["motions"]``, one DataFrame per joined pair)."""
-        from .maps.connect import connectivity, motion_table, pair_rows
         g = self.manipulator.geometry
         c = connectivity(g, self.rho1, rho2, rho3, stroke_limits(limits), motion)
         frame = pd.DataFrame(pair_rows(1, c, {}))

@@ -2,7 +2,6 @@
 are the workflow's artifacts byte for byte; inputs checked as the config checks them."""
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
 from fractions import Fraction
@@ -13,8 +12,9 @@ import pytest
 import rpr3alg
 from rpr3alg.core.errors import ConfigError, GeometryError
 from rpr3alg.plot import save
+from rpr3alg.workflow.provenance import copy_workflow
 
-from .helpers import ROOT, SECOND
+from .helpers import SECOND
 
 
 def test_repr_and_checks():
@@ -34,11 +34,7 @@ def test_repr_and_checks():
 def test_tables_and_figures_are_the_workflows(tmp_path):
     """The second manipulator at rho1 = 5 through Snakemake and through the API: cusps,
     curves, regions and the joint figure, byte for byte."""
-    w = tmp_path / "wf"
-    w.mkdir()
-    for name in ("Snakefile", "rules", "config", "envs", "profiles", "rpr3alg"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, w / name)
+    w = copy_workflow(tmp_path / "wf")
     (w / "c.yaml").write_text("geometries:\n  second: {A2x: 3, A3x: 1.1, A3y: 2.7, d1: 1.3, "
                               "d2: 0.9, d3: 0.4}\nslices:\n  - {geometry: second, rho1: 5}\n"
                               "trajectories: []\nconnect: []\n")

@@ -47,6 +47,17 @@ def arb_q(x: Fraction | int | flint.fmpq | flint.arb) -> flint.arb:
     return flint.arb(x)
 
 
+def exact_point(x: flint.arb) -> Fraction:
+    """The exact rational of a ball's midpoint, or of ``x.lower()``/``x.upper()`` (an end point
+    given as a ball of radius 0): a dyadic number.
+
+    >>> exact_point(flint.arb(3) / 8), exact_point((flint.arb(1) / 4).upper())
+    (Fraction(3, 8), Fraction(1, 4))
+    """
+    m, e = x.mid().man_exp()
+    return Fraction(int(m)) * Fraction(2) ** int(e)
+
+
 def h_ball(h2: Fraction) -> flint.arb:
     """The altitude ``h = +sqrt(h2) >= 0`` as a ball."""
     return arb_q(h2).sqrt() if h2 != 0 else flint.arb(0)

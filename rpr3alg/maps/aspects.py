@@ -28,13 +28,12 @@ import pandas as pd
 from ..core.artifacts import write_sidecar, write_table
 from ..core.balls import arb_q, working_digits
 from ..core.errors import CertificationError, ConfigError
+from ..core.checks import Limits, leg_length, stroke_limits
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
-from ..core.checks import leg_length
 from ..plot import mpl, plot_cspace_curves, plot_joint_curves, save, stem_of
 from ..steps.direct_kinematics import Pose, assembly_modes
-from ..core.checks import Limits, stroke_limits
-from .cells import BOX_DIGITS, CellGrid, box_free, components, dilate
+from .cells import BOX_DIGITS, CellGrid, ConfigurationMap, box_free, components, dilate
 
 SLICE_RESOLUTIONS = (128, 256, 512)              # cells per side of the torus, tried in turn
 JOINT_RESOLUTIONS = ((12, 96), (24, 160), (40, 224))   # (rho1 layers, cells per side)
@@ -56,7 +55,6 @@ class Aspect:
     point_margin: float                 # proved lower bound of |det| there (display)
 
     def as_row(self, g: Geometry, cell_volume: float) -> dict:
-        from .cells import ConfigurationMap
         r, a, t = (float(x) for x in self.point)
         _, R2, R3 = ConfigurationMap(g).floats(r, a, t)
         return {"aspect": self.number, "det_sign": "+" if self.sign > 0 else "-",
@@ -205,7 +203,6 @@ def located_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction
                   ) -> list[LocatedMode]:
     """The certified assembly modes of a joint point with the sign of ``Delta`` at each (a ball
     that excludes 0; at a singular point the modes are refused)."""
-    from .cells import ConfigurationMap
     cm = ConfigurationMap(g)
     poses = assembly_modes(g, rho1, rho2, rho3, MODE_DIGITS)
     out = []
@@ -269,13 +266,23 @@ def regions_table(g: Geometry, rho1: Fraction, amap: AspectMap, regions: pd.Data
     return pd.DataFrame(rows)
 
 
-def aspect_image(amap: AspectMap, number: int):
-    """Labels of the torus cells by aspect number (0: none), for a figure."""
+def aspect_image(amap: AspectMap) -> np.ndarray:
+    """Labels of the torus cells (of a slice) by aspect number (0: none), for a figure."""
     grid = amap.grid
     img = np.zeros(grid.shape[1:], dtype=int)
     for a in amap.aspects:
         img[(amap.labels[a.sign][0] == a.label) & grid.interior[a.sign][0]] = a.number
     return img
+
+
+def aspect_colours(amap: AspectMap, cmap) -> np.ndarray:
+    """The torus as an RGB image, each aspect in its colour of ``cmap`` (white: none), ready
+    for ``imshow`` with ``alpha`` on the horizontal axis."""
+    img = aspect_image(amap)
+    rgb = np.ones(img.shape + (3,))
+    for a in amap.aspects:
+        rgb[img == a.number] = cmap((a.number - 1) % 20)[:3]
+    return np.transpose(rgb, (1, 0, 2))
 
 
 def figure(g: Geometry, rho1: Fraction, maps: list, curves: pd.DataFrame,
@@ -287,11 +294,8 @@ def figure(g: Geometry, rho1: Fraction, maps: list, curves: pd.DataFrame,
     fig, axes = plt.subplots(rows, 2, figsize=(11, 4.8 * rows), squeeze=False)
     cmap = plt.get_cmap("tab20")
     for (limits, amap), reg, (ax0, ax1) in zip(maps, regions, axes):
-        img = aspect_image(amap, 0)
-        rgb = np.ones(img.shape + (3,))
-        for a in amap.aspects:
-            rgb[img == a.number] = cmap((a.number - 1) % 20)[:3]
-        ax0.imshow(np.transpose(rgb, (1, 0, 2)), origin="lower", extent=(-180, 180, -180, 180),
+        img = aspect_image(amap)
+        ax0.imshow(aspect_colours(amap, cmap), origin="lower", extent=(-180, 180, -180, 180),
                    interpolation="nearest")
         plot_cspace_curves(ax0, curves, lw=0.8)
         for a in amap.aspects:

@@ -43,7 +43,7 @@ from typing import Iterable, Sequence
 import flint
 import numpy as np
 
-from ..core.balls import arb_q, h_ball, working_digits
+from ..core.balls import arb_q, exact_point, h_ball, working_digits
 from ..core.checks import Limits
 from ..core.geometry import Geometry
 
@@ -227,22 +227,15 @@ def certify_path(cm: ConfigurationMap, points: Sequence, sign: int, limits: Limi
                     continue
                 if k >= max_splits:
                     return None
-                m = tuple(_mid(x) + (_mid(y) - _mid(x)) / 2 for x, y in zip(a, b))
+                m = tuple((exact_coordinate(x) + exact_coordinate(y)) / 2 for x, y in zip(a, b))
                 stack.append((m, b, k + 1))
                 stack.append((a, m, k + 1))
     return out, lows
 
 
-def _mid(x) -> Fraction:
-    """An exact rational at (or at the centre of) a coordinate."""
-    if isinstance(x, flint.arb):
-        return _arb_mid(x)
-    return Fraction(x)
-
-
-def _arb_mid(x: flint.arb) -> Fraction:
-    m, e = x.mid().man_exp()
-    return Fraction(int(m)) * Fraction(2) ** int(e)
+def exact_coordinate(x) -> Fraction:
+    """An exact rational at (or at the centre of) a coordinate of a path point."""
+    return exact_point(x) if isinstance(x, flint.arb) else Fraction(x)
 
 
 def exact(x: float, digits: int = 12) -> Fraction:

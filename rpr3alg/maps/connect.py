@@ -36,10 +36,10 @@ from ..core.checks import Limits, joint_point, leg_length, stroke_limits
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..plot import mpl, plot_cspace_curves, plot_joint_curves, save, stem_of
-from .aspects import (JOINT_RESOLUTIONS, MODE_DIGITS, SLICE_RESOLUTIONS, AspectMap, LocatedMode, aspect_map,
-                      aspects_table, located_modes, mode_seeds)
-from .cells import (BOX_DIGITS, CellGrid, box_free, bfs_path, certify_path, components, exact,
-                    segment_box)
+from .aspects import (JOINT_RESOLUTIONS, MODE_DIGITS, SLICE_RESOLUTIONS, AspectMap, LocatedMode,
+                      aspect_colours, aspect_map, aspects_table, located_modes, mode_seeds)
+from .cells import (BOX_DIGITS, CellGrid, ConfigurationMap, box_free, bfs_path, certify_path,
+                    components, exact, exact_coordinate, segment_box)
 from .trajectory import animation
 
 # the trajectory's columns, then the exact vertex (radians) and the proof's bound per segment
@@ -220,21 +220,15 @@ def connectivity(g: Geometry, rho1, rho2, rho3, limits=None, motion: str = "slic
 
 # --- tables --------------------------------------------------------------------------------------
 
-def _coordinate(x) -> Fraction:
-    from .cells import _mid
-    return _mid(x)
-
-
 def motion_table(g: Geometry, pair: Pair) -> pd.DataFrame:
     """The proved polygon: each row a vertex (exact in ``rho1_exact``, ``alpha_exact``,
     ``theta1_exact``, radians; the end rows are the modes' ball centres), each pair of
     consecutive rows one proved box (``det_bound``: its lower bound of
     ``|det d(rho2, rho3)/d(alpha, theta1)|``, on the row that starts the segment)."""
-    from .cells import ConfigurationMap
     cm = ConfigurationMap(g)
     rows = []
     for k, p in enumerate(pair.points):
-        r, a, t = (_coordinate(x) for x in p)
+        r, a, t = (exact_coordinate(x) for x in p)
         fr, fa, ft = float(r), float(a), float(t)
         D, R2, R3 = cm.floats(fr, fa, ft)
         B1, B2, B3 = cm.pose(fr, fa, ft)
@@ -296,13 +290,7 @@ def figure(g: Geometry, rho1: Fraction, results: list, curves: pd.DataFrame, ste
     for (k, c, tables), (ax0, ax1) in zip(results, axes):
         grid = c.amap.grid
         if grid.layers == 1:
-            img = np.zeros(grid.shape[1:], int)
-            for a in c.amap.aspects:
-                img[(c.amap.labels[a.sign][0] == a.label) & grid.interior[a.sign][0]] = a.number
-            rgb = np.ones(img.shape + (3,))
-            for a in c.amap.aspects:
-                rgb[img == a.number] = cmap((a.number - 1) % 20)[:3]
-            ax0.imshow(np.transpose(rgb, (1, 0, 2)), origin="lower",
+            ax0.imshow(aspect_colours(c.amap, cmap), origin="lower",
                        extent=(-180, 180, -180, 180), interpolation="nearest", alpha=0.6)
         if grid.layers == 1:              # the slice's own curves (rho1 moves in a joint motion)
             plot_cspace_curves(ax0, curves, lw=0.6)

@@ -41,6 +41,7 @@ import pandas as pd
 from ..algebra import (discriminant_parts, int_poly, leading_coefficient, norm_real_roots,
                        split_in_root)
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
+from ..core.balls import exact_point
 from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
 from ..core.errors import ConfigError
 from ..core.exact import canonical_decimal
@@ -76,13 +77,11 @@ class Critical:
 
 
 def _lower(x: flint.arb) -> Fraction:
-    m, e = x.lower().man_exp()
-    return Fraction(int(m)) * Fraction(2) ** int(e)
+    return exact_point(x.lower())
 
 
 def _upper(x: flint.arb) -> Fraction:
-    m, e = x.upper().man_exp()
-    return Fraction(int(m)) * Fraction(2) ** int(e)
+    return exact_point(x.upper())
 
 
 def _roots_in_rho1(P: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction

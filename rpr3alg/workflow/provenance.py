@@ -14,10 +14,28 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import shutil
 from functools import lru_cache
 from pathlib import Path
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
+CHECKOUT = PACKAGE_DIR.parent                   # a source checkout: the workflow's folder
+WORKFLOW_FILES = ("Snakefile", "rules", "config", "envs", "profiles", PACKAGE_DIR.name)
+
+
+def copy_workflow(dest: str | Path) -> Path:
+    """The files a run of the workflow needs (the Snakefile, its rules, config, environment and
+    profiles, and the package), copied from the source checkout into the folder ``dest`` (made
+    if missing), without ``__pycache__``: a fresh working directory, for tests and benchmarks."""
+    dest = Path(dest)
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in WORKFLOW_FILES:
+        src = CHECKOUT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy(src, dest / name)
+    return dest
 
 
 def _file(parts: list[str]) -> Path | None:

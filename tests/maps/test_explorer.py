@@ -17,8 +17,9 @@ from rpr3alg.core.errors import CertificationError
 from rpr3alg.core.geometry import Geometry
 from rpr3alg.maps.explorer import page, slider_values
 from rpr3alg.steps.direct_kinematics import count_assembly_modes
+from rpr3alg.workflow.provenance import copy_workflow
 
-from ..helpers import ROOT, SECOND
+from ..helpers import SECOND
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
@@ -44,11 +45,7 @@ def _browse(path, query: str) -> tuple[str, str]:
 def test_explorer_in_a_headless_browser(tmp_path):
     if CHROMIUM is None:
         pytest.skip("chromium is not installed (.ci/run installs Debian's chromium when it can)")
-    w = tmp_path / "wf"
-    w.mkdir()
-    for name in ("Snakefile", "rules", "config", "envs", "profiles", "rpr3alg"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, w / name)
+    w = copy_workflow(tmp_path / "wf")
     (w / "sw.yaml").write_text(
         "geometries:\n  second: {A2x: 3, A3x: 1.1, A3y: 2.7, d1: 1.3, d2: 0.9, d3: 0.4}\n"
         "slices: []\ntrajectories: []\nconnect: []\nsweeps:\n"

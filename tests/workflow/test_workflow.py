@@ -4,7 +4,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -12,7 +11,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from ..helpers import DATA, ROOT, workflow_artifacts
+from rpr3alg.workflow.provenance import copy_workflow
+
+from ..helpers import DATA, workflow_artifacts
 
 pytestmark = pytest.mark.workflow
 
@@ -20,15 +21,7 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
 
 def _workdir(tmp_path: Path) -> Path:
-    w = tmp_path / "wf"
-    w.mkdir(parents=True)
-    for name in ("Snakefile", "rules", "config", "envs", "profiles", "rpr3alg"):
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, w / name, ignore=shutil.ignore_patterns("__pycache__"))
-        else:
-            shutil.copy(src, w / name)
-    return w
+    return copy_workflow(tmp_path / "wf")
 
 
 def _run(w: Path, *args: str, env: dict | None = None) -> subprocess.CompletedProcess:

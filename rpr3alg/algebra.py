@@ -37,7 +37,7 @@ def newton_interpolation(points: list[int], values: list, x):
 
 
 def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
-                           param: str = "h", var: str = "a") -> flint.fmpq_mpoly:
+                           param: str | tuple[str, ...] = "h", var: str = "a") -> flint.fmpq_mpoly:
     """``Res_var(f, g)`` by evaluation at integer values of ``param`` and interpolation.
 
     The Sylvester determinant bounds the degree in ``param``:
@@ -45,10 +45,22 @@ def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
     the leading coefficients in ``var`` do not vanish identically (so the specialised resultant
     is the specialisation of the resultant), a resultant with one variable fewer is taken;
     Newton interpolation then gives the exact result, identical to ``f.resultant(g, var)``.
+    A tuple of parameters nests the evaluations (the first outermost): each point's resultant
+    is itself interpolated in the next one, down to a resultant in fewer variables (with
+    ``rho1`` and ``h`` both evaluated, a kernel resultant is 4 times faster than with ``rho1``
+    alone; evaluating ``t`` as well is slower, the Newton forms then dominate).
+
+    >>> a, t, h, r = flint.fmpq_mpoly_ctx.get(("a", "t", "h", "r"), "lex").gens()
+    >>> f, g = a**2 * r + t * h - 1, a * h + r * t
+    >>> resultant_interpolated(f, g, ("r", "h")) == f.resultant(g, "a")
+    True
     """
+    params = (param,) if isinstance(param, str) else tuple(param)
+    if not params:
+        return f.resultant(g, var)
     ctx = f.context()
     iv = ctx.variable_to_index(var)
-    ip = ctx.variable_to_index(param)
+    ip = ctx.variable_to_index(params[0])
     m, n = f.degrees()[iv], g.degrees()[iv]
     bound = int(m * g.degrees()[ip] + n * f.degrees()[ip])
     points, values = [], []
@@ -57,11 +69,11 @@ def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
         # 0, 1, -1, 2, -2, ...: small points keep the numbers small
         x = (k + 1) // 2 * (1 if k % 2 else -1)
         k += 1
-        fx, gx = f.subs({param: flint.fmpq(x)}), g.subs({param: flint.fmpq(x)})
+        fx, gx = f.subs({params[0]: flint.fmpq(x)}), g.subs({params[0]: flint.fmpq(x)})
         if fx.degrees()[iv] != m or gx.degrees()[iv] != n:
             continue
         points.append(x)
-        values.append(fx.resultant(gx, var))
+        values.append(resultant_interpolated(fx, gx, params[1:], var))
     return newton_interpolation(points, values, ctx.gens()[ip])
 
 

@@ -193,7 +193,7 @@ def rotated(p: flint.fmpq_mpoly, formal: dict[str, int]) -> flint.fmpq_mpoly:
 
 def _chart(rg: _Range, Q, cofactors, J, K, K2) -> None:
     """The affine part of a chart: its cusp factor ``Q`` and the other factors."""
-    affine(rg, Q, cofactors, resultant_interpolated(J, K2, param="r"))
+    affine(rg, Q, cofactors, resultant_interpolated(J, K2, param=("r", "h")))
 
 
 def _point(rg: _Range, J, K, K2, top: str, var: str, value: int, where: str) -> None:
@@ -223,7 +223,7 @@ def prove_range(g: Geometry, lo, hi, Q: flint.fmpq_mpoly, cofactors: list[flint.
     turned = {n: rotated(p, {"a": KERNEL_FORMAL_DEGREES[n], "t": KERNEL_FORMAL_DEGREES[n]})
               for n, p in (("J", J), ("K", K), ("K2", K2))}
     Q1 = normalize(rotated(Q, {"t": degree(Q, "t")}))
-    R1 = resultant_interpolated(turned["J"], turned["K"], param="r")
+    R1 = resultant_interpolated(turned["J"], turned["K"], param=("r", "h"))
     others = [normalize(f) for f, _m in R1.factor()[1]]
     if Q1 not in others:
         rg.unproved.append("the turned chart: Q turned is not a factor of its Res_a(J, K)")

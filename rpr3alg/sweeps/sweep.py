@@ -51,7 +51,7 @@ def symbolic_factors(g: Geometry) -> tuple[flint.fmpq_mpoly, tuple[flint.fmpq_mp
     ``rho1``, and the other irreducible factors of that resultant, with ``h`` and ``rho1``
     symbolic."""
     d = derived(g)
-    R = resultant_interpolated(d.J, d.K, param="r")
+    R = resultant_interpolated(d.J, d.K, param=("r", "h"))
     _, factors = factorisation(R)
     cands = [f for f in factors if f.degree_t == 24 and degree(f.poly, "r") > 0]
     if len(cands) != 1 or cands[0].multiplicity != 1:

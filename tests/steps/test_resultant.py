@@ -85,3 +85,20 @@ def test_interpolation_on_random_geometries_kernel_route(seed):
     d = derived(g)
     rho1 = Fraction(seed * 3 + 1, 2)
     assert resultant(d.J, d.K, rho1, "interpolate") == resultant(d.J, d.K, rho1, "direct")
+
+
+@pytest.mark.parametrize("seed,pair", [(2, ("J", "K")), (5, ("J", "K2"))])
+def test_nested_interpolation_is_identical_with_rho1_symbolic(paper, seed, pair):
+    """With ``rho1`` symbolic (the sweeps' and the completeness proof's resultants), nesting
+    the evaluations in ``rho1`` and ``h`` gives exactly the resultant interpolated in ``rho1``
+    alone (each point a trivariate resultant), and its specialisation at a slice is the slice's
+    direct resultant."""
+    from rpr3alg.algebra import resultant_interpolated
+    from rpr3alg.steps.pipeline import derived
+    for g in (paper, _random_geometry(seed)):
+        d = derived(g)
+        f, k = (getattr(d, n) for n in pair)
+        nested = resultant_interpolated(f, k, ("r", "h"))
+        assert nested == resultant_interpolated(f, k, "r")
+        rho1 = Fraction(29, 3)
+        assert at_slice(nested, rho1) == resultant(f, k, rho1, "direct")

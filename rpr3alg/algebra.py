@@ -77,6 +77,29 @@ def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
     return newton_interpolation(points, values, ctx.gens()[ip])
 
 
+def cheapest_parameter(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, params: tuple[str, ...],
+                       var: str = "a") -> str:
+    """The parameter of ``params`` in which :func:`resultant_interpolated` is cheapest to run:
+    the fewest points times the square of the degree left in the other parameters (a point's
+    bivariate resultant grows about so). For the paper's pair at a slice this is ``t``: 97
+    points in ``(a, h)`` instead of 37 in ``(a, t)``, 2.6 times faster; the result is the
+    same polynomial whichever is chosen.
+
+    >>> a, t, h, r = flint.fmpq_mpoly_ctx.get(("a", "t", "h", "r"), "lex").gens()
+    >>> cheapest_parameter(a**4 * t**4 + h, a**12 * t**12 * h**6 + 1, ("h", "t"))
+    't'
+    """
+    ctx = f.context()
+    iv = ctx.variable_to_index(var)
+    m, n = f.degrees()[iv], g.degrees()[iv]
+
+    def bound(v: str) -> int:
+        i = ctx.variable_to_index(v)
+        return int(m * g.degrees()[i] + n * f.degrees()[i])
+    return min(params, key=lambda v: (bound(v) + 1) * math.prod(
+        (bound(w) + 1) ** 2 for w in params if w != v))
+
+
 # --- polynomials over Q(h), h^2 = h2 --------------------------------------------------------------
 
 def rational_sqrt(x: Fraction) -> Fraction | None:

@@ -7,6 +7,7 @@ no time stamps, so the same config gives byte-identical sidecars.
 """
 from __future__ import annotations
 
+import csv
 import glob
 import hashlib
 import io
@@ -82,11 +83,43 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
         raise
 
 
-def write_table(path: str | Path, frame) -> None:
-    """A pandas DataFrame as CSV (exact values as text columns)."""
+def write_table(path: str | Path, frame, columns: list[str] | None = None) -> None:
+    """A table as CSV (exact values as text columns): a pandas DataFrame, or rows (dicts, a
+    missing key an empty cell) with their ``columns``, written by the standard library's
+    ``csv`` to the same bytes as pandas' ``to_csv`` would (the small stages import no pandas:
+    it was most of a 0.5 s job).
+
+    >>> import tempfile, os
+    >>> out = os.path.join(tempfile.mkdtemp(), "t.csv")
+    >>> write_table(out, [{"root": 1, "t": "[0.5 +/- 1e-90]"}, {"root": 2}], ["root", "t"])
+    >>> print(open(out).read(), end="")
+    root,t
+    1,[0.5 +/- 1e-90]
+    2,
+    """
     buf = io.StringIO()
-    frame.to_csv(buf, index=False, lineterminator="\n")
+    if columns is None:
+        frame.to_csv(buf, index=False, lineterminator="\n")
+    else:
+        # pandas' writer is this csv writer: minimal quoting, "\n"; None and NaN are empty
+        out = csv.writer(buf, lineterminator="\n")
+        out.writerow(columns)
+        out.writerows([_cell(row.get(c)) for c in columns] for row in frame)
     write_atomic(path, buf.getvalue())
+
+
+def _cell(value) -> str:
+    """A value as pandas writes it to CSV (floats by ``repr``, None and NaN empty)."""
+    if value is None or (isinstance(value, float) and value != value):
+        return ""
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def read_table(path: str | Path) -> list[dict[str, str]]:
+    """The rows of a CSV table as dicts of text (as ``pandas.read_csv(path, dtype=str,
+    keep_default_na=False)`` reads them, without pandas)."""
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
 
 
 def poly_header(name: str, p: flint.fmpq_mpoly, description: str) -> str:

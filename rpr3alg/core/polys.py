@@ -19,6 +19,15 @@ import flint
 
 SLICE = flint.fmpq_mpoly_ctx.get(("a", "t", "h", "r"), "lex")
 DK = flint.fmpq_mpoly_ctx.get(("a", "h", "R1", "R2", "R3"), "lex")
+
+# Trigonometric degree of each kernel piece in (cos theta1, sin theta1) and in (cos alpha,
+# sin alpha). The kernel polynomials keep their factors 1+a^2, 1+t^2 (none for a generic
+# geometry), so their formal degree in a and in t is twice this: the coefficient of that power
+# is the polynomial on the circle alpha = 180 (theta1 = 180) degrees, where the tan-half
+# parameter is infinite (used by the completeness proof). Here, not in derive, so that the
+# stages that only read polynomials import no sympy.
+KERNEL_TRIG_DEGREES = {"J": 2, "K": 3, "K2": 3}
+KERNEL_FORMAL_DEGREES = {n: 2 * d for n, d in KERNEL_TRIG_DEGREES.items()}
 VARIABLE_MEANING = {
     "a": "tan(alpha/2)",
     "t": "tan(theta1/2)",

@@ -19,7 +19,6 @@ from functools import lru_cache
 from typing import Callable
 
 import flint
-import pandas as pd
 
 from ..algebra import first_subresultant, rational_sqrt
 from ..core.artifacts import read_poly, write_sidecar, write_table
@@ -220,7 +219,7 @@ def run(F1: str, E1: str, J: str, K: str, roots: str, geometry: Geometry, rho1: 
                 "method": c.technique, "chart": c.chart,
                 "a": ball_text(c.a.real if c.real else c.a, digits + 5),
                 "E1": ball_text(c.E1, 10)})
-    write_table(table, pd.DataFrame(rows, columns=COLUMNS))
+    write_table(table, rows, COLUMNS)
     summary = {"candidates": len(res.candidates), "couples": len(res.couples),
                "test": f"{f_name} = 0 and {g_name} = 0", "note": note}
     write_sidecar(sidecar, "backsub",

@@ -45,9 +45,9 @@ from ..core.balls import (BivariateBalls, arb_q, chart_angle, choose_chart, h_ba
                           reversed_poly, rotated_poly, to_degrees, working_digits)
 from ..core.errors import CertificationError
 from ..core.geometry import Geometry
-from ..core.polys import degree, fmpq, normalize, strip_factor, univariate
+from ..core.polys import (KERNEL_FORMAL_DEGREES, degree, fmpq, normalize, strip_factor,
+                          univariate)
 from .direct_kinematics import CuspCheck, leg_vectors, triple_solution_check
-from .derive import KERNEL_FORMAL_DEGREES
 
 
 @dataclass

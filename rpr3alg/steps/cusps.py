@@ -14,9 +14,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
-import pandas as pd
-
-from ..core.artifacts import read_poly, write_sidecar, write_table
+from ..core.artifacts import read_poly, read_table, write_sidecar, write_table
 from ..core.balls import (ball_from_text, ball_text, display, half_angle_to_degrees, radius,
                           working_digits)
 from ..core.exact import canonical_decimal
@@ -52,27 +50,27 @@ def run(couples: str, roots: str, DK: str, J: str, K: str, K2: str, Q: str, geom
     g = geometry
     couples_path, roots_path, dk_path, out_cusps, out_rejected = couples, roots, DK, cusps, rejected
     kernel_paths = [J, K, K2, Q]
-    couples = pd.read_csv(couples_path, dtype=str, keep_default_na=False)
+    couples = read_table(couples_path)
     sextic = read_poly(dk_path, DK_RING)
     Jp, Kp, K2p, Qp = (read_poly(p, SLICE) for p in kernel_paths)
     found, rejected = [], []
     with working_digits(digits):
         roots = read_roots(roots_path)
-        for row in couples.itertuples(index=False):
-            t = roots[int(row.root) - 1]
+        for row in couples:
+            t = roots[int(row["root"]) - 1]
             theta = display(half_angle_to_degrees(t)) if t is not None else "180"
-            if row.verdict != "couple":
-                rejected.append({"root": row.root, "candidate": row.candidate,
-                                 "alpha_deg": row.alpha_deg, "theta1_deg": theta,
-                                 "stage": "backsub", "reason": row.verdict})
+            if row["verdict"] != "couple":
+                rejected.append({"root": row["root"], "candidate": row["candidate"],
+                                 "alpha_deg": row["alpha_deg"], "theta1_deg": theta,
+                                 "stage": "backsub", "reason": row["verdict"]})
                 continue
-            chk = triple_solution_check(g, rho1, ball_from_text(row.a), t, digits, sextic,
-                                        row.chart)
+            chk = triple_solution_check(g, rho1, ball_from_text(row["a"]), t, digits, sextic,
+                                        row["chart"])
             if chk.is_cusp:
-                found.append((int(row.root), chk))
+                found.append((int(row["root"]), chk))
             else:
                 found_k = f"{chk.multiplicity} direct-kinematic solution(s) in the disk, not 3"
-                rejected.append({"root": row.root, "candidate": row.candidate,
+                rejected.append({"root": row["root"], "candidate": row["candidate"],
                                  "alpha_deg": display(chk.alpha_deg), "theta1_deg": theta,
                                  "stage": "cusps", "reason": found_k})
         comp = prove_slice(g, rho1, Jp, Kp, K2p, sextic, Qp, roots, digits)
@@ -91,9 +89,9 @@ def run(couples: str, roots: str, DK: str, J: str, K: str, K2: str, Q: str, geom
                          "theta1_ball": ball_text(c.theta1_deg, 30),
                          "rho2_ball": ball_text(c.rho2, 30), "rho3_ball": ball_text(c.rho3, 30),
                          "factor": factor})
-    write_table(out_cusps, pd.DataFrame(rows, columns=CUSP_COLUMNS))
-    write_table(out_rejected, pd.DataFrame(rejected, columns=REJECTED_COLUMNS))
-    write_table(completeness, pd.DataFrame(comp_rows, columns=COMPLETENESS_COLUMNS))
+    write_table(out_cusps, rows, CUSP_COLUMNS)
+    write_table(out_rejected, rejected, REJECTED_COLUMNS)
+    write_table(completeness, comp_rows, COMPLETENESS_COLUMNS)
     undecided = [f"{r['where']}: {r['verdict']}" for r in comp_rows if r["decided"] != "yes"]
     summary = {"cusps": len(rows), "rejected": len(rejected),
                "outside_Q": sum(1 for r in rows if not r["factor"].startswith("Q")),

@@ -21,7 +21,8 @@ import sympy as sp
 
 from ..core.artifacts import write_atomic, write_poly, write_sidecar
 from ..core.geometry import Geometry
-from ..core.polys import DK, SLICE, degrees, fmpq, normalize, strip_factor
+from ..core.polys import (DK, KERNEL_TRIG_DEGREES, SLICE, degrees, fmpq, normalize,
+                          strip_factor)
 
 # --- symbols of the paper -------------------------------------------------------------------
 rho = sp.symbols("rho1:4", positive=True)
@@ -317,13 +318,6 @@ def _d_alpha(e: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
     return -SA * e.derivative("ca") + CA * e.derivative("sa")
 
 
-# Trigonometric degree of each kernel piece in (cos theta1, sin theta1) and in (cos alpha,
-# sin alpha). The kernel polynomials keep their factors 1+a^2, 1+t^2 (none for a generic
-# geometry), so their formal degree in a and in t is twice this: the coefficient of that power
-# is the polynomial on the circle alpha = 180 (theta1 = 180) degrees, where the tan-half
-# parameter is infinite (used by the completeness proof).
-KERNEL_TRIG_DEGREES = {"J": 2, "K": 3, "K2": 3}
-KERNEL_FORMAL_DEGREES = {n: 2 * d for n, d in KERNEL_TRIG_DEGREES.items()}
 
 
 @lru_cache(maxsize=None)

@@ -15,14 +15,12 @@ from fractions import Fraction
 from functools import lru_cache
 
 import flint
-import sympy as sp
 
 from ..core.balls import (arb_q, chart_angle, evaluate, h_ball, is_real_root, reversed_poly,
                           rotated_poly, specialize, to_degrees, working_digits)
 from ..core.checks import leg_length
 from ..core.errors import CertificationError
 from ..core.geometry import Geometry
-from . import derive
 
 LINEAR = flint.fmpq_mpoly_ctx.get(("ca", "sa", "h", "R1", "R2", "R3"), "lex")
 
@@ -40,12 +38,15 @@ class Pose:
 
 @lru_cache(maxsize=None)
 def _sextic(g: Geometry) -> flint.fmpq_mpoly:
+    from . import derive      # sympy, imported only where a derivation is needed
     return derive.direct_kinematics(g)
 
 
 @lru_cache(maxsize=None)
 def _cramer(g: Geometry) -> tuple[flint.fmpq_mpoly, flint.fmpq_mpoly, flint.fmpq_mpoly]:
     """``(Dx, Dy, D)`` of the linear system for ``B1``, geometry substituted."""
+    import sympy as sp
+    from . import derive      # sympy, imported only where a derivation is needed
     subs = derive.geometry_subs(g)
     gens = (derive.ca, derive.sa, derive.h, *sp.symbols("R1 R2 R3", positive=True))
     return tuple(derive.to_flint(sp.expand(e.xreplace(subs)), gens, LINEAR)

@@ -8,7 +8,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import flint
-import pandas as pd
 
 from ..core.artifacts import read_poly, write_poly, write_sidecar, write_table
 from ..core.errors import DegenerateError
@@ -61,16 +60,11 @@ def run(resultant: str, method: str, table: str, Q: str, sidecar: str) -> dict:
     R = read_poly(resultant, SLICE)
     c, factors = factorisation(R)
     iq = find_Q(factors)
-    frame = pd.DataFrame({
-        "factor": list(range(1, len(factors) + 1)),
-        "degree_t": [f.degree_t for f in factors],
-        "degree_h": [f.degree_h for f in factors],
-        "multiplicity": [f.multiplicity for f in factors],
-        "terms": [len(f.poly) for f in factors],
-        "is_Q": [i == iq for i in range(len(factors))],
-        "polynomial": [str(f.poly) for f in factors],
-    })
-    write_table(table, frame)
+    rows = [{"factor": i + 1, "degree_t": f.degree_t, "degree_h": f.degree_h,
+             "multiplicity": f.multiplicity, "terms": len(f.poly), "is_Q": i == iq,
+             "polynomial": str(f.poly)} for i, f in enumerate(factors)]
+    write_table(table, rows, ["factor", "degree_t", "degree_h", "multiplicity", "terms", "is_Q",
+                              "polynomial"])
     summary = {"factors": len(factors), "content": str(c),
                "degree_check": sum(f.degree_t * f.multiplicity for f in factors),
                "Q": {"factor": iq + 1, "degree_t": factors[iq].degree_t,

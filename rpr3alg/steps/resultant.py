@@ -10,7 +10,7 @@ from fractions import Fraction
 
 import flint
 
-from ..algebra import resultant_interpolated
+from ..algebra import cheapest_parameter, resultant_interpolated
 from ..core.artifacts import read_poly, write_poly, write_sidecar
 from ..core.errors import DegenerateError
 from ..core.exact import canonical_decimal
@@ -33,7 +33,8 @@ def resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, rho1: Fraction,
               algorithm: str = "interpolate") -> flint.fmpq_mpoly:
     """``Res_a(f, g)`` at ``rho1``: a polynomial in ``t`` and ``h``."""
     fs, gs = at_slice(f, rho1), at_slice(g, rho1)
-    R = resultant_interpolated(fs, gs) if algorithm == "interpolate" else resultant_direct(fs, gs)
+    R = (resultant_interpolated(fs, gs, cheapest_parameter(fs, gs, ("h", "t")))
+         if algorithm == "interpolate" else resultant_direct(fs, gs))
     if R.is_zero():
         raise DegenerateError(f"the resultant vanishes identically at rho1 = {rho1}: the two "
                               "polynomials share a factor (a non-generic geometry)")

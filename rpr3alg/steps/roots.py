@@ -16,10 +16,9 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import flint
-import pandas as pd
 
 from ..algebra import rational_sqrt
-from ..core.artifacts import read_poly, write_sidecar, write_table
+from ..core.artifacts import read_poly, read_table, write_sidecar, write_table
 from ..core.balls import (arb_q, ball_from_text, ball_text, display, h_ball, half_angle_to_degrees,
                           radius, refine_real_root, squarefree_part, working_digits)
 from ..core.errors import CertificationError
@@ -134,8 +133,7 @@ def run(Q: str, geometry: Geometry, digits: int, method: str, table: str, sideca
             rows.append({"root": i, "theta1_deg": display(th), "theta1_radius": f"{radius(th):.3e}",
                          "multiplicity": rt.multiplicity,
                          "t": "inf" if rt.t is None else ball_text(rt.t, digits + 5)})
-    frame = pd.DataFrame(rows, columns=["root", "theta1_deg", "theta1_radius", "multiplicity", "t"])
-    write_table(table, frame)
+    write_table(table, rows, ["root", "theta1_deg", "theta1_radius", "multiplicity", "t"])
     write_sidecar(sidecar, "roots",
                   {"h2": str(h2), "precision_digits": digits, "method": method}, inputs=[Q_path],
                   outputs=[table],
@@ -145,5 +143,4 @@ def run(Q: str, geometry: Geometry, digits: int, method: str, table: str, sideca
 
 def read_roots(path: str) -> list[flint.arb | None]:
     """The root balls of a ``roots.csv`` (None for ``t = infinity``)."""
-    frame = pd.read_csv(path, dtype=str, keep_default_na=False)
-    return [None if t == "inf" else ball_from_text(t) for t in frame["t"]]
+    return [None if row["t"] == "inf" else ball_from_text(row["t"]) for row in read_table(path)]

@@ -39,10 +39,10 @@ from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_l
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
-from ..core.polys import SLICE, degree, normalize, strip_factor
+from ..core.polys import KERNEL_FORMAL_DEGREES, SLICE, degree, normalize, strip_factor
 from ..steps.completeness import (decide_line, has_real_root, isolated_real_roots,
                                   line_polys, line_tables, top_coefficient)
-from ..steps.derive import KERNEL_FORMAL_DEGREES, derived
+from ..steps.derive import derived
 
 COLUMNS = ["rho1", "rho1_ball", "where", "condition", "decided", "cusps_outside_Q", "verdict"]
 

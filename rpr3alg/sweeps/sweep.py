@@ -30,7 +30,7 @@ from ..algebra import resultant_interpolated
 from ..core.artifacts import read_poly, write_poly, write_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, display, h_ball, is_real_root, radius,
                           working_digits)
-from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
+from ..core.checks import PRECISION_RANGE, SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
 from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
@@ -72,6 +72,10 @@ class SweepSlice:
     technique: str  # "symbolic Q" or "exact pipeline" (fallback)
 
 
+#: the factors of the digits a sweep's slice is retried with when a check stays undecided
+ESCALATION = (1, 2, 4, 8)
+
+
 class Sweeper:
     """Per-geometry precomputation for fast certified slices (``Q``: the symbolic ``Q`` if
     already at hand, e.g. read from its artifact)."""
@@ -86,13 +90,27 @@ class Sweeper:
             self.Q_table = BivariateBalls(self.Q, "t", "r", {"h": self.h})
 
     def slice(self, rho1: Fraction) -> SweepSlice:
+        """The certified cusps of the slice ``rho1``: by the symbolic ``Q``, else by the exact
+        pipeline, at the sweep's digits and, where a check stays undecided (a fourth
+        direct-kinematic solution too close to a cusp to tell apart), at twice, four and eight
+        times as many: a study of many random geometries meets such slices, and each has an
+        answer at some precision."""
         with working_digits(self.digits):
             try:
                 return SweepSlice(rho1, self._fast(rho1), "symbolic Q")
             except (ValueError, CertificationError):
                 pass
-        return SweepSlice(rho1, analyse_slice(self.g, rho1, "kernel", self.digits).cusps,
-                          "exact pipeline")
+        for k in ESCALATION:
+            digits = min(self.digits * k, PRECISION_RANGE[1])
+            try:
+                cusps = analyse_slice(self.g, rho1, "kernel", digits).cusps
+            except CertificationError as exc:
+                undecided = exc
+                continue
+            return SweepSlice(rho1, cusps, "exact pipeline" if k == 1 else
+                              f"exact pipeline, {digits} digits")
+        raise CertificationError(f"geometry {self.g.name}, rho1 = {canonical_decimal(rho1)}: "
+                                 f"undecided up to {digits} digits ({undecided})")
 
     def _fast(self, rho1: Fraction) -> list[CuspCheck]:
         r = arb_q(rho1)

@@ -153,3 +153,50 @@ def test_stage_inputs_are_checked_against_their_sidecars(tmp_path):
         check_input(path)
     with pytest.raises(ArtifactError, match="is missing"):
         check_input(tmp_path / "roots.csv")
+
+
+# --- tables without pandas: the same bytes as pandas' writer, the same text as its reader ---
+
+from hypothesis import given, settings as hsettings, strategies as st  # noqa: E402
+
+_TEXT = st.text(alphabet=st.sampled_from(list('ab,"\n x-+.[]/e01')), max_size=12)  # no bare \r: neither
+# pandas' writer nor csv's quotes it, and the readers then split the row differently
+# a column holds one kind of value, as the stages' tables do (pandas turns an int column with
+# a gap into floats; the stages' rows have every key)
+_COLUMN = st.one_of(st.lists(_TEXT, min_size=0, max_size=5).map(lambda v: ("text", v)),
+                    st.lists(st.integers(-10**30, 10**30), max_size=5).map(lambda v: ("int", v)),
+                    st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=5)
+                    .map(lambda v: ("float", v)),
+                    st.lists(st.booleans(), max_size=5).map(lambda v: ("bool", v)),
+                    st.lists(st.one_of(st.none(), _TEXT), max_size=5).map(lambda v: ("gaps", v)))
+
+
+@hsettings(max_examples=200, deadline=None)
+@given(st.lists(_COLUMN, min_size=1, max_size=4), st.integers(0, 5))
+def test_rows_are_written_and_read_as_pandas_does(tmp_path_factory, columns, n):
+    """``write_table`` of rows (the small stages, no pandas import) writes the bytes pandas'
+    ``to_csv`` writes for the same table, and ``read_table`` reads back what
+    ``pandas.read_csv(dtype=str, keep_default_na=False)`` reads."""
+    import pandas as pd
+    from rpr3alg.core.artifacts import read_table, write_table
+    names = [f"c{i}" for i in range(len(columns))]
+    rows = [{name: (vals[k] if k < len(vals) else None if kind == "gaps" else
+                    {"text": "", "int": 0, "float": 0.5, "bool": False}[kind])
+             for name, (kind, vals) in zip(names, columns)} for k in range(n)]
+    d = tmp_path_factory.mktemp("rows")
+    write_table(d / "rows.csv", rows, names)
+    write_table(d / "pandas.csv", pd.DataFrame(rows, columns=names))
+    assert (d / "rows.csv").read_bytes() == (d / "pandas.csv").read_bytes()
+    theirs = pd.read_csv(d / "rows.csv", dtype=str, keep_default_na=False)
+    assert read_table(d / "rows.csv") == theirs.to_dict("records")
+
+
+def test_small_stages_import_neither_pandas_nor_sympy():
+    """The stages a slice runs after derive (resultant, factor, roots, backsub, cusps) start
+    without pandas, numpy or sympy: they were most of a job's time."""
+    code = ("import sys, rpr3alg.workflow.cli\n"
+            "for m in ('resultant', 'factor', 'roots', 'backsub', 'cusps'):\n"
+            "    __import__('rpr3alg.steps.' + m)\n"
+            "print(sorted(m for m in ('pandas', 'numpy', 'sympy') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -11,7 +11,8 @@ import pytest
 
 from rpr3alg.core.balls import working_digits
 from rpr3alg.core.polys import SLICE
-from rpr3alg.steps.derive import KERNEL_FORMAL_DEGREES, derived
+from rpr3alg.core.polys import KERNEL_FORMAL_DEGREES
+from rpr3alg.steps.derive import derived
 from rpr3alg.steps.pipeline import analyse_slice
 from rpr3alg.sweeps.completeness import (completeness_table, decide_all, prove_range,
                                          range_verdict, rotated)

@@ -43,3 +43,24 @@ def test_ten_cusps_at_rho1_28_1(analysed, paper):
     assert len(analysed(paper, "28.1", "paper").cusps) == 10
     assert len(analysed(paper, "28.1", "kernel").cusps) == 10
     assert sweep_counts(paper, [Fraction("28.1")], 30)[0][1] == 10
+
+
+def test_an_undecided_slice_is_retried_at_more_digits():
+    """Geometry 500 of the seeded study (seed 1) has, at this gap sample of its critical
+    values, a couple whose triple-solution check stays undecided at the study's 30 digits (a
+    fourth direct-kinematic solution within 1e-6). The sweep retries it at 60 digits instead of
+    stopping the study, and the count is the exact pipeline's at 60 digits by the paper route
+    (resultant of F1 and E1, not the kernel's)."""
+    from rpr3alg.core.errors import CertificationError
+    from rpr3alg.steps.pipeline import analyse_slice
+    from rpr3alg.studies.max_cusps import study_geometries
+    g = study_geometries(1, 501, [])[500]
+    rho1 = Fraction(2573766941267917, 333363893275731)
+    with pytest.raises(CertificationError, match="raise precision_digits"):
+        analyse_slice(g, rho1, "kernel", 30)
+    s = Sweeper(g, 30).slice(rho1)
+    assert s.technique == "exact pipeline, 60 digits"
+    paper_route = analyse_slice(g, rho1, "paper", 60).cusps
+    assert len(s.cusps) == len(paper_route) == 8
+    for a, b in zip(s.cusps, paper_route):
+        assert a.rho2.overlaps(b.rho2) and a.rho3.overlaps(b.rho3)

@@ -21,6 +21,7 @@ from pathlib import Path
 import flint
 import pandas as pd
 
+from .algebra import cheapest_parameter
 from .core.checks import DEFAULT_DIGITS
 from .core.exact import canonical_decimal
 from .workflow.config import CONTRACT
@@ -254,8 +255,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  derive (once per geometry)            {t_derive:8.3f} s")
     f, e = at_slice(d.F1, rho1), at_slice(d.E1, rho1)
     t_res, R = _median_time(lambda: resultant(d.F1, d.E1, rho1), rep)
-    print(f"  resultant (paper, interpolation in h) {t_res:8.3f} s   degree {degrees(R)['t']} in t,"
-          f" {degrees(R)['h']} in h")
+    param = cheapest_parameter(f, e, ("h", "t"))
+    print(f"  resultant (paper, interpolation in {param}) {t_res:8.3f} s   degree {degrees(R)['t']} "
+          f"in t, {degrees(R)['h']} in h")
     t_direct, Rd = _median_time(lambda: resultant_direct(f, e), rep)
     same = "identical" if Rd == R else "DIFFERENT"
     print(f"  resultant (flint fmpq_mpoly, direct)  {t_direct:8.3f} s   {same} result")

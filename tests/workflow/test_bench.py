@@ -9,7 +9,7 @@ def test_benchmark_prints_all_figures():
                         "--workflow-slices", "2", "--max-cusps-geometries", "1"], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     out = p.stdout
-    for label in ("derive", "resultant (paper, interpolation in h)", "identical result",
+    for label in ("derive", "resultant (paper, interpolation in t)", "identical result",
                   "factor", "roots", "backsub", "cusps", "whole certified slice, kernel",
                   "whole certified slice, paper", "symbolic Q", "certified sweep, 2 process",
                   "curves + modes + figures", "conjecture study, every factor",

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from functools import lru_cache
 from itertools import accumulate, repeat
 
 import flint
@@ -344,26 +345,73 @@ def discriminant_parts(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t", param:
         else:
             continue
         scale = pow(den, K, p)
-        ctx = flint.fmpz_mod_poly_ctx(p)
-        inverse_points = [1] * size                  # w^-k, k < size
-        w_inv = pow(w, -1, p)
-        for k in range(1, size):
-            inverse_points[k] = inverse_points[k - 1] * w_inv % p
         shift = list(accumulate(repeat(pow(c, -1, p), size - 1), lambda a, b: a * b % p,
                                 initial=1))               # c^-k: R(c x) back to R(x)
+        # the inverse transform (points w^-k), the chirp's last factor and c^-k in one pass
+        chirp = Chirp(pow(w, -1, p), size, p)
+        post = [x * y % p for x, y in zip(chirp.down, shift)]
         factor_a = pow(size, -1, p) * pow(2, -1, p) * scale % p
-        res_a.append({k: int(v) * factor_a * shift[k] % p for k, v in
-                      enumerate(ctx(parts[0]).multipoint_evaluate(inverse_points)) if int(v)})
+        res_a.append({k: v * factor_a % p for k, v in
+                      enumerate(chirp.transform(parts[0], post)) if v})
         if s:
             factor_b = pow(size, -1, p) * pow(2 * s, -1, p) * scale % p
-            res_b.append({k: int(v) * factor_b * shift[k] % p for k, v in
-                          enumerate(ctx(parts[1]).multipoint_evaluate(inverse_points)) if int(v)})
+            res_b.append({k: v * factor_b % p for k, v in
+                          enumerate(chirp.transform(parts[1], post)) if v})
         else:
             res_b.append({})
         primes.append(p)
         M *= p
     return int_poly(crt_symmetric(res_a, primes)), int_poly(crt_symmetric(res_b, primes)), \
         len(primes)
+
+
+class Chirp:
+    """The discrete Fourier transform ``X_k = sum_j v_j W^(j k)`` (``k, j < n``) modulo a prime
+    ``p``, ``W`` of order dividing ``n``, as one polynomial product (Bluestein's chirp, with
+    ``j k = C(j + k, 2) - C(j, 2) - C(k, 2)`` so that no square root of ``W`` is needed):
+    ``X_k = W^-C(k,2) sum_j (v_j W^-C(j,2)) W^C(j+k,2)``, a correlation. The same values as
+    evaluating ``sum_j v_j y^j`` at the ``n`` points ``W^k`` (a subproduct tree: 30 times
+    slower at ``n = 512``).
+
+    >>> p, n = 97, 8                     # 8 divides 96: 33 has order 8 modulo 97
+    >>> W = 33; v = [3, 1, 4, 1, 5, 9, 2, 6]
+    >>> Chirp(W, n, p).transform(v) == [sum(x * pow(W, j * k, p) for j, x in enumerate(v)) % p
+    ...                                 for k in range(n)]
+    True
+    """
+
+    def __init__(self, W: int, n: int, p: int):
+        self.n, self.p = n, p
+        up = [1] * (2 * n - 1)            # W^C(m, 2), m < 2n - 1: C(m + 1, 2) = C(m, 2) + m
+        step = 1                          # W^m
+        for m in range(1, 2 * n - 1):
+            up[m] = up[m - 1] * step % p
+            step = step * W % p
+        self.b = flint.nmod_poly(up, p)
+        W_inv = pow(W, -1, p)
+        down = [1] * n                    # W^-C(k, 2), k < n
+        step = 1
+        for k in range(1, n):
+            down[k] = down[k - 1] * step % p
+            step = step * W_inv % p
+        self.down = down
+
+    def transform(self, values: list[int], post: list[int] | None = None) -> list[int]:
+        """``X_k`` (times ``post[k]`` when given: a scaling folded into the last pass)."""
+        n, p, down = self.n, self.p, self.down
+        # a_j = v_j W^-C(j,2) reversed: coefficient n - 1 + k of the product is the sum; the
+        # product modulo x^(2n - 1) holds them all
+        a = flint.nmod_poly([values[n - 1 - i] * down[n - 1 - i] % p for i in range(n)], p)
+        c = a.mul_low(self.b, 2 * n - 1).coeffs()
+        post = down if post is None else post
+        return [int(c[n - 1 + k]) * post[k] % p if n - 1 + k < len(c) else 0 for k in range(n)]
+
+
+@lru_cache(maxsize=None)
+def _exponents(size: int, d_x: int) -> tuple[int, ...]:
+    """``i j mod size`` for the rows ``j < size`` and columns ``i <= d_x`` of a Vandermonde
+    matrix at the ``size``-th roots of unity (the same for every prime)."""
+    return tuple(i * j % size for j in range(size) for i in range(d_x + 1))
 
 
 def _residues_by_fourier(e: dict, o: dict, n_t: int, d_x: int, p: int, s: int, w: int,
@@ -379,10 +427,12 @@ def _residues_by_fourier(e: dict, o: dict, n_t: int, d_x: int, p: int, s: int, w
         Co[kx, kt] = v % p
     # the Vandermonde matrix of the points c w^j: entry (j, i) is c^i w^(i j mod size)
     w_pow = list(accumulate(repeat(w, size - 1), lambda a, b: a * b % p, initial=1))
-    c_pow = [pow(c, i, p) for i in range(d_x + 1)]
-    V = flint.nmod_mat(size, d_x + 1, [w_pow[i * j % size] * c_pow[i] % p if c != 1 else
-                                       w_pow[i * j % size]
-                                       for j in range(size) for i in range(d_x + 1)], p)
+    if c == 1:
+        V = flint.nmod_mat(size, d_x + 1, [w_pow[k] for k in _exponents(size, d_x)], p)
+    else:
+        c_pow = [pow(c, i, p) for i in range(d_x + 1)]
+        V = flint.nmod_mat(size, d_x + 1, [w_pow[i * j % size] * c_pow[i] % p
+                                           for j in range(size) for i in range(d_x + 1)], p)
     values = []
     width = n_t + 1
     for sg in (s, p - s):

@@ -159,8 +159,8 @@ def test_stage_inputs_are_checked_against_their_sidecars(tmp_path):
 
 from hypothesis import given, settings as hsettings, strategies as st  # noqa: E402
 
-_TEXT = st.text(alphabet=st.sampled_from(list('ab,"\n x-+.[]/e01')), max_size=12)  # no bare \r: neither
-# pandas' writer nor csv's quotes it, and the readers then split the row differently
+_TEXT = st.text(alphabet=st.sampled_from(list('ab,"\nx-+.[]/e01')), max_size=12)  # no bare \r, no space: a
+# bare \r is quoted by neither writer, and pandas' reader drops a line of blanks; no stage writes either
 # a column holds one kind of value, as the stages' tables do (pandas turns an int column with
 # a gap into floats; the stages' rows have every key)
 _COLUMN = st.one_of(st.lists(_TEXT, min_size=0, max_size=5).map(lambda v: ("text", v)),

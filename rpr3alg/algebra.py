@@ -63,7 +63,7 @@ def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
     iv = ctx.variable_to_index(var)
     ip = ctx.variable_to_index(params[0])
     m, n = f.degrees()[iv], g.degrees()[iv]
-    bound = int(m * g.degrees()[ip] + n * f.degrees()[ip])
+    bound = _degree_bound(f, g, var, params[0])
     points, values = [], []
     k = 0
     while len(points) <= bound:
@@ -90,15 +90,17 @@ def cheapest_parameter(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, params: tuple[s
     >>> cheapest_parameter(a**4 * t**4 + h, a**12 * t**12 * h**6 + 1, ("h", "t"))
     't'
     """
-    ctx = f.context()
-    iv = ctx.variable_to_index(var)
-    m, n = f.degrees()[iv], g.degrees()[iv]
+    points = {v: _degree_bound(f, g, var, v) + 1 for v in params}
+    return min(params, key=lambda v: points[v] * math.prod(
+        points[w] ** 2 for w in params if w != v))
 
-    def bound(v: str) -> int:
-        i = ctx.variable_to_index(v)
-        return int(m * g.degrees()[i] + n * f.degrees()[i])
-    return min(params, key=lambda v: (bound(v) + 1) * math.prod(
-        (bound(w) + 1) ** 2 for w in params if w != v))
+
+def _degree_bound(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, var: str, param: str) -> int:
+    """The Sylvester bound on the degree of ``Res_var(f, g)`` in ``param``:
+    ``deg_var(f) deg_param(g) + deg_var(g) deg_param(f)``."""
+    ctx = f.context()
+    iv, ip = ctx.variable_to_index(var), ctx.variable_to_index(param)
+    return int(f.degrees()[iv] * g.degrees()[ip] + g.degrees()[iv] * f.degrees()[ip])
 
 
 # --- polynomials over Q(h), h^2 = h2 --------------------------------------------------------------
@@ -427,12 +429,13 @@ def _residues_by_fourier(e: dict, o: dict, n_t: int, d_x: int, p: int, s: int, w
         Co[kx, kt] = v % p
     # the Vandermonde matrix of the points c w^j: entry (j, i) is c^i w^(i j mod size)
     w_pow = list(accumulate(repeat(w, size - 1), lambda a, b: a * b % p, initial=1))
+    exponents = _exponents(size, d_x)                  # row-major, d_x + 1 a row
     if c == 1:
-        V = flint.nmod_mat(size, d_x + 1, [w_pow[k] for k in _exponents(size, d_x)], p)
+        V = flint.nmod_mat(size, d_x + 1, [w_pow[k] for k in exponents], p)
     else:
         c_pow = [pow(c, i, p) for i in range(d_x + 1)]
-        V = flint.nmod_mat(size, d_x + 1, [w_pow[i * j % size] * c_pow[i] % p
-                                           for j in range(size) for i in range(d_x + 1)], p)
+        V = flint.nmod_mat(size, d_x + 1, [w_pow[k] * c_pow[q % (d_x + 1)] % p
+                                           for q, k in enumerate(exponents)], p)
     values = []
     width = n_t + 1
     for sg in (s, p - s):

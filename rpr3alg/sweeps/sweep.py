@@ -30,7 +30,8 @@ from ..algebra import resultant_interpolated
 from ..core.artifacts import read_poly, write_poly, write_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, display, h_ball, is_real_root, radius,
                           working_digits)
-from ..core.checks import PRECISION_RANGE, SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
+from ..core.checks import (PRECISION_RANGE, SWEEP_DIGITS, digits_setting, geometry_argument,
+                           leg_length)
 from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
@@ -100,14 +101,14 @@ class Sweeper:
                 return SweepSlice(rho1, self._fast(rho1), "symbolic Q")
             except (ValueError, CertificationError):
                 pass
-        for k in ESCALATION:
-            digits = min(self.digits * k, PRECISION_RANGE[1])
+        # each precision once (the contract's cap may make two factors the same)
+        for digits in sorted({min(self.digits * k, PRECISION_RANGE[1]) for k in ESCALATION}):
             try:
                 cusps = analyse_slice(self.g, rho1, "kernel", digits).cusps
             except CertificationError as exc:
                 undecided = exc
                 continue
-            return SweepSlice(rho1, cusps, "exact pipeline" if k == 1 else
+            return SweepSlice(rho1, cusps, "exact pipeline" if digits == self.digits else
                               f"exact pipeline, {digits} digits")
         raise CertificationError(f"geometry {self.g.name}, rho1 = {canonical_decimal(rho1)}: "
                                  f"undecided up to {digits} digits ({undecided})")

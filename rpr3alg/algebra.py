@@ -227,6 +227,17 @@ def crt_into(acc: dict, mod_vals: dict, M: int, p: int) -> None:
         acc[k] = x
 
 
+def _l1_by_degree(e: dict, o: dict) -> list[int]:
+    """The l1 norms of the coefficients of ``P = e + h o`` in ``t`` (dicts over ``(t, x)``):
+    bounds of their moduli on the unit torus ``|h| = |x| = 1``."""
+    n = max(k[0] for k in list(e) + list(o))
+    l1 = [0] * (n + 1)
+    for part in (e, o):
+        for (kt, _), c in part.items():
+            l1[kt] += abs(c)
+    return l1
+
+
 def resultant_bound(e: dict, o: dict) -> int:
     """A bound on the coefficients of ``R(h, x) = Res_t(P, dP/dt)``, ``P = e + h o`` (dicts
     over the exponents ``(t, x)``, as :func:`split_in_root` gives them).
@@ -234,14 +245,27 @@ def resultant_bound(e: dict, o: dict) -> int:
     Hadamard's inequality on the Sylvester matrix at any point of the unit torus
     ``|h| = |x| = 1``, where an entry ``c_k(h, x)`` is at most its l1 norm, bounds ``|R|``
     there; by Cauchy's estimate every coefficient of ``R`` is at most that maximum."""
-    n = max(k[0] for k in list(e) + list(o))
-    l1 = [0] * (n + 1)
-    for part in (e, o):
-        for (kt, _), c in part.items():
-            l1[kt] += abs(c)
+    l1 = _l1_by_degree(e, o)
+    n = len(l1) - 1
     rows_p = sum(x * x for x in l1)                            # n - 1 rows of P
     rows_dp = sum((k * x) ** 2 for k, x in enumerate(l1))       # n rows of P'
     return math.isqrt(rows_p ** (n - 1) * rows_dp ** n) + 1
+
+
+def quotient_bound(e: dict, o: dict) -> int:
+    """A bound on the coefficients of ``Res_t(P, dP/dt) / lc_t(P)`` (the discriminant up to
+    sign), ``P = e + h o`` as in :func:`resultant_bound`.
+
+    In the Sylvester matrix, subtracting ``n`` times the first row from the first row of ``P'``
+    leaves ``lc`` alone in the first column (the row becomes ``-(n - j) a_j``), so the
+    quotient is the determinant of the minor of order ``2 n - 2``: ``n - 2`` rows of ``P``,
+    that row, and ``n - 1`` rows of ``P'``; Hadamard and Cauchy as there."""
+    l1 = _l1_by_degree(e, o)
+    n = len(l1) - 1
+    rows_p = sum(x * x for x in l1)
+    rows_dp = sum((k * x) ** 2 for k, x in enumerate(l1))
+    row_mod = sum(((n - k) * x) ** 2 for k, x in enumerate(l1))
+    return math.isqrt(rows_p ** (n - 2) * row_mod * rows_dp ** (n - 1)) + 1
 
 
 def primes_with_sqrt_and_roots(h2: Fraction, order: int, start: int = 1 << 62):
@@ -269,17 +293,47 @@ def primes_with_sqrt_and_roots(h2: Fraction, order: int, start: int = 1 << 62):
         yield p, s, pow(a, (p - 1) // order, p)
 
 
-def _discriminant_setting(P: flint.fmpq_mpoly, h2: Fraction, var: str, param: str):
-    """What both routes to the discriminant start from: ``den P = e + h o`` (integer dicts
-    over the exponents of ``(var, param)``), the degree ``n_t`` in ``var``, ``K`` (the power of
-    ``den h2`` that makes ``A`` and ``B`` integral) and the proven bound on their coefficients
-    (see :func:`discriminant_parts_bivariate`)."""
+def _discriminant_setting(P: flint.fmpq_mpoly, h2: Fraction, var: str, param: str,
+                          quotient: bool = False):
+    """What the routes to the discriminant start from: ``c P = e + h o`` (integer dicts
+    over the exponents of ``(var, param)`` with no common factor), the degree ``n_t`` in
+    ``var``, ``K`` (the power of ``den h2`` that makes ``A`` and ``B`` integral) and the proven
+    bound on their coefficients (see :func:`discriminant_parts_bivariate`); with ``quotient``,
+    those of ``Res_t(P, dP/dt) / lc_t(P)`` (degree ``2 n_t - 2`` in the coefficients, the
+    bound of :func:`quotient_bound`).
+
+    The content is divided out because the resultant is homogeneous of degree ``2 n_t - 1`` in
+    the coefficients: it divides the resultant's coefficients, and the bound, by
+    ``content^(2 n_t - 1)`` (2^8 71^8 for the paper's ``Q``: 2726 bits, 44 primes fewer)."""
     e, o = split_in_root(P, h2, (var, param))
+    content = math.gcd(*e.values(), *o.values())
+    if content > 1:
+        e = {k: v // content for k, v in e.items()}
+        o = {k: v // content for k, v in o.items()}
     n_t = max(k[0] for k in list(e) + list(o))
-    K = (2 * n_t - 1) // 2
+    K = (2 * n_t - (2 if quotient else 1)) // 2
     num, den = h2.numerator, h2.denominator
-    bound = resultant_bound(e, o) * sum(num ** k * den ** (K - k) for k in range(K + 1))
+    H = quotient_bound(e, o) if quotient else resultant_bound(e, o)
+    bound = H * sum(num ** k * den ** (K - k) for k in range(K + 1))
     return e, o, n_t, K, bound
+
+
+def reversal_symmetric(e: dict, o: dict, n_t: int) -> bool:
+    """True when ``t^n P(-1/t, h, -x) = +-P(t, h, x)`` for ``P = e + h o`` of degree ``n`` in
+    ``t`` (dicts over ``(t, x)``). The substitution ``t -> -1/t`` has determinant 1, so it keeps
+    the discriminant in ``t``: ``Disc_t P`` is then even in ``x``. ``Q(t, h, rho1)`` has this
+    symmetry (a turn of the platform by pi with ``rho1 -> -rho1``).
+
+    >>> reversal_symmetric({(2, 0): 1, (0, 0): -1, (1, 1): 3}, {}, 2)   # t^2 + 3 x t - 1
+    True
+    >>> reversal_symmetric({(2, 0): 1, (0, 0): 1, (1, 1): 3}, {}, 2)    # t^2 + 3 x t + 1
+    False
+    """
+    for sign in (1, -1):
+        if all(part.get((n_t - kt, kx), 0) * (-1) ** (n_t - kt + kx) == sign * v
+               for part in (e, o) for (kt, kx), v in part.items()):
+            return True
+    return False
 
 
 def crt_symmetric(residues: list[dict], primes: list[int]) -> dict:
@@ -324,14 +378,45 @@ def discriminant_parts(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t", param:
     :func:`discriminant_parts_bivariate`.
     """
     e, o, n_t, K, bound = _discriminant_setting(P, h2, var, param)
+    return _discriminant_by_fourier(e, o, n_t, K, bound, h2, var, max_primes, False)
+
+
+def discriminant_in_square(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t",
+                           param: str = "r", max_primes: int = MAX_PRIMES
+                           ) -> tuple[flint.fmpz_poly, flint.fmpz_poly, int] | None:
+    """For ``P`` with the symmetry of :func:`reversal_symmetric`: ``A, B`` in ``Z[y]`` with
+    ``Res_t(P, dP/dt) = c lc_t(P) (A(x^2) + h B(x^2))`` modulo ``h^2 = h2`` (``c > 0``
+    rational), and the number of primes; None without the symmetry.
+
+    The quotient ``Res_t(P, dP/dt) / lc_t(P)`` is even in ``x``, so its half degree in
+    ``y = x^2`` needs half the points of :func:`discriminant_parts`: the points ``c w^j``,
+    ``j < 2^k``, with ``w`` of order ``2^(k+1)``, are ``y = c^2 w^(2j)``, the ``2^k``-th roots
+    of unity (times ``c^2``); each point's value is the univariate resultant divided by the
+    leading coefficient there. The quotient's own Hadamard bound (:func:`quotient_bound`) is
+    smaller than the resultant's. The roots of ``A + h B`` in ``y`` are a quarter of the work
+    of those of the resultant: half the degree."""
+    e, o, n_t, K, bound = _discriminant_setting(P, h2, var, param, quotient=True)
+    if not reversal_symmetric(e, o, n_t):
+        return None
+    return _discriminant_by_fourier(e, o, n_t, K, bound, h2, var, max_primes, True)
+
+
+def _discriminant_by_fourier(e: dict, o: dict, n_t: int, K: int, bound: int, h2: Fraction,
+                             var: str, max_primes: int, in_square: bool
+                             ) -> tuple[flint.fmpz_poly, flint.fmpz_poly, int]:
+    """The multi-modular loop of :func:`discriminant_parts` (``in_square`` False: the
+    resultant in ``x``) and :func:`discriminant_in_square` (True: the quotient in ``y = x^2``).
+    """
     d_x = max(k[1] for k in list(e) + list(o))
     den = h2.denominator
+    degree = (n_t - 1) * d_x if in_square else (2 * n_t - 1) * d_x
     size = 1
-    while size <= (2 * n_t - 1) * d_x:
+    while size <= degree:
         size *= 2
+    order = 2 * size if in_square else size          # the order of w; size points
     res_a, res_b, primes = [], [], []
     M = 1
-    for p, s, w in primes_with_sqrt_and_roots(h2, size):
+    for p, s, w in primes_with_sqrt_and_roots(h2, order):
         if M > 2 * bound:
             break
         if len(primes) >= max_primes:
@@ -341,16 +426,17 @@ def discriminant_parts(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t", param:
         # the points c w^j: a coset c != 1 where the leading coefficient vanishes at a root of
         # unity (it has at most deg_x P roots), or skip the prime
         for c in range(1, 9):
-            parts = _residues_by_fourier(e, o, n_t, d_x, p, s, w, size, c)
+            parts = _residues_by_fourier(e, o, n_t, d_x, p, s, w, order, size, c, in_square)
             if parts is not None:
                 break
         else:
             continue
+        z, cz = (w * w % p, c * c % p) if in_square else (w, c)     # the points in y
         scale = pow(den, K, p)
-        shift = list(accumulate(repeat(pow(c, -1, p), size - 1), lambda a, b: a * b % p,
+        shift = list(accumulate(repeat(pow(cz, -1, p), size - 1), lambda a, b: a * b % p,
                                 initial=1))               # c^-k: R(c x) back to R(x)
-        # the inverse transform (points w^-k), the chirp's last factor and c^-k in one pass
-        chirp = Chirp(pow(w, -1, p), size, p)
+        # the inverse transform (points z^-k), the chirp's last factor and c^-k in one pass
+        chirp = Chirp(pow(z, -1, p), size, p)
         post = [x * y % p for x, y in zip(chirp.down, shift)]
         factor_a = pow(size, -1, p) * pow(2, -1, p) * scale % p
         res_a.append({k: v * factor_a % p for k, v in
@@ -410,42 +496,45 @@ class Chirp:
 
 
 @lru_cache(maxsize=None)
-def _exponents(size: int, d_x: int) -> tuple[int, ...]:
-    """``i j mod size`` for the rows ``j < size`` and columns ``i <= d_x`` of a Vandermonde
-    matrix at the ``size``-th roots of unity (the same for every prime)."""
-    return tuple(i * j % size for j in range(size) for i in range(d_x + 1))
+def _exponents(order: int, rows: int, d_x: int) -> tuple[int, ...]:
+    """``i j mod order`` for the rows ``j < rows`` and columns ``i <= d_x`` of a Vandermonde
+    matrix at the powers of a root of unity of that order (the same for every prime)."""
+    return tuple(i * j % order for j in range(rows) for i in range(d_x + 1))
 
 
 def _residues_by_fourier(e: dict, o: dict, n_t: int, d_x: int, p: int, s: int, w: int,
-                         size: int, c: int = 1) -> tuple[list[int], list[int]] | None:
-    """Modulo ``p``: the values at ``c w^j`` (``j < size``) of ``R(+s) + R(-s)`` and ``R(+s) -
-    R(-s)``, ``R(h) = Res_t(P, dP/dt)`` with ``P = e + h o``; None if the leading coefficient of
-    ``P`` in ``t`` vanishes at one of the points."""
+                         order: int, rows: int, c: int = 1, quotient: bool = False
+                         ) -> tuple[list[int], list[int]] | None:
+    """Modulo ``p``: the values at ``c w^j`` (``j < rows``, ``w`` of the given order) of
+    ``R(+s) + R(-s)`` and ``R(+s) - R(-s)``, ``R(h) = Res_t(P, dP/dt)`` with ``P = e + h o``
+    (divided by ``lc_t(P)`` with ``quotient``); None if the leading coefficient of ``P`` in
+    ``t`` vanishes at one of the points."""
     Ce = flint.nmod_mat(d_x + 1, n_t + 1, p)
     Co = flint.nmod_mat(d_x + 1, n_t + 1, p)
     for (kt, kx), v in e.items():
         Ce[kx, kt] = v % p
     for (kt, kx), v in o.items():
         Co[kx, kt] = v % p
-    # the Vandermonde matrix of the points c w^j: entry (j, i) is c^i w^(i j mod size)
-    w_pow = list(accumulate(repeat(w, size - 1), lambda a, b: a * b % p, initial=1))
-    exponents = _exponents(size, d_x)                  # row-major, d_x + 1 a row
+    # the Vandermonde matrix of the points c w^j: entry (j, i) is c^i w^(i j mod order)
+    w_pow = list(accumulate(repeat(w, order - 1), lambda a, b: a * b % p, initial=1))
+    exponents = _exponents(order, rows, d_x)           # row-major, d_x + 1 a row
     if c == 1:
-        V = flint.nmod_mat(size, d_x + 1, [w_pow[k] for k in exponents], p)
+        V = flint.nmod_mat(rows, d_x + 1, [w_pow[k] for k in exponents], p)
     else:
         c_pow = [pow(c, i, p) for i in range(d_x + 1)]
-        V = flint.nmod_mat(size, d_x + 1, [w_pow[k] * c_pow[q % (d_x + 1)] % p
+        V = flint.nmod_mat(rows, d_x + 1, [w_pow[k] * c_pow[q % (d_x + 1)] % p
                                            for q, k in enumerate(exponents)], p)
     values = []
     width = n_t + 1
     for sg in (s, p - s):
-        flat = (V * (Ce + Co * sg)).entries()      # row j: P(t) at the point w^j
+        flat = (V * (Ce + Co * sg)).entries()      # row j: P(t) at the point c w^j
         vals = []
-        for j in range(0, size * width, width):
+        for j in range(0, rows * width, width):
             f = flint.nmod_poly(flat[j:j + width], p)
             if f.degree() != n_t:
                 return None
-            vals.append(int(f.resultant(f.derivative())))
+            r = f.resultant(f.derivative())
+            vals.append(int(r / f[n_t] if quotient else r))     # nmod: the inverse in C
         values.append(vals)
     plus, minus = values
     return ([(x + y) % p for x, y in zip(plus, minus)],
@@ -462,8 +551,8 @@ def discriminant_parts_bivariate(P: flint.fmpq_mpoly, h2: Fraction, var: str = "
     of primes used. The reference route (one bivariate ``nmod_mpoly`` resultant per prime and
     sign), kept to check :func:`discriminant_parts` against.
 
-    Exact, not probabilistic: with ``den P = e + h o`` (``e, o`` integer), ``R = Res_t(den P,
-    den P')`` has degree at most ``K' = 2 deg_t P - 1`` in ``h``; ``A = d^K sum R_2k h2^k`` and
+    Exact, not probabilistic: with ``c P = e + h o`` (``e, o`` integer and coprime, ``c``
+    rational), ``R = Res_t(c P, c P')`` has degree at most ``K' = 2 deg_t P - 1`` in ``h``; ``A = d^K sum R_2k h2^k`` and
     ``B = d^K sum R_2k+1 h2^k`` (``h2 = n / d``, ``K = K' // 2``) are integer polynomials whose
     coefficients are at most ``H sum_k n^k d^(K - k)``, ``H`` of :func:`resultant_bound`. The
     CRT runs until the product of the primes exceeds twice that bound; past ``max_primes``

@@ -4,13 +4,15 @@ The real roots of ``Q(t, h, rho1)`` (``h`` the platform's altitude) can only app
 where two of them meet, a root of the discriminant ``D(rho1) = Disc_t Q(t, h, rho1)``, or where
 one passes through infinity, a root of the leading coefficient in ``t``. ``D`` is computed
 exactly: ``Q`` has coefficients in ``Q(h)`` with ``h^2 = h2`` rational, so ``D = A + h B`` with
-``A, B`` integer polynomials in ``rho1`` (taken from ``Res_t(Q, dQ/dt)``, the discriminant times
-the leading coefficient). Modulo a prime ``p`` in which ``h2`` is a square ``s^2``,
-python-flint's ``nmod_mpoly.resultant`` at ``h = s`` and ``h = -s`` gives ``A`` and ``B``
-modulo ``p``; the Chinese remainder theorem over enough primes (a Hadamard bound) gives them
-exactly. The real
-roots of the norm ``A^2 - h2 B^2`` (the candidates; they include the roots of the conjugate
-``A - h B``) and of the norm of the leading coefficient are isolated with certified balls.
+``A, B`` integer polynomials; ``Q`` is symmetric under ``t -> -1/t, rho1 -> -rho1``, a
+substitution that keeps the discriminant, so they are polynomials in ``rho1^2``. Modulo a prime
+``p`` in which ``h2`` is a square ``s^2``, ``D`` at ``h = s`` and ``h = -s`` is evaluated at
+roots of unity (univariate resultants ``Res_t(Q, dQ/dt)`` divided by the leading coefficient)
+and interpolated by an inverse Fourier transform (:func:`rpr3alg.algebra.discriminant_in_square`);
+the Chinese remainder theorem over enough primes (a Hadamard bound) gives ``A`` and ``B``
+exactly. The real roots of the norm ``A^2 - h2 B^2`` in ``rho1^2`` (the candidates, by their
+square roots; they include the roots of the conjugate ``A - h B``) and of the norm of the
+leading coefficient are isolated with certified balls.
 
 Between two consecutive candidates the number of real roots of ``Q`` is constant, so the cusp
 count is taken once per gap, by a certified slice at an exact rational point of the gap; a
@@ -38,8 +40,8 @@ from fractions import Fraction
 import flint
 import pandas as pd
 
-from ..algebra import (discriminant_parts, int_poly, leading_coefficient, norm_real_roots,
-                       split_in_root)
+from ..algebra import (discriminant_in_square, discriminant_parts, int_poly, leading_coefficient,
+                       norm_real_roots, split_in_root)
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import exact_point
 from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
@@ -92,6 +94,29 @@ def _roots_in_rho1(P: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction
     return norm_real_roots(e, o, h2, lo, hi)
 
 
+def discriminant_candidates(Q: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction
+                            ) -> tuple[list[tuple[flint.arb, str]], int]:
+    """The certified real roots in ``[lo, hi]`` of the discriminant of ``Q`` in ``t`` (with
+    those of its conjugate in ``h``), and the number of primes its exact computation took.
+
+    ``Q`` is symmetric under ``t -> -1/t, rho1 -> -rho1``, so its discriminant is a polynomial
+    in ``rho1^2`` (:func:`rpr3alg.algebra.discriminant_in_square`): its roots are taken in
+    ``y = rho1^2`` on ``[lo^2, hi^2]`` (half the degree), then ``rho1 = sqrt(y)``. Without the
+    symmetry, the resultant ``Res_t(Q, dQ/dt)`` in ``rho1`` (the discriminant times the leading
+    coefficient, whose roots are candidates anyway)."""
+    parts = discriminant_in_square(Q, h2)
+    if parts is None:
+        A, B, primes = discriminant_parts(Q, h2)
+        return [(r, "discriminant of Q") for r in norm_real_roots(A, B, h2, lo, hi)], primes
+    A, B, primes = parts
+    out = []
+    for y in norm_real_roots(A, B, h2, lo * lo, hi * hi):
+        # a ball not provably outside [lo^2, hi^2] may reach below 0: its root is >= 0 there
+        x = y.sqrt() if y > 0 else flint.arb(0).union(y.upper().sqrt())
+        out.append((x, "discriminant of Q"))
+    return out, primes
+
+
 def filter_candidates(Q: flint.fmpq_mpoly, cofactors, h2: Fraction, lo: Fraction, hi: Fraction
                       ) -> list[tuple[flint.arb, str]]:
     """The values of ``rho1`` where the triple-solution filter may change its verdict on a
@@ -130,8 +155,7 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = SWEEP
     old = flint.ctx.prec
     flint.ctx.prec = 256
     try:
-        A, B, primes = discriminant_parts(sw.Q, g.h2)
-        cands = [(r, "discriminant of Q") for r in norm_real_roots(A, B, g.h2, lo, hi)]
+        cands, primes = discriminant_candidates(sw.Q, g.h2, lo, hi)
         cands += [(r, "leading coefficient of Q")
                   for r in _roots_in_rho1(leading_coefficient(sw.Q, "t"), g.h2, lo, hi)]
         if cofactors is None:

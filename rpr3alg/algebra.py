@@ -168,23 +168,75 @@ def leading_coefficient(p: flint.fmpq_mpoly, var: str) -> flint.fmpq_mpoly:
 
 
 def norm_real_roots(A: flint.fmpz_poly, B: flint.fmpz_poly, h2: Fraction, lo: Fraction,
-                    hi: Fraction) -> list[flint.arb]:
+                    hi: Fraction, conjugate: bool = True) -> list[flint.arb]:
     """Certified real roots in ``[lo, hi]`` of the norm ``A^2 - h2 B^2`` of ``A + h B`` (those
-    of ``A + h B`` and of its conjugate), sorted; every root not provably outside is kept."""
+    of ``A + h B`` and of its conjugate), sorted; every root not provably outside is kept.
+    With ``conjugate`` False, a root where ``A + h B`` at ``h = +sqrt(h2)`` provably does not
+    vanish (a root of the conjugate only) is left out: each ball holds one root of the norm,
+    and ``A + h B`` evaluated on the ball excludes 0 (at 2, 4, ... times the working precision,
+    up to the coefficients' size; kept where still undecided)."""
     N = A * A * h2.denominator - B * B * h2.numerator
     out = []
     if N.degree() <= 0:
         return out
-    _, factors = N.factor_squarefree()
-    for f, _m in factors:
-        if f.degree() < 1:
-            continue
+    for f in _root_parts(N):
         for z, _ in f.complex_roots():
             # keep every real root not provably outside [lo, hi] (a superset is harmless)
             if z.imag.is_zero() and not (z.real < arb_q(lo) or z.real > arb_q(hi)):
                 out.append(z.real)
     out.sort(key=lambda r: float(r.mid()))
-    return out
+    if conjugate:
+        return out
+    plus = _PlusValue(A, B, h2)
+    return [r for r in out if plus.may_vanish(r)]
+
+
+def _root_parts(N: flint.fmpz_poly) -> list[flint.fmpz_poly]:
+    """Polynomials whose roots together are those of ``N``: ``x`` (for a root 0), the
+    primitive ``g = gcd(M, M')`` and ``M / g^2`` when that division is exact (``N = x^k M``),
+    else ``M``'s squarefree factors. One gcd instead of the squarefree decomposition's several
+    (the discriminant's norm is ``x^k v u^2``: 0.4 s instead of 0.6 s for the paper's)."""
+    k = next(i for i, c in enumerate(N.coeffs()) if c != 0)
+    parts = [flint.fmpz_poly([0, 1])] if k else []
+    M = N.right_shift(k)
+    g = M.gcd(M.derivative())
+    if g.degree() < 1:
+        return parts + [M]
+    g = g / g.content()
+    q, r = divmod(M, g * g)
+    if r == 0:
+        return parts + [g, q]
+    return parts + [f for f, _ in M.factor_squarefree()[1]]
+
+
+class _PlusValue:
+    """``A + sqrt(h2) B`` on balls, at increasing precisions (their ball polynomials made
+    once): the evaluation's cancellation may need more bits than the ball's."""
+
+    def __init__(self, A: flint.fmpz_poly, B: flint.fmpz_poly, h2: Fraction):
+        self.A, self.B, self.h2 = A, B, h2
+        self.top = max(A.height_bits(), 0 if B.is_zero() else B.height_bits()) + 64
+        self.polys: dict[int, tuple] = {}
+
+    def may_vanish(self, r: flint.arb) -> bool:
+        """False when ``A(r) + sqrt(h2) B(r)`` provably excludes 0 (precision doubled from the
+        working one up to the coefficients' size)."""
+        old = prec = flint.ctx.prec
+        try:
+            while True:
+                flint.ctx.prec = prec
+                if prec not in self.polys:
+                    h = arb_q(self.h2).sqrt() if self.h2 else flint.arb(0)
+                    self.polys[prec] = (flint.arb_poly(self.A.coeffs()),
+                                        h * flint.arb_poly(self.B.coeffs()))
+                a, hb = self.polys[prec]
+                if not (a(r) + hb(r)).contains(0):
+                    return False
+                if prec >= self.top:
+                    return True
+                prec = min(2 * prec, max(self.top, old))
+        finally:
+            flint.ctx.prec = old
 
 
 # --- the multi-modular discriminant ---------------------------------------------------------------
@@ -269,10 +321,17 @@ def quotient_bound(e: dict, o: dict) -> int:
 
 
 def primes_with_sqrt_and_roots(h2: Fraction, order: int, start: int = 1 << 62):
-    """Primes ``p = 1 mod order`` below ``start`` (``order`` a power of two) in which ``h2`` is
-    a nonzero square (or ``h2`` is 0), downwards, with ``s = sqrt(h2) mod p`` and a primitive
-    ``order``-th root of unity ``w`` mod ``p``: the points of an evaluation whose interpolation is
-    an inverse discrete Fourier transform."""
+    """Primes ``p = 1 mod order`` below ``start`` in which ``h2`` is a nonzero square (or
+    ``h2`` is 0), downwards, with ``s = sqrt(h2) mod p`` and a primitive ``order``-th root of
+    unity ``w`` mod ``p``: the points of an evaluation whose interpolation is an inverse
+    discrete Fourier transform.
+
+    >>> p, s, w = next(primes_with_sqrt_and_roots(Fraction(2), 462))
+    >>> p % 462, s * s % p, pow(w, 462, p), [pow(w, 462 // q, p) != 1 for q in (2, 3, 7, 11)]
+    (1, 2, 1, [True, True, True, True])
+    """
+    factors = [q for q in range(2, order + 1)
+               if order % q == 0 and all(q % d for d in range(2, math.isqrt(q) + 1))]
     p = (start - 2) // order * order + 1
     while p > order:
         p -= order
@@ -287,10 +346,15 @@ def primes_with_sqrt_and_roots(h2: Fraction, order: int, start: int = 1 << 62):
             if pow(x, (p - 1) // 2, p) != 1:
                 continue
             s = int(flint.nmod(x, p).sqrt())
+        # w = a^((p-1)/order) has order exactly ``order`` when no w^(order/q) is 1 (for a
+        # power of two: a is the first non-residue)
         a = 2
-        while pow(a, (p - 1) // 2, p) == 1:           # a non-residue: a^((p-1)/order) is
-            a += 1                                     # a primitive order-th root of unity
-        yield p, s, pow(a, (p - 1) // order, p)
+        while True:
+            w = pow(a, (p - 1) // order, p)
+            if all(pow(w, order // q, p) != 1 for q in factors):
+                break
+            a += 1
+        yield p, s, w
 
 
 def _discriminant_setting(P: flint.fmpq_mpoly, h2: Fraction, var: str, param: str,
@@ -324,9 +388,9 @@ def reversal_symmetric(e: dict, o: dict, n_t: int) -> bool:
     the discriminant in ``t``: ``Disc_t P`` is then even in ``x``. ``Q(t, h, rho1)`` has this
     symmetry (a turn of the platform by pi with ``rho1 -> -rho1``).
 
-    >>> reversal_symmetric({(2, 0): 1, (0, 0): -1, (1, 1): 3}, {}, 2)   # t^2 + 3 x t - 1
+    >>> reversal_symmetric({(2, 0): 1, (1, 1): 3, (0, 0): 1}, {}, 2)   # disc 9 x^2 - 4
     True
-    >>> reversal_symmetric({(2, 0): 1, (0, 0): 1, (1, 1): 3}, {}, 2)    # t^2 + 3 x t + 1
+    >>> reversal_symmetric({(2, 0): 1, (1, 1): 3, (0, 1): 1}, {}, 2)   # disc 9 x^2 - 4 x
     False
     """
     for sign in (1, -1):
@@ -367,13 +431,13 @@ def discriminant_parts(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t", param:
     and the number of primes used: the same exact polynomials as
     :func:`discriminant_parts_bivariate` (same bound, same scaling), by univariate resultants.
 
-    Modulo each prime ``p = 1 mod 2^k`` (``2^k`` above the degree bound ``(2 deg_t P - 1)
+    Modulo each prime ``p = 1 mod n`` (``n - 1`` the degree bound ``(2 deg_t P - 1)
     deg_x P`` of the resultant in ``x``) the coefficients of ``P`` in ``t`` are evaluated at
-    the ``2^k``-th roots of unity (one matrix product), each specialisation's ``Res_t(P,
+    the ``n``-th roots of unity (one matrix product), each specialisation's ``Res_t(P,
     dP/dt)`` is a univariate ``nmod_poly`` resultant of degree ``deg_t P`` (valid: the leading
     coefficient does not vanish at the point, else the prime is skipped), and the resultant's
-    coefficients come back by an inverse discrete Fourier transform (an evaluation at the
-    inverse roots). The Chinese remainder theorem (one integer matrix product) runs once the
+    coefficients come back by an inverse discrete Fourier transform (Bluestein's, of any size:
+    :class:`Chirp`). The Chinese remainder theorem (one integer matrix product) runs once the
     product of the primes exceeds twice the proven bound of
     :func:`discriminant_parts_bivariate`.
     """
@@ -390,8 +454,8 @@ def discriminant_in_square(P: flint.fmpq_mpoly, h2: Fraction, var: str = "t",
 
     The quotient ``Res_t(P, dP/dt) / lc_t(P)`` is even in ``x``, so its half degree in
     ``y = x^2`` needs half the points of :func:`discriminant_parts`: the points ``c w^j``,
-    ``j < 2^k``, with ``w`` of order ``2^(k+1)``, are ``y = c^2 w^(2j)``, the ``2^k``-th roots
-    of unity (times ``c^2``); each point's value is the univariate resultant divided by the
+    ``j < n``, with ``w`` of order ``2 n``, are ``y = c^2 w^(2j)``, the ``n``-th roots of
+    unity (times ``c^2``); each point's value is the univariate resultant divided by the
     leading coefficient there. The quotient's own Hadamard bound (:func:`quotient_bound`) is
     smaller than the resultant's. The roots of ``A + h B`` in ``y`` are a quarter of the work
     of those of the resultant: half the degree."""
@@ -409,11 +473,10 @@ def _discriminant_by_fourier(e: dict, o: dict, n_t: int, K: int, bound: int, h2:
     """
     d_x = max(k[1] for k in list(e) + list(o))
     den = h2.denominator
-    degree = (n_t - 1) * d_x if in_square else (2 * n_t - 1) * d_x
-    size = 1
-    while size <= degree:
-        size *= 2
-    order = 2 * size if in_square else size          # the order of w; size points
+    # as many points as the degree bound allows coefficients (Bluestein's transform takes any
+    # size); in y = x^2 the points c w^j, j < size, with w of order 2 size
+    size = ((n_t - 1) if in_square else (2 * n_t - 1)) * d_x + 1
+    order = 2 * size if in_square else size
     res_a, res_b, primes = [], [], []
     M = 1
     for p, s, w in primes_with_sqrt_and_roots(h2, order):
@@ -552,7 +615,8 @@ def discriminant_parts_bivariate(P: flint.fmpq_mpoly, h2: Fraction, var: str = "
     sign), kept to check :func:`discriminant_parts` against.
 
     Exact, not probabilistic: with ``c P = e + h o`` (``e, o`` integer and coprime, ``c``
-    rational), ``R = Res_t(c P, c P')`` has degree at most ``K' = 2 deg_t P - 1`` in ``h``; ``A = d^K sum R_2k h2^k`` and
+    rational), ``R = Res_t(c P, c P')`` has degree at most ``K' = 2 deg_t P - 1`` in ``h``;
+    ``A = d^K sum R_2k h2^k`` and
     ``B = d^K sum R_2k+1 h2^k`` (``h2 = n / d``, ``K = K' // 2``) are integer polynomials whose
     coefficients are at most ``H sum_k n^k d^(K - k)``, ``H`` of :func:`resultant_bound`. The
     CRT runs until the product of the primes exceeds twice that bound; past ``max_primes``

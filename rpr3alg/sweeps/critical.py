@@ -11,8 +11,9 @@ roots of unity (univariate resultants ``Res_t(Q, dQ/dt)`` divided by the leading
 and interpolated by an inverse Fourier transform (:func:`rpr3alg.algebra.discriminant_in_square`);
 the Chinese remainder theorem over enough primes (a Hadamard bound) gives ``A`` and ``B``
 exactly. The real roots of the norm ``A^2 - h2 B^2`` in ``rho1^2`` (the candidates, by their
-square roots; they include the roots of the conjugate ``A - h B``) and of the norm of the
-leading coefficient are isolated with certified balls.
+square roots) and of the norm of the leading coefficient are isolated with certified balls;
+those where ``A + h B`` at the real ``h`` provably does not vanish (roots of the conjugate
+``A - h B`` only) are left out.
 
 Between two consecutive candidates the number of real roots of ``Q`` is constant, so the cusp
 count is taken once per gap, by a certified slice at an exact rational point of the gap; a
@@ -88,10 +89,10 @@ def _upper(x: flint.arb) -> Fraction:
 
 def _roots_in_rho1(P: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction
                    ) -> list[flint.arb]:
-    """Certified real roots in ``[lo, hi]`` of ``P(h, rho1)`` at ``h = +-sqrt(h2)`` (those of
-    its norm, a superset)."""
+    """Certified real roots in ``[lo, hi]`` of ``P(h, rho1)`` at ``h = +sqrt(h2)`` (those of
+    its norm, less those provably of the conjugate only)."""
     e, o = (int_poly({k[0]: c for k, c in part.items()}) for part in split_in_root(P, h2, ("r",)))
-    return norm_real_roots(e, o, h2, lo, hi)
+    return norm_real_roots(e, o, h2, lo, hi, conjugate=False)
 
 
 def discriminant_candidates(Q: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction
@@ -107,10 +108,11 @@ def discriminant_candidates(Q: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi:
     parts = discriminant_in_square(Q, h2)
     if parts is None:
         A, B, primes = discriminant_parts(Q, h2)
-        return [(r, "discriminant of Q") for r in norm_real_roots(A, B, h2, lo, hi)], primes
+        return [(r, "discriminant of Q")
+                for r in norm_real_roots(A, B, h2, lo, hi, conjugate=False)], primes
     A, B, primes = parts
     out = []
-    for y in norm_real_roots(A, B, h2, lo * lo, hi * hi):
+    for y in norm_real_roots(A, B, h2, lo * lo, hi * hi, conjugate=False):
         # a ball not provably outside [lo^2, hi^2] may reach below 0: its root is >= 0 there
         x = y.sqrt() if y > 0 else flint.arb(0).union(y.upper().sqrt())
         out.append((x, "discriminant of Q"))

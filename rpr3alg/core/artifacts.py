@@ -15,11 +15,10 @@ import json
 import os
 import platform
 import re
-import tempfile
+import sys
 import threading
-from importlib import metadata
+from collections.abc import Iterable, Mapping
 from pathlib import Path
-from typing import Iterable, Mapping
 
 import flint
 
@@ -65,7 +64,7 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = _temporary_file(path)
     try:
         os.fchmod(fd, 0o666 & ~current_umask())
         with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": "\n"})) as f:
@@ -81,6 +80,20 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _temporary_file(path: Path) -> tuple[int, str]:
+    """A new file ``.NAME.XXXXXXXX.tmp`` beside ``path``, opened for writing with mode
+    ``0o600``: ``tempfile.mkstemp``'s contract, without importing ``tempfile`` (with ``shutil``
+    and ``random`` a few ms of every job's start)."""
+    flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    for _ in range(100):
+        tmp = os.path.join(path.parent, f".{path.name}.{os.urandom(6).hex()}.tmp")
+        try:
+            return os.open(tmp, flags, 0o600), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no unused temporary file name beside {path}")
 
 
 def write_table(path: str | Path, frame, columns: list[str] | None = None) -> None:
@@ -175,12 +188,13 @@ def _parse_terms(path: str | Path, lines: list[tuple[int, str]],
     named."""
     declared = None
     terms: list[tuple[int, str]] = []
-    variables = header_variables("\n".join(line for _, line in lines))
+    headers: list[str] = []
     for no, line in lines:
         s = line.strip()
         if not s:
             continue
         if s.startswith("#"):
+            headers.append(s)
             m = _TERMS.match(s)
             if m:
                 if not m.group(1).isdigit():
@@ -189,13 +203,14 @@ def _parse_terms(path: str | Path, lines: list[tuple[int, str]],
                 declared = int(m.group(1))
             continue
         terms.append((no, s))
+    variables = header_variables("\n".join(headers))     # header lines only: a 5000-term file
     if declared is None:
         raise ArtifactError(f"{path}: no '# terms: N' header line, so it cannot be checked "
                             f"whole (not a polynomial rpr3alg wrote, or a damaged header): {RERUN}")
     if variables is not None and variables != tuple(ctx.names()):
         raise ArtifactError(f"{path}: a polynomial in ({', '.join(variables)}), not in "
                             f"({', '.join(ctx.names())}): is it the right file? If so, {RERUN}")
-    found = 0 if [s for _, s in terms] == ["0"] else len(terms)
+    found = 0 if len(terms) == 1 and terms[0][1] == "0" else len(terms)
     if found != declared:
         raise ArtifactError(f"{path}: truncated or damaged: its header says {declared} term(s) "
                             f"but it holds {found} term line(s): {RERUN}")
@@ -275,14 +290,86 @@ def sha256(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+_SEPARATORS = re.compile(r"[-_.]+")
+
+
+def _normalized(name: str) -> str:
+    """A distribution name as ``importlib.metadata`` matches it (``python-flint`` and the
+    folder ``python_flint-0.9.0.dist-info`` both ``python_flint``)."""
+    return _SEPARATORS.sub("-", name).lower().replace("-", "_")
+
+
+_HEADER_NAME = re.compile(r"[\x21-\x39\x3b-\x7e]+")     # what the email parser takes as one
+
+
+def _header_version(folder: str) -> str | None:
+    """The ``Version:`` of a ``.dist-info`` / ``.egg-info`` folder's METADATA (else PKG-INFO),
+    as ``importlib.metadata`` reads it; None when neither file is there or its headers are not
+    plain (``importlib.metadata`` decides those)."""
+    for name in ("METADATA", "PKG-INFO"):
+        try:
+            with open(os.path.join(folder, name), encoding="utf-8") as f:
+                text = f.read()
+        except OSError:
+            continue
+        if not text:
+            continue                           # an empty file counts as missing there too
+        lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")  # its line ends
+        for k, line in enumerate(lines):
+            key, sep, value = line.partition(":")
+            if not sep or not _HEADER_NAME.fullmatch(key):
+                return None                    # the end of the headers, or not a plain one
+            if key.lower() == "version":
+                if lines[k + 1:k + 2] and lines[k + 1][:1] in (" ", "\t"):
+                    return None                # a folded header
+                return value.lstrip(" \t")
+        return None
+    return None
+
+
+def _installed_version(pkg: str) -> str | None:
+    """``importlib.metadata.version(pkg)`` in the plain case, without importing
+    ``importlib.metadata`` (with ``email`` and ``zipfile``, 20 ms of every job's start): the
+    first ``.dist-info`` or ``.egg-info`` folder of ``pkg`` on ``sys.path``, searched as its
+    path finder searches (path order, then listing order). None when the case is not plain (a
+    zip or an egg on the path, another finder of distributions, no such folder, unusual
+    metadata): then ``importlib.metadata`` itself answers."""
+    from importlib.machinery import PathFinder
+    if [f for f in sys.meta_path if hasattr(f, "find_distributions")] != [PathFinder]:
+        return None
+    want = _normalized(pkg)
+    for entry in sys.path:
+        if not isinstance(entry, str):
+            return None
+        root = entry or "."
+        if not os.path.isdir(root) or root.lower().endswith(".egg"):
+            if os.path.exists(root):
+                return None
+            continue                           # a missing path entry holds nothing
+        try:
+            children = os.listdir(root)
+        except OSError:
+            return None
+        for child in children:
+            low = child.lower()
+            if (low.endswith((".dist-info", ".egg-info"))
+                    and _normalized(low.rpartition(".")[0].partition("-")[0]) == want):
+                return _header_version(os.path.join(root, child))
+    return None
+
+
 def versions() -> dict[str, str]:
     """Versions of the interpreter and of the packages that shape the results."""
     out = {"python": platform.python_version()}
     for pkg in ("rpr3alg", "sympy", "python-flint", "pandas"):
-        try:
-            out[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            out[pkg] = "not installed"
+        version = _installed_version(pkg)
+        if version is None:
+            from importlib import metadata
+            try:
+                version = metadata.version(pkg)
+            except metadata.PackageNotFoundError:
+                version = "not installed"
+        out[pkg] = version
     out["sympy_ground_types"] = os.environ.get("SYMPY_GROUND_TYPES", "")
     return out
 

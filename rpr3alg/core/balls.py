@@ -11,9 +11,9 @@ True
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from fractions import Fraction
-from typing import Iterator, Sequence
 
 import flint
 

@@ -15,9 +15,9 @@ False
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Mapping
 
 from .errors import GeometryError
 from .exact import canonical_decimal, fraction_text, parse_decimal

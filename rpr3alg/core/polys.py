@@ -12,7 +12,6 @@ The slice ring has the variables of the paper's equations (16)-(17): ``a = tan(a
 """
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 
 import flint
@@ -50,8 +49,13 @@ def normalize(p: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
     if p.is_zero():
         return p
     coeffs = p.coeffs()
-    den = math.lcm(*(int(c.q) for c in coeffs))
-    num = math.gcd(*(int(c.p) for c in coeffs))
+    # gcd and lcm in flint's integers: converting 3000 coefficients of 300 digits to Python
+    # ints took most of the time
+    num, den = flint.fmpz(0), flint.fmpz(1)
+    for c in coeffs:
+        num = num.gcd(c.p)
+        if c.q != 1:
+            den = den.lcm(c.q)
     sign = -1 if coeffs[0] < 0 else 1
     return p * flint.fmpq(sign * den, num)
 
@@ -83,16 +87,18 @@ def degrees(p: flint.fmpq_mpoly) -> dict[str, int]:
 
 
 def to_text(p: flint.fmpq_mpoly) -> str:
-    """One term per line, exact rational coefficients, in flint's (deterministic) term order."""
-    names = p.context().names()
-    lines = []
-    for exps, c in p.terms():
-        mono = "*".join(n if e == 1 else f"{n}^{e}" for n, e in zip(names, exps) if e)
-        cs = str(c)
-        sign = "-" if cs.startswith("-") else "+"
-        cs = cs.lstrip("-")
-        lines.append(f"{sign} {cs}*{mono}" if mono else f"{sign} {cs}")
-    return "\n".join(lines) if lines else "0"
+    """One term per line, exact rational coefficients, in flint's (deterministic) term order:
+    ``+ 3/4*a^2*t``, ``- 1*h``, ``+ 5``.
+
+    Made from flint's own printing (``3/4*a^2*t - h + 5``: the same terms, order and monomials;
+    a coefficient 1 left out), half the time of printing term by term."""
+    if p.is_zero():
+        return "0"
+    s = str(p)
+    s = ("- " + s[1:] if s.startswith("-") else "+ " + s).replace(" + ", "\n+ ").replace(
+        " - ", "\n- ")
+    # a monomial alone (no digit after the sign): its coefficient 1 written
+    return "\n".join([t if t[2].isdigit() else f"{t[:2]}1*{t[2:]}" for t in s.split("\n")])
 
 
 def from_text(text: str, ctx: flint.fmpq_mpoly_ctx) -> flint.fmpq_mpoly:

@@ -20,6 +20,7 @@ from fractions import Fraction
 from pathlib import Path
 from types import SimpleNamespace
 
+import flint
 import numpy as np
 import pandas as pd
 
@@ -101,7 +102,7 @@ def track(m: SliceMap, center, radius: float, s0: float, direction: float, conf0
         while True:
             s_new = s + direction * step
             target = loop_point(center, radius, s_new)
-            dtarget = loop_point(center, radius, s_new) - loop_point(center, radius, s)
+            dtarget = target - loop_point(center, radius, s)
             val, J = m.value_jacobian(*x)
             if abs(np.linalg.det(J)) < det_floor:
                 return Motion(np.array(s_list), np.array(j_list), np.array(c_list),
@@ -112,10 +113,13 @@ def track(m: SliceMap, center, radius: float, s0: float, direction: float, conf0
                 v, Jy = m.value_jacobian(*y)
                 dy = np.linalg.solve(Jy, target - v)
                 y = y + dy
-                if np.abs(dy).max() < 1e-13:
+                # both components, not np.abs(dy).max(): the same test (a nan fails both),
+                # without numpy's overhead on two numbers, 20000 times a loop
+                if abs(dy[0]) < 1e-13 and abs(dy[1]) < 1e-13:
                     ok = True
                     break
-            if ok and np.abs(y - x).max() < 0.05:           # contraction: a small move only
+            move = y - x
+            if ok and abs(move[0]) < 0.05 and abs(move[1]) < 0.05:   # contraction: small moves
                 break
             step /= 2
             if step < 1e-9:
@@ -178,14 +182,16 @@ class LoopResult:
 
 
 def change_mode_around(g: Geometry, rho1: Fraction, curves, cusp_xy, cusp_conf,
-                       radius: float) -> LoopResult:
+                       radius: float, sextic: flint.fmpq_mpoly | None = None) -> LoopResult:
     """The loop around a cusp: start in the wedge on an outer mode, the direction that goes
-    round without meeting a fold, and the tracked path."""
+    round without meeting a fold, and the tracked path (``sextic``: the direct kinematics of
+    ``g`` if at hand, see :func:`rpr3alg.steps.direct_kinematics.assembly_modes`)."""
     m = SliceMap(g, float(rho1))
     s0 = wedge_start(curves, np.asarray(cusp_xy), radius)
     p0 = loop_point(cusp_xy, radius, s0)
     modes = [(float(q.alpha.mid()), float(q.theta1.mid()))
-             for q in assembly_modes(g, rho1, _rational(p0[0]), _rational(p0[1]))]
+             for q in assembly_modes(g, rho1, _rational(p0[0]), _rational(p0[1]),
+                                     sextic=sextic)]
     near = sorted(modes, key=lambda c: math.hypot(_angle_diff(c[0], cusp_conf[0]),
                                                   _angle_diff(c[1], cusp_conf[1])))[:3]
     if len(near) < 3:
@@ -210,10 +216,10 @@ def change_mode_around(g: Geometry, rho1: Fraction, curves, cusp_xy, cusp_conf,
 
 
 def contrast_loop(g: Geometry, rho1: Fraction, curves, cusps_xy, radius: float,
-                  around) -> LoopResult:
+                  around, sextic: flint.fmpq_mpoly | None = None) -> LoopResult:
     """A loop of the same radius centred on a point of the singular curve away from every cusp
     (it crosses that branch twice but encircles no cusp): every mode that goes round comes back
-    to itself."""
+    to itself (``sextic`` as for :func:`change_mode_around`)."""
     m = SliceMap(g, float(rho1))
     xy = curves[["rho2", "rho3"]].to_numpy()
     cusps_xy = np.atleast_2d(cusps_xy)
@@ -227,7 +233,8 @@ def contrast_loop(g: Geometry, rho1: Fraction, curves, cusps_xy, radius: float,
     s0 = 0.0
     p0 = loop_point(center, radius, s0)
     modes = [(float(q.alpha.mid()), float(q.theta1.mid()))
-             for q in assembly_modes(g, rho1, _rational(p0[0]), _rational(p0[1]))]
+             for q in assembly_modes(g, rho1, _rational(p0[0]), _rational(p0[1]),
+                                     sextic=sextic)]
     for conf in modes:
         path = track(m, center, radius, s0, 1.0, conf)
         if path.complete:
@@ -419,7 +426,8 @@ def run(curves: str, cusps: str, DK: str, geometry: Geometry, rho1: Fraction, cu
                               f"(its cusps: {', '.join(cusps['cusp'])})")
     c = row.iloc[0]
     res = change_mode_around(g, rho1, curves, (c.rho2, c.rho3),
-                             (math.radians(c.alpha_deg), math.radians(c.theta1_deg)), radius)
+                             (math.radians(c.alpha_deg), math.radians(c.theta1_deg)), radius,
+                             DKpoly)
     frame = path_table(g, rho1, res.path)
     write_table(out, frame)
     result = summary_of(g, rho1, res)
@@ -427,7 +435,7 @@ def run(curves: str, cusps: str, DK: str, geometry: Geometry, rho1: Fraction, cu
     ctable = None
     if contrast:
         cres = contrast_loop(g, rho1, curves, cusps[["rho2", "rho3"]].to_numpy(), radius,
-                             (c.rho2, c.rho3))
+                             (c.rho2, c.rho3), DKpoly)
         ctable = path_table(g, rho1, cres.path)
         write_table(contrast_table, ctable)
         outs.append(contrast_table)

@@ -21,6 +21,7 @@ from ..core.balls import (arb_q, chart_angle, evaluate, h_ball, is_real_root, re
 from ..core.checks import leg_length
 from ..core.errors import CertificationError
 from ..core.geometry import Geometry
+from ..core.polys import fmpq
 
 LINEAR = flint.fmpq_mpoly_ctx.get(("ca", "sa", "h", "R1", "R2", "R3"), "lex")
 
@@ -42,15 +43,36 @@ def _sextic(g: Geometry) -> flint.fmpq_mpoly:
     return derive.direct_kinematics(g)
 
 
+def _sin_squared_reduced(q: flint.fmpq_mpoly) -> flint.fmpq_mpoly:
+    """``q`` with ``sa^2`` replaced by ``1 - ca^2`` (``q`` of degree at most 2 in ``sa``)."""
+    ca = LINEAR.gens()[0]
+    out = LINEAR.from_dict({})
+    for exps, c in q.terms():
+        if exps[1] == 2:
+            out += LINEAR.from_dict({(exps[0], 0, *exps[2:]): c}) * (1 - ca**2)
+        else:
+            out += LINEAR.from_dict({tuple(exps): c})
+    return out
+
+
 @lru_cache(maxsize=None)
 def _cramer(g: Geometry) -> tuple[flint.fmpq_mpoly, flint.fmpq_mpoly, flint.fmpq_mpoly]:
-    """``(Dx, Dy, D)`` of the linear system for ``B1``, geometry substituted."""
-    import sympy as sp
-    from . import derive      # sympy, imported only where a derivation is needed
-    subs = derive.geometry_subs(g)
-    gens = (derive.ca, derive.sa, derive.h, *sp.symbols("R1 R2 R3", positive=True))
-    return tuple(derive.to_flint(sp.expand(e.xreplace(subs)), gens, LINEAR)
-                 for e in derive.direct_kinematics_symbolic())
+    """``(Dx, Dy, D)`` of the linear system for ``B1``, geometry substituted: the system of
+    :func:`rpr3alg.steps.derive.direct_kinematics_symbolic`, formed in flint (no sympy for the
+    stages that only solve the direct kinematics; the same polynomials, as its test checks).
+
+    The circle of leg ``k`` less that of leg 1 is linear in ``B1 = (x, y)``:
+    ``2 u_k x + 2 v_k y + (u_k^2 + v_k^2)|_{sa^2 = 1 - ca^2} - R_k + R1`` with
+    ``(u_k, v_k) = B_k - B1 - A_k``."""
+    ca, sa, h, R1, R2, R3 = LINEAR.gens()
+    d1, p, A2x, A3x, A3y = (fmpq(x) for x in (g.d1, g.p, g.A2x, g.A3x, g.A3y))
+    uv = [(d1 * ca - A2x, d1 * sa), (p * ca - h * sa - A3x, p * sa + h * ca - A3y)]
+    m = [(2 * u, 2 * v) for u, v in uv]
+    rhs = [-(_sin_squared_reduced(u * u + v * v) - R + R1) for (u, v), R in zip(uv, (R2, R3))]
+    D = m[0][0] * m[1][1] - m[0][1] * m[1][0]
+    Dx = rhs[0] * m[1][1] - m[0][1] * rhs[1]
+    Dy = m[0][0] * rhs[1] - rhs[0] * m[1][0]
+    return Dx, Dy, D
 
 
 def sextic_at(g: Geometry, h: flint.arb, R1, R2, R3,
@@ -61,11 +83,11 @@ def sextic_at(g: Geometry, h: flint.arb, R1, R2, R3,
                       {"h": h, "R1": R1, "R2": R2, "R3": R3})
 
 
-def exact_sextic(g: Geometry, R1: Fraction, R2: Fraction, R3: Fraction
-                 ) -> tuple[flint.fmpq_poly, flint.fmpq_poly]:
+def exact_sextic(g: Geometry, R1: Fraction, R2: Fraction, R3: Fraction,
+                 poly: flint.fmpq_mpoly | None = None) -> tuple[flint.fmpq_poly, flint.fmpq_poly]:
     """The sextic for rational squared leg lengths, exactly, as ``e(a) + h o(a)`` modulo
-    ``h^2 = h2``."""
-    P = _sextic(g)
+    ``h^2 = h2`` (``poly``: the sextic of ``g`` if already at hand, as in :func:`sextic_at`)."""
+    P = poly if poly is not None else _sextic(g)
     sub = P.subs({"R1": flint.fmpq(R1.numerator, R1.denominator),
                   "R2": flint.fmpq(R2.numerator, R2.denominator),
                   "R3": flint.fmpq(R3.numerator, R3.denominator)})
@@ -129,18 +151,20 @@ def _pose(g: Geometry, alpha: flint.arb, h, R1, R2, R3) -> Pose:
 
 
 def assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
-                   digits: int = 30) -> list[Pose]:
+                   digits: int = 30, sextic: flint.fmpq_mpoly | None = None) -> list[Pose]:
     """All real direct-kinematic solutions for exact leg lengths, certified.
 
     Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide.
     Leg lengths are exact (Fraction, int or decimal text), checked as in the config.
+    ``sextic``: the direct-kinematics polynomial of ``g`` if already at hand (the derive
+    artifact ``DK``), else derived (with sympy: a quarter of a second to import).
     """
     rho1, rho2, rho3 = (leg_length(x, k, allow_zero=True)
                         for x, k in ((rho1, "rho1"), (rho2, "rho2"), (rho3, "rho3")))
     with working_digits(digits):
         R1, R2, R3 = (x ** 2 for x in (rho1, rho2, rho3))
         h = h_ball(g.h2)
-        e, o = exact_sextic(g, R1, R2, R3)
+        e, o = exact_sextic(g, R1, R2, R3, sextic)
         lead_zero = e.coeffs()[6:7] in ([], [0]) and (o.degree() < 6)
         f = flint.acb_poly([flint.acb(arb_q(Fraction(int(c.p), int(c.q))))
                             for c in e.coeffs()]) + h * flint.acb_poly(

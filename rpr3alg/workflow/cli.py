@@ -25,13 +25,31 @@ def _flag(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def command_of(argv: list[str]) -> str | None:
+    """The command of a plain command line, as the rules write it: the word after the options
+    ``--mem-mb N`` and ``--runtime N``; None for any other (help, ``--mem-mb=N``, an abbreviated
+    option, an unknown command), which the whole parser reads."""
+    k = 0
+    while k < len(argv) and argv[k] in ("--mem-mb", "--runtime"):
+        k += 2
+    return argv[k] if k < len(argv) and (argv[k] in STAGES or argv[k] in TOOLS) else None
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The command line; ``only``: the one command to read (:func:`command_of`), the others'
+    parsers left out (a parser for each of 25 stages is 7 ms of every job's start). Usage and
+    messages read the same either way."""
     ap = argparse.ArgumentParser(prog="python -m rpr3alg", description=__doc__.split("\n\n")[0])
     ap.add_argument("--mem-mb", type=int, help="memory the job declares (MB): a hard limit")
     ap.add_argument("--runtime", type=float, help="runtime the job declares (minutes): the "
                     "job is stopped after it")
-    sub = ap.add_subparsers(dest="stage", required=True)
+    # with one command added, the usage still names them all, as argparse would
+    sub = ap.add_subparsers(dest="stage", required=True, **(
+        {} if only is None else {"metavar": "{" + ",".join([*STAGES, "check-config", "inspect"])
+                                 + "}"}))
     for name, st in STAGES.items():
+        if only is not None and name != only:
+            continue
         p = sub.add_parser(name, help=st.help, description=st.help)
         for arg in st.inputs:
             p.add_argument(_flag(arg), dest=arg, required=True, nargs="+" if is_many(name, arg)
@@ -43,13 +61,15 @@ def build_parser() -> argparse.ArgumentParser:
         for arg in st.outputs:
             p.add_argument(_flag(arg), dest=arg, required=True, help=f"output: {st.outputs[arg]}")
 
-    p = sub.add_parser("check-config", help="check config files as a run would, naming the "
-                       "file, the line and the key at fault")
-    p.add_argument("files", nargs="*", help="the files given to --configfile")
-    p.add_argument("--workflow-config", default="config/config.yaml",
-                   help="the workflow's own config, read first (default: %(default)s)")
-    p = sub.add_parser("inspect", help="print a short summary of an artifact")
-    p.add_argument("path")
+    if only in (None, "check-config"):
+        p = sub.add_parser("check-config", help="check config files as a run would, naming the "
+                           "file, the line and the key at fault")
+        p.add_argument("files", nargs="*", help="the files given to --configfile")
+        p.add_argument("--workflow-config", default="config/config.yaml",
+                       help="the workflow's own config, read first (default: %(default)s)")
+    if only in (None, "inspect"):
+        p = sub.add_parser("inspect", help="print a short summary of an artifact")
+        p.add_argument("path")
     return ap
 
 
@@ -96,7 +116,8 @@ def run(args: argparse.Namespace) -> object:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser(command_of(argv)).parse_args(argv)
     t0 = time.perf_counter()
     watchdog = None
     quiet = args.stage in TOOLS

@@ -20,9 +20,9 @@ Adding a stage: one entry here, one module with its ``run()``, one rule file.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Callable
 
 from ..core.checks import leg_length, route_setting
 from ..core.exact import parse_decimal

@@ -200,3 +200,86 @@ def test_small_stages_import_neither_pandas_nor_sympy():
             "print(sorted(m for m in ('pandas', 'numpy', 'sympy') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+# --- speed paths that must give what the plain ones gave (issue 15) ---------------------------
+
+def _text_term_by_term(p) -> str:
+    """The text form as it was printed before, term by term (the reference)."""
+    names = p.context().names()
+    lines = []
+    for exps, c in p.terms():
+        mono = "*".join(n if e == 1 else f"{n}^{e}" for n, e in zip(names, exps) if e)
+        cs = str(c)
+        sign, cs = ("-", cs[1:]) if cs.startswith("-") else ("+", cs)
+        lines.append(f"{sign} {cs}*{mono}" if mono else f"{sign} {cs}")
+    return "\n".join(lines) if lines else "0"
+
+
+def test_text_form_from_flint_printing_is_the_term_by_term_one(paper_derived):
+    import random
+
+    import flint
+    a, t, h, r = SLICE.gens()
+    cases = [SLICE.from_dict({}), SLICE.constant(1), SLICE.constant(-1), -a, a * t - h + 5,
+             -flint.fmpq(3, 4) * a**2 * t + 10**80 * h - flint.fmpq(1, 10**30), h**17 * r,
+             paper_derived.E1, paper_derived.F1, paper_derived.DK]
+    rng = random.Random(5)
+    for ctx in (SLICE, DK):
+        for _ in range(300):
+            cases.append(ctx.from_dict({
+                tuple(rng.choice((0, 0, 1, 2, 12)) for _ in ctx.names()):
+                rng.choice((1, -1, 2, flint.fmpq(-3, 4), 10**60 + 1, flint.fmpq(1, 7)))
+                for _ in range(rng.randint(0, 6))}))
+    for p in cases:
+        assert to_text(p) == _text_term_by_term(p)
+
+
+def test_normalize_in_flint_integers_is_the_plain_one():
+    import math
+    import random
+
+    import flint
+
+    from rpr3alg.core.polys import normalize
+    rng = random.Random(6)
+    for _ in range(500):
+        p = SLICE.from_dict({tuple(rng.randint(0, 3) for _ in range(4)): flint.fmpq(
+            rng.choice((1, -1)) * rng.choice((1, 6, 35, 7**20, 10**50)),
+            rng.choice((1, 4, 9, 10**5, 6**30))) for _ in range(rng.randint(1, 6))})
+        c = p.coeffs()
+        plain = p * flint.fmpq((-1 if c[0] < 0 else 1) * math.lcm(*(int(x.q) for x in c)),
+                               math.gcd(*(int(x.p) for x in c)))
+        assert normalize(p) == plain
+
+
+def test_versions_are_those_importlib_metadata_reads():
+    from importlib import metadata
+
+    from rpr3alg.core.artifacts import _installed_version, versions
+    for pkg in ("rpr3alg", "sympy", "python-flint", "Python_Flint", "pandas", "numpy", "pip"):
+        assert _installed_version(pkg) == metadata.version(pkg)
+    assert _installed_version("no-such-package-here") is None
+    v = versions()
+    assert v["python-flint"] == metadata.version("python-flint") and v["sympy"] != ""
+
+
+@pytest.mark.parametrize("metadata_text, fast", [
+    ("Metadata-Version: 2.1\nName: demo-pkg\nVersion: 1.2.3\n\nbody\n", "1.2.3"),
+    ("Metadata-Version: 2.1\nName: demo-pkg\nVersion:  4.5 \r\n", "4.5 "),
+    ("Metadata-Version: 2.1\nName: demo-pkg\n\nVersion: 9\n", None),          # in the body
+    ("Metadata-Version: 2.1\nVersion: 1\n continued\n", None),                # folded
+    ("", None),                                                               # empty
+])
+def test_versions_of_an_unusual_metadata_file(tmp_path, monkeypatch, metadata_text, fast):
+    """A distribution's version as importlib.metadata reads it: the quick reader answers the
+    plain files, importlib.metadata the others, and both agree."""
+    from importlib import metadata
+
+    from rpr3alg.core.artifacts import _installed_version
+    (tmp_path / "demo_pkg-0.0.dist-info").mkdir()
+    (tmp_path / "demo_pkg-0.0.dist-info" / "METADATA").write_text(metadata_text, newline="")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert _installed_version("demo-pkg") == fast
+    if fast is not None:
+        assert metadata.version("demo-pkg") == fast

@@ -65,3 +65,33 @@ def test_modes_counts_are_even_and_bounded(paper):
         n = count_assembly_modes(paper, Fraction(15), Fraction(rng.randint(0, 500), 10),
                                  Fraction(rng.randint(0, 500), 10))
         assert n in (0, 2, 4, 6)
+
+
+def test_linear_system_in_flint_is_the_symbolic_one(paper, second):
+    """``_cramer`` forms the system for ``B1`` in flint (no sympy in the stages that only solve
+    the direct kinematics): the same polynomials as the symbolic derivation, for the paper's
+    geometries (the second one flat) and a non-symmetric one."""
+    import sympy as sp
+
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.steps import derive
+    from rpr3alg.steps.direct_kinematics import LINEAR, _cramer
+    skew = Geometry.from_text("skew", {"A2x": "20.5", "A3x": "-3.25", "A3y": "11", "d1": "9",
+                                       "d2": "7.5", "d3": "4.2"})
+    gens = (derive.ca, derive.sa, derive.h, *sp.symbols("R1 R2 R3", positive=True))
+    for g in (paper, second, skew):
+        subs = derive.geometry_subs(g)
+        symbolic = tuple(derive.to_flint(sp.expand(e.xreplace(subs)), gens, LINEAR)
+                         for e in derive.direct_kinematics_symbolic())
+        assert _cramer(g) == symbolic, g.name
+
+
+def test_assembly_modes_from_the_derive_artifact_sextic(paper, paper_derived):
+    """Given the sextic (the derive artifact ``DK``), the same certified poses as deriving it."""
+    rho = (Fraction("14.98"), Fraction(18), Fraction(20))
+    given = assembly_modes(paper, *rho, sextic=paper_derived.DK)
+    derived_here = assembly_modes(paper, *rho)
+    assert len(given) == len(derived_here) > 0
+    for p, q in zip(given, derived_here):
+        assert (p.alpha.mid(), p.alpha.rad(), p.theta1.mid(), p.theta1.rad()) == \
+            (q.alpha.mid(), q.alpha.rad(), q.theta1.mid(), q.theta1.rad())

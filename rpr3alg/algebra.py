@@ -26,7 +26,8 @@ MAX_PRIMES = 2000
 def newton_interpolation(points: list[int], values: list, x):
     """The polynomial of degree ``< len(points)`` taking ``values`` at the integer ``points``,
     as a polynomial in ``x`` (a generator of the values' ring): Newton's divided differences,
-    then the Newton form expanded by Horner's rule."""
+    then the Newton form expanded by Horner's rule. The reference for
+    :func:`lagrange_interpolation`, which the resultants use."""
     coef = list(values)
     for j in range(1, len(points)):
         for i in range(len(points) - 1, j - 1, -1):
@@ -37,6 +38,67 @@ def newton_interpolation(points: list[int], values: list, x):
     return out
 
 
+@lru_cache(maxsize=64)
+def _lagrange_basis(points: tuple[int, ...]) -> tuple[flint.fmpz_mat, list[int], int]:
+    """For the integer ``points``: the matrix whose column ``i`` holds the coefficients of
+    ``M(x) / (x - x_i)``, ``M = prod (x - x_j)``, and the weights ``1 / M'(x_i) = s_i / L``
+    as integers ``s_i`` over one ``L``."""
+    X = flint.fmpz_poly([0, 1])
+    M = flint.fmpz_poly([1])
+    for p in points:
+        M *= X - p
+    dM = M.derivative()
+    n = len(points)
+    columns = [(M / (X - p)).coeffs() for p in points]       # exact, degree n - 1
+    weights = [int(dM(p)) for p in points]
+    L = math.lcm(*weights)
+    basis = flint.fmpz_mat(n, n, [columns[i][k] for k in range(n) for i in range(n)])
+    return basis, [L // w for w in weights], L
+
+
+def lagrange_interpolation(points: list[int], values: list, x):
+    """The polynomial of degree ``< len(points)`` taking ``values`` (``fmpq_mpoly`` free of
+    ``x``) at the distinct integer ``points``, as a polynomial in the generator ``x``: the same
+    polynomial as :func:`newton_interpolation`, by Lagrange's formula as one integer matrix
+    product ``coefficients = basis * diag(s) * values`` (flint's, in C: 2 times faster than
+    the divided differences on the paper's slice resultant, 97 points).
+
+    >>> a, x = flint.fmpq_mpoly_ctx.get(("a", "x"), "lex").gens()
+    >>> values = [a, 2 * a + 1, a**0 / 2]
+    >>> lagrange_interpolation([0, 1, -1], values, x)
+    a*x + a + 3/4*x^2 + 1/4*x
+    >>> _ == newton_interpolation([0, 1, -1], values, x)
+    True
+    """
+    ctx = x.context()
+    ix = [str(v) for v in ctx.gens()].index(str(x))
+    terms = [list(v.terms()) for v in values]
+    monomials: dict = {}
+    den = flint.fmpz(1)
+    for ts in terms:
+        for ex, c in ts:
+            monomials.setdefault(ex, len(monomials))
+            if c.q != 1:
+                den = den.lcm(c.q)
+    if not monomials:
+        return ctx.from_dict({})                            # every value 0
+    basis, scale, L = _lagrange_basis(tuple(points))
+    n, m = len(points), len(monomials)
+    entries = [0] * (n * m)
+    for i, ts in enumerate(terms):
+        for ex, c in ts:
+            entries[i * m + monomials[ex]] = c.p * (den // c.q) * scale[i]
+    C = (basis * flint.fmpz_mat(n, m, entries)).entries()     # row k: coefficients of x^k
+    out = {}
+    for ex, j in monomials.items():
+        e = list(ex)
+        for k in range(n):
+            if C[k * m + j]:
+                e[ix] = k
+                out[tuple(e)] = C[k * m + j]
+    return ctx.from_dict(out) / (den * L)
+
+
 def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
                            param: str | tuple[str, ...] = "h", var: str = "a") -> flint.fmpq_mpoly:
     """``Res_var(f, g)`` by evaluation at integer values of ``param`` and interpolation.
@@ -45,7 +107,8 @@ def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
     ``deg_var(f) deg_p(g) + deg_var(g) deg_p(f)``. At each of that many plus one points where
     the leading coefficients in ``var`` do not vanish identically (so the specialised resultant
     is the specialisation of the resultant), a resultant with one variable fewer is taken;
-    Newton interpolation then gives the exact result, identical to ``f.resultant(g, var)``.
+    interpolation (:func:`lagrange_interpolation`) then gives the exact result, identical to
+    ``f.resultant(g, var)``.
     A tuple of parameters nests the evaluations (the first outermost): each point's resultant
     is itself interpolated in the next one, down to a resultant in fewer variables (with
     ``rho1`` and ``h`` both evaluated, a kernel resultant is 4 times faster than with ``rho1``
@@ -75,7 +138,7 @@ def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
             continue
         points.append(x)
         values.append(resultant_interpolated(fx, gx, params[1:], var))
-    return newton_interpolation(points, values, ctx.gens()[ip])
+    return lagrange_interpolation(points, values, ctx.gens()[ip])
 
 
 def cheapest_parameter(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, params: tuple[str, ...],

@@ -102,3 +102,24 @@ def test_nested_interpolation_is_identical_with_rho1_symbolic(paper, seed, pair)
         assert nested == resultant_interpolated(f, k, "r")
         rho1 = Fraction(29, 3)
         assert at_slice(nested, rho1) == resultant(f, k, rho1, "direct")
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_lagrange_interpolation_is_newtons(seed):
+    """The matrix form of Lagrange's interpolation (what the resultants use) gives the same
+    polynomial as Newton's divided differences, on random values with rational coefficients
+    (zero values and gaps in the points too), and it takes the values at the points."""
+    import random
+    from rpr3alg.algebra import lagrange_interpolation, newton_interpolation
+    rng = random.Random(seed)
+    a, t, h, r = SLICE.gens()
+    points = rng.sample(range(-40, 41), rng.randint(1, 30))
+    values = []
+    for _ in points:
+        v = SLICE.from_dict({(rng.randint(0, 3), 0, rng.randint(0, 5), rng.randint(0, 2)):
+                             flint.fmpq(rng.randint(-10**30, 10**30), rng.randint(1, 10**12))
+                             for _ in range(rng.randint(0, 6))})
+        values.append(v)
+    P = lagrange_interpolation(points, values, t)
+    assert P == newton_interpolation(points, values, t)
+    assert all(P.subs({"t": flint.fmpq(p)}) == v for p, v in zip(points, values))

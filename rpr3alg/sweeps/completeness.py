@@ -170,23 +170,23 @@ def rotated(p: flint.fmpq_mpoly, formal: dict[str, int]) -> flint.fmpq_mpoly:
     gens = dict(zip(ctx.names(), ctx.gens()))
     pw = {}
     for v, d in formal.items():
-        u = gens[v]
-        plus = [ctx.constant(1)]
-        minus = [ctx.constant(1)]
-        for _ in range(d):
-            plus.append(plus[-1] * (1 + u))
-            minus.append(minus[-1] * (1 - u))
-        pw[v] = (plus, minus, d, ctx.variable_to_index(v))
-    for v, (_plus, _minus, d, i) in pw.items():
         if degree(p, v) > d:
             raise ValueError(f"degree {degree(p, v)} in {v} above the formal degree {d}")
-    out = ctx.constant(0)
+        u = gens[v]
+        # (1 + u)^k (1 - u)^(d - k), k <= d
+        pw[ctx.variable_to_index(v)] = [(1 + u) ** k * (1 - u) ** (d - k) for k in range(d + 1)]
+    # the terms grouped by their exponents in the turned variables: one product per group
+    # (J has some 50 of them), not per term
+    groups: dict[tuple[int, ...], dict] = {}
     for exps, c in p.terms():
-        rest = [0 if any(i == w[3] for w in pw.values()) else int(e) for i, e in enumerate(exps)]
-        term = ctx.from_dict({tuple(rest): c})
-        for plus, minus, d, i in pw.values():
-            k = int(exps[i])
-            term = term * plus[k] * minus[d - k]
+        key = tuple(int(exps[i]) for i in pw)
+        rest = tuple(0 if i in pw else int(e) for i, e in enumerate(exps))
+        groups.setdefault(key, {})[rest] = c
+    out = ctx.constant(0)
+    for key, terms in groups.items():
+        term = ctx.from_dict(terms)
+        for (i, powers), k in zip(pw.items(), key):
+            term = term * powers[k]
         out += term
     return out
 

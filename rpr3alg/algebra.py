@@ -71,32 +71,34 @@ def lagrange_interpolation(points: list[int], values: list, x):
     True
     """
     ctx = x.context()
-    ix = [str(v) for v in ctx.gens()].index(str(x))
-    terms = [list(v.terms()) for v in values]
-    monomials: dict = {}
+    monoms = [v.monoms() for v in values]
+    coeffs = [v.coeffs() for v in values]
+    index: dict = {}
+    for ms in monoms:
+        for e in ms:
+            if e not in index:
+                index[e] = len(index)
+    if not index:
+        return ctx.from_dict({})                            # every value 0
     den = flint.fmpz(1)
-    for ts in terms:
-        for ex, c in ts:
-            monomials.setdefault(ex, len(monomials))
+    for cs in coeffs:
+        for c in cs:
             if c.q != 1:
                 den = den.lcm(c.q)
-    if not monomials:
-        return ctx.from_dict({})                            # every value 0
     basis, scale, L = _lagrange_basis(tuple(points))
-    n, m = len(points), len(monomials)
+    n, m = len(points), len(index)
     entries = [0] * (n * m)
-    for i, ts in enumerate(terms):
-        for ex, c in ts:
-            entries[i * m + monomials[ex]] = c.p * (den // c.q) * scale[i]
+    for i, (ms, cs) in enumerate(zip(monoms, coeffs)):
+        base, s = i * m, scale[i]
+        for e, c in zip(ms, cs):
+            entries[base + index[e]] = c.p * s if den == 1 else c.p * (den // c.q) * s
     C = (basis * flint.fmpz_mat(n, m, entries)).entries()     # row k: coefficients of x^k
-    out = {}
-    for ex, j in monomials.items():
-        e = list(ex)
-        for k in range(n):
-            if C[k * m + j]:
-                e[ix] = k
-                out[tuple(e)] = C[k * m + j]
-    return ctx.from_dict(out) / (den * L)
+    order = list(index)                                     # the monomials, free of x
+    out = ctx.from_dict({})
+    for k in range(n):
+        row = C[k * m:(k + 1) * m]
+        out += ctx.from_dict({e: c for e, c in zip(order, row) if c}) * x ** k
+    return out / (den * L)
 
 
 def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,

@@ -149,13 +149,20 @@ def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None
         snake(*targets)
         t_wf = time.perf_counter() - t0
         t0 = time.perf_counter()
-        for r in rho1s:
-            analyse_slice(g, r, "paper", digits)
+        results = [analyse_slice(g, r, "paper", digits) for r in rho1s]
         t_in = time.perf_counter() - t0
         ratio = t_wf / t_in
         print(f"  {slices} slices, snakemake --cores 2, cusps only {t_wf:7.2f} s; in one process "
               f"{t_in:.2f} s: ratio {ratio:.2f} (target <= {TARGETS['workflow_ratio']}: "
               f"{_verdict(ratio, TARGETS['workflow_ratio'])})")
+        # the cusps job also proves each slice complete (no cusp outside Q); analyse_slice
+        # does not: the same work on both sides is the workflow's own overhead
+        t0 = time.perf_counter()
+        for res in results:
+            res.completeness()
+        t_same = t_in + time.perf_counter() - t0
+        print(f"  the same, with the slice completeness proof the cusps job makes: in one "
+              f"process {t_same:.2f} s: ratio {t_wf / t_same:.2f} (the workflow's overhead)")
         bench = w / "results/paper/benchmarks"
         roots = statistics.median(_benchmark_seconds(p) for p in bench.glob("rho1_*/roots.tsv"))
         print(f"  a 0.02 s stage (roots) as a job, median {roots:8.3f} s   (target <= "

@@ -14,7 +14,8 @@ def test_benchmark_prints_all_figures():
                   "whole certified slice, paper", "symbolic Q", "certified sweep, 2 process",
                   "curves + modes + figures", "conjecture study, every factor",
                   "aspects and pairs of a point, slice", "pairs of a point, legs all moving",
-                  "slices, snakemake --cores 2, cusps only", "a 0.02 s stage (roots) as a job",
+                  "slices, snakemake --cores 2, cusps only", "with the slice completeness proof",
+                  "a 0.02 s stage (roots) as a job",
                   "resultant job, median", "trajectory job", "maximum-cusp study, per geometry",
                   "peak memory"):
         assert label in out, label

@@ -16,7 +16,7 @@ import flint
 from .core.balls import arb_q
 from .core.errors import CertificationError
 
-#: A cap on the primes of :func:`discriminant_parts` (about 124k bits; 233 suffice for the
+#: A cap on the primes of :func:`discriminant_parts` (about 124k bits; 206 suffice for the
 #: paper's manipulator).
 MAX_PRIMES = 2000
 

@@ -299,7 +299,7 @@ class _PlusValue:
                     return False
                 if prec >= self.top:
                     return True
-                prec = min(2 * prec, max(self.top, old))
+                prec = min(2 * prec, self.top)
         finally:
             flint.ctx.prec = old
 
@@ -395,8 +395,7 @@ def primes_with_sqrt_and_roots(h2: Fraction, order: int, start: int = 1 << 62):
     >>> p % 462, s * s % p, pow(w, 462, p), [pow(w, 462 // q, p) != 1 for q in (2, 3, 7, 11)]
     (1, 2, 1, [True, True, True, True])
     """
-    factors = [q for q in range(2, order + 1)
-               if order % q == 0 and all(q % d for d in range(2, math.isqrt(q) + 1))]
+    factors = [int(q) for q, _ in flint.fmpz(order).factor()]
     p = (start - 2) // order * order + 1
     while p > order:
         p -= order

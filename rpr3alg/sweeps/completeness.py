@@ -185,7 +185,7 @@ def rotated(p: flint.fmpq_mpoly, formal: dict[str, int]) -> flint.fmpq_mpoly:
     out = ctx.constant(0)
     for key, terms in groups.items():
         term = ctx.from_dict(terms)
-        for (i, powers), k in zip(pw.items(), key):
+        for powers, k in zip(pw.values(), key):
             term = term * powers[k]
         out += term
     return out

@@ -97,8 +97,9 @@ def _roots_in_rho1(P: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction
 
 def discriminant_candidates(Q: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi: Fraction
                             ) -> tuple[list[tuple[flint.arb, str]], int]:
-    """The certified real roots in ``[lo, hi]`` of the discriminant of ``Q`` in ``t`` (with
-    those of its conjugate in ``h``), and the number of primes its exact computation took.
+    """The certified real roots in ``[lo, hi]`` of the discriminant of ``Q`` in ``t`` at the
+    real ``h`` (a root of the norm kept unless it is provably the conjugate's only), and the
+    number of primes its exact computation took.
 
     ``Q`` is symmetric under ``t -> -1/t, rho1 -> -rho1``, so its discriminant is a polynomial
     in ``rho1^2`` (:func:`rpr3alg.algebra.discriminant_in_square`): its roots are taken in

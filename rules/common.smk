@@ -12,21 +12,11 @@ from snakemake.settings.types import DeploymentMethod
 
 BASEDIR = Path(workflow.basedir)
 sys.path.insert(0, str(BASEDIR))
-# The jobs run the package of this working tree (PYTHONPATH). Without --use-conda they run it
-# with the Python that runs Snakemake (its virtual environment need not be activated); with
-# --use-conda, with the Python of envs/rpr3alg.yaml, which holds the package's dependencies.
-# Snakemake formats the prefix: braces are doubled twice.
-USE_CONDA = DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method
-shell.prefix(
-    "set -euo pipefail; "
-    + ("" if USE_CONDA else f"export PATH='{Path(sys.executable).parent}':\"$PATH\"; ")
-    + f"export PYTHONPATH='{BASEDIR}'\"${{{{PYTHONPATH:+:$PYTHONPATH}}}}\"; "
-)
-
 from rpr3alg.workflow.config import check_results_geometries, load_config, settings  # noqa: E402
 from rpr3alg.core.errors import ConfigError  # noqa: E402
 from rpr3alg.core.exact import canonical_decimal  # noqa: E402
-from rpr3alg.workflow.provenance import source_hash  # noqa: E402
+from rpr3alg.workflow import jobserver  # noqa: E402
+from rpr3alg.workflow.provenance import compile_package, source_hash  # noqa: E402
 from rpr3alg.workflow.stages import STAGES, is_many, output_path  # noqa: E402
 
 
@@ -47,6 +37,38 @@ except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None
 
 GEOMETRY_NAMES = sorted(SETTINGS.geometries)
+
+# The jobs run the package of this working tree (PYTHONPATH). Without --use-conda they run it
+# with the Python that runs Snakemake (its virtual environment need not be activated); with
+# --use-conda, with the Python of envs/rpr3alg.yaml, which holds the package's dependencies.
+# Snakemake formats the prefix: braces are doubled twice.
+USE_CONDA = DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method
+# With config job_server: true, a local run's jobs (not under --use-conda: their Python is the
+# environment's) hand their stage to one warm process (rpr3alg/workflow/jobserver.py), started
+# before the first job; a job that finds none runs its stage itself.
+JOB_SERVER = SETTINGS.job_server and not USE_CONDA
+JOB_SOCKET = jobserver.socket_path()
+shell.prefix(
+    "set -euo pipefail; "
+    + ("" if USE_CONDA else f"export PATH='{Path(sys.executable).parent}':\"$PATH\"; ")
+    + f"export PYTHONPATH='{BASEDIR}'\"${{{{PYTHONPATH:+:$PYTHONPATH}}}}\"; "
+    + (f"export {jobserver.ENV}='{JOB_SOCKET}'; " if JOB_SERVER else "")
+)
+
+
+# every job imports the package anew: its bytecode is written once, before the first job
+onstart:
+    compile_package()
+    if JOB_SERVER and workflow.local_exec:
+        jobserver.start(JOB_SOCKET, Path.cwd(), BASEDIR, Path(".snakemake/rpr3alg_job_server.log"))
+
+
+onsuccess:
+    jobserver.stop()
+
+
+onerror:
+    jobserver.stop()
 
 
 wildcard_constraints:

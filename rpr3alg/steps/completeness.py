@@ -40,7 +40,8 @@ from fractions import Fraction
 
 import flint
 
-from ..algebra import first_subresultant, norm_at_h, rational_sqrt, split_in_root
+from ..algebra import (cheapest_parameter, first_subresultant, norm_at_h, rational_sqrt,
+                       resultant_interpolated, split_in_root)
 from ..core.balls import (BivariateBalls, arb_q, chart_angle, choose_chart, h_ball, is_real_root,
                           reversed_poly, rotated_poly, to_degrees, working_digits)
 from ..core.errors import CertificationError
@@ -290,8 +291,9 @@ def _factor_name(G: flint.fmpq_mpoly, var: str = "t") -> str:
 def affine_factors(s: _Slice, Q: flint.fmpq_mpoly) -> tuple[list[Candidate], str | None]:
     """Step 1: the factors of ``Res_a(J, K)`` other than ``Q``; and a reason when the proof
     cannot start (a resultant vanishing identically, ``Q`` not a factor)."""
-    R1 = s.J.resultant(s.K, "a")
-    R2 = s.J.resultant(s.K2, "a")
+    # by evaluation and interpolation: the same polynomials as flint's, 3 to 5 times faster
+    R1, R2 = (resultant_interpolated(s.J, P, cheapest_parameter(s.J, P, ("t", "h")), "a")
+              for P in (s.K, s.K2))
     if R1.is_zero() or R2.is_zero():
         which = "Res_a(J, K)" if R1.is_zero() else "Res_a(J, K2)"
         return [], (f"{which} vanishes identically: the singular curve and the cusp condition "

@@ -115,7 +115,9 @@ def run(args: argparse.Namespace) -> object:
     return getattr(module, st.function(args.stage))(**kw)
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, where: str = "") -> int:
+    """``python -m rpr3alg``: the command ``argv``, its exit status; ``where`` tells the log
+    where it runs (the job server's child)."""
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser(command_of(argv)).parse_args(argv)
     t0 = time.perf_counter()
@@ -124,7 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     if not quiet:
         declared = ", ".join(x for x in (f"{args.mem_mb} MB" if args.mem_mb else "",
                                          f"{args.runtime:g} min" if args.runtime else "") if x)
-        print(f"rpr3alg {args.stage}: started" + (f" (limits: {declared})" if declared else ""),
+        print(f"rpr3alg {args.stage}: started{where}" +
+              (f" (limits: {declared})" if declared else ""),
               file=sys.stderr, flush=True)
     try:
         if args.runtime:

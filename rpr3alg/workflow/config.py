@@ -115,6 +115,10 @@ CONTRACT: dict[str, Key] = {
     "max_cusps.to": Key("50", "upper end of the rho1 range"),
     "max_cusps.batches": Key("2", "jobs of the study", 1, 256),
     "max_cusps.digits": Key(str(SWEEP_DIGITS), "decimal digits of the balls", *PRECISION_RANGE),
+    "job_server": Key(False, "run the stage jobs of a local run in forks of one warm process "
+                      "(python-flint and the package imported once): the same artifacts, less "
+                      "start-up per job; the benchmark files then measure the jobs' memory "
+                      "without the stage's"),
 }
 TOP_LEVEL_KEYS = tuple(k for k in CONTRACT if "." not in k and "[" not in k)
 
@@ -373,6 +377,7 @@ class Settings:
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
     conjecture: ConjectureStudy | None = None
     max_cusps: MaxCuspsStudy | None = None
+    job_server: bool = False
 
     def modes_json(self) -> str:
         """The raster settings as JSON text, for a rule's params."""
@@ -502,8 +507,20 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                   trajectories=_trajectories(cfg, geometries),
                   connect=_connect(cfg, geometries),
                   panels=_panels(cfg, geometries),
-                  conjecture=_conjecture(cfg), max_cusps=_max_cusps(cfg, geometries))
+                  conjecture=_conjecture(cfg), max_cusps=_max_cusps(cfg, geometries),
+                  job_server=_bool_setting(cfg, "job_server"))
     return st
+
+
+def _bool_setting(cfg: Mapping, key: str) -> bool:
+    """The true-or-false top-level setting ``key``, checked (``--config key=true`` gives the
+    text ``true``: Snakemake reads only ``True`` and ``False`` as booleans there)."""
+    value = cfg.get(key, _default(key))
+    if isinstance(value, str) and value.strip().lower() in ("true", "false"):
+        value = value.strip().lower() == "true"
+    if not isinstance(value, bool):
+        raise ConfigError(key, value, "must be true or false")
+    return value
 
 
 def _sub_int(sub: Mapping, section: str, name: str) -> int:

@@ -13,6 +13,7 @@ False
 from __future__ import annotations
 
 import ast
+import compileall
 import hashlib
 import shutil
 from functools import lru_cache
@@ -36,6 +37,19 @@ def copy_workflow(dest: str | Path) -> Path:
         else:
             shutil.copy(src, dest / name)
     return dest
+
+
+def compile_package() -> bool:
+    """Write the bytecode of every module of the package (``__pycache__``, as an installation
+    does), once, before the jobs start: each job is a new process importing the package, and
+    where Python writes no bytecode (``PYTHONDONTWRITEBYTECODE``, usual in containers) each
+    would compile twenty-odd modules again, 15-45 ms a job. Modules already compiled are only
+    checked (their time stamps). False when a file could not be written (a read-only install):
+    the jobs then compile as before."""
+    try:
+        return bool(compileall.compile_dir(PACKAGE_DIR, quiet=2))
+    except OSError:
+        return False
 
 
 def _file(parts: list[str]) -> Path | None:

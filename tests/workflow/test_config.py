@@ -245,3 +245,14 @@ def test_a_geometry_with_a_sweep_takes_its_range_from_the_sweep():
     with pytest.raises(ConfigError) as err:
         settings(_cfg(sweeps=[sweep], completeness=[{"geometry": "paper", "from": "1", "to": "3"}]))
     assert "completeness[0].geometry" in str(err.value) and "has a sweep" in str(err.value)
+
+
+def test_job_server_is_a_boolean_also_as_command_line_text():
+    assert settings(_cfg()).job_server is False
+    assert settings(_cfg(job_server=True)).job_server is True
+    # snakemake --config job_server=true passes the text 'true' (only True/False become bools)
+    assert settings(load_config([], {"geometries": {"paper": dict(PAPER)},
+                                     "job_server": "true"})).job_server is True
+    for bad in ("yes", "1", 1, None):
+        with pytest.raises(ConfigError, match="job_server.*must be true or false"):
+            settings(_cfg(job_server=bad))

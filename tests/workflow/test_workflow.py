@@ -84,13 +84,13 @@ def test_bad_config_fails_before_any_job(tmp_path):
 
 
 def _runs_across_seeds_and_cores(tmp_path: Path, cfg_text: str, settings) -> tuple[list, Path]:
-    """The workflow on ``cfg_text`` once per ``(cores, PYTHONHASHSEED)`` of ``settings``, each in
-    its own folder: the artifacts of each run, and the last run's folder."""
+    """The workflow on ``cfg_text`` once per ``(cores, PYTHONHASHSEED, *more arguments)`` of
+    ``settings``, each in its own folder: the artifacts of each run, and the last run's folder."""
     runs = []
-    for k, (cores, seed) in enumerate(settings):
+    for k, (cores, seed, *more) in enumerate(settings):
         w = _workdir(tmp_path / f"run{k}")
         cfg = _write(w, "my.yaml", cfg_text)
-        p = _run(w, "--cores", cores, "--configfile", cfg, env={"PYTHONHASHSEED": seed})
+        p = _run(w, "--cores", cores, "--configfile", cfg, *more, env={"PYTHONHASHSEED": seed})
         assert p.returncode == 0, p.stderr[-3000:]
         runs.append(workflow_artifacts(w))
     return runs, w
@@ -99,9 +99,13 @@ def _runs_across_seeds_and_cores(tmp_path: Path, cfg_text: str, settings) -> tup
 def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
     cfg_text = ("geometries:\n" + PAPER_LINE + "method: kernel\nprecision_digits: 40\n"
                 "slices:\n  - {geometry: paper, rho1: 17}\n  - {geometry: paper, rho1: 27}\n")
-    runs, _ = _runs_across_seeds_and_cores(tmp_path, cfg_text, (("1", "1"), ("2", "12345")))
+    # the third run hands its stages to the job server (--config as a user types it)
+    runs, w = _runs_across_seeds_and_cores(tmp_path, cfg_text, (
+        ("1", "1"), ("2", "12345"), ("2", "777", "--config", "job_server=true")))
     assert runs[0].keys() == runs[1].keys() and len(runs[0]) > 10
-    assert runs[0] == runs[1]
+    assert runs[0] == runs[1] == runs[2]
+    logs = [p.read_text() for p in (w / "results/paper/logs").rglob("*.log")]
+    assert len(logs) > 10 and all("in the job server's child" in t for t in logs)
     # every stage that depends on the route records it
     import json
     for stage in ("resultant", "factors", "roots", "couples", "cusps"):

@@ -1,0 +1,164 @@
+"""The job server (config ``job_server: true``): a stage handed to it gives the same bytes, the
+same errors and the same limits as the command run by itself; a job that finds no server runs
+its stage itself; a killed job takes its child with it; the server ends with its parent."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from rpr3alg.workflow import jobserver
+
+from ..helpers import PAPER, ROOT, stage_command
+
+GEOMETRY = json.dumps({"name": "paper", **PAPER})
+
+
+@pytest.fixture
+def server(tmp_path):
+    """A server of this process (the jobs import the package of the checkout)."""
+    path = str(tmp_path / "jobs.sock")
+    assert jobserver.start(path, ROOT, ROOT, tmp_path / "server.log")
+    proc = jobserver._started[-1][0]
+    yield path, proc
+    jobserver.stop()
+    assert proc.poll() is not None and not os.path.exists(path)
+
+
+def _command(cwd: Path, argv: list[str], socket: str | None, **kw) -> subprocess.Popen:
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env.pop(jobserver.ENV, None)
+    if socket:
+        env[jobserver.ENV] = socket
+    return subprocess.Popen(argv, cwd=cwd, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
+def _run(cwd: Path, argv: list[str], socket: str | None) -> subprocess.CompletedProcess:
+    cwd.mkdir(parents=True, exist_ok=True)
+    p = _command(cwd, argv, socket)
+    out, err = p.communicate(timeout=300)
+    return subprocess.CompletedProcess(argv, p.returncode, out, err)
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(f.relative_to(folder)): f.read_bytes() for f in sorted(folder.rglob("*"))
+            if f.is_file()}
+
+
+def _slice_chain(cwd: Path, socket: str | None) -> list[subprocess.CompletedProcess]:
+    """derive (sympy: not preloaded, imported in the child) then the resultant at rho1 = 14.98
+    (preloaded), with relative paths so that the sidecars of two folders can be compared."""
+    d = stage_command("derive", "out", geometry=GEOMETRY)
+    r = stage_command("resultant", "out", "--mem-mb", "1000", "--runtime", "10",
+                      **{n: f"out/{n}.poly" for n in ("F1", "E1", "J", "K")},
+                      rho1="14.98", method="paper")
+    return [_run(cwd, d, socket), _run(cwd, r, socket)]
+
+
+def test_stages_through_the_server_give_the_same_bytes_as_the_commands(tmp_path, server):
+    socket, _proc = server
+    direct = _slice_chain(tmp_path / "direct", None)
+    served = _slice_chain(tmp_path / "served", socket)
+    for p, q in zip(direct, served):
+        assert p.returncode == 0 and q.returncode == 0, (p.stderr, q.stderr)
+        assert "job server" not in p.stderr
+        assert "in the job server's child" in q.stderr
+        assert p.stdout == q.stdout
+    a, b = _files(tmp_path / "direct" / "out"), _files(tmp_path / "served" / "out")
+    assert len(a) > 8 and a == b
+    assert "resultant.poly" in a
+
+
+def test_errors_and_limits_through_the_server_are_the_commands(tmp_path, server):
+    socket, _proc = server
+    bad = stage_command("roots", "out", Q="missing.poly", geometry=GEOMETRY, digits="30",
+                        method="paper")
+    p, q = _run(tmp_path / "a", bad, None), _run(tmp_path / "b", bad, socket)
+    assert p.returncode == q.returncode == 2
+    assert "input missing.poly is missing" in p.stderr
+    assert p.stderr.splitlines()[-1] == q.stderr.splitlines()[-1]
+    usage = [sys.executable, "-m", "rpr3alg", "roots", "--digits", "30"]
+    p, q = _run(tmp_path / "a", usage, None), _run(tmp_path / "b", usage, socket)
+    assert p.returncode == q.returncode == 2 and "the following arguments are required" in q.stderr
+    # the child starts from the server's image (python-flint and the stage modules, 50 MB of
+    # address space, as a job's own process after its imports): 80 MB is too little for derive
+    derive = stage_command("derive", "out", "--mem-mb", "80", geometry=GEOMETRY)
+    q = _run(tmp_path / "c", derive, socket)
+    assert q.returncode == 2 and "needs more memory than it declares (80 MB" in q.stderr
+    assert not (tmp_path / "c" / "out" / "derive.json").exists()
+    derive = stage_command("derive", "out", "--runtime", "0.005", geometry=GEOMETRY)
+    q = _run(tmp_path / "d", derive, socket)
+    assert q.returncode == 128 + signal.SIGKILL           # as a shell reports a killed command
+    assert "ran longer than the runtime it declares (0.005 min" in q.stderr
+    assert not (tmp_path / "d" / "out" / "derive.json").exists()
+
+
+def test_a_job_finding_no_server_runs_its_stage_itself(tmp_path):
+    assert jobserver.forward(str(tmp_path / "none.sock"), ["--help"]) is None
+    p = _slice_chain(tmp_path, str(tmp_path / "none.sock"))
+    assert [x.returncode for x in p] == [0, 0], p[-1].stderr
+    assert "job server" not in p[1].stderr and (tmp_path / "out" / "resultant.poly").exists()
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _wait(condition, seconds: float = 10.0) -> bool:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def test_a_killed_job_takes_its_child_with_it(tmp_path, server):
+    socket, proc = server
+    fifo = tmp_path / "never_written"
+    os.mkfifo(fifo)                     # opening it blocks: a job that does not end by itself
+    job = _command(tmp_path, [sys.executable, "-m", "rpr3alg", "inspect", str(fifo)], socket)
+    assert _wait(lambda: _children(proc.pid)), "the server started no child"
+    child = _children(proc.pid)[0]
+    job.kill()
+    job.communicate(timeout=30)
+    assert _wait(lambda: not Path(f"/proc/{child}").exists()), "the child outlived its job"
+    assert proc.poll() is None          # the server goes on serving
+
+
+def test_the_server_ends_with_the_process_that_started_it(tmp_path):
+    path = str(tmp_path / "jobs.sock")
+    code = ("import os, sys\nfrom rpr3alg.workflow import jobserver\n"
+            f"assert jobserver.start({path!r}, {str(ROOT)!r}, {str(ROOT)!r}, "
+            f"{str(tmp_path / 'server.log')!r})\n"
+            "print(jobserver._started[-1][0].pid, flush=True)\nos._exit(0)\n")
+    p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                       timeout=120, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert p.returncode == 0, p.stderr
+    pid = int(p.stdout.split()[0])
+    # its parent gone without stopping it (as a killed Snakemake): it stops within seconds
+    assert _wait(lambda: not _alive(pid), 15), "the server outlived its parent"
+    assert not os.path.exists(path)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] != "Z"

@@ -176,6 +176,14 @@ def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None
                   f"{_verdict(ratio, TARGETS['resultant_job_pari_ratio'])})")
         else:
             print(f"  resultant job, median {res:.3f} s (PARI/GP not measured: no ratio)")
+        # the same jobs again, handed to the job server (one warm process forked per job)
+        t0 = time.perf_counter()
+        snake(*targets, "--forcerun", "resultant", "--config", "job_server=true")
+        t_js = time.perf_counter() - t0
+        print(f"  the same {slices} slices with the job server (config job_server: true) "
+              f"{t_js:.2f} s: ratio {t_js / t_in:.2f} (target <= {TARGETS['workflow_ratio']}: "
+              f"{_verdict(t_js / t_in, TARGETS['workflow_ratio'])}), {t_js / t_same:.2f} for the "
+              "same work")
         table = f"results/paper/rho1_{canonical_decimal(rho1s[0])}/trajectory_B.csv"
         snake(table)
         t_tr = _benchmark_seconds(next(bench.glob("rho1_*/trajectory_B.tsv")))

@@ -174,3 +174,17 @@ def test_a_fold_close_to_a_cusp_is_not_taken_for_one(paper):
         t = flint.arb((cusp.t.mid())) + flint.arb("1e-5")
         v = decide_line(paper, rho1, t, *(tab.at(t) for tab in tabs), 30, d.DK)
     assert v.points >= 1 and v.cusps == [] and v.undecided == [] and v.maybe == []
+
+
+@pytest.mark.parametrize("case", ["paper", 3, 8, 21])
+def test_the_proofs_resultants_by_interpolation_are_flints(paper, case):
+    """Step 1 takes ``Res_a(J, K)`` and ``Res_a(J, K2)`` at the slice by evaluation and
+    interpolation (``resultant_interpolated``): the very polynomials of flint's own resultant."""
+    from rpr3alg.algebra import cheapest_parameter, resultant_interpolated
+    g, rho1 = (paper, Fraction(1498, 100)) if case == "paper" else random_case(case)
+    d = derived(g)
+    J, K, K2 = (p.subs({"r": flint.fmpq(rho1.numerator, rho1.denominator)})
+                for p in (d.J, d.K, d.K2))
+    for P in (K, K2):
+        R = resultant_interpolated(J, P, cheapest_parameter(J, P, ("t", "h")), "a")
+        assert not R.is_zero() and R == J.resultant(P, "a")

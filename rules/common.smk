@@ -5,6 +5,7 @@
 # Snakemake's order (workflow config, then --configfile files, then --config values), and
 # checked by the one validator, rpr3alg.workflow.config.settings (the contract: CONTRACT there).
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -45,14 +46,13 @@ GEOMETRY_NAMES = sorted(SETTINGS.geometries)
 USE_CONDA = DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method
 # With config job_server: true, a local run's jobs (not under --use-conda: their Python is the
 # environment's) hand their stage to one warm process (rpr3alg/workflow/jobserver.py), started
-# before the first job; a job that finds none runs its stage itself.
+# before the first job; its socket reaches the jobs in the environment, set once it listens.
 JOB_SERVER = SETTINGS.job_server and not USE_CONDA
-JOB_SOCKET = jobserver.socket_path()
+os.environ.pop(jobserver.ENV, None)  # never one this run did not start
 shell.prefix(
     "set -euo pipefail; "
     + ("" if USE_CONDA else f"export PATH='{Path(sys.executable).parent}':\"$PATH\"; ")
     + f"export PYTHONPATH='{BASEDIR}'\"${{{{PYTHONPATH:+:$PYTHONPATH}}}}\"; "
-    + (f"export {jobserver.ENV}='{JOB_SOCKET}'; " if JOB_SERVER else "")
 )
 
 
@@ -60,15 +60,23 @@ shell.prefix(
 onstart:
     compile_package()
     if JOB_SERVER and workflow.local_exec:
-        jobserver.start(JOB_SOCKET, Path.cwd(), BASEDIR, Path(".snakemake/rpr3alg_job_server.log"))
+        log = Path(".snakemake/rpr3alg_job_server.log")
+        socket = jobserver.start(Path.cwd(), BASEDIR, log)
+        if socket:
+            os.environ[jobserver.ENV] = socket
+        else:
+            print(f"rpr3alg: the job server did not start (see {log}): the jobs run their "
+                  "stages themselves", file=sys.stderr)
 
 
 onsuccess:
     jobserver.stop()
+    os.environ.pop(jobserver.ENV, None)
 
 
 onerror:
     jobserver.stop()
+    os.environ.pop(jobserver.ENV, None)
 
 
 wildcard_constraints:

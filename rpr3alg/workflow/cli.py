@@ -138,6 +138,12 @@ def main(argv: list[str] | None = None, where: str = "") -> int:
             result = run(args)
         except MemoryError:
             raise limits.memory_error(args.stage, args.mem_mb) from None
+        except Exception:
+            # a C extension out of memory may fail without a MemoryError (SystemError, say):
+            # at the address-space cap, that is the limit too
+            if args.mem_mb and limits.at_memory_cap():
+                raise limits.memory_error(args.stage, args.mem_mb) from None
+            raise
     except Rpr3algError as exc:
         print(f"rpr3alg {args.stage}: error: {exc}", file=sys.stderr)
         return 2

@@ -33,37 +33,39 @@ import sys
 ENV = "RPR3ALG_JOB_SERVER"        # the socket's path, in the jobs' environment
 _HEADER = struct.Struct("!I")
 _STATUS = struct.Struct("!i")
-
-
-def socket_path(pid: int | None = None) -> str:
-    """The server's socket for the Snakemake process ``pid`` (this one by default): short (a
-    Unix socket's path is limited to about 100 bytes), in the temporary folder."""
-    import tempfile
-    return os.path.join(tempfile.gettempdir(),
-                        f"rpr3alg-jobs-{os.getuid()}-{os.getpid() if pid is None else pid}.sock")
+RUN_HERE = -(2 ** 31)             # the server's answer when it cannot take the job
+MAX_PATH = 100                    # a Unix socket's path is limited to about 107 bytes
 
 
 # --- the client: each job ----------------------------------------------------------------
 
 def forward(path: str, argv: list[str]) -> int | None:
     """Run the command ``argv`` (``python -m rpr3alg`` arguments) in the server listening at
-    ``path``: its exit status, or None when no server listens there (run it here then)."""
+    ``path``: its exit status, or None when the job should run here (no server listens there,
+    the request could not be sent whole, or the server cannot take it)."""
     conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    try:
-        conn.connect(path)
-    except OSError:
-        conn.close()
-        return None
     with conn:
-        body = json.dumps({"argv": argv, "cwd": os.getcwd(), "env": dict(os.environ)}).encode()
-        socket.send_fds(conn, [_HEADER.pack(len(body))], [0, 1, 2])
-        conn.sendall(body)
-        status = _receive(conn, _STATUS.size)
+        if conn.fileno() <= 2:          # a standard stream was closed: it cannot be handed on
+            return None
+        try:
+            conn.connect(path)
+            body = json.dumps({"argv": argv, "cwd": os.getcwd(),
+                               "env": dict(os.environ)}).encode()
+            socket.send_fds(conn, [_HEADER.pack(len(body))], [0, 1, 2])
+            conn.sendall(body)
+        except OSError:                 # no server, a closed standard stream, a gone folder
+            return None
+        try:
+            status = _receive(conn, _STATUS.size)
+        except OSError:
+            status = None
     if status is None:
         os.write(2, b"rpr3alg: the job server ended before the job did; run it again (or "
                     b"without the job server: config job_server: false)\n")
         return 1
     code = _STATUS.unpack(status)[0]
+    if code == RUN_HERE:
+        return None
     return 128 - code if code < 0 else code       # killed by a signal: as a shell reports it
 
 
@@ -90,46 +92,50 @@ PRELOAD = ("flint", "rpr3alg.workflow.cli", "rpr3alg.steps.resultant", "rpr3alg.
 
 def serve(path: str, parent: int) -> None:
     """Listen at ``path`` and run each job that connects in a forked child, until the process
-    ``parent`` (the Snakemake that started the server) is gone or SIGTERM comes."""
+    ``parent`` (the Snakemake that started the server) is gone or SIGTERM comes. A request
+    that fails (cut short, garbage, a fork refused) concerns its job alone."""
+    import gc
     import importlib
     import selectors
     import signal
 
-    import gc
-
     for name in PRELOAD:
         importlib.import_module(name)
     from .cli import main
+    die_with_parent = _parent_death_signal()
     gc.freeze()             # the children's collector leaves the preloaded objects (and pages) alone
 
+    # Ctrl-C in a terminal reaches Snakemake and the jobs; the server (a session of its own)
+    # is stopped by Snakemake's onerror, or sees its parent gone
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    if os.path.exists(path):
-        os.unlink(path)                         # a socket left by a killed run of this pid
     listener.bind(path + ".tmp")
-    os.chmod(path + ".tmp", 0o600)
     listener.listen(64)
     os.rename(path + ".tmp", path)              # ready: jobs connect from now on
     wake_r, wake_w = socket.socketpair()        # SIGCHLD wakes the loop up
     wake_r.setblocking(False)
     wake_w.setblocking(False)
-    signal.set_wakeup_fd(wake_w.fileno())
+    signal.set_wakeup_fd(wake_w.fileno(), warn_on_full_buffer=False)
     signal.signal(signal.SIGCHLD, lambda *_: None)
     stopping = []
     signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
     sel = selectors.DefaultSelector()
     sel.register(listener, selectors.EVENT_READ)
     sel.register(wake_r, selectors.EVENT_READ)
-    jobs: dict[int, socket.socket] = {}         # child pid -> its job's connection
-
-    def others() -> list[socket.socket]:
-        return [listener, wake_r, wake_w, *jobs.values()]
+    jobs: dict[int, socket.socket | None] = {}  # child pid -> its job's connection (None: gone)
+    server = os.getpid()
 
     try:
         while not stopping and os.getppid() == parent:
             for key, _ in sel.select(timeout=1.0):
                 if key.fileobj is listener:
-                    conn, _addr = listener.accept()
-                    pid = _start(conn, main, others())
+                    try:
+                        conn, _addr = listener.accept()
+                    except OSError as exc:      # out of descriptors: the job waits, retried
+                        print(f"rpr3alg job server: accept failed: {exc}", file=sys.stderr)
+                        continue
+                    others = [listener, wake_r, wake_w, *(c for c in jobs.values() if c)]
+                    pid = _start(conn, main, others, server, die_with_parent)
                     if pid is not None:
                         jobs[pid] = conn
                         sel.register(conn, selectors.EVENT_READ, pid)
@@ -140,6 +146,9 @@ def serve(path: str, parent: int) -> None:
                     except BlockingIOError:
                         pass
                 else:                           # the job hung up (killed): kill its child
+                    sel.unregister(key.fileobj)
+                    key.fileobj.close()
+                    jobs[key.data] = None
                     _kill(key.data)
             _reap(jobs, sel)
     finally:
@@ -147,38 +156,87 @@ def serve(path: str, parent: int) -> None:
             _kill(pid)
         if os.path.exists(path):
             os.unlink(path)
+        try:
+            os.rmdir(os.path.dirname(path))     # its private folder (start() made it)
+        except OSError:
+            pass
 
 
-def _start(conn: socket.socket, main, others: list[socket.socket]) -> int | None:
-    """Read a job's request from ``conn`` and fork its child; the child's pid, or None (and
-    the connection closed) for a request cut short."""
+def _parent_death_signal():
+    """A function that makes the calling process receive SIGKILL when its parent dies (Linux's
+    ``prctl(PR_SET_PDEATHSIG)``), or None where there is none: a child is then still killed when
+    its job hangs up, but not when the server itself is killed."""
     try:
-        head, fds, _flags, _addr = socket.recv_fds(conn, _HEADER.size, 3)
-        body = _receive(conn, _HEADER.unpack(head)[0]) if len(head) == _HEADER.size else None
-    except OSError:
-        body, fds = None, []
-    if body is None or len(fds) != 3:
-        for fd in fds:
-            os.close(fd)
-        conn.close()
+        import ctypes
+        import signal
+        prctl = ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
         return None
-    request = json.loads(body)
-    sys.stdout.flush()
-    sys.stderr.flush()
-    pid = os.fork()
+    return lambda: prctl(1, signal.SIGKILL) == 0       # PR_SET_PDEATHSIG = 1
+
+
+def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
+           die_with_parent) -> int | None:
+    """Read a job's request from ``conn`` and fork its child; the child's pid, or None (the
+    connection answered or closed) for a request that fails."""
+    fds: list[int] = []
+    try:
+        conn.settimeout(2.0)                # a stalled client must not stop the server
+        head, fds, _flags, _addr = socket.recv_fds(conn, _HEADER.size, 3)
+        size = _HEADER.unpack(head)[0] if len(head) == _HEADER.size else 0
+        if not 0 < size <= 1 << 24:
+            raise ValueError("not a job's request")
+        body = _receive(conn, size)
+        request = json.loads(body) if body is not None and len(fds) == 3 else None
+        if not (isinstance(request, dict) and isinstance(request.get("argv"), list)):
+            raise ValueError("not a job's request")
+        conn.settimeout(None)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+    except OSError as exc:                  # a fork refused, a request cut short
+        print(f"rpr3alg job server: a job runs by itself ({exc})", file=sys.stderr)
+        _answer(conn, RUN_HERE)
+        pid = None
+    except ValueError as exc:               # garbage: not a job of this workflow
+        print(f"rpr3alg job server: a request refused ({exc})", file=sys.stderr)
+        conn.close()
+        pid = None
     if pid == 0:
-        _child(request, fds, main, [conn, *others])
+        _child(request, fds, main, [conn, *others], server, die_with_parent)
     for fd in fds:
         os.close(fd)
     return pid
 
 
-def _child(request: dict, fds: list[int], main, sockets: list[socket.socket]) -> None:
+def _answer(conn: socket.socket, code: int) -> None:
+    try:
+        conn.settimeout(5.0)
+        conn.sendall(_STATUS.pack(code))
+    except OSError:
+        pass
+    conn.close()
+
+
+def _child(request: dict, fds: list[int], main, sockets: list[socket.socket], server: int,
+           die_with_parent) -> None:
     """The job, in the forked child: the job's streams, folder and environment, then the stage
     as ``python -m rpr3alg`` runs it; never returns."""
     import signal
+
+    from . import limits
     code = 1
+    # said without allocating if the job fails at its memory cap (then even a traceback may not
+    # print): the stage and the limit from the command, as cli.main would say them
+    argv = request["argv"]
+    mb = argv[argv.index("--mem-mb") + 1] if "--mem-mb" in argv[:-1] else None
+    stage = next((a for a, b in zip(argv, [""] + argv) if not a.startswith("-")
+                  and b not in ("--mem-mb", "--runtime")), "stage")
+    at_cap = (f"rpr3alg {stage}: error: {limits.memory_error(stage, int(mb))}\n".encode()
+              if mb is not None and mb.isdigit() else None)
     try:
+        if die_with_parent is not None and not (die_with_parent() and os.getppid() == server):
+            os._exit(1)                         # the server died before the child was set up
         signal.set_wakeup_fd(-1)
         for sig in (signal.SIGCHLD, signal.SIGTERM):
             signal.signal(sig, signal.SIG_DFL)
@@ -191,23 +249,46 @@ def _child(request: dict, fds: list[int], main, sockets: list[socket.socket]) ->
         os.chdir(request["cwd"])
         os.environ.clear()
         os.environ.update(request["env"])
-        sys.argv = ["python -m rpr3alg", *request["argv"]]
+        _environment_read()
+        sys.argv = ["python -m rpr3alg", *argv]
         try:
-            code = main(request["argv"], where=f" in the job server's child {os.getpid()}")
+            code = main(argv, where=f" in the job server's child {os.getpid()}")
         except SystemExit as exc:               # argparse's errors, as the command exits
             code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
             if not isinstance(exc.code, (int, type(None))):
                 print(exc.code, file=sys.stderr)
+    except KeyboardInterrupt:
+        code = 130
     except BaseException:                       # noqa: BLE001 - the job's traceback, its log
-        import traceback
-        traceback.print_exc()
-        code = 1
+        try:
+            capped = at_cap is not None and limits.at_memory_cap()
+        except BaseException:                   # noqa: BLE001 - out of memory even for this
+            capped = at_cap is not None
+        if capped:
+            os.write(2, at_cap)
+            code = 2
+        else:
+            try:
+                import traceback
+                traceback.print_exc()
+            finally:
+                code = 1
     finally:
         try:
             sys.stdout.flush()
             sys.stderr.flush()
-        finally:
-            os._exit(code if isinstance(code, int) else 1)
+        except BaseException:                   # noqa: BLE001 - as Python exits on a failed flush
+            code = 120
+        os._exit(code if isinstance(code, int) else 1)
+
+
+def _environment_read() -> None:
+    """What Python and its modules read from the environment once and cached, read again from
+    the job's: the temporary folder (Snakemake's per job) and the time zone."""
+    import time
+    if "tempfile" in sys.modules:
+        sys.modules["tempfile"].tempdir = None
+    time.tzset()
 
 
 def _kill(pid: int) -> None:
@@ -218,7 +299,7 @@ def _kill(pid: int) -> None:
         pass
 
 
-def _reap(jobs: dict[int, socket.socket], sel) -> None:
+def _reap(jobs: dict[int, socket.socket | None], sel) -> None:
     """Send each ended child's status to its job."""
     while jobs:
         try:
@@ -227,8 +308,10 @@ def _reap(jobs: dict[int, socket.socket], sel) -> None:
             return
         if pid == 0:
             return
-        conn = jobs.pop(pid, None)
-        if conn is None:
+        if pid not in jobs:
+            continue
+        conn = jobs.pop(pid)
+        if conn is None:                        # its job hung up: no one to tell
             continue
         sel.unregister(conn)
         try:
@@ -243,43 +326,54 @@ def _reap(jobs: dict[int, socket.socket], sel) -> None:
 _started: list = []
 
 
-def start(path: str, cwd, pythonpath, log, wait_s: float = 30.0) -> bool:
-    """Start the server of this process at ``path``, importing the package as the jobs do (from
-    their working folder ``cwd``, with ``pythonpath`` first on the path), its own messages
-    to ``log``; True once it listens, False (the jobs then run their stages themselves) when it
-    did not start within ``wait_s`` seconds."""
+def start(cwd, pythonpath, log, wait_s: float = 30.0) -> str | None:
+    """Start a server for this process, importing the package as the jobs do (from their
+    working folder ``cwd``, with ``pythonpath`` first on the path), its own messages to
+    ``log``: its socket's path once it listens (in a new private folder), or None (the jobs
+    then run their stages themselves) when it did not start within ``wait_s`` seconds."""
+    import shutil
     import subprocess
+    import tempfile
     import time
+    folder = tempfile.mkdtemp(prefix="rpr3alg-jobs-")          # mode 0700: this user's alone
+    path = os.path.join(folder, "s")
+    if len(path) + 4 > MAX_PATH:
+        shutil.rmtree(folder, ignore_errors=True)
+        folder = tempfile.mkdtemp(prefix="rpr3alg-jobs-", dir="/tmp")
+        path = os.path.join(folder, "s")
     env = dict(os.environ)
+    env.pop(ENV, None)
     env["PYTHONPATH"] = os.pathsep.join(
         [str(pythonpath)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     with open(log, "ab") as out:
         proc = subprocess.Popen([sys.executable, "-m", "rpr3alg.workflow.jobserver", path,
                                  str(os.getpid())], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
-                                stdout=out, stderr=out)
-    _started.append((proc, path))
+                                stdout=out, stderr=out, start_new_session=True)
+    _started.append((proc, folder))
     deadline = time.monotonic() + wait_s
     while time.monotonic() < deadline:
         if os.path.exists(path):
-            return True
+            return path
         if proc.poll() is not None:
-            return False
+            break
         time.sleep(0.01)
-    return False
+    stop()
+    return None
 
 
 def stop() -> None:
     """Stop the servers :func:`start` started (their running children are killed)."""
+    import shutil
     while _started:
-        proc, path = _started.pop()
+        proc, folder = _started.pop()
         if proc.poll() is None:
             proc.terminate()
             try:
                 proc.wait(timeout=10)
             except Exception:                   # noqa: BLE001 - never keep Snakemake waiting
                 proc.kill()
-        if os.path.exists(path):
-            os.unlink(path)
+                proc.wait()
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 if __name__ == "__main__":

@@ -27,6 +27,20 @@ def limit_memory(mem_mb: int) -> None:
     resource.setrlimit(resource.RLIMIT_AS, (cap, hard))
 
 
+def at_memory_cap() -> bool:
+    """Whether this process's address space came within reach of its cap (the peak within a
+    quarter of the cap, at most 64 MB, below it): a failure there is the memory limit's."""
+    soft, _hard = resource.getrlimit(resource.RLIMIT_AS)
+    if soft == resource.RLIM_INFINITY:
+        return False
+    try:
+        with open("/proc/self/status") as f:
+            peak = next(int(line.split()[1]) * 1024 for line in f if line.startswith("VmPeak:"))
+    except (OSError, StopIteration, ValueError, IndexError):
+        return False
+    return peak >= soft - min(64 << 20, soft // 4)
+
+
 def start_watchdog(stage: str, runtime_min: float) -> int:
     """Fork a process that kills this one (SIGKILL) once ``runtime_min`` minutes have passed,
     after writing the reason to standard error (the job's log). Returns its pid; it exits by

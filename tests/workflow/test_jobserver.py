@@ -23,12 +23,13 @@ GEOMETRY = json.dumps({"name": "paper", **PAPER})
 @pytest.fixture
 def server(tmp_path):
     """A server of this process (the jobs import the package of the checkout)."""
-    path = str(tmp_path / "jobs.sock")
-    assert jobserver.start(path, ROOT, ROOT, tmp_path / "server.log")
+    path = jobserver.start(ROOT, ROOT, tmp_path / "server.log")
+    assert path and len(path) < jobserver.MAX_PATH
+    assert os.stat(os.path.dirname(path)).st_mode & 0o077 == 0       # this user's alone
     proc = jobserver._started[-1][0]
     yield path, proc
     jobserver.stop()
-    assert proc.poll() is not None and not os.path.exists(path)
+    assert proc.poll() is not None and not os.path.exists(os.path.dirname(path))
 
 
 def _command(cwd: Path, argv: list[str], socket: str | None, **kw) -> subprocess.Popen:
@@ -141,19 +142,39 @@ def test_a_killed_job_takes_its_child_with_it(tmp_path, server):
     assert proc.poll() is None          # the server goes on serving
 
 
+def test_a_killed_server_takes_its_children_and_a_bad_request_only_itself(tmp_path, server):
+    socket_path, proc = server
+    import socket
+    for junk in (b"", b"\x00\x00\x00\x05hello", b"\xff" * 64):     # no fds, garbage
+        with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+            s.connect(socket_path)
+            s.sendall(junk)
+    p = _slice_chain(tmp_path / "after", socket_path)
+    assert [x.returncode for x in p] == [0, 0] and "job server's child" in p[1].stderr
+    fifo = tmp_path / "never_written"
+    os.mkfifo(fifo)
+    job = _command(tmp_path, [sys.executable, "-m", "rpr3alg", "inspect", str(fifo)],
+                   socket_path)
+    assert _wait(lambda: _children(proc.pid)), "the server started no child"
+    child = _children(proc.pid)[0]
+    proc.kill()                         # SIGKILL: no clean-up of its own
+    _out, err = job.communicate(timeout=30)
+    assert job.returncode == 1 and "the job server ended before the job did" in err
+    assert _wait(lambda: not _alive(child)), "the child outlived the server"
+
+
 def test_the_server_ends_with_the_process_that_started_it(tmp_path):
-    path = str(tmp_path / "jobs.sock")
     code = ("import os, sys\nfrom rpr3alg.workflow import jobserver\n"
-            f"assert jobserver.start({path!r}, {str(ROOT)!r}, {str(ROOT)!r}, "
+            f"path = jobserver.start({str(ROOT)!r}, {str(ROOT)!r}, "
             f"{str(tmp_path / 'server.log')!r})\n"
-            "print(jobserver._started[-1][0].pid, flush=True)\nos._exit(0)\n")
+            "print(jobserver._started[-1][0].pid, path, flush=True)\nos._exit(0)\n")
     p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                        timeout=120, env=dict(os.environ, PYTHONPATH=str(ROOT)))
     assert p.returncode == 0, p.stderr
-    pid = int(p.stdout.split()[0])
+    pid, path = int(p.stdout.split()[0]), p.stdout.split()[1]
     # its parent gone without stopping it (as a killed Snakemake): it stops within seconds
     assert _wait(lambda: not _alive(pid), 15), "the server outlived its parent"
-    assert not os.path.exists(path)
+    assert not os.path.exists(os.path.dirname(path))    # its private folder too
 
 
 def _alive(pid: int) -> bool:

@@ -35,3 +35,20 @@ def test_a_job_inside_its_limits_is_unaffected(tmp_path):
     assert p.returncode == 0, p.stderr
     assert "started (limits: 1000 MB, 10 min)" in p.stderr
     assert (tmp_path / "derive" / "derive.json").exists()
+
+
+def test_a_failure_at_the_address_space_cap_is_the_memory_limits():
+    """``at_memory_cap`` (a C extension out of memory may raise no MemoryError): False without a
+    cap, far below it, or after one large allocation refused (a MemoryError says it anyway);
+    True once the address space was filled up to the cap."""
+    import sys
+    code = ("from rpr3alg.workflow.limits import at_memory_cap, limit_memory\n"
+            "print(at_memory_cap())\nlimit_memory(2000)\nprint(at_memory_cap())\n"
+            "limit_memory(300)\ntry:\n    b = bytearray(600 << 20)\nexcept MemoryError:\n"
+            "    print(at_memory_cap())\nchunks = []\ntry:\n    while True:\n"
+            "        chunks.append(bytearray(1 << 20))\nexcept MemoryError:\n"
+            "    chunks = None\n    print(at_memory_cap())\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
+                       timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split() == ["False", "False", "False", "True"]

@@ -1,9 +1,18 @@
 """``python -m rpr3alg <stage> ...``: see :mod:`rpr3alg.workflow.cli`.
 
 In a run with the job server (:mod:`rpr3alg.workflow.jobserver`) the command hands the stage to
-the server, which runs it in a warm child process; without one it runs the stage itself."""
+the server, which runs it in a warm child process; without one it runs the stage itself. This
+module imports nothing heavy before it knows which: the hand-over needs only the standard
+library."""
 import os
 import sys
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command line of :mod:`rpr3alg.workflow.cli`, run here."""
+    from .workflow.cli import main as cli_main
+    return cli_main(argv)
+
 
 if __name__ == "__main__":
     if os.environ.get("RPR3ALG_JOB_SERVER"):
@@ -11,5 +20,4 @@ if __name__ == "__main__":
         status = forward(os.environ[ENV], sys.argv[1:])
         if status is not None:
             sys.exit(status)
-    from .workflow.cli import main
     sys.exit(main())

@@ -12,9 +12,9 @@ False
 """
 from __future__ import annotations
 
-import ast
 import compileall
 import hashlib
+import re
 import shutil
 from functools import lru_cache
 from pathlib import Path
@@ -68,35 +68,47 @@ def _name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts) or "__init__"
 
 
+# import statements at the start of a line (in functions too); ``from X import (a,\n b)`` across
+# lines. Read with two patterns rather than parsed (ast.parse of the package was 0.18 s of every
+# Snakemake start): a docstring line that reads like an import can only add a file to a hash
+# (a rerun too many), never drop one; a test checks them against the parser on the package.
+_FROM = re.compile(r"^[ \t]*from[ \t]+(\.+[\w.]*|rpr3alg(?:\.[\w.]+)?)[ \t]+import[ \t]+"
+                   r"(\([^)]*\)|[^\n]*)", re.M)
+_IMPORT = re.compile(r"^[ \t]*import[ \t]+([^\n]*)", re.M)
+
+
+def _names(text: str) -> list[str]:
+    """The imported names of ``a as b, c`` or ``(a,\n b,  # comment\n)``."""
+    text = re.sub(r"#[^\n]*", "", text).strip().strip("()")
+    return [n.split()[0] for n in text.replace("\\\n", " ").split(",") if n.strip()]
+
+
 @lru_cache(maxsize=None)
 def _imports(module: str) -> frozenset[str]:
     """Dotted names of the package modules imported by ``module`` (relative or absolute
     imports, in functions too), with the packages they sit in."""
     path = _file(module.split(".")) if module != "__init__" else PACKAGE_DIR / "__init__.py"
-    tree = ast.parse(path.read_text(encoding="utf-8"))
+    source = path.read_text(encoding="utf-8")
     here = module.split(".")[:-1] if path.name != "__init__.py" else module.split(".")
     found: set[Path] = set()
-    for node in ast.walk(tree):
-        targets: list[list[str]] = []
-        if isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = here[:len(here) - node.level + 1] if node.level > 1 else list(here)
-            elif node.module and node.module.startswith("rpr3alg"):
-                base = []
-            else:
-                continue
-            mod = (node.module or "").split(".") if node.module else []
-            if node.level == 0:
-                mod = mod[1:]                       # drop "rpr3alg"
-            targets.append(base + mod)
-            targets += [base + mod + [a.name] for a in node.names]
-        elif isinstance(node, ast.Import):
-            targets += [a.name.split(".")[1:] for a in node.names if a.name.startswith("rpr3alg.")]
-        for t in targets:
-            for k in range(1, len(t) + 1):          # the module and the packages above it
-                f = _file(t[:k])
-                if f is not None:
-                    found.add(f)
+    targets: list[list[str]] = []
+    for m in _FROM.finditer(source):
+        origin = m.group(1)
+        level = len(origin) - len(origin.lstrip("."))
+        if level:
+            base = here[:len(here) - level + 1] if level > 1 else list(here)
+            mod = [p for p in origin[level:].split(".") if p]
+        else:
+            base, mod = [], origin.split(".")[1:]           # drop "rpr3alg"
+        targets.append(base + mod)
+        targets += [base + mod + [n] for n in _names(m.group(2))]
+    for m in _IMPORT.finditer(source):
+        targets += [n.split(".")[1:] for n in _names(m.group(1)) if n.startswith("rpr3alg.")]
+    for t in targets:
+        for k in range(1, len(t) + 1):                      # the module and the packages above
+            f = _file(t[:k])
+            if f is not None:
+                found.add(f)
     return frozenset(_name(f) for f in found) - {module}
 
 

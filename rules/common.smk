@@ -61,12 +61,10 @@ onstart:
     compile_package()
     if JOB_SERVER and workflow.local_exec:
         log = Path(".snakemake/rpr3alg_job_server.log")
-        socket = jobserver.start(Path.cwd(), BASEDIR, log)
+        # not waiting for it: the first jobs run by themselves while it imports
+        socket = jobserver.start(Path.cwd(), BASEDIR, log, wait_s=0)
         if socket:
             os.environ[jobserver.ENV] = socket
-        else:
-            print(f"rpr3alg: the job server did not start (see {log}): the jobs run their "
-                  "stages themselves", file=sys.stderr)
 
 
 onsuccess:

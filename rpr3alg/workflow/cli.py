@@ -115,13 +115,14 @@ def run(args: argparse.Namespace) -> object:
     return getattr(module, st.function(args.stage))(**kw)
 
 
-def main(argv: list[str] | None = None, where: str = "") -> int:
+def main(argv: list[str] | None = None, where: str = "", watchdog: bool = True) -> int:
     """``python -m rpr3alg``: the command ``argv``, its exit status; ``where`` tells the log
-    where it runs (the job server's child)."""
+    where it runs (the job server's child); ``watchdog=False`` leaves the runtime limit to the
+    caller (the job server keeps its children's deadlines itself)."""
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser(command_of(argv)).parse_args(argv)
     t0 = time.perf_counter()
-    watchdog = None
+    use_watchdog, watchdog = watchdog, None
     quiet = args.stage in TOOLS
     if not quiet:
         declared = ", ".join(x for x in (f"{args.mem_mb} MB" if args.mem_mb else "",
@@ -130,7 +131,7 @@ def main(argv: list[str] | None = None, where: str = "") -> int:
               (f" (limits: {declared})" if declared else ""),
               file=sys.stderr, flush=True)
     try:
-        if args.runtime:
+        if args.runtime and use_watchdog:
             watchdog = limits.start_watchdog(args.stage, args.runtime)
         if args.mem_mb:
             limits.limit_memory(args.mem_mb)

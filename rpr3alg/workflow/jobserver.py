@@ -24,7 +24,6 @@ it runs in every job.
 """
 from __future__ import annotations
 
-import json
 import os
 import socket
 import struct
@@ -49,8 +48,7 @@ def forward(path: str, argv: list[str]) -> int | None:
             return None
         try:
             conn.connect(path)
-            body = json.dumps({"argv": argv, "cwd": os.getcwd(),
-                               "env": dict(os.environ)}).encode()
+            body = _request(os.getcwd(), argv, os.environb)
             socket.send_fds(conn, [_HEADER.pack(len(body))], [0, 1, 2])
             conn.sendall(body)
         except OSError:                 # no server, a closed standard stream, a gone folder
@@ -67,6 +65,41 @@ def forward(path: str, argv: list[str]) -> int | None:
     if code == RUN_HERE:
         return None
     return 128 - code if code < 0 else code       # killed by a signal: as a shell reports it
+
+
+def _request(cwd: str, argv: list[str], env) -> bytes:
+    """A job's request: its folder, the number of its arguments, the arguments and its
+    environment (``NAME=value``), separated by NUL bytes, which none of them can hold."""
+    return b"\0".join([os.fsencode(cwd), str(len(argv)).encode(),
+                        *(os.fsencode(a) for a in argv), *(k + b"=" + v for k, v in env.items())])
+
+
+def _parse_request(body: bytes) -> tuple[str, list[str], dict[bytes, bytes]]:
+    """The inverse of :func:`_request`; a ValueError for anything else."""
+    parts = body.split(b"\0")
+    n = int(parts[1]) if len(parts) > 1 and parts[1].isdigit() else -1
+    if n < 1 or len(parts) < 2 + n or any(b"=" not in e for e in parts[2 + n:]):
+        raise ValueError("not a job's request")
+    env = dict(e.split(b"=", 1) for e in parts[2 + n:])
+    return os.fsdecode(parts[0]), [os.fsdecode(a) for a in parts[2:2 + n]], env
+
+
+def command_limits(argv: list[str]) -> tuple[str, int | None, float | None]:
+    """The stage of a ``python -m rpr3alg`` command and its ``--mem-mb`` and ``--runtime``
+    (the options before the stage), None where not given or not a number."""
+    mb = runtime = None
+    k = 0
+    while k < len(argv) and argv[k].startswith("-"):
+        value = argv[k + 1] if k + 1 < len(argv) else ""
+        if argv[k] == "--mem-mb" and value.isdigit():
+            mb = int(value)
+        elif argv[k] == "--runtime":
+            try:
+                runtime = float(value)
+            except ValueError:
+                pass
+        k += 2 if argv[k] in ("--mem-mb", "--runtime") else 1
+    return (argv[k] if k < len(argv) else "stage"), mb, runtime
 
 
 def _receive(conn: socket.socket, n: int) -> bytes | None:
@@ -98,6 +131,7 @@ def serve(path: str, parent: int) -> None:
     import importlib
     import selectors
     import signal
+    import time
 
     for name in PRELOAD:
         importlib.import_module(name)
@@ -123,11 +157,16 @@ def serve(path: str, parent: int) -> None:
     sel.register(listener, selectors.EVENT_READ)
     sel.register(wake_r, selectors.EVENT_READ)
     jobs: dict[int, socket.socket | None] = {}  # child pid -> its job's connection (None: gone)
+    # child pid -> (its deadline, its job's standard error, what to write there at the
+    # deadline): the server keeps the runtime limits, so that no child forks a watchdog
+    deadlines: dict[int, tuple[float, int, bytes]] = {}
     server = os.getpid()
 
     try:
         while not stopping and os.getppid() == parent:
-            for key, _ in sel.select(timeout=1.0):
+            now = time.monotonic()
+            wait = min([1.0] + [max(0.0, t - now) for t, _fd, _msg in deadlines.values()])
+            for key, _ in sel.select(timeout=wait):
                 if key.fileobj is listener:
                     try:
                         conn, _addr = listener.accept()
@@ -135,10 +174,13 @@ def serve(path: str, parent: int) -> None:
                         print(f"rpr3alg job server: accept failed: {exc}", file=sys.stderr)
                         continue
                     others = [listener, wake_r, wake_w, *(c for c in jobs.values() if c)]
-                    pid = _start(conn, main, others, server, die_with_parent)
-                    if pid is not None:
+                    started = _start(conn, main, others, server, die_with_parent)
+                    if started is not None:
+                        pid, deadline = started
                         jobs[pid] = conn
                         sel.register(conn, selectors.EVENT_READ, pid)
+                        if deadline is not None:
+                            deadlines[pid] = deadline
                 elif key.fileobj is wake_r:
                     try:
                         while wake_r.recv(512):
@@ -150,7 +192,16 @@ def serve(path: str, parent: int) -> None:
                     key.fileobj.close()
                     jobs[key.data] = None
                     _kill(key.data)
-            _reap(jobs, sel)
+            now = time.monotonic()
+            for pid, (t, fd, message) in list(deadlines.items()):
+                if now >= t and jobs.get(pid) is not None:     # overdue: as a watchdog does
+                    try:
+                        os.write(fd, message)
+                    except OSError:
+                        pass
+                    _kill(pid)
+                    deadlines[pid] = (float("inf"), fd, message)
+            _reap(jobs, sel, deadlines)
     finally:
         for pid in list(jobs):
             _kill(pid)
@@ -176,25 +227,30 @@ def _parent_death_signal():
 
 
 def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
-           die_with_parent) -> int | None:
-    """Read a job's request from ``conn`` and fork its child; the child's pid, or None (the
-    connection answered or closed) for a request that fails."""
+           die_with_parent):
+    """Read a job's request from ``conn`` and fork its child: the child's pid and its deadline
+    (None without a runtime limit), or None (the connection answered or closed) for a request
+    that fails."""
+    import time
+
+    from .limits import runtime_message
     fds: list[int] = []
     try:
         conn.settimeout(2.0)                # a stalled client must not stop the server
         head, fds, _flags, _addr = socket.recv_fds(conn, _HEADER.size, 3)
         size = _HEADER.unpack(head)[0] if len(head) == _HEADER.size else 0
-        if not 0 < size <= 1 << 24:
+        if not 0 < size <= 1 << 24 or len(fds) != 3:
             raise ValueError("not a job's request")
         body = _receive(conn, size)
-        request = json.loads(body) if body is not None and len(fds) == 3 else None
-        if not (isinstance(request, dict) and isinstance(request.get("argv"), list)):
-            raise ValueError("not a job's request")
+        if body is None:
+            raise ValueError("a request cut short")
+        request = _parse_request(body)
         conn.settimeout(None)
+        stage, _mb, runtime = command_limits(request[1])
         sys.stdout.flush()
         sys.stderr.flush()
         pid = os.fork()
-    except OSError as exc:                  # a fork refused, a request cut short
+    except OSError as exc:                  # a fork refused, a request that timed out
         print(f"rpr3alg job server: a job runs by itself ({exc})", file=sys.stderr)
         _answer(conn, RUN_HERE)
         pid = None
@@ -204,9 +260,13 @@ def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
         pid = None
     if pid == 0:
         _child(request, fds, main, [conn, *others], server, die_with_parent)
+    deadline = None
+    if pid is not None and runtime is not None:
+        deadline = (time.monotonic() + runtime * 60, os.dup(fds[2]),
+                    runtime_message(stage, runtime).encode())
     for fd in fds:
         os.close(fd)
-    return pid
+    return None if pid is None else (pid, deadline)
 
 
 def _answer(conn: socket.socket, code: int) -> None:
@@ -228,12 +288,10 @@ def _child(request: dict, fds: list[int], main, sockets: list[socket.socket], se
     code = 1
     # said without allocating if the job fails at its memory cap (then even a traceback may not
     # print): the stage and the limit from the command, as cli.main would say them
-    argv = request["argv"]
-    mb = argv[argv.index("--mem-mb") + 1] if "--mem-mb" in argv[:-1] else None
-    stage = next((a for a, b in zip(argv, [""] + argv) if not a.startswith("-")
-                  and b not in ("--mem-mb", "--runtime")), "stage")
-    at_cap = (f"rpr3alg {stage}: error: {limits.memory_error(stage, int(mb))}\n".encode()
-              if mb is not None and mb.isdigit() else None)
+    cwd, argv, env = request
+    stage, mb, _runtime = command_limits(argv)
+    at_cap = (f"rpr3alg {stage}: error: {limits.memory_error(stage, mb)}\n".encode()
+              if mb is not None else None)
     try:
         if die_with_parent is not None and not (die_with_parent() and os.getppid() == server):
             os._exit(1)                         # the server died before the child was set up
@@ -246,13 +304,13 @@ def _child(request: dict, fds: list[int], main, sockets: list[socket.socket], se
         for i, fd in enumerate(fds):
             os.dup2(fd, i)
             os.close(fd)
-        os.chdir(request["cwd"])
-        os.environ.clear()
-        os.environ.update(request["env"])
+        os.chdir(cwd)
+        os.environb.clear()
+        os.environb.update(env)
         _environment_read()
         sys.argv = ["python -m rpr3alg", *argv]
         try:
-            code = main(argv, where=f" in the job server's child {os.getpid()}")
+            code = main(argv, where=f" in the job server's child {os.getpid()}", watchdog=False)
         except SystemExit as exc:               # argparse's errors, as the command exits
             code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
             if not isinstance(exc.code, (int, type(None))):
@@ -299,7 +357,7 @@ def _kill(pid: int) -> None:
         pass
 
 
-def _reap(jobs: dict[int, socket.socket | None], sel) -> None:
+def _reap(jobs: dict[int, socket.socket | None], sel, deadlines: dict) -> None:
     """Send each ended child's status to its job."""
     while jobs:
         try:
@@ -308,6 +366,8 @@ def _reap(jobs: dict[int, socket.socket | None], sel) -> None:
             return
         if pid == 0:
             return
+        if pid in deadlines:
+            os.close(deadlines.pop(pid)[1])
         if pid not in jobs:
             continue
         conn = jobs.pop(pid)
@@ -329,8 +389,10 @@ _started: list = []
 def start(cwd, pythonpath, log, wait_s: float = 30.0) -> str | None:
     """Start a server for this process, importing the package as the jobs do (from their
     working folder ``cwd``, with ``pythonpath`` first on the path), its own messages to
-    ``log``: its socket's path once it listens (in a new private folder), or None (the jobs
-    then run their stages themselves) when it did not start within ``wait_s`` seconds."""
+    ``log``: its socket's path (in a new private folder) once it listens, or None (the jobs
+    then run their stages themselves) when it did not start within ``wait_s`` seconds. With
+    ``wait_s = 0`` the path comes at once: the jobs that start before the server listens (its
+    imports take a tenth of a second) run their stages themselves."""
     import shutil
     import subprocess
     import tempfile
@@ -350,6 +412,8 @@ def start(cwd, pythonpath, log, wait_s: float = 30.0) -> str | None:
                                  str(os.getpid())], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
                                 stdout=out, stderr=out, start_new_session=True)
     _started.append((proc, folder))
+    if wait_s <= 0:
+        return path
     deadline = time.monotonic() + wait_s
     while time.monotonic() < deadline:
         if os.path.exists(path):
@@ -366,6 +430,10 @@ def stop() -> None:
     import shutil
     while _started:
         proc, folder = _started.pop()
+        if proc.poll() not in (None, 0):
+            print(f"rpr3alg: the job server had stopped (exit status {proc.returncode}; see its "
+                  "log, .snakemake/rpr3alg_job_server.log in a run): the jobs ran their stages "
+                  "themselves", file=sys.stderr)
         if proc.poll() is None:
             proc.terminate()
             try:

@@ -56,13 +56,17 @@ def start_watchdog(stage: str, runtime_min: float) -> int:
             if os.getppid() != parent:      # the job ended (its parent is gone)
                 os._exit(0)
             time.sleep(min(1.0, max(0.01, deadline - time.monotonic())))
-        os.write(2, (f"rpr3alg {stage}: stopped: the job ran longer than the runtime it "
-                     f"declares ({runtime_min:g} min, the rule's resources.runtime). Give it "
-                     "more (snakemake --set-resources RULE:runtime=MINUTES) or a smaller "
-                     "problem\n").encode())
+        os.write(2, runtime_message(stage, runtime_min).encode())
         os.kill(parent, signal.SIGKILL)
     finally:
         os._exit(0)
+
+
+def runtime_message(stage: str, runtime_min: float) -> str:
+    """What the job's log says when the job is stopped at its declared runtime."""
+    return (f"rpr3alg {stage}: stopped: the job ran longer than the runtime it declares "
+            f"({runtime_min:g} min, the rule's resources.runtime). Give it more (snakemake "
+            "--set-resources RULE:runtime=MINUTES) or a smaller problem\n")
 
 
 def stop_watchdog(pid: int | None) -> None:

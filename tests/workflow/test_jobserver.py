@@ -183,3 +183,16 @@ def _alive(pid: int) -> bool:
     except OSError:
         return False
     return stat.rsplit(")", 1)[1].split()[0] != "Z"
+
+
+def test_the_request_and_the_commands_limits_read_back():
+    env = {b"PATH": b"/usr/bin", b"X": b"a=b", b"EMPTY": b""}
+    argv = ["--mem-mb", "1000", "--runtime", "0.5", "roots", "--geometry", '{"a": "1 2"}']
+    assert jobserver._parse_request(jobserver._request("/tmp/x y", argv, env)) == (
+        "/tmp/x y", argv, env)
+    assert jobserver.command_limits(argv) == ("roots", 1000, 0.5)
+    assert jobserver.command_limits(["inspect", "f"]) == ("inspect", None, None)
+    assert jobserver.command_limits(["--runtime", "x", "derive"]) == ("derive", None, None)
+    for junk in (b"", b"cwd", b"cwd\0x\0a", b"cwd\x002\0a", b"cwd\x001\0a\0NOEQUALS"):
+        with pytest.raises(ValueError):
+            jobserver._parse_request(junk)

@@ -104,7 +104,9 @@ def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
         ("1", "1"), ("2", "12345"), ("2", "777", "--config", "job_server=true")))
     assert runs[0].keys() == runs[1].keys() and len(runs[0]) > 10
     assert runs[0] == runs[1] == runs[2]
-    logs = [p.read_text() for p in (w / "results/paper/logs").rglob("*.log")]
+    # the jobs of the slices ran in the server's children (derive, the first job, may have
+    # started before the server listened, and then ran by itself)
+    logs = [p.read_text() for p in (w / "results/paper/logs").glob("rho1_*/*.log")]
     assert len(logs) > 10 and all("in the job server's child" in t for t in logs)
     # every stage that depends on the route records it
     import json

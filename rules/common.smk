@@ -67,14 +67,17 @@ onstart:
             os.environ[jobserver.ENV] = socket
 
 
-onsuccess:
+def stop_job_server():
     jobserver.stop()
     os.environ.pop(jobserver.ENV, None)
+
+
+onsuccess:
+    stop_job_server()
 
 
 onerror:
-    jobserver.stop()
-    os.environ.pop(jobserver.ENV, None)
+    stop_job_server()
 
 
 wildcard_constraints:

@@ -25,14 +25,28 @@ def _flag(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
-def command_of(argv: list[str]) -> str | None:
-    """The command of a plain command line, as the rules write it: the word after the options
-    ``--mem-mb N`` and ``--runtime N``; None for any other (help, ``--mem-mb=N``, an abbreviated
-    option, an unknown command), which the whole parser reads."""
-    k = 0
-    while k < len(argv) and argv[k] in ("--mem-mb", "--runtime"):
+def command_limits(argv: list[str]) -> tuple[str | None, int | None, float | None]:
+    """A command line as the rules write it, ``--mem-mb N --runtime M <command> ...``: the
+    command word (None if there is none after those options) and the two limits (None where
+    not given in that form, or not numbers; the whole parser then reads them)."""
+    k, given = 0, {}
+    while k + 1 < len(argv) and argv[k] in ("--mem-mb", "--runtime"):
+        given[argv[k]] = argv[k + 1]
         k += 2
-    return argv[k] if k < len(argv) and (argv[k] in STAGES or argv[k] in TOOLS) else None
+    mb = given.get("--mem-mb")
+    try:
+        runtime = float(given["--runtime"]) if "--runtime" in given else None
+    except ValueError:
+        runtime = None
+    return (argv[k] if k < len(argv) and argv[k] not in ("--mem-mb", "--runtime") else None,
+            int(mb) if mb is not None and mb.isdigit() else None, runtime)
+
+
+def command_of(argv: list[str]) -> str | None:
+    """The command of a plain command line (:func:`command_limits`); None for any other (help,
+    ``--mem-mb=N``, an abbreviated option, an unknown command), which the whole parser reads."""
+    word = command_limits(argv)[0]
+    return word if word in STAGES or word in TOOLS else None
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:

@@ -6,7 +6,8 @@ roots job's 0.15 s). With the job server, Snakemake's ``onstart`` starts one pro
 imported them. A job's command then only connects to it and hands over its arguments, working
 directory, environment and standard streams (the log); the server forks a child that runs the
 stage exactly as the command would (the same :func:`rpr3alg.workflow.cli.main`, the same limits:
-address space and watchdog), and the job exits with the child's status. The artifacts are the
+the address space, and the runtime, which the server keeps for its children instead of a
+watchdog process each), and the job exits with the child's status. The artifacts are the
 same bytes either way.
 
 - A job that finds no server (none started, a cluster node, a server gone) runs the stage
@@ -82,24 +83,6 @@ def _parse_request(body: bytes) -> tuple[str, list[str], dict[bytes, bytes]]:
         raise ValueError("not a job's request")
     env = dict(e.split(b"=", 1) for e in parts[2 + n:])
     return os.fsdecode(parts[0]), [os.fsdecode(a) for a in parts[2:2 + n]], env
-
-
-def command_limits(argv: list[str]) -> tuple[str, int | None, float | None]:
-    """The stage of a ``python -m rpr3alg`` command and its ``--mem-mb`` and ``--runtime``
-    (the options before the stage), None where not given or not a number."""
-    mb = runtime = None
-    k = 0
-    while k < len(argv) and argv[k].startswith("-"):
-        value = argv[k + 1] if k + 1 < len(argv) else ""
-        if argv[k] == "--mem-mb" and value.isdigit():
-            mb = int(value)
-        elif argv[k] == "--runtime":
-            try:
-                runtime = float(value)
-            except ValueError:
-                pass
-        k += 2 if argv[k] in ("--mem-mb", "--runtime") else 1
-    return (argv[k] if k < len(argv) else "stage"), mb, runtime
 
 
 def _receive(conn: socket.socket, n: int) -> bytes | None:
@@ -233,6 +216,7 @@ def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
     that fails."""
     import time
 
+    from .cli import command_limits
     from .limits import runtime_message
     fds: list[int] = []
     try:
@@ -246,7 +230,8 @@ def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
             raise ValueError("a request cut short")
         request = _parse_request(body)
         conn.settimeout(None)
-        stage, _mb, runtime = command_limits(request[1])
+        stage, mb, runtime = command_limits(request[1])
+        stage = stage or "stage"
         sys.stdout.flush()
         sys.stderr.flush()
         pid = os.fork()
@@ -259,7 +244,8 @@ def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
         conn.close()
         pid = None
     if pid == 0:
-        _child(request, fds, main, [conn, *others], server, die_with_parent)
+        _child(request, (stage, mb, runtime), fds, main, [conn, *others], server,
+               die_with_parent)
     deadline = None
     if pid is not None and runtime is not None:
         deadline = (time.monotonic() + runtime * 60, os.dup(fds[2]),
@@ -278,10 +264,12 @@ def _answer(conn: socket.socket, code: int) -> None:
     conn.close()
 
 
-def _child(request: dict, fds: list[int], main, sockets: list[socket.socket], server: int,
-           die_with_parent) -> None:
+def _child(request: tuple[str, list[str], dict[bytes, bytes]],
+           command: tuple[str, int | None, float | None], fds: list[int], main,
+           sockets: list[socket.socket], server: int, die_with_parent) -> None:
     """The job, in the forked child: the job's streams, folder and environment, then the stage
-    as ``python -m rpr3alg`` runs it; never returns."""
+    as ``python -m rpr3alg`` runs it (``command``: its stage and limits as the server read them);
+    never returns."""
     import signal
 
     from . import limits
@@ -289,7 +277,7 @@ def _child(request: dict, fds: list[int], main, sockets: list[socket.socket], se
     # said without allocating if the job fails at its memory cap (then even a traceback may not
     # print): the stage and the limit from the command, as cli.main would say them
     cwd, argv, env = request
-    stage, mb, _runtime = command_limits(argv)
+    stage, mb, runtime = command
     at_cap = (f"rpr3alg {stage}: error: {limits.memory_error(stage, mb)}\n".encode()
               if mb is not None else None)
     try:
@@ -310,7 +298,10 @@ def _child(request: dict, fds: list[int], main, sockets: list[socket.socket], se
         _environment_read()
         sys.argv = ["python -m rpr3alg", *argv]
         try:
-            code = main(argv, where=f" in the job server's child {os.getpid()}", watchdog=False)
+            # the server keeps the deadline it read; a runtime in another form (--runtime=M)
+            # the child's own watchdog keeps, as without the server
+            code = main(argv, where=f" in the job server's child {os.getpid()}",
+                        watchdog=runtime is None)
         except SystemExit as exc:               # argparse's errors, as the command exits
             code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
             if not isinstance(exc.code, (int, type(None))):
@@ -411,7 +402,7 @@ def start(cwd, pythonpath, log, wait_s: float = 30.0) -> str | None:
         proc = subprocess.Popen([sys.executable, "-m", "rpr3alg.workflow.jobserver", path,
                                  str(os.getpid())], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
                                 stdout=out, stderr=out, start_new_session=True)
-    _started.append((proc, folder))
+    _started.append((proc, folder, log))
     if wait_s <= 0:
         return path
     deadline = time.monotonic() + wait_s
@@ -429,11 +420,10 @@ def stop() -> None:
     """Stop the servers :func:`start` started (their running children are killed)."""
     import shutil
     while _started:
-        proc, folder = _started.pop()
+        proc, folder, log = _started.pop()
         if proc.poll() not in (None, 0):
             print(f"rpr3alg: the job server had stopped (exit status {proc.returncode}; see its "
-                  "log, .snakemake/rpr3alg_job_server.log in a run): the jobs ran their stages "
-                  "themselves", file=sys.stderr)
+                  f"log, {log}): the jobs ran their stages themselves", file=sys.stderr)
         if proc.poll() is None:
             proc.terminate()
             try:

@@ -68,13 +68,13 @@ def _name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts) or "__init__"
 
 
-# import statements at the start of a line (in functions too); ``from X import (a,\n b)`` across
-# lines. Read with two patterns rather than parsed (ast.parse of the package was 0.18 s of every
+# import statements at the start of a line (in functions too), across lines in parentheses
+# ``from X import (a,\n b)`` or after a backslash. Read with two patterns rather than parsed (ast.parse of the package was 0.18 s of every
 # Snakemake start): a docstring line that reads like an import can only add a file to a hash
 # (a rerun too many), never drop one; a test checks them against the parser on the package.
 _FROM = re.compile(r"^[ \t]*from[ \t]+(\.+[\w.]*|rpr3alg(?:\.[\w.]+)?)[ \t]+import[ \t]+"
-                   r"(\([^)]*\)|[^\n]*)", re.M)
-_IMPORT = re.compile(r"^[ \t]*import[ \t]+([^\n]*)", re.M)
+                   r"(\([^)]*\)|(?:[^\n]*\\\n)*[^\n]*)", re.M)
+_IMPORT = re.compile(r"^[ \t]*import[ \t]+((?:[^\n]*\\\n)*[^\n]*)", re.M)
 
 
 def _names(text: str) -> list[str]:

@@ -99,6 +99,12 @@ def test_errors_and_limits_through_the_server_are_the_commands(tmp_path, server)
     assert q.returncode == 128 + signal.SIGKILL           # as a shell reports a killed command
     assert "ran longer than the runtime it declares (0.005 min" in q.stderr
     assert not (tmp_path / "d" / "out" / "derive.json").exists()
+    # a runtime the server does not read (not the rules' form): the child's own watchdog
+    derive = [sys.executable, "-m", "rpr3alg", "--runtime=0.005",
+              *stage_command("derive", "out", geometry=GEOMETRY)[3:]]
+    q = _run(tmp_path / "e", derive, socket)
+    assert q.returncode == 128 + signal.SIGKILL, q.stderr
+    assert "ran longer than the runtime it declares (0.005 min" in q.stderr
 
 
 def test_a_job_finding_no_server_runs_its_stage_itself(tmp_path):
@@ -190,9 +196,10 @@ def test_the_request_and_the_commands_limits_read_back():
     argv = ["--mem-mb", "1000", "--runtime", "0.5", "roots", "--geometry", '{"a": "1 2"}']
     assert jobserver._parse_request(jobserver._request("/tmp/x y", argv, env)) == (
         "/tmp/x y", argv, env)
-    assert jobserver.command_limits(argv) == ("roots", 1000, 0.5)
-    assert jobserver.command_limits(["inspect", "f"]) == ("inspect", None, None)
-    assert jobserver.command_limits(["--runtime", "x", "derive"]) == ("derive", None, None)
+    from rpr3alg.workflow.cli import command_limits
+    assert command_limits(argv) == ("roots", 1000, 0.5)
+    assert command_limits(["inspect", "f"]) == ("inspect", None, None)
+    assert command_limits(["--runtime", "x", "derive"]) == ("derive", None, None)
     for junk in (b"", b"cwd", b"cwd\0x\0a", b"cwd\x002\0a", b"cwd\x001\0a\0NOEQUALS"):
         with pytest.raises(ValueError):
             jobserver._parse_request(junk)

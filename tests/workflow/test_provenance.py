@@ -45,3 +45,12 @@ def test_the_import_patterns_find_what_the_parser_finds_in_every_module():
     assert len(modules) > 40
     for m in modules:
         assert _imports(m) == _parsed_imports(m), m
+
+
+def test_the_import_patterns_read_continued_lines():
+    from rpr3alg.workflow.provenance import _FROM, _IMPORT, _names
+    text = ("from .a import b, \\\n    c  # why\nfrom ..d import (e,\n  f as g,  # h\n)\n"
+            "import rpr3alg.x, \\\n    rpr3alg.y as z\n")
+    assert [(m.group(1), _names(m.group(2))) for m in _FROM.finditer(text)] == [
+        (".a", ["b", "c"]), ("..d", ["e", "f"])]
+    assert [_names(m.group(1)) for m in _IMPORT.finditer(text)] == [["rpr3alg.x", "rpr3alg.y"]]

@@ -8,7 +8,7 @@ slices:
   - {geometry: paper, rho1: 17}      # Fig. 3
 precision_digits: 90
 # method: paper   # or kernel (the kernel-tangency route: degree 46, same Q)
-# job_server: false   # true: the jobs run in forks of one warm process (same artifacts, less start-up)
+# job_server: true   # the short slice jobs run in forks of one warm process (same artifacts, less start-up); false: each job its own process
 # A non-singular change of assembly mode: a loop of radius 0.5 around cusp B (labels as in
 # cusps.csv), with the contrast of a loop that encircles no cusp.
 trajectories:

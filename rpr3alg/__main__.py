@@ -20,4 +20,9 @@ if __name__ == "__main__":
         status = forward(os.environ[ENV], sys.argv[1:])
         if status is not None:
             sys.exit(status)
+    if sys.flags.no_site:
+        # the rules run ``python -S -m rpr3alg``: the hand-over above needs no site-packages (20
+        # ms of every job's start); the stage does, and site.main() is what -S left out
+        import site
+        site.main()
     sys.exit(main())

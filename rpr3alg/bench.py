@@ -146,8 +146,12 @@ def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None
                            capture_output=True, timeout=3600)
         snake("results/paper/derive/derive.json")
         t0 = time.perf_counter()
-        snake(*targets)
+        snake(*targets)                 # the default config: the job server on
         t_wf = time.perf_counter() - t0
+        bench = w / "results/paper/benchmarks"
+        roots = statistics.median(_benchmark_seconds(p) for p in bench.glob("rho1_*/roots.tsv"))
+        res = statistics.median(_benchmark_seconds(p)
+                                for p in bench.glob("rho1_*/resultant.tsv"))
         t0 = time.perf_counter()
         results = [analyse_slice(g, r, "paper", digits) for r in rho1s]
         t_in = time.perf_counter() - t0
@@ -158,17 +162,13 @@ def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None
         # the cusps job also proves each slice complete (no cusp outside Q); analyse_slice
         # does not: the same work on both sides is the workflow's own overhead
         t0 = time.perf_counter()
-        for res in results:
-            res.completeness()
+        for res_ in results:
+            res_.completeness()
         t_same = t_in + time.perf_counter() - t0
         print(f"  the same, with the slice completeness proof the cusps job makes: in one "
               f"process {t_same:.2f} s: ratio {t_wf / t_same:.2f} (the workflow's overhead)")
-        bench = w / "results/paper/benchmarks"
-        roots = statistics.median(_benchmark_seconds(p) for p in bench.glob("rho1_*/roots.tsv"))
         print(f"  a 0.02 s stage (roots) as a job, median {roots:8.3f} s   (target <= "
               f"{TARGETS['small_job_s']} s: {_verdict(roots, TARGETS['small_job_s'])})")
-        res = statistics.median(_benchmark_seconds(p)
-                                for p in bench.glob("rho1_*/resultant.tsv"))
         if t_pari:
             ratio = res / t_pari
             print(f"  resultant job, median {res:.3f} s / PARI/GP {t_pari:.3f} s  {ratio:6.2f}   "
@@ -176,14 +176,15 @@ def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None
                   f"{_verdict(ratio, TARGETS['resultant_job_pari_ratio'])})")
         else:
             print(f"  resultant job, median {res:.3f} s (PARI/GP not measured: no ratio)")
-        # the same jobs again, handed to the job server (one warm process forked per job)
+        # the same jobs again, each in a process of its own (config job_server: false)
         t0 = time.perf_counter()
-        snake(*targets, "--forcerun", "resultant", "--config", "job_server=true")
-        t_js = time.perf_counter() - t0
-        print(f"  the same {slices} slices with the job server (config job_server: true) "
-              f"{t_js:.2f} s: ratio {t_js / t_in:.2f} (target <= {TARGETS['workflow_ratio']}: "
-              f"{_verdict(t_js / t_in, TARGETS['workflow_ratio'])}), {t_js / t_same:.2f} for the "
-              "same work")
+        snake(*targets, "--forcerun", "resultant", "--config", "job_server=false")
+        t_own = time.perf_counter() - t0
+        roots_own = statistics.median(_benchmark_seconds(p)
+                                      for p in bench.glob("rho1_*/roots.tsv"))
+        print(f"  the same {slices} slices without the job server (job_server: false) "
+              f"{t_own:.2f} s: ratio {t_own / t_in:.2f}, {t_own / t_same:.2f} for the same work; "
+              f"the roots job {roots_own:.3f} s")
         table = f"results/paper/rho1_{canonical_decimal(rho1s[0])}/trajectory_B.csv"
         snake(table)
         t_tr = _benchmark_seconds(next(bench.glob("rho1_*/trajectory_B.tsv")))

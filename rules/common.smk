@@ -44,9 +44,10 @@ GEOMETRY_NAMES = sorted(SETTINGS.geometries)
 # --use-conda, with the Python of envs/rpr3alg.yaml, which holds the package's dependencies.
 # Snakemake formats the prefix: braces are doubled twice.
 USE_CONDA = DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method
-# With config job_server: true, a local run's jobs (not under --use-conda: their Python is the
-# environment's) hand their stage to one warm process (rpr3alg/workflow/jobserver.py), started
-# before the first job; its socket reaches the jobs in the environment, set once it listens.
+# With config job_server: true (the default), a local run's short slice jobs (not under
+# --use-conda: their Python is the environment's) hand their stage to one warm process
+# (rpr3alg/workflow/jobserver.py), started before the first job; its socket reaches the jobs in
+# the environment, set once it listens.
 JOB_SERVER = SETTINGS.job_server and not USE_CONDA
 os.environ.pop(jobserver.ENV, None)  # never one this run did not start
 shell.prefix(
@@ -147,7 +148,11 @@ def stage_shell(stage):
     """The command of a rule: the stage inside the memory and time the rule declares, every
     input, parameter and output of the registry passed by name, the log on standard error."""
     st = STAGES[stage]
-    words = ["python -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime}", stage]
+    # -S: the command's first step, handing the stage to the job server, needs no site-packages
+    # (their .pth files are 20 ms of every job's start); rpr3alg/__main__.py loads them itself
+    # when it runs the stage (site.main(), what -S left out)
+    words = ["python -S -m rpr3alg --mem-mb {resources.mem_mb} --runtime {resources.runtime}",
+             stage]
     for name in st.inputs:
         words.append(f"--{name.replace('_', '-')} {{input.{name}}}")
     for name, par in st.params.items():

@@ -8,6 +8,7 @@ no time stamps, so the same config gives byte-identical sidecars.
 from __future__ import annotations
 
 import csv
+import functools
 import glob
 import hashlib
 import io
@@ -360,7 +361,13 @@ def _installed_version(pkg: str) -> str | None:
 
 def versions() -> dict[str, str]:
     """Versions of the interpreter and of the packages that shape the results."""
-    out = {"python": platform.python_version()}
+    return {"python": platform.python_version(), **_package_versions(),
+            "sympy_ground_types": os.environ.get("SYMPY_GROUND_TYPES", "")}
+
+
+@functools.lru_cache(maxsize=None)      # the installed packages do not change under a process
+def _package_versions() -> dict[str, str]:
+    out = {}
     for pkg in ("rpr3alg", "sympy", "python-flint", "pandas"):
         version = _installed_version(pkg)
         if version is None:
@@ -370,7 +377,6 @@ def versions() -> dict[str, str]:
             except metadata.PackageNotFoundError:
                 version = "not installed"
         out[pkg] = version
-    out["sympy_ground_types"] = os.environ.get("SYMPY_GROUND_TYPES", "")
     return out
 
 

@@ -9,11 +9,13 @@ option per input, parameter and output, named as the keyword of the stage's ``ru
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
 import sys
 import time
+from collections.abc import Iterable
 
-from ..core.artifacts import check_input
+from ..core.artifacts import check_input, versions
 from ..core.errors import ConfigError, Rpr3algError
 from . import limits
 from .stages import STAGES, is_many
@@ -49,6 +51,7 @@ def command_of(argv: list[str]) -> str | None:
     return word if word in STAGES or word in TOOLS else None
 
 
+@functools.lru_cache(maxsize=None)   # built once a process (argparse's formatters, gettext)
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The command line; ``only``: the one command to read (:func:`command_of`), the others'
     parsers left out (a parser for each of 25 stages is 7 ms of every job's start). Usage and
@@ -85,6 +88,16 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         p = sub.add_parser("inspect", help="print a short summary of an artifact")
         p.add_argument("path")
     return ap
+
+
+def warm(stages: Iterable[str]) -> None:
+    """Do once what every job of ``stages`` does first: import the stage's module, build its
+    parser, read the package versions its sidecar records. The job server does this before it
+    forks the jobs' children (25 ms of each small job)."""
+    for stage in stages:
+        build_parser(stage)
+        importlib.import_module(f"rpr3alg.{STAGES[stage].module}")
+    versions()
 
 
 def stage_arguments(args: argparse.Namespace) -> dict:
@@ -165,6 +178,6 @@ def main(argv: list[str] | None = None, where: str = "", watchdog: bool = True) 
     finally:
         limits.stop_watchdog(watchdog)
     if not quiet:
-        print(f"rpr3alg {args.stage}: done in {time.perf_counter() - t0:.2f} s: {result}",
-              file=sys.stderr, flush=True)
+        print(f"rpr3alg {args.stage}: done in {time.perf_counter() - t0:.2f} s (peak memory "
+              f"{limits.peak_memory_mb():.0f} MB): {result}", file=sys.stderr, flush=True)
     return 0

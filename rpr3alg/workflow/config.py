@@ -115,10 +115,10 @@ CONTRACT: dict[str, Key] = {
     "max_cusps.to": Key("50", "upper end of the rho1 range"),
     "max_cusps.batches": Key("2", "jobs of the study", 1, 256),
     "max_cusps.digits": Key(str(SWEEP_DIGITS), "decimal digits of the balls", *PRECISION_RANGE),
-    "job_server": Key(False, "run the stage jobs of a local run in forks of one warm process "
-                      "(python-flint and the package imported once): the same artifacts, less "
-                      "start-up per job; the benchmark files then measure the jobs' memory "
-                      "without the stage's"),
+    "job_server": Key(True, "run the short per-slice stage jobs of a local run (resultant, "
+                      "factor, roots, backsub, cusps) in forks of one warm process (python-flint "
+                      "and the package imported once): the same artifacts, less start-up per "
+                      "job; false: every job in a process of its own"),
 }
 TOP_LEVEL_KEYS = tuple(k for k in CONTRACT if "." not in k and "[" not in k)
 
@@ -377,7 +377,7 @@ class Settings:
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
     conjecture: ConjectureStudy | None = None
     max_cusps: MaxCuspsStudy | None = None
-    job_server: bool = False
+    job_server: bool = True
 
     def modes_json(self) -> str:
         """The raster settings as JSON text, for a rule's params."""

@@ -1,24 +1,27 @@
-"""A warm process for the stage jobs of a local run (config ``job_server: true``).
+"""A warm process for the short stage jobs of a local run (config ``job_server``, on by default).
 
-Every job of the workflow is a new ``python -m rpr3alg <stage>`` process, and most of a short
-stage's time goes to starting Python and importing python-flint and the package (0.1 s of a
+Every job of the workflow is a new ``python -S -m rpr3alg <stage>`` process, and most of a short
+stage's time went to starting Python and importing python-flint and the package (0.1 s of a
 roots job's 0.15 s). With the job server, Snakemake's ``onstart`` starts one process that has
-imported them. A job's command then only connects to it and hands over its arguments, working
-directory, environment and standard streams (the log); the server forks a child that runs the
-stage exactly as the command would (the same :func:`rpr3alg.workflow.cli.main`, the same limits:
-the address space, and the runtime, which the server keeps for its children instead of a
-watchdog process each), and the job exits with the child's status. The artifacts are the
-same bytes either way.
+imported them, built the stages' command lines and read the package versions. A job's command
+then only connects to it and hands over its arguments, working directory, environment and
+standard streams (the log); the server forks a child that runs the stage exactly as the command
+would (the same :func:`rpr3alg.workflow.cli.main`, the same limits: the address space, and the
+runtime, which the server keeps for its children instead of a watchdog process each), and the
+job exits with the child's status. The artifacts are the same bytes either way.
 
+- The server runs the per-slice chain (:data:`SERVED`): jobs that come by the hundred and last
+  well under a second. Any other stage runs in its job's own process, as without the server.
 - A job that finds no server (none started, a cluster node, a server gone) runs the stage
   itself: the server only saves time, it is never needed.
 - A job killed by Snakemake takes its child with it: the server kills a child whose job has
   hung up.
 - The server ends with the Snakemake process that started it (``onsuccess``/``onerror``, or
   when it finds its parent gone).
-- Snakemake's benchmark files then time the job (the ``s`` column is right) but measure the
-  memory of the job's own small process, not of the child; run without the server to measure
-  a stage's memory.
+- Snakemake's benchmark files time a served job rightly (the ``s`` column). Their memory
+  columns never measured these stages (Snakemake samples a job's memory every 0.5 s, first at
+  its start, when it is a shell); the job's log gives the stage's peak memory, with or
+  without the server.
 
 This module's client half (:func:`forward`) imports only the standard library's light modules:
 it runs in every job.
@@ -26,15 +29,21 @@ it runs in every job.
 from __future__ import annotations
 
 import os
-import socket
 import struct
 import sys
 
 ENV = "RPR3ALG_JOB_SERVER"        # the socket's path, in the jobs' environment
 _HEADER = struct.Struct("!I")
 _STATUS = struct.Struct("!i")
+_FDS = struct.Struct("3i")        # the job's standard streams, as SCM_RIGHTS carries them
 RUN_HERE = -(2 ** 31)             # the server's answer when it cannot take the job
 MAX_PATH = 100                    # a Unix socket's path is limited to about 107 bytes
+# The stages the server runs: the per-slice chain, the jobs that come by the hundred and take
+# well under a second each (Snakemake's benchmark samples a job's memory every 0.5 s, so it
+# never measured theirs; their logs give the peak). Every other stage (derive, the curves,
+# modes, figures, trajectories, studies) runs in its job's own process, so that its benchmark
+# file measures its memory, as without the server.
+SERVED = ("resultant", "factor", "roots", "backsub", "cusps")
 
 
 # --- the client: each job ----------------------------------------------------------------
@@ -43,14 +52,17 @@ def forward(path: str, argv: list[str]) -> int | None:
     """Run the command ``argv`` (``python -m rpr3alg`` arguments) in the server listening at
     ``path``: its exit status, or None when the job should run here (no server listens there,
     the request could not be sent whole, or the server cannot take it)."""
-    conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    with conn:
+    # the C module, not socket.py: that imports enum and selectors, 8 ms of every job's start
+    import _socket
+    conn = _socket.socket(_socket.AF_UNIX, _socket.SOCK_STREAM)
+    try:
         if conn.fileno() <= 2:          # a standard stream was closed: it cannot be handed on
             return None
         try:
             conn.connect(path)
             body = _request(os.getcwd(), argv, os.environb)
-            socket.send_fds(conn, [_HEADER.pack(len(body))], [0, 1, 2])
+            conn.sendmsg([_HEADER.pack(len(body))],
+                         [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, _FDS.pack(0, 1, 2))])
             conn.sendall(body)
         except OSError:                 # no server, a closed standard stream, a gone folder
             return None
@@ -58,6 +70,8 @@ def forward(path: str, argv: list[str]) -> int | None:
             status = _receive(conn, _STATUS.size)
         except OSError:
             status = None
+    finally:
+        conn.close()
     if status is None:
         os.write(2, b"rpr3alg: the job server ended before the job did; run it again (or "
                     b"without the job server: config job_server: false)\n")
@@ -85,7 +99,7 @@ def _parse_request(body: bytes) -> tuple[str, list[str], dict[bytes, bytes]]:
     return os.fsdecode(parts[0]), [os.fsdecode(a) for a in parts[2:2 + n]], env
 
 
-def _receive(conn: socket.socket, n: int) -> bytes | None:
+def _receive(conn, n: int) -> bytes | None:
     data = b""
     while len(data) < n:
         chunk = conn.recv(n - len(data))
@@ -97,28 +111,30 @@ def _receive(conn: socket.socket, n: int) -> bytes | None:
 
 # --- the server ----------------------------------------------------------------------------
 
-# the modules a stage job needs, imported once by the server: python-flint, the command line and
-# the stage modules of the per-slice chain (the jobs that come by the hundred). Modules of
-# other stages (sympy, pandas, matplotlib) are imported by their job's child as without the
-# server, so that a child's address space (the job's memory limit) is what the job's own
-# process would have.
-PRELOAD = ("flint", "rpr3alg.workflow.cli", "rpr3alg.steps.resultant", "rpr3alg.steps.factor",
-           "rpr3alg.steps.roots", "rpr3alg.steps.backsub", "rpr3alg.steps.cusps")
+# what a stage job needs, imported once by the server: python-flint, the command line and the
+# modules of the served stages. Modules of other stages (sympy, pandas, matplotlib) are never
+# imported here, so that a child's address space (the job's memory limit) is what the job's
+# own process would have.
+PRELOAD = ("flint", "rpr3alg.workflow.cli", "rpr3alg.workflow.stages")
 
 
-def serve(path: str, parent: int) -> None:
-    """Listen at ``path`` and run each job that connects in a forked child, until the process
-    ``parent`` (the Snakemake that started the server) is gone or SIGTERM comes. A request
-    that fails (cut short, garbage, a fork refused) concerns its job alone."""
+def serve(path: str, parent: int, stages: tuple[str, ...] = SERVED) -> None:
+    """Listen at ``path`` and run each job of ``stages`` that connects in a forked child (a job
+    of another command runs by itself), until the process ``parent`` (the Snakemake that started
+    the server) is gone or SIGTERM comes. A request that fails (cut short, garbage, a fork
+    refused) concerns its job alone."""
     import gc
     import importlib
     import selectors
     import signal
+    import socket
     import time
 
     for name in PRELOAD:
         importlib.import_module(name)
-    from .cli import main
+    from .cli import main, warm
+    from .stages import STAGES
+    warm([s for s in stages if s in STAGES])
     die_with_parent = _parent_death_signal()
     gc.freeze()             # the children's collector leaves the preloaded objects (and pages) alone
 
@@ -157,7 +173,7 @@ def serve(path: str, parent: int) -> None:
                         print(f"rpr3alg job server: accept failed: {exc}", file=sys.stderr)
                         continue
                     others = [listener, wake_r, wake_w, *(c for c in jobs.values() if c)]
-                    started = _start(conn, main, others, server, die_with_parent)
+                    started = _start(conn, main, stages, others, server, die_with_parent)
                     if started is not None:
                         pid, deadline = started
                         jobs[pid] = conn
@@ -209,11 +225,15 @@ def _parent_death_signal():
     return lambda: prctl(1, signal.SIGKILL) == 0       # PR_SET_PDEATHSIG = 1
 
 
-def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
-           die_with_parent):
-    """Read a job's request from ``conn`` and fork its child: the child's pid and its deadline
-    (None without a runtime limit), or None (the connection answered or closed) for a request
-    that fails."""
+class _NotServed(Exception):
+    """A request for a stage the server does not run (not in :data:`SERVED`)."""
+
+
+def _start(conn, main, stages: tuple[str, ...], others: list, server: int, die_with_parent):
+    """Read a job's request from ``conn`` and fork its child if it runs one of ``stages``: the
+    child's pid and its deadline (None without a runtime limit), or None (the connection
+    answered or closed) for a job that runs by itself or a request that fails."""
+    import socket
     import time
 
     from .cli import command_limits
@@ -231,10 +251,14 @@ def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
         request = _parse_request(body)
         conn.settimeout(None)
         stage, mb, runtime = command_limits(request[1])
-        stage = stage or "stage"
+        if stage not in stages:
+            raise _NotServed(stage)
         sys.stdout.flush()
         sys.stderr.flush()
         pid = os.fork()
+    except _NotServed:                      # a long stage: its own process (its benchmark)
+        _answer(conn, RUN_HERE)
+        pid = None
     except OSError as exc:                  # a fork refused, a request that timed out
         print(f"rpr3alg job server: a job runs by itself ({exc})", file=sys.stderr)
         _answer(conn, RUN_HERE)
@@ -255,7 +279,7 @@ def _start(conn: socket.socket, main, others: list[socket.socket], server: int,
     return None if pid is None else (pid, deadline)
 
 
-def _answer(conn: socket.socket, code: int) -> None:
+def _answer(conn, code: int) -> None:
     try:
         conn.settimeout(5.0)
         conn.sendall(_STATUS.pack(code))
@@ -266,7 +290,7 @@ def _answer(conn: socket.socket, code: int) -> None:
 
 def _child(request: tuple[str, list[str], dict[bytes, bytes]],
            command: tuple[str, int | None, float | None], fds: list[int], main,
-           sockets: list[socket.socket], server: int, die_with_parent) -> None:
+           sockets: list, server: int, die_with_parent) -> None:
     """The job, in the forked child: the job's streams, folder and environment, then the stage
     as ``python -m rpr3alg`` runs it (``command``: its stage and limits as the server read them);
     never returns."""
@@ -298,8 +322,9 @@ def _child(request: tuple[str, list[str], dict[bytes, bytes]],
         _environment_read()
         sys.argv = ["python -m rpr3alg", *argv]
         try:
-            # the server keeps the deadline it read; a runtime in another form (--runtime=M)
-            # the child's own watchdog keeps, as without the server
+            # the server keeps the deadline it read; without one, the child's own watchdog
+            # keeps any runtime the whole parser finds, as without the server (a command not
+            # in the rules' form is not served at all: its stage is not read)
             code = main(argv, where=f" in the job server's child {os.getpid()}",
                         watchdog=runtime is None)
         except SystemExit as exc:               # argparse's errors, as the command exits
@@ -348,7 +373,7 @@ def _kill(pid: int) -> None:
         pass
 
 
-def _reap(jobs: dict[int, socket.socket | None], sel, deadlines: dict) -> None:
+def _reap(jobs: dict, sel, deadlines: dict) -> None:
     """Send each ended child's status to its job."""
     while jobs:
         try:
@@ -377,13 +402,14 @@ def _reap(jobs: dict[int, socket.socket | None], sel, deadlines: dict) -> None:
 _started: list = []
 
 
-def start(cwd, pythonpath, log, wait_s: float = 30.0) -> str | None:
-    """Start a server for this process, importing the package as the jobs do (from their
-    working folder ``cwd``, with ``pythonpath`` first on the path), its own messages to
-    ``log``: its socket's path (in a new private folder) once it listens, or None (the jobs
-    then run their stages themselves) when it did not start within ``wait_s`` seconds. With
-    ``wait_s = 0`` the path comes at once: the jobs that start before the server listens (its
-    imports take a tenth of a second) run their stages themselves."""
+def start(cwd, pythonpath, log, wait_s: float = 30.0,
+          stages: tuple[str, ...] = SERVED) -> str | None:
+    """Start a server for this process that runs the jobs of ``stages``, importing the package
+    as the jobs do (from their working folder ``cwd``, with ``pythonpath`` first on the path),
+    its own messages to ``log``: its socket's path (in a new private folder) once it listens,
+    or None (the jobs then run their stages themselves) when it did not start within ``wait_s``
+    seconds. With ``wait_s = 0`` the path comes at once: the jobs that start before the server
+    listens (its imports take a tenth of a second) run their stages themselves."""
     import shutil
     import subprocess
     import tempfile
@@ -400,8 +426,9 @@ def start(cwd, pythonpath, log, wait_s: float = 30.0) -> str | None:
         [str(pythonpath)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     with open(log, "ab") as out:
         proc = subprocess.Popen([sys.executable, "-m", "rpr3alg.workflow.jobserver", path,
-                                 str(os.getpid())], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
-                                stdout=out, stderr=out, start_new_session=True)
+                                 str(os.getpid()), *stages], cwd=cwd, env=env,
+                                stdin=subprocess.DEVNULL, stdout=out, stderr=out,
+                                start_new_session=True)
     _started.append((proc, folder, log))
     if wait_s <= 0:
         return path
@@ -435,4 +462,4 @@ def stop() -> None:
 
 
 if __name__ == "__main__":
-    serve(sys.argv[1], int(sys.argv[2]))
+    serve(sys.argv[1], int(sys.argv[2]), tuple(sys.argv[3:]) or SERVED)

@@ -41,6 +41,13 @@ def at_memory_cap() -> bool:
     return peak >= soft - min(64 << 20, soft // 4)
 
 
+def peak_memory_mb() -> float:
+    """The peak resident memory of this process (MB): what a job's log records, since
+    Snakemake's benchmark file samples a job's memory only every 0.5 s (and a job that the job
+    server runs in a child is not the process it measures)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024     # KiB on Linux
+
+
 def start_watchdog(stage: str, runtime_min: float) -> int:
     """Fork a process that kills this one (SIGKILL) once ``runtime_min`` minutes have passed,
     after writing the reason to standard error (the job's log). Returns its pid; it exits by

@@ -15,7 +15,7 @@ def test_benchmark_prints_all_figures():
                   "curves + modes + figures", "conjecture study, every factor",
                   "aspects and pairs of a point, slice", "pairs of a point, legs all moving",
                   "slices, snakemake --cores 2, cusps only", "with the slice completeness proof",
-                  "a 0.02 s stage (roots) as a job", "with the job server (config job_server: true)",
+                  "a 0.02 s stage (roots) as a job", "without the job server (job_server: false)",
                   "resultant job, median", "trajectory job", "maximum-cusp study, per geometry",
                   "peak memory"):
         assert label in out, label

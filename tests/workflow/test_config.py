@@ -248,11 +248,11 @@ def test_a_geometry_with_a_sweep_takes_its_range_from_the_sweep():
 
 
 def test_job_server_is_a_boolean_also_as_command_line_text():
-    assert settings(_cfg()).job_server is False
-    assert settings(_cfg(job_server=True)).job_server is True
+    assert settings(_cfg()).job_server is True            # on by default
+    assert settings(_cfg(job_server=False)).job_server is False
     # snakemake --config job_server=true passes the text 'true' (only True/False become bools)
     assert settings(load_config([], {"geometries": {"paper": dict(PAPER)},
-                                     "job_server": "true"})).job_server is True
+                                     "job_server": "false"})).job_server is False
     for bad in ("yes", "1", 1, None):
         with pytest.raises(ConfigError, match="job_server.*must be true or false"):
             settings(_cfg(job_server=bad))

@@ -20,16 +20,28 @@ from ..helpers import PAPER, ROOT, stage_command
 GEOMETRY = json.dumps({"name": "paper", **PAPER})
 
 
-@pytest.fixture
-def server(tmp_path):
-    """A server of this process (the jobs import the package of the checkout)."""
-    path = jobserver.start(ROOT, ROOT, tmp_path / "server.log")
+def _server(tmp_path, stages):
+    path = jobserver.start(ROOT, ROOT, tmp_path / "server.log", stages=stages)
     assert path and len(path) < jobserver.MAX_PATH
     assert os.stat(os.path.dirname(path)).st_mode & 0o077 == 0       # this user's alone
     proc = jobserver._started[-1][0]
     yield path, proc
     jobserver.stop()
     assert proc.poll() is not None and not os.path.exists(os.path.dirname(path))
+
+
+@pytest.fixture
+def server(tmp_path):
+    """A server of this process as a run starts it (the jobs import the package of the
+    checkout): it runs the short slice stages."""
+    yield from _server(tmp_path, jobserver.SERVED)
+
+
+@pytest.fixture
+def wide_server(tmp_path):
+    """A server that also runs derive (a stage that can be given a small memory cap or runtime)
+    and inspect (a command that can be made to block)."""
+    yield from _server(tmp_path, (*jobserver.SERVED, "derive", "inspect"))
 
 
 def _command(cwd: Path, argv: list[str], socket: str | None, **kw) -> subprocess.Popen:
@@ -54,13 +66,14 @@ def _files(folder: Path) -> dict[str, bytes]:
 
 
 def _slice_chain(cwd: Path, socket: str | None) -> list[subprocess.CompletedProcess]:
-    """derive (sympy: not preloaded, imported in the child) then the resultant at rho1 = 14.98
-    (preloaded), with relative paths so that the sidecars of two folders can be compared."""
+    """derive (sympy; not a served stage of a run) then the resultant at rho1 = 14.98 (served),
+    with relative paths so that the sidecars of two folders can be compared; as the rules run
+    them (``python -S``)."""
     d = stage_command("derive", "out", geometry=GEOMETRY)
     r = stage_command("resultant", "out", "--mem-mb", "1000", "--runtime", "10",
                       **{n: f"out/{n}.poly" for n in ("F1", "E1", "J", "K")},
                       rho1="14.98", method="paper")
-    return [_run(cwd, d, socket), _run(cwd, r, socket)]
+    return [_run(cwd, [c[0], "-S", *c[1:]], socket) for c in (d, r)]
 
 
 def test_stages_through_the_server_give_the_same_bytes_as_the_commands(tmp_path, server):
@@ -70,15 +83,20 @@ def test_stages_through_the_server_give_the_same_bytes_as_the_commands(tmp_path,
     for p, q in zip(direct, served):
         assert p.returncode == 0 and q.returncode == 0, (p.stderr, q.stderr)
         assert "job server" not in p.stderr
-        assert "in the job server's child" in q.stderr
         assert p.stdout == q.stdout
+        # the log gives the peak memory of the stage's process, either way
+        assert [float(x.split("(peak memory ")[1].split()[0]) > 10 for x in (p.stderr, q.stderr)
+                ] == [True, True]
+    # derive is not served: its job's own process (which its benchmark file measures) ran it
+    assert "job server" not in served[0].stderr
+    assert "in the job server's child" in served[1].stderr
     a, b = _files(tmp_path / "direct" / "out"), _files(tmp_path / "served" / "out")
     assert len(a) > 8 and a == b
     assert "resultant.poly" in a
 
 
-def test_errors_and_limits_through_the_server_are_the_commands(tmp_path, server):
-    socket, _proc = server
+def test_errors_and_limits_through_the_server_are_the_commands(tmp_path, wide_server):
+    socket, _proc = wide_server
     bad = stage_command("roots", "out", Q="missing.poly", geometry=GEOMETRY, digits="30",
                         method="paper")
     p, q = _run(tmp_path / "a", bad, None), _run(tmp_path / "b", bad, socket)
@@ -88,8 +106,8 @@ def test_errors_and_limits_through_the_server_are_the_commands(tmp_path, server)
     usage = [sys.executable, "-m", "rpr3alg", "roots", "--digits", "30"]
     p, q = _run(tmp_path / "a", usage, None), _run(tmp_path / "b", usage, socket)
     assert p.returncode == q.returncode == 2 and "the following arguments are required" in q.stderr
-    # the child starts from the server's image (python-flint and the stage modules, 50 MB of
-    # address space, as a job's own process after its imports): 80 MB is too little for derive
+    # the child starts from the server's image (python-flint, the stage modules and here
+    # sympy): 80 MB is too little for derive
     derive = stage_command("derive", "out", "--mem-mb", "80", geometry=GEOMETRY)
     q = _run(tmp_path / "c", derive, socket)
     assert q.returncode == 2 and "needs more memory than it declares (80 MB" in q.stderr
@@ -99,12 +117,14 @@ def test_errors_and_limits_through_the_server_are_the_commands(tmp_path, server)
     assert q.returncode == 128 + signal.SIGKILL           # as a shell reports a killed command
     assert "ran longer than the runtime it declares (0.005 min" in q.stderr
     assert not (tmp_path / "d" / "out" / "derive.json").exists()
-    # a runtime the server does not read (not the rules' form): the child's own watchdog
+    # a command line not in the rules' form (the server cannot read its stage and limits):
+    # the job runs by itself, with its own watchdog (killed: as Popen reports it)
     derive = [sys.executable, "-m", "rpr3alg", "--runtime=0.005",
               *stage_command("derive", "out", geometry=GEOMETRY)[3:]]
     q = _run(tmp_path / "e", derive, socket)
-    assert q.returncode == 128 + signal.SIGKILL, q.stderr
+    assert q.returncode == -signal.SIGKILL, q.stderr
     assert "ran longer than the runtime it declares (0.005 min" in q.stderr
+    assert "job server" not in q.stderr
 
 
 def test_a_job_finding_no_server_runs_its_stage_itself(tmp_path):
@@ -135,8 +155,8 @@ def _wait(condition, seconds: float = 10.0) -> bool:
     return False
 
 
-def test_a_killed_job_takes_its_child_with_it(tmp_path, server):
-    socket, proc = server
+def test_a_killed_job_takes_its_child_with_it(tmp_path, wide_server):
+    socket, proc = wide_server
     fifo = tmp_path / "never_written"
     os.mkfifo(fifo)                     # opening it blocks: a job that does not end by itself
     job = _command(tmp_path, [sys.executable, "-m", "rpr3alg", "inspect", str(fifo)], socket)
@@ -148,8 +168,9 @@ def test_a_killed_job_takes_its_child_with_it(tmp_path, server):
     assert proc.poll() is None          # the server goes on serving
 
 
-def test_a_killed_server_takes_its_children_and_a_bad_request_only_itself(tmp_path, server):
-    socket_path, proc = server
+def test_a_killed_server_takes_its_children_and_a_bad_request_only_itself(tmp_path,
+                                                                         wide_server):
+    socket_path, proc = wide_server
     import socket
     for junk in (b"", b"\x00\x00\x00\x05hello", b"\xff" * 64):     # no fds, garbage
         with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:

@@ -99,15 +99,22 @@ def _runs_across_seeds_and_cores(tmp_path: Path, cfg_text: str, settings) -> tup
 def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
     cfg_text = ("geometries:\n" + PAPER_LINE + "method: kernel\nprecision_digits: 40\n"
                 "slices:\n  - {geometry: paper, rho1: 17}\n  - {geometry: paper, rho1: 27}\n")
-    # the third run hands its stages to the job server (--config as a user types it)
+    # the first two runs hand their short stages to the job server (the default); the third
+    # runs every job in its own process (--config as a user types it)
     runs, w = _runs_across_seeds_and_cores(tmp_path, cfg_text, (
-        ("1", "1"), ("2", "12345"), ("2", "777", "--config", "job_server=true")))
+        ("1", "1"), ("2", "12345"), ("2", "777", "--config", "job_server=false")))
     assert runs[0].keys() == runs[1].keys() and len(runs[0]) > 10
     assert runs[0] == runs[1] == runs[2]
-    # the jobs of the slices ran in the server's children (derive, the first job, may have
-    # started before the server listened, and then ran by itself)
-    logs = [p.read_text() for p in (w / "results/paper/logs").glob("rho1_*/*.log")]
-    assert len(logs) > 10 and all("in the job server's child" in t for t in logs)
+    # with the server, the jobs of the slice chain ran in its children, the longer ones
+    # (curves, modes, figures) by themselves; without it, every job by itself. Every log gives
+    # its stage's peak memory.
+    from rpr3alg.workflow.jobserver import SERVED
+    for k, served in ((1, True), (2, False)):
+        logs = {p: p.read_text() for p in
+                (tmp_path / f"run{k}" / "wf" / "results/paper/logs").glob("rho1_*/*.log")}
+        assert len(logs) > 10 and all("peak memory" in t for t in logs.values())
+        for p, t in logs.items():
+            assert ("in the job server's child" in t) == (served and p.stem in SERVED), p
     # every stage that depends on the route records it
     import json
     for stage in ("resultant", "factors", "roots", "couples", "cusps"):

@@ -17,7 +17,8 @@ from rpr3alg.workflow.config import check_results_geometries, load_config, setti
 from rpr3alg.core.errors import ConfigError  # noqa: E402
 from rpr3alg.core.exact import canonical_decimal  # noqa: E402
 from rpr3alg.workflow import jobserver  # noqa: E402
-from rpr3alg.workflow.provenance import compile_package, source_hash  # noqa: E402
+from rpr3alg.workflow.hooks import run_ended, run_started  # noqa: E402
+from rpr3alg.workflow.provenance import source_hash  # noqa: E402
 from rpr3alg.workflow.stages import STAGES, is_many, output_path  # noqa: E402
 
 
@@ -57,28 +58,18 @@ shell.prefix(
 )
 
 
-# every job imports the package anew: its bytecode is written once, before the first job
+# rpr3alg/workflow/hooks.py: the bytecode written once and the job server started before the
+# first job; the server stopped and Snakemake's pending wake-ups cancelled after the last
 onstart:
-    compile_package()
-    if JOB_SERVER and workflow.local_exec:
-        log = Path(".snakemake/rpr3alg_job_server.log")
-        # not waiting for it: the first jobs run by themselves while it imports
-        socket = jobserver.start(Path.cwd(), BASEDIR, log, wait_s=0)
-        if socket:
-            os.environ[jobserver.ENV] = socket
-
-
-def stop_job_server():
-    jobserver.stop()
-    os.environ.pop(jobserver.ENV, None)
+    run_started(BASEDIR, JOB_SERVER and workflow.local_exec)
 
 
 onsuccess:
-    stop_job_server()
+    run_ended()
 
 
 onerror:
-    stop_job_server()
+    run_ended()
 
 
 wildcard_constraints:

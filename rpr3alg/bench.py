@@ -121,11 +121,12 @@ def _benchmark_seconds(path: Path) -> float:
 
 
 def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None,
-                  digits: int) -> None:
+                  digits: int, repeat: int = 1) -> None:
     """The rows of issue 15 that need the workflow: ``slices`` slices by ``snakemake --cores 2``
     (cusps only) against the same slices by :func:`analyse_slice` in one process, the median
     job of a stage that works 0.02 s (roots), the resultant job against PARI/GP, and the
-    trajectory job (the default loop around cusp B)."""
+    trajectory job (the default loop around cusp B). The two sides of the ratio alternate
+    ``repeat`` times (the machine's speed drifts between runs): the median ratio, its range."""
     if not (CHECKOUT / "Snakefile").exists():
         print("  workflow rows: skipped (no Snakefile next to the package: not a source checkout)")
         return
@@ -145,19 +146,25 @@ def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None
                             "--configfile", "bench.yaml"], cwd=w, check=True,
                            capture_output=True, timeout=3600)
         snake("results/paper/derive/derive.json")
-        t0 = time.perf_counter()
-        snake(*targets)                 # the default config: the job server on
-        t_wf = time.perf_counter() - t0
         bench = w / "results/paper/benchmarks"
-        roots = statistics.median(_benchmark_seconds(p) for p in bench.glob("rho1_*/roots.tsv"))
-        res = statistics.median(_benchmark_seconds(p)
-                                for p in bench.glob("rho1_*/resultant.tsv"))
-        t0 = time.perf_counter()
-        results = [analyse_slice(g, r, "paper", digits) for r in rho1s]
-        t_in = time.perf_counter() - t0
-        ratio = t_wf / t_in
+        runs, roots, res = [], [], []
+        for k in range(repeat):
+            t0 = time.perf_counter()
+            snake(*targets, *(("--forcerun", "resultant") if k else ()))  # the default config
+            t_wf = time.perf_counter() - t0
+            roots += [_benchmark_seconds(p) for p in bench.glob("rho1_*/roots.tsv")]
+            res += [_benchmark_seconds(p) for p in bench.glob("rho1_*/resultant.tsv")]
+            t0 = time.perf_counter()
+            results = [analyse_slice(g, r, "paper", digits) for r in rho1s]
+            runs.append((t_wf, time.perf_counter() - t0))
+        ratios = sorted(a / b for a, b in runs)
+        ratio = statistics.median(ratios)
+        t_wf = statistics.median(a for a, _ in runs)
+        t_in = statistics.median(b for _, b in runs)
+        roots, res = statistics.median(roots), statistics.median(res)
+        spread = f", {ratios[0]:.2f}-{ratios[-1]:.2f} over {repeat} pairs" if repeat > 1 else ""
         print(f"  {slices} slices, snakemake --cores 2, cusps only {t_wf:7.2f} s; in one process "
-              f"{t_in:.2f} s: ratio {ratio:.2f} (target <= {TARGETS['workflow_ratio']}: "
+              f"{t_in:.2f} s: ratio {ratio:.2f}{spread} (target <= {TARGETS['workflow_ratio']}: "
               f"{_verdict(ratio, TARGETS['workflow_ratio'])})")
         # the cusps job also proves each slice complete (no cusp outside Q); analyse_slice
         # does not: the same work on both sides is the workflow's own overhead
@@ -376,7 +383,7 @@ def main(argv: list[str] | None = None) -> int:
                   f" {t:6.2f} s   {what}, strokes [{lim[0]}, {lim[1]}] (target <= "
                   f"{TARGETS[key]:.0f} s: {_verdict(t, TARGETS[key])})")
     if args.workflow_slices:
-        workflow_rows(g, rho1, args.workflow_slices, t_pari, args.digits)
+        workflow_rows(g, rho1, args.workflow_slices, t_pari, args.digits, rep)
     if args.max_cusps_geometries:
         max_cusps_estimate(args.max_cusps_geometries)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0

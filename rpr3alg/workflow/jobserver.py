@@ -226,7 +226,7 @@ def _parent_death_signal():
 
 
 class _NotServed(Exception):
-    """A request for a stage the server does not run (not in :data:`SERVED`)."""
+    """A request for a command the server does not run (not one of its stages)."""
 
 
 def _start(conn, main, stages: tuple[str, ...], others: list, server: int, die_with_parent):

@@ -15,8 +15,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    if os.environ.get("RPR3ALG_JOB_SERVER"):
-        from .workflow.jobserver import ENV, forward
+    from .workflow.jobserver import ENV, forward
+    if os.environ.get(ENV):
         status = forward(os.environ[ENV], sys.argv[1:])
         if status is not None:
             sys.exit(status)

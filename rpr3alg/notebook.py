@@ -19,7 +19,6 @@ figures stage's own functions.
 """
 from __future__ import annotations
 
-import importlib
 import json
 import math
 import tempfile
@@ -39,7 +38,7 @@ from .maps.aspects import located_modes
 from .maps.connect import connectivity, motion_table, pair_rows
 from .maps.figures import draw_cspace, draw_joint
 from .workflow.config import CONTRACT
-from .workflow.stages import STAGES
+from .workflow.stages import STAGES, stage_runner
 
 RASTER = {"box": None, "resolution": int(CONTRACT["modes.resolution"].default),
           "config_resolution": int(CONTRACT["modes.config_resolution"].default)}
@@ -61,9 +60,8 @@ def run_stage(stage: str, root: Path, values: dict, many: dict | None = None,
             **fmt)) for k, src in st.inputs.items()}
         for p in outputs.values():
             p.parent.mkdir(parents=True, exist_ok=True)
-        module = importlib.import_module(f"rpr3alg.{st.module}")
-        getattr(module, st.function(stage))(**inputs, **{k: values[k] for k in st.params},
-                                           **{k: str(v) for k, v in outputs.items()})
+        stage_runner(stage)(**inputs, **{k: values[k] for k in st.params},
+                            **{k: str(v) for k, v in outputs.items()})
         if made is not None:
             made[key] = params
     return outputs

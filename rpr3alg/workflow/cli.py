@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import functools
-import importlib
 import sys
 import time
 from collections.abc import Iterable
@@ -18,7 +17,7 @@ from collections.abc import Iterable
 from ..core.artifacts import check_input, versions
 from ..core.errors import ConfigError, Rpr3algError
 from . import limits
-from .stages import STAGES, is_many
+from .stages import STAGES, is_many, stage_runner
 
 TOOLS = ("inspect", "check-config")       # commands that are not stages of the workflow
 
@@ -96,7 +95,7 @@ def warm(stages: Iterable[str]) -> None:
     forks the jobs' children (25 ms of each small job)."""
     for stage in stages:
         build_parser(stage)
-        importlib.import_module(f"rpr3alg.{STAGES[stage].module}")
+        stage_runner(stage)
     versions()
 
 
@@ -136,10 +135,7 @@ def run(args: argparse.Namespace) -> object:
         from .inspection import summary
         print(summary(args.path))
         return None
-    kw = stage_arguments(args)
-    st = STAGES[args.stage]
-    module = importlib.import_module(f"rpr3alg.{st.module}")
-    return getattr(module, st.function(args.stage))(**kw)
+    return stage_runner(args.stage)(**stage_arguments(args))
 
 
 def main(argv: list[str] | None = None, where: str = "", watchdog: bool = True) -> int:

@@ -115,7 +115,7 @@ def _receive(conn, n: int) -> bytes | None:
 # modules of the served stages. Modules of other stages (sympy, pandas, matplotlib) are never
 # imported here, so that a child's address space (the job's memory limit) is what the job's
 # own process would have.
-PRELOAD = ("flint", "rpr3alg.workflow.cli", "rpr3alg.workflow.stages")
+PRELOAD = ("flint", "rpr3alg.workflow.cli")     # the stage modules: cli.warm
 
 
 def serve(path: str, parent: int, stages: tuple[str, ...] = SERVED) -> None:

@@ -19,6 +19,7 @@ Adding a stage: one entry here, one module with its ``run()``, one rule file.
 """
 from __future__ import annotations
 
+import importlib
 import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -334,3 +335,9 @@ def input_path(stage: str, name: str) -> str:
 def is_many(stage: str, name: str) -> bool:
     """True when input ``name`` of ``stage`` is a list of files."""
     return len(STAGES[stage].inputs[name]) == 3
+
+
+def stage_runner(stage: str) -> Callable:
+    """The function that runs ``stage`` (:meth:`Stage.function` of its module, imported)."""
+    st = STAGES[stage]
+    return getattr(importlib.import_module(f"rpr3alg.{st.module}"), st.function(stage))

@@ -195,3 +195,45 @@ def flood_label_of(labels, sign, ang, alpha: float, theta1: float, s: int) -> in
                 if sign[i, j] == s:
                     return int(labels[i, j])
     return -1
+
+
+class Dual:
+    """A value and its gradient, both balls: forward differentiation of any formula written
+    with ``+ - *`` and ``.cos()``/``.sin()`` (e.g. :meth:`ConfigurationMap.balls` called with
+    ``Dual`` arguments), a second route to the hand-derived gradients."""
+
+    __slots__ = ("v", "d")
+
+    def __init__(self, v, d):
+        self.v, self.d = v, d
+
+    def __add__(self, o):
+        if isinstance(o, Dual):
+            return Dual(self.v + o.v, [x + y for x, y in zip(self.d, o.d)])
+        return Dual(self.v + o, self.d)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return Dual(-self.v, [-x for x in self.d])
+
+    def __sub__(self, o):
+        return self + (-o)
+
+    def __rsub__(self, o):
+        return (-self) + o
+
+    def __mul__(self, o):
+        if isinstance(o, Dual):
+            return Dual(self.v * o.v, [self.v * y + o.v * x for x, y in zip(self.d, o.d)])
+        return Dual(self.v * o, [x * o for x in self.d])
+
+    __rmul__ = __mul__
+
+    def cos(self):
+        s = self.v.sin()
+        return Dual(self.v.cos(), [-s * x for x in self.d])
+
+    def sin(self):
+        c = self.v.cos()
+        return Dual(self.v.sin(), [c * x for x in self.d])

@@ -27,18 +27,15 @@ points of one sign. Cells of a uniform grid are classified from float samples (a
 only balls prove anything:
 
 - a path of the planner is certified segment by segment: the box of each segment is free;
-- two modes are in *different* aspects when a **wall** of cells, each proved (in balls, by
-  bisection) to hold no free point of the sign, encloses the cells of one of them. A continuous
-  path leaving the union of the enclosed cells crosses its boundary, every point of which lies
-  in a closed wall cell (around a point, the cells touching it are face-connected, so one of
-  them is a face neighbour outside the enclosure): the path meets a point that is not free.
+- the aspects themselves, and the walls between them, are proved on an adaptive subdivision
+  (:mod:`rpr3alg.maps.subdivision`); the uniform grid of float samples here only guesses
+  paths for the planner (:class:`CellGrid`), every one proved before it is used.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from fractions import Fraction
-from typing import Iterable, Sequence
+from typing import Sequence
 
 import flint
 import numpy as np
@@ -114,12 +111,18 @@ class ConfigurationMap:
             self._limits[key] = (arb_q(limits.lo ** 2), arb_q(limits.hi ** 2))
         return self._limits[key]
 
-    def balls(self, r: flint.arb, a: flint.arb, t: flint.arb):
-        """``(Delta, rho2^2, rho3^2)`` over the box ``r x a x t`` (balls)."""
-        d1, a2x, a3x, a3y, p, h = self._consts()
-        ca, sa, c1, s1 = a.cos(), a.sin(), t.cos(), t.sin()
+    @staticmethod
+    def trig(a, t) -> tuple:
+        """``cos, sin`` of ``alpha``, ``theta1`` and ``phi = theta1 - alpha`` (what the formulas
+        use; a subdivision caches them per row of boxes)."""
         ph = t - a
-        cp, sp = ph.cos(), ph.sin()
+        return a.cos(), a.sin(), t.cos(), t.sin(), ph.cos(), ph.sin()
+
+    def balls(self, r: flint.arb, a: flint.arb, t: flint.arb, trig: tuple | None = None):
+        """``(Delta, rho2^2, rho3^2)`` over the box ``r x a x t`` (balls); ``trig``: the
+        box's :meth:`trig`, when known."""
+        d1, a2x, a3x, a3y, p, h = self._consts()
+        ca, sa, c1, s1, cp, sp = trig or self.trig(a, t)
         Au = d1 * (r * sp + a2x * sa)
         Bv = r * (-p * sp + h * cp + a3x * s1 - a3y * c1)
         Cu = r * (-d1 * sp + a2x * s1)
@@ -128,6 +131,45 @@ class ConfigurationMap:
         R3 = (r * r + self._balls["R3"] + 2 * r * (p * cp + h * sp - a3x * c1 - a3y * s1)
               - 2 * (a3x * (p * ca - h * sa) + a3y * (p * sa + h * ca)))
         return Au * Bv - Cu * Dv, R2, R3
+
+
+    def gradients(self, r: flint.arb, a: flint.arb, t: flint.arb, wrt_rho1: bool,
+                  trig: tuple | None = None):
+        """``(Delta, rho2^2, rho3^2)`` over the box and their gradients in ``(alpha, theta1)``
+        (``(rho1, alpha, theta1)`` with ``wrt_rho1``): the formulas of :meth:`balls`
+        differentiated by hand (tests compare them with forward differentiation)."""
+        d1, a2x, a3x, a3y, p, h = self._consts()
+        ca, sa, c1, s1, cp, sp = trig or self.trig(a, t)
+        Au = d1 * (r * sp + a2x * sa)
+        Wb = -p * sp + h * cp + a3x * s1 - a3y * c1
+        Bv = r * Wb
+        Wc = -d1 * sp + a2x * s1
+        Cu = r * Wc
+        pc_hs, ps_hc = p * cp + h * sp, p * sp - h * cp
+        Dv = r * ps_hc + a3x * (p * sa + h * ca) - a3y * (p * ca - h * sa)
+        # d/dalpha and d/dtheta1 (d phi/d alpha = -1, d phi/d theta1 = 1)
+        Au_a, Au_t = d1 * (a2x * ca - r * cp), d1 * r * cp
+        Bv_a, Bv_t = r * pc_hs, r * (a3x * c1 + a3y * s1 - pc_hs)
+        Cu_a, Cu_t = r * d1 * cp, r * (a2x * c1 - d1 * cp)
+        Dv_a = -r * pc_hs + a3x * (p * ca - h * sa) + a3y * (p * sa + h * ca)
+        Dv_t = r * pc_hs
+        D = Au * Bv - Cu * Dv
+        gD = [Au_a * Bv + Au * Bv_a - Cu_a * Dv - Cu * Dv_a,
+              Au_t * Bv + Au * Bv_t - Cu_t * Dv - Cu * Dv_t]
+        L2 = d1 * cp - a2x * c1
+        L3 = pc_hs - a3x * c1 - a3y * s1
+        R2 = r * r + self._balls["R2"] + 2 * r * L2 - 2 * a2x * d1 * ca
+        R3 = (r * r + self._balls["R3"] + 2 * r * L3
+              - 2 * (a3x * (p * ca - h * sa) + a3y * (p * sa + h * ca)))
+        gR2 = [2 * (r * d1 * sp + a2x * d1 * sa), 2 * r * (a2x * s1 - d1 * sp)]
+        gR3 = [2 * r * ps_hc + 2 * (a3x * (p * sa + h * ca) - a3y * (p * ca - h * sa)),
+               2 * r * Wb]
+        if wrt_rho1:
+            Dr = d1 * sp * Bv + Au * Wb - Wc * Dv - Cu * ps_hc
+            gD.insert(0, Dr)
+            gR2.insert(0, 2 * r + 2 * L2)
+            gR3.insert(0, 2 * r + 2 * L3)
+        return (D, R2, R3), (gD, gR2, gR3)
 
 
 def free_floats(D, R2, R3, sign: int, limits: Limits | None):
@@ -141,8 +183,9 @@ def free_floats(D, R2, R3, sign: int, limits: Limits | None):
 
 def box_free(cm: ConfigurationMap, box, sign: int, limits: Limits | None) -> flint.arb | None:
     """A proved lower bound of ``s det d(rho2, rho3)/d(alpha, theta1) = s Delta / (rho2 rho3)``
-    over the box if every point of the box is free of sign ``sign`` (with the legs, ``rho1``
-    included, inside the limits), else None."""
+    over the box if every point of the box is free of sign ``sign``, else None: ``s Delta > 0``
+    and the moving legs strictly inside the strokes (with ``rho_min = 0`` a leg's length is
+    positive wherever ``Delta != 0``), ``rho1`` within them."""
     D, R2, R3 = cm.balls(*box)
     sD = D * sign
     if not sD > 0:
@@ -150,44 +193,11 @@ def box_free(cm: ConfigurationMap, box, sign: int, limits: Limits | None) -> fli
     if limits is not None:
         lo2, hi2 = cm.squared_limits(limits)
         R1 = box[0] * box[0]
-        if not (R1 >= lo2 and R1 <= hi2 and R2 >= lo2 and R2 <= hi2 and R3 >= lo2
-                and R3 <= hi2):
+        legs = (R2, R3) if limits.lo > 0 else ()
+        if not (R1 >= lo2 and R1 <= hi2 and all(R > lo2 for R in legs) and R2 < hi2
+                and R3 < hi2):
             return None
     return (flint.arb(sD.lower()) / (flint.arb(R2.upper()) * flint.arb(R3.upper())).sqrt())
-
-
-def box_blocked(cm: ConfigurationMap, box, sign: int, limits: Limits | None) -> bool:
-    """True if no point of the box is free of sign ``sign`` (proved on the whole box)."""
-    D, R2, R3 = cm.balls(*box)
-    if D * sign < 0:
-        return True
-    if limits is not None:
-        lo2, hi2 = cm.squared_limits(limits)
-        if R2 > hi2 or R2 < lo2 or R3 > hi2 or R3 < lo2:
-            return True
-    return False
-
-
-def _split(box):
-    """Halve the widest side of a box: ``rho1`` relative to its size, the angles in radians."""
-    r = box[0]
-    widths = [float(r.rad()) / max(float(abs(r.mid())), 1e-300)] + [float(x.rad()) for x in box[1:]]
-    k = int(np.argmax(widths))
-    x = box[k]
-    lo, mid, hi = flint.arb(x.lower()), flint.arb(x.mid()), flint.arb(x.upper())
-    a, b = list(box), list(box)
-    a[k], b[k] = lo.union(mid), mid.union(hi)
-    return tuple(a), tuple(b)
-
-
-def blocked_by_bisection(cm, box, sign, limits, depth: int = 4) -> bool:
-    """True if the box holds no free point of sign ``sign``: proved on the box or on each of
-    its halves, down to ``depth`` bisections."""
-    if box_blocked(cm, box, sign, limits):
-        return True
-    if depth == 0:
-        return False
-    return all(blocked_by_bisection(cm, b, sign, limits, depth - 1) for b in _split(box))
 
 
 # --- a path of exact points, proved free segment by segment --------------------------------------
@@ -308,15 +318,6 @@ def dilate(mask: np.ndarray, periodic: Sequence[bool]) -> np.ndarray:
     return out
 
 
-@dataclass
-class Mode:
-    """An assembly mode located on the grid."""
-
-    point: tuple               # (rho1, alpha, theta1) balls
-    sign: int
-    cells: list                # the cells its ball touches
-
-
 class CellGrid:
     """The configuration space of a slice (``rho1`` fixed: one layer) or of the joint space
     within the limits (``rho1`` in ``[lo, hi]``: ``layers`` cells), times the torus
@@ -422,42 +423,6 @@ class CellGrid:
         ia = span((float(a.lower()) + math.pi) / h, (float(a.upper()) + math.pi) / h, self.n, True)
         it = span((float(t.lower()) + math.pi) / h, (float(t.upper()) + math.pi) / h, self.n, True)
         return [(l, i, j) for l in ls for i in ia for j in it]
-
-    # aspects: open components enclosed by proved walls
-    def enclose(self, sign: int, seeds: Iterable, rounds: int = 48):
-        """The open components of sign ``sign`` holding the seed cells, with their walls proved:
-        returns ``(labels, proved)``, ``proved[label]`` True when every wall cell of the component
-        is proved to hold no free point of the sign. A wall cell that cannot be proved joins the
-        open cells, and the labels are recomputed (at most ``rounds`` times)."""
-        open_ = self.open[sign].copy()
-        seeds = list(seeds)
-        for c in seeds:
-            open_[c] = True
-        done: dict[tuple, bool] = {}            # wall cells already decided
-        with working_digits(BOX_DIGITS):
-            for k in range(rounds):
-                labels = components(open_, self.periodic)
-                wanted = sorted({int(labels[c]) for c in seeds if labels[c] >= 0})
-                failed = []
-                proved = {}
-                for lab in wanted:
-                    comp = labels == lab
-                    wall = dilate(comp, self.periodic) & ~comp
-                    ok = True
-                    for cell in map(tuple, np.argwhere(wall)):
-                        if cell not in done:
-                            done[cell] = blocked_by_bisection(self.cm, self.cell_box(cell), sign,
-                                                              self.limits)
-                        if not done[cell]:
-                            ok = False
-                            failed.append(cell)
-                    proved[lab] = ok
-                if not failed or k == rounds - 1:    # the labels stay those of open_
-                    break
-                for c in failed:
-                    open_[c] = True
-            self.open[sign] = open_
-        return labels, proved
 
 
 def bfs_path(mask: np.ndarray, start, goal, periodic) -> list | None:

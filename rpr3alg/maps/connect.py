@@ -8,13 +8,16 @@ limits (``motion: joint``, all three legs move: ``(rho1, alpha, theta1)`` with `
 stroke). For every pair of modes:
 
 - **no**, proved: the signs of the determinant differ (a motion joining them crosses
-  ``det = 0``), or the modes lie in aspects separated by a proved wall;
-- **yes**, with a motion: a path of fully free cells joins the two modes; its polygon of exact
-  points is proved free segment by segment (each segment's box has ``s det > 0`` and every leg
+  ``det = 0``), or the modes lie in different regions of the proved subdivision
+  (:mod:`rpr3alg.maps.subdivision`), separated by a wall of boxes each proved to hold no free
+  point of the sign;
+- **yes**, with a motion: a chain of free boxes joins the two modes (refined along thin
+  passages until it does); its polygon of exact points is proved free segment by segment (each segment's box has ``s det > 0`` and every leg
   inside the strokes, in balls), and it starts at mode ``i`` and ends at mode ``j`` (the balls
   of the certified modes are the end points of the proof). Along it the joint values move; at
   both ends they are the point's;
-- **undecided**: neither at the finest grid (reported, never guessed).
+- **undecided**: only when the subdivision's budget runs out, with what was left unsettled
+  (reported, never guessed).
 
 The loop around a cusp of the ``trajectory`` stage is one such motion: its two end
 configurations are two modes of its start point, and the planner finds them connected.
@@ -33,13 +36,16 @@ import pandas as pd
 from ..core.artifacts import write_atomic, write_sidecar, write_table
 from ..core.balls import working_digits
 from ..core.checks import Limits, joint_point, leg_length, stroke_limits
+from ..core.errors import CertificationError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..plot import mpl, plot_cspace_curves, plot_joint_curves, save, stem_of
-from .aspects import (JOINT_RESOLUTIONS, MODE_DIGITS, SLICE_RESOLUTIONS, AspectMap, LocatedMode,
-                      aspect_colours, aspect_map, aspects_table, located_modes, mode_seeds)
-from .cells import (BOX_DIGITS, CellGrid, ConfigurationMap, box_free, bfs_path, certify_path,
+from .aspects import (MODE_DIGITS, TABLE_COLUMNS, AspectMap, LocatedMode, anchor_leaf,
+                      aspect_map, aspects_table, draw_aspects, located_modes, mode_anchors,
+                      unwrap_near)
+from .cells import (BOX_DIGITS, CellGrid, ConfigurationMap, bfs_path, box_free, certify_path,
                     components, exact, exact_coordinate, segment_box)
+from .subdivision import FREE, Analysis, Subdivision, describe_leaf
 from .trajectory import animation
 
 # the trajectory's columns, then the exact vertex (radians) and the proof's bound per segment
@@ -76,7 +82,82 @@ class Connectivity:
     motion: str
     modes: list[LocatedMode]
     pairs: list[Pair]
-    amap: AspectMap
+    amap: AspectMap | None              # None: the point is outside the workspace (no mode)
+
+    @property
+    def outside(self) -> bool:
+        """The joint point has no assembly mode: it lies outside the workspace."""
+        return not self.modes
+
+
+def _shifted(end: tuple, near: tuple) -> tuple:
+    """The ball ``end`` with its angles moved by whole turns next to the point ``near``."""
+    out = [end[0]]
+    with working_digits(MODE_DIGITS):                  # keep the mode's own width
+        pi2 = 2 * flint.arb.pi()
+        for x, y in zip(end[1:], near[1:]):
+            k = round((float(y) - float(x.mid())) / (2 * math.pi))
+            out.append(x if k == 0 else x + k * pi2)
+    return tuple(out)
+
+
+def chain_points(sub: Subdivision, chain: list, start: tuple) -> list:
+    """Exact points through a chain of face-adjacent free leaves: each leaf's centre and the
+    middle of each shared face (so that every segment lies in one leaf), the angles continued
+    across the torus's seam from ``start``."""
+    raw = [sub.centre(chain[0])]
+    for x, y in zip(chain[:-1], chain[1:]):
+        raw += [sub.face_point(x, y), sub.centre(y)]
+    pts, prev = [], [float(v.mid()) if hasattr(v, "mid") else float(v) for v in start]
+    for p in raw:
+        q = unwrap_near(p, prev)
+        prev = [float(v) for v in q]
+        pts.append(q)
+    return pts
+
+
+class FloatGuess:
+    """Candidate motions from float samples on uniform grids of the configuration space
+    (:class:`rpr3alg.maps.cells.CellGrid`): a breadth-first path of cells whose samples are all
+    free, through their centres. A guess that costs little and finds thin passages; nothing
+    is used before :func:`certify_path` proves it."""
+
+    SLICE = ((1, 256), (1, 512), (1, 1024))        # (rho1 layers, cells per side) tried in turn
+    JOINT = ((12, 96), (24, 160), (40, 224))
+
+    def __init__(self, g: Geometry, space, limits: Limits | None):
+        self.g, self.space, self.limits = g, space, limits
+        self.joint = isinstance(space, tuple)
+        self.grids: dict = {}
+        self.labels: dict = {}
+
+    def grid(self, layers: int, n: int) -> CellGrid:
+        if (layers, n) not in self.grids:
+            self.grids[(layers, n)] = CellGrid(self.g, self.space, self.limits, n, layers)
+        return self.grids[(layers, n)]
+
+    def motion(self, a: tuple, b: tuple, sign: int):
+        """A proved motion from the mode ball ``a`` to ``b`` along a float-guessed path, or
+        None (no guess at the finest grid, or a guess that could not be proved)."""
+        for layers, n in (self.JOINT if self.joint else self.SLICE):
+            grid = self.grid(layers, n)
+            ca, cb = _grid_anchor(grid, a, sign), _grid_anchor(grid, b, sign)
+            if ca is None or cb is None:
+                continue
+            key = (layers, n, sign)
+            if key not in self.labels:            # one flood fill per grid and sign
+                self.labels[key] = components(grid.interior[sign], grid.periodic)
+            if self.labels[key][ca] != self.labels[key][cb]:
+                continue
+            chain = bfs_path(grid.interior[sign], ca, cb, grid.periodic)
+            if chain is None:
+                continue
+            mids = _unwrapped(grid, chain, a)
+            pts = shortcut(grid.cm, [a] + mids + [_shifted(b, mids[-1])], sign, self.limits)
+            proof = certify_path(grid.cm, pts, sign, self.limits)
+            if proof is not None:
+                return proof
+        return None
 
 
 def _unwrapped(grid: CellGrid, cells: list, start: tuple) -> list:
@@ -91,18 +172,7 @@ def _unwrapped(grid: CellGrid, cells: list, start: tuple) -> list:
     return pts
 
 
-def _shifted(end: tuple, near: tuple) -> tuple:
-    """The ball ``end`` with its angles moved by whole turns next to the point ``near``."""
-    out = [end[0]]
-    with working_digits(MODE_DIGITS):                  # keep the mode's own width
-        pi2 = 2 * flint.arb.pi()
-        for x, y in zip(end[1:], near[1:]):
-            k = round((float(y) - float(x.mid())) / (2 * math.pi))
-            out.append(x if k == 0 else x + k * pi2)
-    return tuple(out)
-
-
-def _anchor(grid: CellGrid, amap: AspectMap, mode_point: tuple, sign: int):
+def _grid_anchor(grid: CellGrid, mode_point: tuple, sign: int):
     """A fully free cell next to a mode whose centre the mode reaches by a proved segment."""
     cells = grid.cells_of(mode_point)
     l0, i0, j0 = cells[0]
@@ -136,61 +206,118 @@ def shortcut(cm, points: list, sign: int, limits) -> list:
     return out
 
 
-def _motion(grid: CellGrid, amap: AspectMap, a: tuple, b: tuple, sign: int):
-    """A proved motion from the mode ball ``a`` to the mode ball ``b`` (same sign), or the
-    reason there is none at this grid."""
-    ca, cb = _anchor(grid, amap, a, sign), _anchor(grid, amap, b, sign)
-    if ca is None or cb is None:
-        return None, "a mode reaches no fully free cell by a proved segment at this grid"
-    pieces = components(grid.interior[sign], grid.periodic)
-    if pieces[ca] != pieces[cb]:
-        return None, ("the modes' fully free cells are in different pieces of one aspect at "
-                      "this grid")
-    chain = bfs_path(grid.interior[sign], ca, cb, grid.periodic)
-    mids = _unwrapped(grid, chain, a)
+def _motion(amap: AspectMap, a: tuple, b: tuple, ka, kb, sign: int):
+    """A proved motion from the mode ball ``a`` (in the free leaf ``ka``) to ``b`` (in ``kb``):
+    a chain of free leaves, its polygon shortened and proved segment by segment."""
+    sub = amap.sub
+    chain = sub.free_path(amap.analysis, sign, ka, kb)
+    if chain is None:
+        return None
+    mids = chain_points(sub, chain, a)
     pts = [a] + mids + [_shifted(b, mids[-1])]
-    pts = shortcut(grid.cm, pts, sign, grid.limits)
-    proof = certify_path(grid.cm, pts, sign, grid.limits)
-    if proof is None:
-        return None, "a segment of the path could not be proved free"
-    return proof, "a proved motion"
+    pts = shortcut(sub.cm, pts, sign, sub.limits)
+    return certify_path(sub.cm, pts, sign, sub.limits)
 
 
-def decide(amap: AspectMap, modes: list[LocatedMode], rho1: Fraction) -> list[Pair]:
-    """Every pair of modes on one grid."""
-    grid = amap.grid
+def wall_size(amap: AspectMap, sign: int, region: int) -> int:
+    """The blocked leaves round a region: its wall."""
+    sub, an = amap.sub, amap.analysis
+    n = 0 if sign > 0 else 1
+    wall = set()
+    for k in an.regions[sign][region].leaves:
+        wall.update(nb for nb in sub.neighbours(k) if sub.status[nb][n] != FREE
+                    and an.region_of[sign].get(nb) is None)
+    return len(wall)
+
+
+def _pair_state(amap: AspectMap, anchors: list, mi: LocatedMode, mj: LocatedMode):
+    """``(answer, detail)`` of one pair at the current subdivision: ``no`` (apart), ``same``
+    (one piece of free leaves: a motion to build), ``open`` (one region, several pieces) or
+    ``unanchored`` (a mode's leaf is not free yet)."""
+    if mi.sign != mj.sign:
+        return "signs", None
+    ka, kb = anchors[mi.number - 1], anchors[mj.number - 1]
+    if ka is None or kb is None:
+        return "unanchored", (mi.number if ka is None else mj.number)
+    an = amap.analysis
+    ri, rj = an.region_of[mi.sign][ka], an.region_of[mi.sign][kb]
+    if ri != rj:
+        return "no", (ri, rj)
+    if an.piece_of[mi.sign][ka] == an.piece_of[mi.sign][kb]:
+        return "same", (ka, kb)
+    return "open", (ri, an.piece_of[mi.sign][ka], an.piece_of[mi.sign][kb])
+
+
+def decide(amap: AspectMap, modes: list[LocatedMode], rho1: Fraction,
+           guessed: dict | None = None) -> list[Pair]:
+    """Every pair of modes on the final subdivision (``guessed``: motions already proved along
+    float-guessed paths, by pair)."""
+    guessed = guessed or {}
+    sub = amap.sub
+    anchors = [amap.anchor(m.point(rho1), m.sign) for m in modes]
+    aspects = [None if k is None else amap.aspect_at(k, m.sign) for k, m in zip(anchors, modes)]
     pairs = []
-    located = [amap.aspect_of(grid.cells_of(m.point(rho1)), m.sign) for m in modes]
-    labels = [{int(amap.labels[m.sign][c]) for c in grid.cells_of(m.point(rho1))} for m in modes]
     for x in range(len(modes)):
         for y in range(x + 1, len(modes)):
             mi, mj = modes[x], modes[y]
-            ni, nj = (None if a is None else a.number for a in (located[x], located[y]))
-            if mi.sign != mj.sign:
+            ni, nj = (None if a is None else a.number for a in (aspects[x], aspects[y]))
+            state, detail = _pair_state(amap, anchors, mi, mj)
+            sg = "+" if mi.sign > 0 else "-"
+            if state == "signs":
                 pairs.append(Pair(mi.number, mj.number, "no", "the determinant's signs differ",
                                   ni, nj))
-                continue
-            # apart when the open cells of the two modes carry different labels and either
-            # label's component has its wall proved (a mode's cells are open and touch: one
-            # label each)
-            proved = amap.proved[mi.sign]
-            if (len(labels[x]) == len(labels[y]) == 1 and labels[x] != labels[y]
-                    and any(proved.get(L, False) for L in labels[x] | labels[y])):
+            elif guessed.get((mi.number, mj.number)) is not None:
+                if state == "no":             # a proved motion across a proved wall
+                    raise CertificationError(f"modes {mi.number} and {mj.number}: a proved "
+                                             "motion joins regions a proved wall separates")
+                pairs.append(Pair(mi.number, mj.number, "yes",
+                                  "a proved motion (a path guessed on a fine grid of samples, "
+                                  "proved segment by segment)", ni, nj,
+                                  *guessed[(mi.number, mj.number)]))
+            elif state == "no":
+                w = wall_size(amap, mi.sign, detail[0])
                 pairs.append(Pair(mi.number, mj.number, "no",
-                                  "different aspects: a proved wall encloses one of them", ni, nj))
-                continue
-            proof, why = _motion(grid, amap, mi.point(rho1), mj.point(rho1), mi.sign)
-            if proof is not None:
-                pairs.append(Pair(mi.number, mj.number, "yes", why, ni, nj, *proof))
+                                  f"different aspects: a wall of {w} boxes, each proved to "
+                                  f"hold no free point of sign {sg}, encloses mode "
+                                  f"{mi.number}'s aspect", ni, nj))
+            elif state == "same":
+                proof = _motion(amap, mi.point(rho1), mj.point(rho1), *detail, mi.sign)
+                if proof is not None:
+                    pairs.append(Pair(mi.number, mj.number, "yes",
+                                      "a proved motion through the free boxes of one aspect",
+                                      ni, nj, *proof))
+                else:
+                    pairs.append(Pair(mi.number, mj.number, "undecided",
+                                      "a segment of the motion through the free boxes could "
+                                      "not be proved free", ni, nj))
+            elif state == "unanchored":
+                pairs.append(Pair(mi.number, mj.number, "undecided",
+                                  f"mode {detail} lies in no proved free box at the finest "
+                                  f"subdivision ({_budget(sub)})", ni, nj))
             else:
-                pairs.append(Pair(mi.number, mj.number, "undecided", why, ni, nj))
+                reg, pa, pb = detail
+                region = amap.analysis.regions[mi.sign][reg]
+                front = sub.meeting_front(amap.analysis, region, [pa, pb])
+                where = (f" near {describe_leaf(sub, min(front, key=sub.position))}"
+                         if front else "")
+                pairs.append(Pair(mi.number, mj.number, "undecided",
+                                  f"the modes lie in one region of sign {sg} whose free boxes "
+                                  f"form {len(region.pieces)} pieces; the passage or wall "
+                                  f"between them{where} was not settled ({_budget(sub)})",
+                                  ni, nj))
     return pairs
 
 
+def _budget(sub: Subdivision) -> str:
+    return ("the budget of box evaluations ran out" if sub.exhausted
+            else "the finest boxes were reached") + f", {sub.evaluations} evaluated"
+
+
 def connectivity(g: Geometry, rho1, rho2, rho3, limits=None, motion: str = "slice",
-                 resolutions=None) -> Connectivity:
+                 log=None, max_boxes: int | None = None) -> Connectivity:
     """The modes of the joint point and, for every pair, ``yes`` (with a proved motion), ``no``
-    (proved) or ``undecided``; the grid is refined while a pair is undecided.
+    (proved, with its wall) or ``undecided`` (only when the budget runs out); the subdivision
+    is refined where a pair, or the count of aspects, is not settled.
 
     >>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
     ...                        "d1": "17.04", "d2": "16.54", "d3": "20.84"})
@@ -203,18 +330,38 @@ def connectivity(g: Geometry, rho1, rho2, rho3, limits=None, motion: str = "slic
     limits = stroke_limits(limits)
     rho = joint_point(rho1, rho2, rho3, limits, motion)
     modes = located_modes(g, *rho)
-    if motion == "joint":
-        space, res = (limits.lo, limits.hi), resolutions or JOINT_RESOLUTIONS
-    else:
-        space, res = rho[0], resolutions or tuple((1, n) for n in SLICE_RESOLUTIONS)
-    pairs, amap = [], None
-    for layers, n in res:
-        amap = aspect_map(g, space, limits, n, layers, mode_seeds(modes, rho[0]))
-        pairs = decide(amap, modes, rho[0])
-        if all(p.connected != "undecided" for p in pairs):
-            break
+    if not modes:                       # outside the workspace: no mode, nothing to join
+        return Connectivity(rho, limits, motion, [], [], None)
+    space = (limits.lo, limits.hi) if motion == "joint" else rho[0]
+
+    guess = FloatGuess(g, space, limits)
+    guessed: dict = {}                  # (i, j) -> a motion proved along a guessed path
+
+    def wanted(sub: Subdivision, an: Analysis) -> set:
+        amap = AspectMap(sub, an, [])
+        anchors = [anchor_leaf(sub, m.point(rho[0]), m.sign) for m in modes]
+        marks = set()
+        for x in range(len(modes)):
+            for y in range(x + 1, len(modes)):
+                mi, mj = modes[x], modes[y]
+                state, detail = _pair_state(amap, anchors, mi, mj)
+                if state != "open" or guessed.get((mi.number, mj.number)) is not None:
+                    continue
+                # one region, several pieces: a motion guessed on a grid and proved settles
+                # it; if none, refine where the two pieces meet (a thin passage or wall)
+                if (mi.number, mj.number) not in guessed:
+                    proof = guess.motion(mi.point(rho[0]), mj.point(rho[0]), mi.sign)
+                    guessed[(mi.number, mj.number)] = proof     # None: tried, no proof
+                    if proof is not None:
+                        continue
+                reg, pa, pb = detail
+                marks |= sub.meeting_front(an, an.regions[mi.sign][reg], [pa, pb])
+        return marks
+
+    amap = aspect_map(g, space, limits, mode_anchors(modes, rho[0]), wanted, log, max_boxes)
+    pairs = decide(amap, modes, rho[0], guessed)
     for m in modes:
-        m.aspect = amap.aspect_of(amap.grid.cells_of(m.point(rho[0])), m.sign)
+        m.aspect = amap.aspect_of(m.point(rho[0]), m.sign)
     return Connectivity(rho, limits, motion, modes, pairs, amap)
 
 
@@ -255,6 +402,12 @@ def _text(x: Fraction) -> str:
     return f"{x.numerator}/{x.denominator}"
 
 
+MODES_COLUMNS = ["point", "motion", "limits", "rho1", "rho2", "rho3", "mode", "alpha", "theta1",
+                 "alpha_deg", "theta1_deg", "det_sign", "aspect"]
+PAIRS_COLUMNS = ["point", "motion", "mode_i", "mode_j", "connected", "aspect_i", "aspect_j",
+                 "min_abs_det", "path", "reason", "boxes", "evaluations"]
+
+
 def modes_rows(point: int, c: Connectivity) -> list[dict]:
     rows = []
     for m in c.modes:
@@ -274,7 +427,8 @@ def pair_rows(point: int, c: Connectivity, paths: dict) -> list[dict]:
     return [{"point": point, "motion": c.motion, "mode_i": p.i, "mode_j": p.j,
              "connected": p.connected, "aspect_i": p.aspect_i, "aspect_j": p.aspect_j,
              "min_abs_det": p.min_abs_det, "path": paths.get((p.i, p.j), ""),
-             "reason": p.reason, "resolution": c.amap.grid.n, "layers": c.amap.grid.layers}
+             "reason": p.reason, "boxes": len(c.amap.sub.status),
+             "evaluations": c.amap.sub.evaluations}
             for p in c.pairs]
 
 
@@ -288,11 +442,10 @@ def figure(g: Geometry, rho1: Fraction, results: list, curves: pd.DataFrame, ste
     fig, axes = plt.subplots(n, 2, figsize=(11, 4.8 * n), squeeze=False)
     cmap = plt.get_cmap("tab20")
     for (k, c, tables), (ax0, ax1) in zip(results, axes):
-        grid = c.amap.grid
-        if grid.layers == 1:
-            ax0.imshow(aspect_colours(c.amap, cmap), origin="lower",
-                       extent=(-180, 180, -180, 180), interpolation="nearest", alpha=0.6)
-        if grid.layers == 1:              # the slice's own curves (rho1 moves in a joint motion)
+        joint = c.motion == "joint"
+        if not joint and c.amap is not None:
+            draw_aspects(ax0, c.amap, cmap, alpha=0.6, refined=False)
+        if not joint:                     # the slice's own curves (rho1 moves in a joint motion)
             plot_cspace_curves(ax0, curves, lw=0.6)
         for m in c.modes:
             a, t = (math.degrees(float(x.mid())) for x in (m.pose.alpha, m.pose.theta1))
@@ -312,8 +465,9 @@ def figure(g: Geometry, rho1: Fraction, results: list, curves: pd.DataFrame, ste
         ax0.set_ylabel(r"$\theta_1$ (degrees)")
         lim = "no limits" if c.limits is None else f"strokes [{c.limits.text()}]"
         yes = sum(p.connected == "yes" for p in c.pairs)
-        what = "aspects of the slice" if grid.layers == 1 else \
-            f"{len(c.amap.aspects)} aspects with rho1 free; projection"
+        what = ("outside the workspace: no assembly mode" if c.amap is None else
+                "aspects of the slice" if not joint else
+                f"{c.amap.count_text()} with rho1 free; projection")
         ax0.set_title(f"Point {k} ({c.motion}, {lim}): {len(c.modes)} modes, {yes} pairs "
                       f"joined\n({what})", fontsize=10)
         plot_joint_curves(ax1, curves, lw=0.6)
@@ -346,7 +500,8 @@ def run(curves: str, geometry: Geometry, rho1: Fraction, points: list, modes: st
     summary = {"points": []}
     for k, e in enumerate(points, 1):
         limits = stroke_limits(e.get("limits"), f"connect point {k} limits")
-        c = connectivity(g, rho1, e["rho2"], e["rho3"], limits, e.get("motion", "slice"))
+        c = connectivity(g, rho1, e["rho2"], e["rho3"], limits, e.get("motion", "slice"),
+                         log=lambda line, k=k: print(f"connect: point {k}: {line}", flush=True))
         tables, paths = {}, {}
         for p in c.pairs:
             if p.connected == "yes":
@@ -359,18 +514,27 @@ def run(curves: str, geometry: Geometry, rho1: Fraction, points: list, modes: st
         mode_rows += modes_rows(k, c)
         all_pairs += pair_rows(k, c, paths)
         results.append((k, c, tables))
-        if c.motion == "joint":
+        if c.motion == "joint" and c.amap is not None:
             jt = aspects_table(g, c.amap, limits)
             jt.insert(0, "point", k)
             joint_tables.append(jt)
         counts = {v: sum(p.connected == v for p in c.pairs) for v in ("yes", "no", "undecided")}
-        summary["points"].append({"point": k, "motion": c.motion, "modes": len(c.modes),
-                                  "aspects": len(c.amap.aspects), **counts})
-        print(f"connect: point {k} ({c.motion}): {len(c.modes)} modes, {counts}", flush=True)
-    write_table(modes, pd.DataFrame(mode_rows))
-    write_table(pairs, pd.DataFrame(all_pairs))
+        entry = {"point": k, "motion": c.motion, "modes": len(c.modes), **counts}
+        if c.outside:
+            entry["outside_workspace"] = True
+            print(f"connect: point {k} ({c.motion}): the joint point (rho2, rho3) = "
+                  f"({canonical_decimal(c.rho[1])}, {canonical_decimal(c.rho[2])}) is outside "
+                  "the workspace: no assembly mode, no pair", flush=True)
+        else:
+            entry.update({"aspects": c.amap.count, "aspects_count_proved": c.amap.count_proved,
+                          "boxes": len(c.amap.sub.status)})
+            print(f"connect: point {k} ({c.motion}): {len(c.modes)} modes, {counts}; "
+                  f"{c.amap.count_text()}", flush=True)
+        summary["points"].append(entry)
+    write_table(modes, pd.DataFrame(mode_rows, columns=MODES_COLUMNS))
+    write_table(pairs, pd.DataFrame(all_pairs, columns=PAIRS_COLUMNS))
     write_table(joint_aspects, pd.concat(joint_tables, ignore_index=True) if joint_tables
-                else pd.DataFrame(columns=["point", "limits", "aspect", "det_sign"]))
+                else pd.DataFrame(columns=["point", *TABLE_COLUMNS]))
     outs = figure(g, rho1, results, cv, stem_of(png, svg))
     first = next(((c, t) for _, c, tabs in results for t in tabs.values()), None)
     if first is None:

@@ -1,12 +1,14 @@
-"""The aspects of a slice: two without stroke limits (one per sign of the determinant) on the
-paper's slices, more within strokes; every aspect separated by a proved wall, with a certified
-interior point, and consistent with an independent flood fill of the torus."""
+"""The aspects of a slice, counted by proof: two without stroke limits (one per sign of the
+determinant), more within strokes, every count checked against an independent periodic flood
+fill of the torus at two resolutions (a bijection between the proved aspects and the flood
+fill's components, the areas within the proved bounds), with certified interior points."""
 from __future__ import annotations
 
 import json
 import math
 from fractions import Fraction
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -15,11 +17,13 @@ from rpr3alg.core.checks import Limits
 from rpr3alg.core.errors import ConfigError
 from rpr3alg.maps import aspects as aspects_stage
 from rpr3alg.maps.aspects import aspects, located_modes
+from rpr3alg.maps.subdivision import FREE
 from rpr3alg.studies.sampling import random_case
 
-from ..helpers import flood_fill_labels, flood_label_of, pose_determinant_balls
+from ..helpers import flood_fill_labels, pose_determinant_balls
 
 STROKES = Limits(Fraction(10), Fraction(30))
+MIN_AREA = 5.0            # square degrees: flood-fill components smaller are pixel noise
 
 
 def _point_is_free(g, a, limits):
@@ -29,57 +33,94 @@ def _point_is_free(g, a, limits):
         ok = det * a.sign > 0
         if limits is not None:
             lo2, hi2 = arb_q(limits.lo) ** 2, arb_q(limits.hi) ** 2
-            ok = ok and all(R >= lo2 and R <= hi2 for R in (R2, R3))
+            ok = ok and all(R > lo2 and R < hi2 for R in (R2, R3))
     return ok
+
+
+def check_against_flood_fill(g, rho1, limits, amap, n: int):
+    """The proved aspects and the flood fill's components at ``n x n`` pixels (those of at
+    least MIN_AREA): a bijection (each component's pixels in free boxes belong to one aspect, of
+    its sign, and different components to different aspects), each component's area within its
+    aspect's proved bounds (up to the pixels along its boundary)."""
+    labels, sign, ang = flood_fill_labels(g, rho1, limits, n)
+    pixel = (360 / n) ** 2
+    sub = amap.sub
+    seen = {}
+    for lab in np.unique(labels[labels >= 0]):
+        idx = np.argwhere(labels == lab)
+        area = len(idx) * pixel
+        if area < MIN_AREA:
+            continue
+        s = int(sign[tuple(idx[0])])
+        hits = set()
+        for i, j in idx[:: max(1, len(idx) // 400)]:
+            key = sub.leaf_at((rho1, ang[i], ang[j]))
+            if sub.status[key][0 if s > 0 else 1] == FREE:
+                hits.add(amap.aspect_at(key, s).number)
+        assert len(hits) == 1, (lab, area, hits)          # one component, one aspect
+        number = hits.pop()
+        assert number not in seen, (number, lab, seen[number])   # and never two components
+        a = amap.aspects[number - 1]
+        assert a.sign == s
+        edge = 4 * math.sqrt(area / pixel) * pixel * 4     # pixels along a boundary
+        assert a.size_lower - edge <= area <= a.size_upper + edge, (number, area, a)
+        seen[number] = lab
+    big = {a.number for a in amap.aspects if a.size_lower >= MIN_AREA * 2}
+    assert big <= set(seen), big - set(seen)               # no aspect missed by the fill
+    return len(seen)
 
 
 @pytest.mark.parametrize("rho1", ["14.98", "17"])
 def test_the_paper_slices_have_two_aspects_without_limits(paper, rho1):
     amap = aspects(paper, rho1)
-    assert sorted(a.sign for a in amap.aspects) == [-1, 1]
-    assert all(a.separated and _point_is_free(paper, a, None) for a in amap.aspects)
+    assert amap.count_proved and sorted(a.sign for a in amap.aspects) == [-1, 1]
+    assert all(a.pieces == 1 and _point_is_free(paper, a, None) for a in amap.aspects)
+    assert check_against_flood_fill(paper, Fraction(rho1), None, amap, 400) == 2
 
 
-@pytest.mark.parametrize("rho1", ["14.98", "17"])
-def test_strokes_cut_the_slice_into_more_aspects_each_proved(paper, rho1):
-    amap = aspects(paper, rho1, STROKES)
-    assert len(amap.aspects) >= 4
+@pytest.mark.parametrize("rho1, limits, count", [
+    ("14.98", STROKES, None), ("17", STROKES, None),
+    # the thin components of the issue: about 625 and 360 square degrees, in one band the
+    # singular curve crosses twice, beside four large ones
+    ("27", Limits(Fraction(15), Fraction(35)), 6),
+    # slices and strokes no other test uses
+    ("23", Limits(Fraction(12), Fraction(33)), None),
+    ("9", Limits(Fraction(4), Fraction(26)), None)])
+def test_within_strokes_the_count_is_a_theorem_that_the_flood_fill_confirms(paper, rho1, limits,
+                                                                          count):
+    amap = aspects(paper, rho1, limits)
+    assert amap.count_proved, amap.note
     assert {a.sign for a in amap.aspects} == {1, -1}
-    labels, sign, ang = flood_fill_labels(paper, rho1, STROKES)
-    seen = {}
-    for a in amap.aspects:
-        assert a.separated and _point_is_free(paper, a, STROKES)
-        lab = flood_label_of(labels, sign, ang, float(a.point[1]), float(a.point[2]), a.sign)
-        assert lab >= 0
-        # two proved-separate aspects never share a flood-fill component
-        assert lab not in seen, (a.number, seen.get(lab))
-        seen[lab] = a.number
-    # and every large flood-fill component holds an aspect's point (none is missed)
-    sizes = pd.Series(labels[labels >= 0]).value_counts()
-    big = set(sizes[sizes > 0.002 * labels.size].index)
-    assert big <= set(seen), (big - set(seen))
+    assert all(a.pieces == 1 and _point_is_free(paper, a, limits) for a in amap.aspects)
+    coarse = check_against_flood_fill(paper, Fraction(rho1), limits, amap, 500)
+    fine = check_against_flood_fill(paper, Fraction(rho1), limits, amap, 1000)
+    assert fine == amap.count and coarse <= fine
+    if count is not None:
+        assert amap.count == count
 
 
 def test_the_second_manipulator_and_random_geometries(second):
-    cases = [(second, Fraction(5))] + [random_case(seed) for seed in (2, 5)]
+    cases = [(second, Fraction(5))] + [random_case(seed) for seed in (2, 5, 11)]
     for g, rho1 in cases:
         amap = aspects(g, rho1)
-        assert amap.aspects and all(a.separated for a in amap.aspects)
-        assert {a.sign for a in amap.aspects} == {1, -1}
+        assert amap.count_proved and {a.sign for a in amap.aspects} == {1, -1}
         assert all(_point_is_free(g, a, None) for a in amap.aspects)
         # strokes that follow the geometry's size
         scale = float(g.d1 + g.A2x + g.A3y)
         lim = Limits(Fraction(rho1) / 2, Fraction(rho1) / 2 + Fraction(scale).limit_denominator(100))
         amap = aspects(g, rho1, lim)
-        assert all(a.separated and _point_is_free(g, a, lim) for a in amap.aspects)
+        assert amap.count_proved, amap.note
+        assert all(_point_is_free(g, a, lim) for a in amap.aspects)
+        assert check_against_flood_fill(g, Fraction(rho1), lim, amap, 600) == amap.count
 
 
 def test_modes_of_a_region_belong_to_aspects_of_their_sign(paper):
-    amap = aspects(paper, "14.98", STROKES)
-    modes = located_modes(paper, Fraction("14.98"), Fraction(20), Fraction(20))
+    rho1 = Fraction("14.98")
+    modes = located_modes(paper, rho1, Fraction(20), Fraction(20))
+    amap = aspects(paper, "14.98", STROKES, anchors=[(m.point(rho1), m.sign) for m in modes])
     assert len(modes) == 6 and sorted(m.sign for m in modes) == [-1] * 3 + [1] * 3
     for m in modes:
-        a = amap.aspect_of(amap.grid.cells_of(m.point(Fraction("14.98"))), m.sign)
+        a = amap.aspect_of(m.point(rho1), m.sign)
         assert a is not None and a.sign == m.sign
 
 
@@ -92,7 +133,7 @@ def test_bad_arguments_are_refused_like_the_config(paper):
         aspects(paper, (1, 2), Limits(Fraction(0), Fraction(30)))
 
 
-def test_the_stage_writes_tables_and_figure(paper, traced, tmp_path):
+def test_the_stage_writes_tables_figure_and_the_proved_count(paper, traced, tmp_path):
     curves = tmp_path / "curves.csv"
     traced(paper, "14.98").to_csv(curves, index=False)
     regions = tmp_path / "regions.csv"
@@ -107,12 +148,17 @@ def test_the_stage_writes_tables_and_figure(paper, traced, tmp_path):
     tab = pd.read_csv(out["table"])
     assert set(tab["limits"]) == {"none", "10..30"}
     assert (tab[tab.limits == "none"]["det_sign"].tolist()) == ["+", "-"]
-    assert summary["10..30"]["all_separated"]
+    assert tab["count_proved"].all() and (tab["connected"] == "proved").all()
+    assert (tab["size_lower"] <= tab["size_upper"]).all()
     reg = pd.read_csv(out["region_aspects"], dtype=str)
     six = reg[(reg.region == "1") & (reg.limits == "10..30")].iloc[0]
-    assert len(six.aspects.split()) == 6           # each of the six modes has its aspect
+    assert len(six.aspects.split()) == 6 and "?" not in six.aspects   # every mode located
     outside = reg[(reg.region == "2") & (reg.limits == "10..30")].iloc[0]
     assert outside.within_limits == "False"
     side = json.loads((tmp_path / "aspects.json").read_text())
     assert side["stage"] == "aspects" and side["parameters"]["limits"] == ["none", "10..30"]
+    for lim in ("none", "10..30"):
+        got = side["summary"][lim]
+        assert got["count_proved"] is True
+        assert got["count"] == len(tab[tab.limits == lim]) == summary[lim]["count"]
     assert math.isfinite(tab["det_bound"].min()) and tab["det_bound"].min() > 0

@@ -426,40 +426,59 @@ class CellGrid:
 
 
 def bfs_path(mask: np.ndarray, start, goal, periodic) -> list | None:
-    """A shortest face-connected path of cells from ``start`` to ``goal`` inside ``mask``
-    (numpy wavefronts; ties broken in a fixed axis order, so the path is reproducible)."""
+    """A shortest face-connected path of cells from ``start`` to ``goal`` inside ``mask``: an
+    A* search over the flattened grid, guided by the face-step distance to the goal (seams
+    wrapped); ties broken by the cell's index, so the path is reproducible.
+
+    >>> m = np.ones((1, 4, 4), bool); m[0, 1, :3] = False
+    >>> bfs_path(m, (0, 0, 0), (0, 2, 0), (False, True, True))
+    [(0, 0, 0), (0, 3, 0), (0, 2, 0)]
+    """
+    import heapq
     if not (mask[start] and mask[goal]):
         return None
-    dist = -np.ones(mask.shape, dtype=np.int64)
-    dist[start] = 0
-    front = np.zeros(mask.shape, bool)
-    front[start] = True
-    k = 0
-    while dist[goal] < 0:
-        k += 1
-        front = dilate(front, periodic) & mask & (dist < 0)
-        if not front.any():
-            return None
-        dist[front] = k
-    path = [goal]
-    cur = goal
-    while dist[cur] > 0:
-        for ax in range(mask.ndim):
-            if mask.shape[ax] < 2:
-                continue
-            for step in (-1, 1):
-                nxt = list(cur)
-                nxt[ax] += step
-                if periodic[ax]:
-                    nxt[ax] %= mask.shape[ax]
-                elif not 0 <= nxt[ax] < mask.shape[ax]:
-                    continue
-                nxt = tuple(nxt)
-                if dist[nxt] == dist[cur] - 1:
-                    cur = nxt
-                    break
-            else:
-                continue
+    shape = mask.shape
+    flat = mask.ravel()
+    strides = [int(np.prod(shape[ax + 1:])) for ax in range(len(shape))]
+    s0 = sum(i * st for i, st in zip(start, strides))
+    g0 = sum(i * st for i, st in zip(goal, strides))
+    moves = [(ax, step) for ax in range(len(shape)) if shape[ax] > 1 for step in (-1, 1)]
+
+    def h(coords) -> int:
+        out = 0
+        for c, gc, n, per in zip(coords, goal, shape, periodic):
+            dc = abs(c - gc)
+            out += min(dc, n - dc) if per else dc
+        return out
+
+    dist = {s0: 0}
+    prev = {s0: -1}
+    heap = [(h(start), s0)]
+    while heap:
+        f, cur = heapq.heappop(heap)
+        if cur == g0:
             break
-        path.append(cur)
+        coords = [(cur // st) % n for st, n in zip(strides, shape)]
+        d = dist[cur]
+        if f - h(coords) > d:                    # a stale entry
+            continue
+        for ax, step in moves:
+            c = coords[ax] + step
+            if not 0 <= c < shape[ax]:
+                if not periodic[ax]:
+                    continue
+                c %= shape[ax]
+            nxt = cur + (c - coords[ax]) * strides[ax]
+            if flat[nxt] and d + 1 < dist.get(nxt, 1 << 62):
+                dist[nxt] = d + 1
+                prev[nxt] = cur
+                nc = list(coords)
+                nc[ax] = c
+                heapq.heappush(heap, (d + 1 + h(nc), nxt))
+    if g0 not in prev:
+        return None
+    path, cur = [], g0
+    while cur != -1:
+        path.append(tuple(int((cur // st) % n) for st, n in zip(strides, shape)))
+        cur = prev[cur]
     return path[::-1]

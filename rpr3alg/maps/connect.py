@@ -136,10 +136,12 @@ class FloatGuess:
             self.grids[(layers, n)] = CellGrid(self.g, self.space, self.limits, n, layers)
         return self.grids[(layers, n)]
 
-    def motion(self, a: tuple, b: tuple, sign: int):
+    def motion(self, a: tuple, b: tuple, sign: int, level: int | None = None):
         """A proved motion from the mode ball ``a`` to ``b`` along a float-guessed path, or
-        None (no guess at the finest grid, or a guess that could not be proved)."""
-        for layers, n in (self.JOINT if self.joint else self.SLICE):
+        None (no guess, or a guess that could not be proved) on the grid ``level`` of
+        :attr:`SLICE` or :attr:`JOINT` (every grid, coarse to fine, when None)."""
+        res = self.JOINT if self.joint else self.SLICE
+        for layers, n in (res if level is None else res[level:level + 1]):
             grid = self.grid(layers, n)
             ca, cb = _grid_anchor(grid, a, sign), _grid_anchor(grid, b, sign)
             if ca is None or cb is None:
@@ -158,6 +160,10 @@ class FloatGuess:
             if proof is not None:
                 return proof
         return None
+
+    @property
+    def levels(self) -> int:
+        return len(self.JOINT if self.joint else self.SLICE)
 
 
 def _unwrapped(grid: CellGrid, cells: list, start: tuple) -> list:
@@ -336,26 +342,48 @@ def connectivity(g: Geometry, rho1, rho2, rho3, limits=None, motion: str = "slic
 
     guess = FloatGuess(g, space, limits)
     guessed: dict = {}                  # (i, j) -> a motion proved along a guessed path
+    tried: dict = {}                    # (i, j) -> the finest guessing grid tried
+    rounds = [0]
 
     def wanted(sub: Subdivision, an: Analysis) -> set:
         amap = AspectMap(sub, an, [])
         anchors = [anchor_leaf(sub, m.point(rho[0]), m.sign) for m in modes]
         marks = set()
+        # a finer guessing grid every other round: most pairs are settled by the boxes first
+        level = min(guess.levels - 1, rounds[0] // 2)
+        rounds[0] += 1
         for x in range(len(modes)):
             for y in range(x + 1, len(modes)):
                 mi, mj = modes[x], modes[y]
+                pair = (mi.number, mj.number)
                 state, detail = _pair_state(amap, anchors, mi, mj)
-                if state != "open" or guessed.get((mi.number, mj.number)) is not None:
+                if state != "open" or pair in guessed:
                     continue
                 # one region, several pieces: a motion guessed on a grid and proved settles
-                # it; if none, refine where the two pieces meet (a thin passage or wall)
-                if (mi.number, mj.number) not in guessed:
-                    proof = guess.motion(mi.point(rho[0]), mj.point(rho[0]), mi.sign)
-                    guessed[(mi.number, mj.number)] = proof     # None: tried, no proof
+                # it; if none yet, refine where the two pieces meet (a thin passage or wall)
+                while tried.get(pair, -1) < level and pair not in guessed:
+                    tried[pair] = tried.get(pair, -1) + 1
+                    proof = guess.motion(mi.point(rho[0]), mj.point(rho[0]), mi.sign,
+                                         tried[pair])
                     if proof is not None:
-                        continue
+                        guessed[pair] = proof
+                if pair in guessed:
+                    continue
                 reg, pa, pb = detail
                 marks |= sub.meeting_front(an, an.regions[mi.sign][reg], [pa, pb])
+        if not marks:                     # nothing left for the boxes: the finest guesses
+            for x in range(len(modes)):
+                for y in range(x + 1, len(modes)):
+                    mi, mj = modes[x], modes[y]
+                    pair = (mi.number, mj.number)
+                    if pair in guessed or _pair_state(amap, anchors, mi, mj)[0] != "open":
+                        continue
+                    while tried.get(pair, -1) < guess.levels - 1 and pair not in guessed:
+                        tried[pair] = tried.get(pair, -1) + 1
+                        proof = guess.motion(mi.point(rho[0]), mj.point(rho[0]), mi.sign,
+                                             tried[pair])
+                        if proof is not None:
+                            guessed[pair] = proof
         return marks
 
     amap = aspect_map(g, space, limits, mode_anchors(modes, rho[0]), wanted, log, max_boxes)

@@ -67,6 +67,7 @@ STATUS_NAMES = {BLOCKED: "blocked", UNRESOLVED: "unresolved", REGULAR: "regular"
 
 BASE_CELLS = 16                 # cells per side of the torus at the start
 MAX_LEVEL = 12                  # halvings per axis: the finest boxes 360 / 2^16, 0.0055 degrees
+FRONT_DEPTH = 2                 # a box marked for a pair is split this many times over in a round
 MAX_BOXES = {2: 200_000, 3: 30_000}     # box evaluations allowed (the budget), per dimension
 
 
@@ -405,12 +406,18 @@ class Subdivision:
             total += dot(cs, g) / x
         return total > 0
 
-    def _classify(self, key) -> tuple[int, int]:
+    def _classify(self, key, pending: bool = False) -> tuple[int, int]:
+        """The leaf's status for both signs. ``pending``: its parent was neither free nor
+        blocked for either sign, so the plain enclosure is skipped (the mean-value form,
+        intersected with it, comes with the gradients)."""
         self.evaluations += 1
         box = self.box(key)
         trig = self.box_trig(key)
-        vals = self._quantities(box, trig)
-        out = {s: self._sure(s, vals) for s in (1, -1)}
+        if pending:
+            out = {1: None, -1: None}
+        else:
+            vals = self._quantities(box, trig)
+            out = {s: self._sure(s, vals) for s in (1, -1)}
         if None in out.values():
             vals, grads, cvals, devs = self._gradients(key, box, trig,
                                                        self.box_trig(key, centre=True))
@@ -499,17 +506,18 @@ class Subdivision:
     def can_split(self, key) -> bool:
         return self.split_axis(key) is not None
 
-    def split(self, keys: Iterable, eager: bool = True) -> int:
-        """Split the leaves (those at the finest lattice stay), and at once (``eager``) the
-        children left unresolved (they need no new analysis); returns how many were split.
-        Stops before the budget of box evaluations is exceeded."""
+    def split(self, keys: Iterable, eager: bool = True, depth: int = 1) -> int:
+        """Split the leaves (those at the finest lattice stay) ``depth`` times over (the
+        children that are undecided for a sign, neither free nor blocked, again), and at once
+        (``eager``) the children left unresolved (they need no new analysis); returns how many
+        were split. Stops before the budget of box evaluations is exceeded."""
         n = 0
         d = self.dim
-        work = sorted(set(keys), reverse=True)
+        work = [(k, depth) for k in sorted(set(keys), reverse=True)]
         with working_digits(BOX_DIGITS):
             self._setup_balls()
             while work:
-                key = work.pop()
+                key, left = work.pop()
                 if key not in self.status:
                     continue
                 ax = self.split_axis(key)
@@ -517,17 +525,21 @@ class Subdivision:
                     continue
                 if self.evaluations + 2 > self.max_boxes:
                     break
-                for nb in self.neighbours(key):           # their neighbours change
-                    self._adj.pop(nb, None)
-                del self._adj[key], self.status[key]
+                pending = self.status.pop(key)
+                pending = BLOCKED not in pending and FREE not in pending
                 self._weights.pop(key, None)
                 mid = (key[ax] + key[d + ax]) // 2
                 self.inner[key] = (ax, mid)
                 kids = [self._child(key, ax, mid, False), self._child(key, ax, mid, True)]
+                self._update_neighbours(key, kids)
                 for ch in kids:
-                    self.status[ch] = self._classify(ch)
-                if eager:
-                    work += [ch for ch in reversed(kids) if UNRESOLVED in self.status[ch]]
+                    self.status[ch] = self._classify(ch, pending)
+                for ch in reversed(kids):
+                    st = self.status[ch]
+                    if eager and UNRESOLVED in st:
+                        work.append((ch, 1))
+                    elif left > 1 and any(x in (REGULAR, UNRESOLVED) for x in st):
+                        work.append((ch, left - 1))
                 n += 1
         self.split_count += n
         return n
@@ -574,7 +586,7 @@ class Subdivision:
         return out
 
     def neighbours(self, key) -> list[tuple]:
-        """Every face neighbour of a leaf (cached; kept up to date by :meth:`split`)."""
+        """Every face neighbour of a leaf (kept up to date by :meth:`split`)."""
         got = self._adj.get(key)
         if got is None:
             got = []
@@ -585,6 +597,42 @@ class Subdivision:
                             got.append(nb)
             self._adj[key] = got
         return got
+
+    def touch(self, a, b) -> bool:
+        """The boxes share a piece of face of positive measure (the seams wrapped)."""
+        d = self.dim
+        touching = 0
+        for ax in range(d):
+            lo1, hi1, lo2, hi2 = a[ax], a[d + ax], b[ax], b[d + ax]
+            if hi1 > lo2 and hi2 > lo1:
+                continue                                  # overlap on this axis
+            M = self.M[ax]
+            if self.periodic[ax] and (hi1 > lo2 - M and hi2 - M > lo1
+                                      or hi1 > lo2 + M and hi2 + M > lo1):
+                continue
+            if hi1 == lo2 or lo1 == hi2 or (self.periodic[ax] and
+                                              (hi1 == lo2 + M or lo1 == hi2 - M
+                                               or hi1 == lo2 - M or lo1 == hi2 + M)):
+                touching += 1
+                if touching > 1:
+                    return False
+                continue
+            return False
+        return touching == 1
+
+    def _update_neighbours(self, key, kids):
+        """The adjacency after ``key`` is split into ``kids``: only its own neighbours change
+        (each child touches its sibling and those of them it faces)."""
+        old = self.neighbours(key)
+        del self._adj[key]
+        for ch in kids:
+            self._adj[ch] = [k for k in kids if k != ch] + [n for n in old if self.touch(ch, n)]
+        for n in old:
+            lst = self._adj.get(n)
+            if lst is None:
+                continue
+            lst.remove(key)
+            lst += [ch for ch in kids if self.touch(ch, n)]
 
     def edges(self) -> list[tuple]:
         return [(a, b) for a in self.status for b in self.neighbours(a) if a < b]
@@ -824,7 +872,7 @@ def refine(sub: Subdivision, wanted=None, log=None, prepare=None) -> Analysis:
         if log is not None:
             log(f"subdivision round {rounds} ({what}): {len(sub.status)} boxes, "
                 f"{sub.evaluations} evaluated, splitting {len(marks)}")
-        if sub.split(marks, eager=what == "count") == 0:
+        if sub.split(marks, eager=what == "count", depth=FRONT_DEPTH if what == "pairs" else 1) == 0:
             return an
 
 

@@ -13,8 +13,8 @@ import pytest
 
 from rpr3alg.core.balls import arb_q, working_digits
 from rpr3alg.core.checks import Limits
-from rpr3alg.maps.cells import (CellGrid, ConfigurationMap, blocked_by_bisection, certify_path,
-                                components, dilate, exact)
+from rpr3alg.maps.cells import (CellGrid, ConfigurationMap, bfs_path, certify_path, components,
+                                dilate, exact)
 from rpr3alg.maps.trajectory import SliceMap
 from rpr3alg.studies.sampling import random_case
 
@@ -90,27 +90,30 @@ def test_a_path_across_the_singular_curve_is_refused(paper):
     assert len(pts) >= 2 and min(lows) > 0
 
 
-def test_walls_are_proved_only_where_no_free_point_is(paper):
-    """A cell proved blocked holds no float sample that is free; a cell with a free sample is
-    never proved blocked."""
-    lim = Limits(Fraction(10), Fraction(30))
-    grid = CellGrid(paper, Fraction("14.98"), lim, 48)
-    cm = grid.cm
-    rng = random.Random(3)
-    cells = [(0, rng.randrange(48), rng.randrange(48)) for _ in range(150)]
-    with working_digits(20):
-        for s in (1, -1):
-            for cell in cells:
-                blocked = blocked_by_bisection(cm, grid.cell_box(cell), s, lim)
-                a0 = grid.angle(cell[1]) + np.linspace(0, 2 * math.pi / 48, 9)
-                t0 = grid.angle(cell[2]) + np.linspace(0, 2 * math.pi / 48, 9)
-                A, T = np.meshgrid(a0, t0)
-                D, R2, R3 = cm.floats(14.98, A, T)
-                free = (s * D > 0) & (R2 >= 100) & (R2 <= 900) & (R3 >= 100) & (R3 <= 900)
-                if blocked:
-                    assert not free.any(), (s, cell)
-                if grid.interior[s][cell]:
-                    assert not blocked
+def test_a_guessed_path_stays_in_the_mask_and_is_shortest():
+    """The planner's grid search: every step a face step inside the mask (the seam wrapped),
+    as short as a breadth-first count of steps says."""
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        mask = rng.random((1, 40, 40)) > 0.3
+        free = np.argwhere(mask)
+        a, b = (tuple(int(x) for x in free[k]) for k in rng.choice(len(free), 2, replace=False))
+        path = bfs_path(mask, a, b, (False, True, True))
+        lab = components(mask, (False, True, True))
+        assert (path is None) == (lab[a] != lab[b])
+        if path is None:
+            continue
+        assert path[0] == a and path[-1] == b and all(mask[c] for c in path)
+        for p, q in zip(path[:-1], path[1:]):
+            steps = [min(abs(x - y), 40 - abs(x - y)) for x, y in zip(p, q)]
+            assert sorted(steps) == [0, 0, 1]
+        # breadth-first distances by repeated dilation: the same length
+        front, dist = np.zeros_like(mask), 0
+        front[a] = True
+        while not front[b]:
+            front = dilate(front, (False, True, True)) & mask
+            dist += 1
+        assert len(path) - 1 == dist
 
 
 def test_a_cell_box_covers_its_closed_cell_at_the_seam(paper):

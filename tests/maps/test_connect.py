@@ -126,16 +126,65 @@ def test_the_cusp_loop_is_one_case_of_the_planner(paper, traced, analysed):
 
 
 def test_joint_motion_within_strokes(paper):
-    """All three legs move: the two aspects of the manipulator within [10, 30] (one per sign)
-    join every pair of one sign, with rho1 moving along the motion."""
+    """All three legs move: within [10, 30] every pair of one sign is joined (proved motions
+    with rho1 moving along them); the aspects found, one per sign, are a proved lower bound of
+    the count where the budget does not prove it."""
     c = connectivity(paper, "14.98", "20", "20", ["10", "30"], "joint")
     counts = check(paper, c, joint=True)
     assert counts["undecided"] == 0
     assert sorted(a.sign for a in c.amap.aspects) == [-1, 1]
+    assert c.amap.count_proved or c.amap.count_text().startswith("at least 2 aspects")
     assert counts["yes"] == 6
     moved = [p for p in c.pairs if p.connected == "yes"
              and motion_table(paper, p)["rho1"].nunique() > 1]
     assert moved, "rho1 never moves"
+
+
+def test_a_thin_wall_between_two_components_is_a_proved_no(paper):
+    """Paper, rho1 = 27, strokes [15, 35], point (16, 19.6): modes 1 and 3 lie in different
+    components of one band (about 625 and 6400 square degrees), each enclosed by a proved wall;
+    the flood fill agrees."""
+    c = connectivity(paper, "27", "16", "19.6", ["15", "35"])
+    counts = check(paper, c)
+    assert counts["undecided"] == 0
+    pair = next(p for p in c.pairs if (p.i, p.j) == (1, 3))
+    assert c.modes[0].sign == c.modes[2].sign
+    assert pair.connected == "no" and "wall of" in pair.reason
+    assert c.amap.count_proved and c.amap.count == 6
+
+
+def test_a_passage_one_and_a_half_degrees_wide_is_a_proved_yes():
+    """A design whose modes 1 and 4 are joined only through a passage about 1.5 degrees wide:
+    a proved motion, re-verified from its table alone."""
+    from rpr3alg.core.geometry import Geometry
+    g = Geometry.from_text("narrow", {"A2x": "14.11", "A3x": "3.03", "A3y": "5.95",
+                                      "d1": "19.99", "d2": "13.35", "d3": "8.4"})
+    c = connectivity(g, "16", "18", "15", ["8", "26"])
+    counts = check(g, c)
+    assert counts["undecided"] == 0
+    pair = next(p for p in c.pairs if (p.i, p.j) == (1, 4))
+    assert pair.connected == "yes" and pair.min_abs_det > 0
+
+
+def test_a_point_outside_the_workspace_is_an_answer(paper, traced, tmp_path):
+    """No assembly mode: no pair, tables with their header and no row, the summary says so."""
+    c = connectivity(paper, "14.98", "200", "200")
+    assert c.outside and c.modes == [] and c.pairs == []
+    curves = tmp_path / "curves.csv"
+    traced(paper, "14.98").to_csv(curves, index=False)
+    out = {k: str(tmp_path / f) for k, f in
+           (("modes", "connect_modes.csv"), ("pairs", "connectivity.csv"),
+            ("joint_aspects", "aspects_joint.csv"), ("motions", "connect"),
+            ("png", "connect.png"), ("svg", "connect.svg"), ("gif", "connect.gif"),
+            ("sidecar", "connect.json"))}
+    summary = connect_stage.run(str(curves), paper, Fraction("14.98"),
+                                [{"rho2": "200", "rho3": "200"}], **out)
+    assert summary["points"][0]["outside_workspace"] is True
+    for name in ("modes", "pairs"):
+        tab = pd.read_csv(out[name])
+        assert len(tab) == 0 and "point" in tab.columns
+    side = json.loads((tmp_path / "connect.json").read_text())
+    assert side["summary"]["points"][0]["modes"] == 0
 
 
 def test_arguments_are_refused_like_the_config(paper):

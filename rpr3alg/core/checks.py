@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from .errors import ConfigError
-from .exact import parse_decimal
+from .exact import PERIODIC_REPEATS, canonical_decimal, fraction_text, is_periodic_text, parse_decimal
 from .geometry import Geometry
 
 MOTIONS = ("slice", "joint")           # a planned motion: rho1 fixed, or all three legs move
@@ -19,6 +19,10 @@ METHODS = ("paper", "kernel")          # the routes (config key ``method``): McA
 PRECISION_RANGE = (20, 2000)           # decimal digits of the certified balls
 DEFAULT_DIGITS = 90                    # ... of a slice (precision_digits)
 SWEEP_DIGITS = 30                      # ... of a sweep's or a study's slices
+RESERVED_GEOMETRY_NAMES = ("studies",)   # results/studies/ holds the studies
+MAX_NAME_LENGTH = 64                   # a geometry name is a folder name
+MAX_RHO1_TEXT = 64                     # ... and so is a slice's rho1 (rho1_<text>)
+MAX_SWEEP_SLICES = 1_000_000
 _UNITS = {"precision_digits": "decimal digits", "digits": "decimal digits",
           "resolution": "pixels per side", "config_resolution": "pixels per side",
           "batches": "jobs", "sweep_batches": "jobs", "geometries": "geometries",
@@ -27,13 +31,33 @@ _UNITS = {"precision_digits": "decimal digits", "digits": "decimal digits",
 
 def whole_number(value: object, key: str, lo: int, hi: int) -> int:
     """``value`` (text or int) as a whole number in ``[lo, hi]``; the message says what it
-    counts (digits, pixels, jobs ...) by the last part of ``key``."""
+    counts (digits, pixels, jobs ...) by the last part of ``key``. The one parser of the
+    config's whole numbers: a float literal (``1e2``, ``100.0``, which YAML and JSON read as
+    floats) is refused saying the whole number to write.
+
+    >>> whole_number("1e2", "precision_digits", 20, 2000)
+    Traceback (most recent call last):
+    ...
+    rpr3alg.core.errors.ConfigError: config key 'precision_digits' = '1e2' is a float literal (YAML and JSON read 1e2 as a float, not a whole number): write 100, a whole number of decimal digits in [20, 2000]
+    """
     unit = _UNITS.get(key.rsplit(".", 1)[-1], "")
     what = f"a whole number{' of ' + unit if unit else ''} in [{lo}, {hi}]"
     if isinstance(value, bool):
         raise ConfigError(key, value, f"is a boolean: give {what}")
     text = str(value).strip()
-    if not text.lstrip("+").isdigit():
+    if not (text.lstrip("+").isdigit() and text.isascii()):
+        if "." in text or "e" in text.lower():
+            # YAML and JSON read 1e2 and 100.0 as floats: the user meant a whole number
+            try:
+                x = parse_decimal(text, key)
+            except ConfigError:
+                x = None
+            if x is not None and x.denominator == 1:
+                n = x.numerator
+                raise ConfigError(key, value, f"is a float literal (YAML and JSON read {text} as "
+                                  "a float, not a whole number): " +
+                                  (f"write {n}, {what}" if lo <= n <= hi else
+                                   f"that is {n}, out of range: give {what}"))
         raise ConfigError(key, value, f"must be {what}")
     n = int(text)
     if not lo <= n <= hi:
@@ -42,20 +66,124 @@ def whole_number(value: object, key: str, lo: int, hi: int) -> int:
 
 
 def leg_length(value: object, key: str = "rho1", allow_zero: bool = False) -> Fraction:
-    """A leg length given to a library function: decimal text, int or Fraction (not a binary
-    float: ``14.98`` as a float is 4216495151125627/281474976710656, not 749/50), positive.
+    """A leg length given to a library function: an exact number (decimal text, an int, a
+    Decimal, a Fraction; not a binary float: ``14.98`` as a float is
+    4216495151125627/281474976710656, not 749/50), positive.
 
     >>> leg_length("14.98")
     Fraction(749, 50)
     >>> leg_length(14.98)
     Traceback (most recent call last):
     ...
-    rpr3alg.core.errors.ConfigError: config key 'rho1' = 14.98 must be given as decimal text (a YAML number, a quoted string or a Fraction), not as a binary float
+    rpr3alg.core.errors.ConfigError: config key 'rho1' = 14.98 must be given as decimal text (a YAML number, a quoted string), an int, a Decimal or a Fraction, not as a binary float: its decimal text is already lost (as a binary float it is exactly 4216495151125627/281474976710656)
     """
     x = parse_decimal(value, key)
     if x < 0 or (x == 0 and not allow_zero):
         raise ConfigError(key, value, "must be a positive leg length")
     return x
+
+
+def geometry_name(name: object, key: str | None = None) -> str:
+    """A geometry name, checked: it names the folder ``results/NAME/`` and is a Snakemake
+    wildcard, so nothing but letters, digits, ``-`` and ``_`` (no ``/``, no ``..``). ``key``:
+    the argument or config key the message names (default ``geometries.NAME``).
+
+    >>> geometry_name("../../escape", "name")
+    Traceback (most recent call last):
+    ...
+    rpr3alg.core.errors.ConfigError: config key 'name' = '../../escape' must be a name of letters (ASCII), digits, '-' and '_' (it is used in paths)
+    """
+    shown = name if not isinstance(name, str) or len(name) <= 40 else \
+        f"{name[:20]}...({len(name)} characters)"
+    key = f"geometries.{shown}" if key is None else key
+    if not isinstance(name, str) or not name or not name.replace("_", "").replace("-", "").isalnum() \
+            or not name.isascii():
+        raise ConfigError(key, shown, "must be a name of letters (ASCII), digits, '-' and '_' (it "
+                          "is used in paths)")
+    if name in RESERVED_GEOMETRY_NAMES:
+        raise ConfigError(key, shown, "is reserved (results/studies/ holds the studies): choose "
+                          "another name")
+    if name.startswith("-"):
+        raise ConfigError(key, shown, "must not start with '-' (it would read as an option)")
+    if len(name) > MAX_NAME_LENGTH:
+        raise ConfigError(key, shown, f"is {len(name)} characters long: give at most "
+                          f"{MAX_NAME_LENGTH} (it is a folder name)")
+    if is_periodic_text(name):
+        raise ConfigError(key, shown, f"ends with a character or pattern repeated "
+                          f"{PERIODIC_REPEATS} times or more, which Snakemake refuses in paths "
+                          "(it takes it for a cyclic dependency): choose another name")
+    return name
+
+
+def _shown(value: object) -> object:
+    """A value for a message: a Fraction as the decimal (or ``p/q``) it is, not its repr."""
+    if isinstance(value, Fraction):
+        try:
+            return canonical_decimal(value)
+        except ValueError:
+            return fraction_text(value)
+    return value
+
+
+def decimal_value(value: object, key: str) -> Fraction:
+    """An exact number that is written as a decimal in the results (a slice's folder, a
+    record): :func:`parse_decimal`, and a finite decimal expansion (``Fraction(1, 3)`` has
+    none)."""
+    x = parse_decimal(value, key)
+    try:
+        canonical_decimal(x)
+    except ValueError:
+        raise ConfigError(key, _shown(value), "has no finite decimal expansion, and is written "
+                          "as a decimal in the results: give a decimal (14.98, 0.05, ...)") from None
+    return x
+
+
+def slice_rho1(value: object, key: str = "rho1") -> Fraction:
+    """The ``rho1`` of a slice: a positive leg length, a decimal short enough to name the
+    slice's folder ``rho1_<text>``."""
+    rho1 = decimal_value(value, key)
+    if rho1 <= 0:
+        raise ConfigError(key, _shown(value), "must be a positive leg length")
+    text = canonical_decimal(rho1)
+    if len(text) > MAX_RHO1_TEXT:
+        raise ConfigError(key, _shown(value), f"is written with {len(text)} characters in its "
+                          f"slice's folder name (rho1_{text[:12]}...): round it to at most "
+                          f"{MAX_RHO1_TEXT}")
+    return rho1
+
+
+def rho1_interval(start: object, stop: object, step: object = None,
+                  keys: tuple[str, str, str] = ("from", "to", "step")) -> tuple[Fraction, ...]:
+    """A range of ``rho1`` (a sweep's ``from, to, step``, a proof's ``from, to`` without
+    ``step``), checked before any work, wherever it comes from: decimals, a positive ``from``
+    below ``to`` (a range of one value, or none, would be proved vacuously), a positive
+    ``step`` giving at most :data:`MAX_SWEEP_SLICES` slices. ``keys`` name the three in the
+    messages (``sweeps[0].rho1.from``, ...; a function's argument names).
+
+    >>> rho1_interval("50", "0.05", keys=("start", "stop", "step"))
+    Traceback (most recent call last):
+    ...
+    rpr3alg.core.errors.ConfigError: config key 'start' = '50' must be below stop (0.05)
+    """
+    k_from, k_to, k_step = keys
+    lo, hi = decimal_value(start, k_from), decimal_value(stop, k_to)
+    st = None if step is None else decimal_value(step, k_step)
+    if st is not None and st <= 0:
+        raise ConfigError(k_step, _shown(step), "must be positive")
+    if lo <= 0:
+        raise ConfigError(k_from, _shown(start), "must be a positive leg length")
+    f, t = (k.rsplit(".", 1)[-1] for k in (k_from, k_to))
+    if lo >= hi:
+        raise ConfigError(k_from, _shown(start), f"must be below {t} ({_shown(hi)})" + (
+            "" if lo > hi else f": {f} = {t} is a single slice, not a range (analyse it as a "
+            "slice, or widen the range)"))
+    if st is None:
+        return lo, hi
+    count = int((hi - lo) // st) + 1
+    if count > MAX_SWEEP_SLICES:
+        raise ConfigError(k_step, _shown(step), f"gives {count} slices; at most "
+                          f"{MAX_SWEEP_SLICES}")
+    return lo, hi, st
 
 
 def route_setting(value: object) -> str:

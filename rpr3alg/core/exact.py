@@ -12,7 +12,9 @@ Fraction(749, 50)
 """
 from __future__ import annotations
 
+import numbers
 import re
+from decimal import Decimal
 from fractions import Fraction
 
 from .errors import ConfigError
@@ -29,37 +31,60 @@ _PERIODIC_END = re.compile(rf"(.+)\1{{{PERIODIC_REPEATS - 1},}}$")
 
 
 def parse_decimal(text: object, key: str) -> Fraction:
-    """Turn decimal text (a YAML scalar kept as text, or a Python int/str/Fraction) into a
-    Fraction.
+    """Turn an exact number into a Fraction: decimal text (a YAML scalar kept as text, a Python
+    string), an int (numpy's integers too), a :class:`decimal.Decimal` or a Fraction (any
+    :class:`numbers.Rational`).
 
-    ``key`` names the config entry, for the error message. Binary floats are refused: their
-    decimal text is already lost.
+    ``key`` names the config entry (or the argument), for the error message. Binary floats
+    (Python's and numpy's) are refused: their decimal text is already lost.
 
+    >>> from decimal import Decimal
+    >>> parse_decimal(Decimal("14.98"), "rho1")
+    Fraction(749, 50)
     >>> parse_decimal(True, "d1")
     Traceback (most recent call last):
     ...
     rpr3alg.core.errors.ConfigError: config key 'd1' = True is a boolean, not a number (write a decimal such as 17.04)
     """
-    if isinstance(text, bool):
+    if isinstance(text, bool) or type(text).__name__ in ("bool", "bool_"):    # numpy's too
         raise ConfigError(key, text, "is a boolean, not a number (write a decimal such as 17.04)")
-    if isinstance(text, float):
+    given = text
+    if isinstance(text, Decimal):
+        text = str(text)                 # its exact decimal text, checked as text below
+    elif isinstance(text, numbers.Integral):
+        return Fraction(int(text))
+    elif isinstance(text, numbers.Rational):
+        return Fraction(text.numerator, text.denominator)
+    elif isinstance(text, numbers.Real):
         raise ConfigError(key, text, "must be given as decimal text (a YAML number, a quoted "
-                          "string or a Fraction), not as a binary float")
-    if isinstance(text, int):
-        return Fraction(text)
-    if isinstance(text, Fraction):
-        return text
+                          "string), an int, a Decimal or a Fraction, not as a binary float: "
+                          f"its decimal text is already lost{_float_value(text)}")
     if not isinstance(text, str):
         raise ConfigError(key, text, f"is a {type(text).__name__}, not a number (write a "
                           "decimal such as 17.04)")
     s = text.strip()
     m = _DECIMAL.match(s)
     if not m:
-        raise ConfigError(key, text, "is not a decimal number (examples: 17, 14.98, 0.05, 1.5e1)")
+        raise ConfigError(key, given, "is not a decimal number (examples: 17, 14.98, 0.05, "
+                          "1.5e1)")
     if m.group(3) and abs(int(m.group(3)[1:])) > MAX_EXPONENT:
-        raise ConfigError(key, text, f"has an exponent beyond {MAX_EXPONENT}: no manipulator "
+        raise ConfigError(key, given, f"has an exponent beyond {MAX_EXPONENT}: no manipulator "
                           "needs it (lengths are relative; rescale the geometry)")
     return Fraction(s)
+
+
+def _float_value(x: numbers.Real) -> str:
+    """Why a float ``x`` is refused, shown: `` (as a binary float it is exactly p/q)``, or
+    `` (write n)`` for a whole one; nothing for nan and inf."""
+    try:
+        exact = Fraction(*x.as_integer_ratio())
+    except (AttributeError, ValueError, OverflowError, TypeError):
+        return ""
+    if exact.denominator == 1:
+        return f" (write {exact.numerator})" if abs(exact.numerator) < 10**17 else ""
+    if len(str(exact)) > 80:
+        return ""
+    return f" (as a binary float it is exactly {exact.numerator}/{exact.denominator})"
 
 
 def is_periodic_text(text: str) -> bool:

@@ -14,10 +14,10 @@ import sys
 import time
 from collections.abc import Iterable
 
-from ..core.artifacts import check_input, versions
+from ..core.artifacts import versions
 from ..core.errors import ConfigError, Rpr3algError
 from . import limits
-from .stages import STAGES, is_many, stage_runner
+from .stages import STAGES, check_stage_inputs, is_many, stage_runner
 
 TOOLS = ("inspect", "check-config")       # commands that are not stages of the workflow
 
@@ -102,7 +102,7 @@ def warm(stages: Iterable[str]) -> None:
 def stage_arguments(args: argparse.Namespace) -> dict:
     """The keyword arguments of the stage's ``run()``: parameters converted (the values first,
     so that a wrong rho1 is said as such), then every input checked against the sidecar that
-    made it (:func:`rpr3alg.core.artifacts.check_input`)."""
+    made it (:func:`rpr3alg.workflow.stages.check_stage_inputs`)."""
     st = STAGES[args.stage]
     kw = {}
     for arg, par in st.params.items():
@@ -111,11 +111,8 @@ def stage_arguments(args: argparse.Namespace) -> dict:
             kw[arg] = [par.convert(x) for x in raw] if par.many else par.convert(raw)
         except ValueError as exc:
             raise ConfigError(arg, raw, f"is not a valid value ({exc})") from None
-    for arg in st.inputs:
-        v = getattr(args, arg)
-        for path in v if isinstance(v, list) else [v]:
-            check_input(path)
-        kw[arg] = v
+    kw.update({arg: getattr(args, arg) for arg in st.inputs})
+    check_stage_inputs(args.stage, kw)
     kw.update({arg: getattr(args, arg) for arg in st.outputs})
     return kw
 

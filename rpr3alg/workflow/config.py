@@ -20,19 +20,17 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
-from ..core.checks import (DEFAULT_DIGITS, METHODS, MOTIONS, PRECISION_RANGE, SWEEP_DIGITS, Limits,
-                           joint_point, stroke_limits, whole_number)
+from ..core.checks import (DEFAULT_DIGITS, MAX_NAME_LENGTH, MAX_RHO1_TEXT,  # noqa: F401
+                           MAX_SWEEP_SLICES, METHODS, MOTIONS, PRECISION_RANGE,
+                           RESERVED_GEOMETRY_NAMES, SWEEP_DIGITS, Limits, geometry_name,
+                           joint_point, rho1_interval, slice_rho1, stroke_limits, whole_number)
 from ..core.errors import ConfigError, ConfigFileError
-from ..core.exact import PERIODIC_REPEATS, canonical_decimal, is_periodic_text, parse_decimal
+from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
 
 AUTO = "auto"               # a default derived from the slice's geometry by its stage
 REQUIRED = object()         # a key without default
-RESERVED_GEOMETRY_NAMES = ("studies",)
-MAX_SWEEP_SLICES = 1_000_000
 MAX_SLICES = 5_000          # listed slices (each a chain of jobs); sweeps take more
-MAX_NAME_LENGTH = 64
-MAX_RHO1_TEXT = 64
 
 
 @dataclass(frozen=True)
@@ -423,43 +421,6 @@ def _int_setting(value: object, key: str, contract_key: str | None = None) -> in
     return whole_number(c.default if value is None else value, key, c.lo, c.hi)
 
 
-def _geometry_name(name: object) -> str:
-    """A geometry name, checked: it is a folder of ``results/`` and a Snakemake wildcard."""
-    shown = name if not isinstance(name, str) or len(name) <= 40 else \
-        f"{name[:20]}...({len(name)} characters)"
-    key = f"geometries.{shown}"
-    if not isinstance(name, str) or not name or not name.replace("_", "").replace("-", "").isalnum() \
-            or not name.isascii():
-        raise ConfigError(key, shown, "must be a name of letters (ASCII), digits, '-' and '_' (it "
-                          "is used in paths)")
-    if name in RESERVED_GEOMETRY_NAMES:
-        raise ConfigError(key, shown, "is reserved (results/studies/ holds the studies): choose "
-                          "another name")
-    if name.startswith("-"):
-        raise ConfigError(key, shown, "must not start with '-' (it would read as an option)")
-    if len(name) > MAX_NAME_LENGTH:
-        raise ConfigError(key, shown, f"is {len(name)} characters long: give at most "
-                          f"{MAX_NAME_LENGTH} (it is a folder name)")
-    if is_periodic_text(name):
-        raise ConfigError(key, shown, f"ends with a character or pattern repeated "
-                          f"{PERIODIC_REPEATS} times or more, which Snakemake refuses in paths "
-                          "(it takes it for a cyclic dependency): choose another name")
-    return name
-
-
-def _rho1(value: object, key: str) -> Fraction:
-    """A leg length ``rho1`` of the config: positive, and short enough to name a folder."""
-    rho1 = parse_decimal(value, key)
-    if rho1 <= 0:
-        raise ConfigError(key, value, "must be a positive leg length")
-    text = canonical_decimal(rho1)
-    if len(text) > MAX_RHO1_TEXT:
-        raise ConfigError(key, value, f"is written with {len(text)} characters in its slice's "
-                          f"folder name (rho1_{text[:12]}...): round it to at most "
-                          f"{MAX_RHO1_TEXT}")
-    return rho1
-
-
 def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
     """Check a config (numbers as text) and return its exact settings.
 
@@ -476,7 +437,7 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
     geometries: dict[str, Geometry] = {}
     raw: dict[str, dict[str, str]] = {}
     for name, values in geos.items():
-        _geometry_name(name)
+        geometry_name(name)
         if not isinstance(values, Mapping):
             raise ConfigError(f"geometries.{name}", values, "must map A2x, A3x, A3y, d1, d2, d3 "
                               "to numbers")
@@ -491,7 +452,7 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
                           "batch jobs, with the exact critical values)")
     for key, s in _entries(cfg, "slices", "slice", "{geometry: NAME, rho1: NUMBER}",
                            geometries):
-        found.setdefault(Slice(s["geometry"], _rho1(s["rho1"], f"{key}.rho1")))
+        found.setdefault(Slice(s["geometry"], slice_rho1(s["rho1"], f"{key}.rho1")))
     slices = list(found)
     method = cfg.get("method", _default("method"))
     if method not in CONTRACT["method"].choices:
@@ -551,12 +512,7 @@ def _max_cusps(cfg: Mapping, geometries: Mapping) -> MaxCuspsStudy | None:
         if not isinstance(name, str) or name not in geometries:
             raise ConfigError(f"max_cusps.include[{j}]", name,
                               f"names no geometry (defined: {', '.join(geometries)})")
-    start = parse_decimal(c["from"], "max_cusps.from")
-    stop = parse_decimal(c["to"], "max_cusps.to")
-    if start <= 0:
-        raise ConfigError("max_cusps.from", c["from"], "must be a positive leg length")
-    if start >= stop:
-        raise ConfigError("max_cusps.from", c["from"], f"must be below to ({c['to']})")
+    start, stop = rho1_interval(c["from"], c["to"], keys=("max_cusps.from", "max_cusps.to", ""))
     n = _sub_int(c, "max_cusps", "geometries")
     if n == 0 and not include:
         raise ConfigError("max_cusps.geometries", c["geometries"],
@@ -580,7 +536,7 @@ def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:
             raise ConfigError(f"{key}.rho1", vals, "must be a non-empty list of rho1 values")
         rs = []
         for j, v in enumerate(vals):
-            rs.append(_rho1(v, f"{key}.rho1[{j}]"))
+            rs.append(slice_rho1(v, f"{key}.rho1[{j}]"))
         out[pn["geometry"]] = rs
     return out
 
@@ -589,7 +545,7 @@ def _trajectories(cfg: Mapping, geometries: Mapping) -> list[Trajectory]:
     out = []
     for key, tr in _entries(cfg, "trajectories", "trajectory", "{geometry, rho1, cusp, radius}",
                             geometries):
-        rho1 = _rho1(tr.get("rho1"), f"{key}.rho1")
+        rho1 = slice_rho1(tr.get("rho1"), f"{key}.rho1")
         cusp = str(tr.get("cusp", ""))
         if not cusp.isalpha() or not cusp.isupper():
             raise ConfigError(f"{key}.cusp", tr.get("cusp"), "must be a cusp label (A, B, ...) "
@@ -626,20 +582,10 @@ def _sweeps(cfg: Mapping, geometries: Mapping) -> list[Sweep]:
         rng = sw.get("rho1")
         if not isinstance(rng, Mapping) or set(rng) != {"from", "to", "step"}:
             raise ConfigError(f"{key}.rho1", rng, "must be {from: NUMBER, to: NUMBER, step: NUMBER}")
-        start = parse_decimal(rng["from"], f"{key}.rho1.from")
-        stop = parse_decimal(rng["to"], f"{key}.rho1.to")
-        step = parse_decimal(rng["step"], f"{key}.rho1.step")
-        if step <= 0:
-            raise ConfigError(f"{key}.rho1.step", rng["step"], "must be positive")
-        if start <= 0:
-            raise ConfigError(f"{key}.rho1.from", rng["from"], "must be a positive leg length")
-        if start > stop:
-            raise ConfigError(f"{key}.rho1.from", rng["from"], f"must not exceed to ({rng['to']})")
+        start, stop, step = rho1_interval(rng["from"], rng["to"], rng["step"],
+                                          tuple(f"{key}.rho1.{k}" for k in ("from", "to", "step")))
         digits = _int_setting(sw.get("digits"), f"{key}.digits", "sweeps[].digits")
         s = Sweep(sw["geometry"], start, stop, step, digits)
-        if s.count > MAX_SWEEP_SLICES:
-            raise ConfigError(f"{key}.rho1.step", rng["step"],
-                              f"gives {s.count} slices; at most {MAX_SWEEP_SLICES}")
         if any(o.geometry == s.geometry for o in out):
             raise ConfigError(f"{key}.geometry", s.geometry, "has a sweep already (one sweep "
                               "per geometry: widen its range instead)")
@@ -652,12 +598,7 @@ def _completeness(cfg: Mapping, geometries: Mapping) -> list[RangeProof]:
     out: list[RangeProof] = []
     for key, e in _entries(cfg, "completeness", "completeness", "{geometry, from, to}",
                            geometries):
-        start = parse_decimal(e["from"], f"{key}.from")
-        stop = parse_decimal(e["to"], f"{key}.to")
-        if start <= 0:
-            raise ConfigError(f"{key}.from", e["from"], "must be a positive leg length")
-        if start >= stop:
-            raise ConfigError(f"{key}.from", e["from"], f"must be below to ({e['to']})")
+        start, stop = rho1_interval(e["from"], e["to"], keys=(f"{key}.from", f"{key}.to", ""))
         if e["geometry"] in sweeps:
             raise ConfigError(f"{key}.geometry", e["geometry"], "has a sweep, which proves "
                               "completeness over its own range: drop this entry or widen the "
@@ -713,35 +654,46 @@ def _curves_and_modes(cfg: Mapping):
 
 def check_results_geometries(st: Settings, results: str | Path = "results") -> None:
     """Refuse a config whose geometry ``NAME`` differs from the one that made
-    ``results/NAME/`` (recorded by the derive stage in ``results/NAME/derive/derive.json``):
-    results of two geometries must never share a folder. A folder with slice or sweep results
-    but no such record is refused too (its geometry cannot be told)."""
+    ``results/NAME/`` (:func:`check_results_folder`, for each geometry of the config)."""
     for name, g in st.geometries.items():
-        folder = Path(results) / name
-        record = folder / "derive" / "derive.json"
-        if record.exists():
-            try:
-                made = json.loads(record.read_text(encoding="utf-8"))["parameters"]["geometry"]
-            except (OSError, ValueError, KeyError, TypeError):
-                raise ConfigError(f"geometries.{name}", st.raw_geometries[name],
-                                  f"cannot be compared with the results in {folder}: its record "
-                                  f"{record} is damaged; delete {folder} (or move it away)") \
-                    from None
-            now = g.as_text()
-            if made != now:
-                diff = ", ".join(f"{k} = {_decimal_text(made.get(k))} there, "
-                                 f"{_decimal_text(now[k])} here" for k in now if made.get(k) != now[k])
-                raise ConfigError(f"geometries.{name}", st.raw_geometries[name],
-                                  f"differs from the geometry that made {folder} ({diff}); "
-                                  "results must not mix geometries: give this geometry another "
-                                  f"name, or delete {folder} (or move it away) to recompute")
-        elif folder.is_dir() and any(any(d.glob("*.json")) for d in folder.iterdir()
-                                     if d.is_dir() and (d.name.startswith("rho1_")
-                                                        or d.name == "sweep")):
-            raise ConfigError(f"geometries.{name}", st.raw_geometries[name],
-                              f"cannot be matched with the results in {folder}: they have no "
-                              f"record of their geometry ({record} is missing); delete {folder} "
-                              "(or move it away) so that nothing of another geometry is mixed in")
+        check_results_folder(g, results, f"geometries.{name}", st.raw_geometries[name])
+
+
+def check_results_folder(g: Geometry, results: str | Path = "results", key: str | None = None,
+                         value: object = None) -> None:
+    """Refuse to put the results of ``g`` in ``results/NAME/`` (``NAME``: its name) when the
+    geometry that made that folder differs (recorded by the derive stage in
+    ``results/NAME/derive/derive.json``): results of two geometries must never share a folder.
+    A folder with slice or sweep results but no such record is refused too (its geometry cannot
+    be told). The workflow checks every geometry of its config so before any job, the notebook
+    API before every stage it runs; ``key`` and ``value`` are what the message names (the
+    config's ``geometries.NAME`` and its entry by default)."""
+    name = g.name
+    key = f"geometries.{name}" if key is None else key
+    value = g.as_text() if value is None else value
+    folder = Path(results) / name
+    record = folder / "derive" / "derive.json"
+    if record.exists():
+        try:
+            made = json.loads(record.read_text(encoding="utf-8"))["parameters"]["geometry"]
+        except (OSError, ValueError, KeyError, TypeError):
+            raise ConfigError(key, value, f"cannot be compared with the results in {folder}: "
+                              f"its record {record} is damaged; delete {folder} (or move it "
+                              "away)") from None
+        now = g.as_text()
+        if made != now:
+            diff = ", ".join(f"{k} = {_decimal_text(made.get(k))} there, "
+                             f"{_decimal_text(now[k])} here" for k in now if made.get(k) != now[k])
+            raise ConfigError(key, value, f"differs from the geometry that made {folder} "
+                              f"({diff}); results must not mix geometries: give this geometry "
+                              f"another name, or delete {folder} (or move it away) to recompute")
+    elif folder.is_dir() and any(any(d.glob("*.json")) for d in folder.iterdir()
+                                 if d.is_dir() and (d.name.startswith("rho1_")
+                                                    or d.name == "sweep")):
+        raise ConfigError(key, value, f"cannot be matched with the results in {folder}: they "
+                          f"have no record of their geometry ({record} is missing); delete "
+                          f"{folder} (or move it away) so that nothing of another geometry is "
+                          "mixed in")
 
 
 def _decimal_text(fraction_text: object) -> str:

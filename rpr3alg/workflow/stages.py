@@ -341,3 +341,15 @@ def stage_runner(stage: str) -> Callable:
     """The function that runs ``stage`` (:meth:`Stage.function` of its module, imported)."""
     st = STAGES[stage]
     return getattr(importlib.import_module(f"rpr3alg.{st.module}"), st.function(stage))
+
+
+def check_stage_inputs(stage: str, inputs: dict[str, str | list[str]]) -> None:
+    """Refuse to run ``stage`` on an input file (``inputs``: its run() keywords, a list of
+    files for the inputs that take several) that its sidecar does not vouch for
+    (:func:`rpr3alg.core.artifacts.check_input`): the one guard of the stage commands and of
+    the notebook API."""
+    from ..core.artifacts import check_input    # python-flint: not for the Snakefile's import
+    for arg in STAGES[stage].inputs:
+        v = inputs[arg]
+        for path in v if isinstance(v, list) else [v]:
+            check_input(path)

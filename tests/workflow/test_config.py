@@ -66,7 +66,12 @@ def test_merge_replaces_lists_and_merges_mappings():
     (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "1", "to": "2", "step": "0"}}]),
      "sweeps[0].rho1.step", "positive"),
     (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "3", "to": "2", "step": "1"}}]),
-     "sweeps[0].rho1.from", "must not exceed"),
+     "sweeps[0].rho1.from", "must be below to (2)"),
+    # issue 27: a sweep of one value passed the checks, then failed 23 s later in its critical job
+    (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "2", "to": "2.0", "step": "1"}}]),
+     "sweeps[0].rho1.from", "must be below to (2): from = to is a single slice"),
+    (_cfg(completeness=[{"geometry": "paper", "from": "2", "to": "2"}]),
+     "completeness[0].from", "must be below to (2)"),
     (_cfg(sweeps=[{"geometry": "x", "rho1": {"from": "1", "to": "2", "step": "1"}}]),
      "sweeps[0].geometry", "names no geometry"),
     (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "1", "to": "2"}}]),
@@ -141,6 +146,22 @@ def test_whole_numbers_say_what_they_count(value, rule):
         settings(_cfg(precision_digits=value))
 
 
+@pytest.mark.parametrize("suffix,text", [(".json", '{"precision_digits": 1e2}'),
+                                         (".yaml", "precision_digits: 1e2\n"),
+                                         (".yaml", "precision_digits: 100.0\n")])
+def test_a_float_literal_for_a_whole_number_says_what_to_write(tmp_path, suffix, text):
+    """Issue 27: ``precision_digits: 1e2`` was told "must be a whole number ... in [20, 2000]",
+    though 100 is one."""
+    p = tmp_path / f"c{suffix}"
+    p.write_text(text)
+    with pytest.raises(ConfigError) as err:
+        settings(load_config([ROOT / "config" / "config.yaml", p]))
+    assert err.value.key == "precision_digits"
+    assert "is a float literal" in str(err.value) and "write 100," in str(err.value)
+    with pytest.raises(ConfigError, match="float literal .* that is 100000, out of range"):
+        settings(_cfg(precision_digits="1e5"))
+
+
 def test_resolution_is_pixels_and_booleans_are_not_floats():
     with pytest.raises(ConfigError, match="whole number of pixels per side in"):
         settings(_cfg(modes={"resolution": "3.5"}))
@@ -183,6 +204,25 @@ def test_many_slices_are_deduplicated_in_order_and_capped():
     assert [s.rho1 for s in st.slices] == [Fraction(4 * k + 5, 4) for k in range(997)]
     with pytest.raises(ConfigError, match=f"lists more than {MAX_SLICES} slices.*use sweeps"):
         settings(_cfg(slices=many + many[:1]))
+
+
+def test_exact_numbers_of_every_python_type_are_one_value():
+    """Issue 27: ``Decimal("14.98")`` and ``np.int64(17)`` were "not a number"; the one parser
+    of exact numbers (``parse_decimal``) takes every exact type, for the config and the API."""
+    from decimal import Decimal
+    import numpy as np
+    for value, exact in ((Decimal("14.98"), Fraction(749, 50)), (Decimal("1.7E+1"), Fraction(17)),
+                         (np.int64(17), Fraction(17)), (np.uint8(17), Fraction(17)),
+                         (Fraction(749, 50), Fraction(749, 50)), ("14.98", Fraction(749, 50))):
+        assert parse_decimal(value, "rho1") == exact and leg_length(value) == exact
+        st = settings(_cfg(slices=[{"geometry": "paper", "rho1": value}]))
+        assert st.slices[0].rho1 == exact
+    for bad, rule in ((np.float64(14.98), "exactly 4216495151125627/281474976710656"),
+                      (np.float32(17), "binary float"), (Decimal("NaN"), "not a decimal"),
+                      (np.bool_(True), "boolean"), (Decimal("1e5000"), "exponent beyond")):
+        with pytest.raises(ConfigError, match=rule) as err:
+            settings(_cfg(slices=[{"geometry": "paper", "rho1": bad}]))
+        assert err.value.key == "slices[0].rho1"
 
 
 def test_leg_length_refuses_floats_and_non_positive_values():

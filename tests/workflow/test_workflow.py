@@ -207,7 +207,7 @@ BAD_INPUTS = {
     "sweep step negative": ("sweeps:\n  - {geometry: paper, rho1: {from: 1, to: 2, step: -1}}\n",
                             "sweeps[0].rho1.step", "must be positive"),
     "sweep from above to": ("sweeps:\n  - {geometry: paper, rho1: {from: 3, to: 2, step: 0.1}}\n",
-                            "sweeps[0].rho1.from", "must not exceed to"),
+                            "sweeps[0].rho1.from", "must be below to"),
     "conjecture size not a number": ("conjecture: {geometries: many}\n",
                                      "conjecture.geometries", "whole number"),
     "conjecture unknown key": ("conjecture: {pairs: 10}\n", "conjecture.pairs",

@@ -12,14 +12,17 @@ Manipulator('paper', A2x=15.91, A3x=0, A3y=10, d1=17.04, d2=16.54, d3=20.84)
 >>> s
 Slice(paper, rho1 = 14.98, kernel route, 40 digits: 6 cusps, complete by proof)
 
-Inputs are checked as the config checks them (decimal text, positive lengths, a platform that
-closes, ...). Tables are pandas DataFrames read from the artifacts (exact text columns kept
-beside the floats); ``plot()`` and ``plot_cspace()`` return matplotlib figures drawn by the
-figures stage's own functions.
+Arguments are checked as the config checks them, by the same functions (exact numbers of
+every exact Python type, positive lengths, ranges, names that are folder names, a platform
+that closes, ...), before any work; errors name the argument. The results folder is guarded as
+the workflow guards its own: it belongs to one geometry (:func:`check_results_folder`, on
+every call), and every file a stage reads, or the API returns, is checked against its sidecar
+as the stage commands check theirs (:func:`check_stage_inputs`). Tables are pandas DataFrames
+read from the artifacts (exact text columns kept beside the floats); ``plot()`` and
+``plot_cspace()`` return matplotlib figures drawn by the figures stage's own functions.
 """
 from __future__ import annotations
 
-import json
 import math
 import tempfile
 from fractions import Fraction
@@ -27,44 +30,68 @@ from pathlib import Path
 
 import pandas as pd
 
-from .core.artifacts import read_poly
+from .core.artifacts import check_input, read_poly, read_sidecar, sha256
 from .core.checks import (DEFAULT_DIGITS, SWEEP_DIGITS, digits_setting, geometry_argument,
-                          leg_length, route_setting, stroke_limits)
-from .core.errors import ConfigError
+                          geometry_name, leg_length, rho1_interval, route_setting, slice_rho1,
+                          stroke_limits)
+from .core.errors import ArtifactError, ConfigError
 from .core.exact import canonical_decimal
 from .core.geometry import PARAMETERS, Geometry
 from .core.polys import DK as DK_RING
 from .maps.aspects import located_modes
 from .maps.connect import connectivity, motion_table, pair_rows
 from .maps.figures import draw_cspace, draw_joint
-from .workflow.config import CONTRACT
-from .workflow.stages import STAGES, stage_runner
+from .workflow.config import CONTRACT, check_results_folder
+from .workflow.stages import STAGES, check_stage_inputs, stage_runner
 
 RASTER = {"box": None, "resolution": int(CONTRACT["modes.resolution"].default),
           "config_resolution": int(CONTRACT["modes.config_resolution"].default)}
+
+
+# what ran in which results folder, with which parameters, on which files: shared by every
+# Manipulator of the process, so that two of one folder never take each other's files for theirs
+MADE: dict = {}
 
 
 def run_stage(stage: str, root: Path, values: dict, many: dict | None = None,
               made: dict | None = None, **wildcards) -> dict[str, Path]:
     """Run one stage of the registry in ``root`` (its inputs are the registry's paths of the
     stages before it, under ``root``; ``many``: the lists of files of inputs that take several):
-    ``values`` holds its parameters; returns its outputs. ``made`` remembers what ran with which
-    parameters: the same stage with the same parameters is not run again, with others it is."""
+    ``values`` holds its parameters; returns its outputs. Every input is checked against its
+    sidecar first, as the stage commands check theirs (:func:`check_stage_inputs`), and every
+    output before it is returned. ``made`` remembers what ran: the stage is not run again when
+    the same parameters made it from the same input files and its files are still those it
+    wrote (by their checksums); otherwise (other parameters, an input or the sidecar rewritten
+    since, by another ``Manipulator`` of the folder, an output deleted) it is."""
     st = STAGES[stage]
     fmt = {k: str(v) for k, v in wildcards.items()}
     outputs = {k: root / pattern.format(**fmt) for k, pattern in st.outputs.items()}
-    key = (stage, tuple(sorted(fmt.items())))
+    inputs = {k: (many or {}).get(k) or str(root / STAGES[src[0]].outputs[src[1]].format(
+        **fmt)) for k, src in st.inputs.items()}
+    check_stage_inputs(stage, inputs)
+    key = (str(Path(root).resolve()), stage, tuple(sorted(fmt.items())))
     params = repr(sorted((k, repr(values[k])) for k in st.params)) + repr(many)
-    if made is None or made.get(key) != params:
-        inputs = {k: (many or {}).get(k) or str(root / STAGES[src[0]].outputs[src[1]].format(
-            **fmt)) for k, src in st.inputs.items()}
+    if made is None or made.get(key) != (params, _state(inputs, outputs)):
         for p in outputs.values():
             p.parent.mkdir(parents=True, exist_ok=True)
         stage_runner(stage)(**inputs, **{k: values[k] for k in st.params},
                             **{k: str(v) for k, v in outputs.items()})
         if made is not None:
-            made[key] = params
+            made[key] = (params, _state(inputs, outputs))
+    read_sidecar(outputs["sidecar"])
+    for name, p in outputs.items():
+        if name != "sidecar":
+            check_input(p)                  # the sidecar vouches for what is returned
     return outputs
+
+
+def _state(inputs: dict, outputs: dict[str, Path]) -> tuple:
+    """The files a stage read and wrote, as they are now: the checksums of its inputs and of
+    its sidecar (which holds its outputs' checksums), and which outputs exist."""
+    files = [Path(f) for v in inputs.values() for f in (v if isinstance(v, list) else [v])]
+    return (tuple(sha256(f) if f.is_file() else None for f in files),
+            sha256(outputs["sidecar"]) if outputs["sidecar"].is_file() else None,
+            tuple(p.exists() for p in outputs.values()))
 
 
 class Manipulator:
@@ -74,19 +101,26 @@ class Manipulator:
 
     def __init__(self, geometry: Geometry, workdir: str | Path | None = None):
         self.geometry = geometry_argument(geometry)
+        geometry_name(self.geometry.name, "name")     # the folder results/NAME/ of workdir
         self._tmp = None
         if workdir is None:
             self._tmp = tempfile.TemporaryDirectory(prefix="rpr3alg-")
             workdir = self._tmp.name
-        self.root = Path(workdir)
-        self._made: dict = {}             # what ran with which parameters (run_stage)
+        try:
+            self.root = Path(workdir)
+        except TypeError:
+            raise ConfigError("workdir", workdir, "must be a folder (a str or a Path)") from None
+        if self.root.exists() and not self.root.is_dir():
+            raise ConfigError("workdir", str(workdir), "is a file, not a folder: give a folder "
+                              "(it is made if missing)")
+        self._sweep: tuple | None = None  # the arguments of the last sweep() (explorer())
 
     @classmethod
     def from_text(cls, name: str = "manipulator", workdir: str | Path | None = None,
                   **values) -> "Manipulator":
         """``Manipulator.from_text("paper", A2x="15.91", ...)``: decimal text (or exact
         numbers) for ``A2x, A3x, A3y, d1, d2, d3``."""
-        return cls(Geometry.from_text(name, values), workdir)
+        return cls(Geometry.from_text(geometry_name(name, "name"), values), workdir)
 
     def __repr__(self) -> str:
         vals = ", ".join(f"{k}={canonical_decimal(getattr(self.geometry, k))}"
@@ -98,23 +132,22 @@ class Manipulator:
 
     def _run(self, stage: str, values: dict, many: dict | None = None,
              **wildcards) -> dict[str, Path]:
-        return run_stage(stage, self.root, {**self._values(), **values}, many, self._made,
+        # the workflow's rule: results/NAME/ holds the results of one geometry, on every call
+        check_results_folder(self.geometry, self.root / "results", "name", self.geometry.name)
+        return run_stage(stage, self.root, {**self._values(), **values}, many, MADE,
                          geometry=self.geometry.name, **wildcards)
 
     def slice(self, rho1, method: str = "paper", digits: int = DEFAULT_DIGITS) -> "Slice":
-        """The slice ``rho1`` (exact: decimal text, int or Fraction)."""
-        return Slice(self, leg_length(rho1, "rho1"), route_setting(method),
-                     digits_setting(digits))
+        """The slice ``rho1`` (exact: decimal text, an int, a Decimal or a Fraction)."""
+        return Slice(self, slice_rho1(rho1, "rho1"), route_setting(method),
+                     digits_setting(digits, "digits"))
 
     def sweep(self, start, stop, step, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
         """The certified cusp count of every slice ``start, start + step, ..., <= stop`` (the
         sweep stage's ``sweep.csv``; its cusps in ``attrs["cusps"]``), with the critical values
         and the range's completeness (``attrs``), as a ``sweeps:`` entry of the config gives;
         ``explorer()`` then writes its HTML page."""
-        lo, hi, st = (leg_length(x, k) for x, k in ((start, "from"), (stop, "to"),
-                                                     (step, "step")))
-        if lo > hi:
-            raise ConfigError("from", start, f"must not exceed to ({stop})")
+        lo, hi, st = rho1_interval(start, stop, step, ("start", "stop", "step"))
         values = {"rho1_range": (lo, hi, st), "digits": digits_setting(digits, "digits"),
                   "batch": 0, "batches": 1}
         crit = self.critical_values(lo, hi, digits)
@@ -124,23 +157,31 @@ class Manipulator:
         frame = pd.read_csv(out["sweep"], dtype={"rho1": str})
         frame.attrs.update(critical=crit, complete=crit.attrs["complete"],
                            cusps=pd.read_csv(out["cusps"], dtype={"rho1": str}))
+        self._sweep = (lo, hi, st, digits)
         return frame
 
     def explorer(self) -> Path:
         """The HTML page of the last ``sweep()`` (``explorer.html``, self-contained)."""
+        if self._sweep is None:
+            table = self.root / STAGES["sweep"].outputs["sweep"].format(
+                geometry=self.geometry.name)
+            raise ArtifactError(f"{table}: explorer() draws the last sweep of this Manipulator, "
+                                "and it has run none: run sweep() first (m.sweep(start, stop, "
+                                "step)), then explorer()")
+        self.sweep(*self._sweep)    # its files again (critical_values() may have replaced some)
         return self._run("explorer", {})["html"]
 
     def critical_values(self, start, stop, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
         """Every ``rho1`` in ``[start, stop]`` where the cusp count changes (the critical stage's
         ``critical_rho1.csv``), with the range's completeness verdict in ``attrs``."""
-        lo, hi = leg_length(start, "from"), leg_length(stop, "to")
+        lo, hi = rho1_interval(start, stop, keys=("start", "stop", ""))
         values = {"rho1_range": (lo, hi), "digits": digits_setting(digits, "digits")}
         self._run("derive", {})
         self._run("sweep_Q", {})
         comp = self._run("completeness", values)
         out = self._run("critical", values)
         frame = pd.read_csv(out["table"], dtype={"rho1_lo": str, "rho1_hi": str})
-        frame.attrs["complete"] = json.loads(comp["sidecar"].read_text())["summary"]["complete"]
+        frame.attrs["complete"] = read_sidecar(comp["sidecar"])["summary"]["complete"]
         return frame
 
 
@@ -191,7 +232,7 @@ class Slice:
     @property
     def complete(self) -> str:
         """``proved`` when no cusp lies outside ``Q`` (the slice's completeness proof)."""
-        return json.loads(self._run("cusps")["sidecar"].read_text())["summary"]["complete"]
+        return read_sidecar(self._run("cusps")["sidecar"])["summary"]["complete"]
 
     @property
     def curves(self) -> pd.DataFrame:
@@ -208,9 +249,7 @@ class Slice:
     # figures
     def _figure_inputs(self):
         modes = self._run("modes")
-        DK = self.manipulator.root / STAGES["derive"].outputs["DK"].format(
-            geometry=self.manipulator.geometry.name)
-        return modes, read_poly(DK, DK_RING)
+        return modes, read_poly(self._run("derive")["DK"], DK_RING)
 
     def plot(self):
         """The joint slice (the paper's Fig. 4; the figures stage's ``joint.png``)."""

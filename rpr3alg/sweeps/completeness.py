@@ -35,7 +35,7 @@ from ..algebra import norm_at_h, rational_sqrt, resultant_interpolated
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, ball_text, display, evaluate, h_ball,
                           refine_real_root, working_digits)
-from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
+from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, rho1_interval
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
@@ -215,7 +215,7 @@ def prove_range(g: Geometry, lo, hi, Q: flint.fmpq_mpoly, cofactors: list[flint.
     the circles ``alpha = 180`` and ``theta1 = 180``, the second (both angles turned by 90
     degrees) holds them, and misses ``(alpha, theta1) = (180, -90)`` and ``(-90, 180)``."""
     g = geometry_argument(g)
-    lo, hi = leg_length(lo, "from"), leg_length(hi, "to")
+    lo, hi = rho1_interval(lo, hi, keys=("from", "to", ""))     # none or one value: no proof
     rg = _Range(g, lo, hi)
     _chart(rg, Q, cofactors, J, K, K2)
     rg.chart = "turned chart"

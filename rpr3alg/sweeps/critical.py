@@ -45,8 +45,7 @@ from ..algebra import (discriminant_in_square, discriminant_parts, int_poly, lea
                        norm_real_roots, split_in_root)
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import exact_point
-from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, leg_length
-from ..core.errors import ConfigError
+from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, rho1_interval
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import SLICE, degree
@@ -150,9 +149,7 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = SWEEP
     candidates: ``(sample, certified count at the sample, gap_lo, gap_hi)``, or None for a gap
     of no width."""
     g = geometry_argument(g)
-    lo, hi = leg_length(lo, "from"), leg_length(hi, "to")
-    if lo >= hi:
-        raise ConfigError("from", lo, f"must be below to ({hi})")
+    lo, hi = rho1_interval(lo, hi, keys=("from", "to", ""))
     digits = digits_setting(digits, "digits")
     sw = Sweeper(g, digits, Q)
     old = flint.ctx.prec

@@ -98,3 +98,133 @@ def test_sweep_and_explorer_from_the_api():
     # another range reruns what depends on it (not the files of the first)
     other = m.critical_values("1", "2")
     assert other.attrs["complete"] == "proved for every rho1 of the range"
+
+
+# --- issue 27: the workflow's guarantees on the notebook's path --------------------------------
+
+import json  # noqa: E402
+from decimal import Decimal  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from rpr3alg.core.artifacts import check_input  # noqa: E402
+from rpr3alg.core.errors import ArtifactError  # noqa: E402
+from rpr3alg.steps.pipeline import analyse_slice  # noqa: E402
+
+from .helpers import ROOT, stage_command  # noqa: E402
+
+OTHER = {**SECOND, "A2x": "3.1"}          # another geometry, to be given the same name
+
+
+def _files(folder):
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
+
+
+def test_bad_arguments_are_refused_before_any_work_naming_the_argument(tmp_path):
+    """Names are folder names (no ``..``), ranges are checked before any work (no vacuous
+    proof left on disk), ``explorer()`` before ``sweep()`` says so; nothing is written."""
+    w = tmp_path / "a" / "w"
+    refused = [
+        (lambda: rpr3alg.Manipulator.from_text("../../escape", workdir=w, **SECOND), "name",
+         "letters (ASCII), digits"),
+        (lambda: rpr3alg.Manipulator.from_text("studies", workdir=w, **SECOND), "name",
+         "reserved"),
+    ]
+    m = rpr3alg.Manipulator.from_text("second", workdir=w, **SECOND)
+    refused += [
+        (lambda: m.critical_values("50", "0.05"), "start", "must be below stop (0.05)"),
+        (lambda: m.critical_values(Fraction(50), "0.05"), "start", "= '50' must be below"),
+        (lambda: m.sweep("2", "2.0", "0.5"), "start", "start = stop is a single slice"),
+        (lambda: m.sweep("1", "2", "0"), "step", "must be positive"),
+        (lambda: m.sweep("0", "2", "1"), "start", "positive leg length"),
+        (lambda: m.sweep("1", "2", 0.5), "step", "binary float"),
+        (lambda: m.slice("5", digits="1e2"), "digits", "float literal"),
+        (lambda: m.slice(Fraction(1, 3)), "rho1", "no finite decimal expansion"),
+        (lambda: m.slice(np.float64(14.98)), "rho1",
+         "exactly 4216495151125627/281474976710656"),
+    ]
+    for call, key, words in refused:
+        with pytest.raises(ConfigError) as err:
+            call()
+        assert err.value.key == key and words in str(err.value), str(err.value)
+    with pytest.raises(ArtifactError, match=r"run sweep\(\) first"):
+        m.explorer()
+    assert _files(tmp_path) == []
+
+
+def test_exact_numbers_of_every_python_type_are_accepted():
+    """``Decimal`` and numpy integers are exact, as decimal text, ``int`` and ``Fraction``:
+    one slice, one folder; only binary floats are refused."""
+    m = rpr3alg.Manipulator.from_text("second", **SECOND)
+    spellings = [Decimal("14.98"), Decimal("1.498E+1"), Fraction(749, 50), "14.980"]
+    assert {(m.slice(x).rho1, m.slice(x).text) for x in spellings} == {(Fraction(749, 50),
+                                                                         "14.98")}
+    for x in (np.int64(17), np.int32(17), np.uint16(17), 17, Decimal(17)):
+        s = m.slice(x, digits=np.int64(40))
+        assert (s.rho1, s.text, s.digits) == (17, "17", 40)
+    with pytest.raises(ConfigError, match="binary float"):
+        m.slice(np.float32(17))
+
+
+def test_a_results_folder_belongs_to_one_geometry(tmp_path):
+    """Two manipulators named ``second`` in one workdir: the second is refused (the folder's
+    derive record is the first's), on every call, as check-config refuses the same folder;
+    the first keeps its own cusps. A Manipulator of the same geometry but other parameters
+    does not hand the first its files."""
+    w = tmp_path / "w"
+    first = rpr3alg.Manipulator.from_text("second", workdir=w, **SECOND)
+    s = first.slice("2.5", digits=30)
+    cusps = s.cusps
+    assert len(cusps) == len(analyse_slice(first.geometry, Fraction(5, 2), digits=30).cusps)
+    other = rpr3alg.Manipulator.from_text("second", workdir=w, **OTHER)
+    for call in (lambda: other.slice("2.5", digits=30).cusps,
+                 lambda: other.critical_values("1", "2")):
+        with pytest.raises(ConfigError) as err:
+            call()
+        assert err.value.key == "name" and "A2x = 3 there, 3.1 here" in str(err.value)
+    from rpr3alg.workflow.config import check_config_files
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("geometries:\n  second: {A2x: 3.1, A3x: 1.1, A3y: 2.7, d1: 1.3, d2: 0.9, "
+                   "d3: 0.4}\nslices: []\n")
+    with pytest.raises(ConfigError, match="A2x = 3 there, 3.1 here"):
+        check_config_files([cfg], None, w / "results")
+    assert s.cusps.equals(cusps) and first.slice("2.5", digits=30).cusps.equals(cusps)
+    # the same geometry at another precision, in the same folder: each gets its own files
+    again = rpr3alg.Manipulator.from_text("second", workdir=w, **SECOND)
+    assert again.slice("2.5", digits=40).complete == "proved"
+    side = w / "results/second/rho1_2.5/cusps.json"
+    assert json.loads(side.read_text())["parameters"]["precision_digits"] == 40
+    assert s.cusps.equals(cusps)
+    assert json.loads(side.read_text())["parameters"]["precision_digits"] == 30
+    # checked on every call: a folder whose record is gone holds results of no known geometry
+    (w / "results/second/derive/derive.json").unlink()
+    with pytest.raises(ConfigError, match="no record of their geometry"):
+        s.cusps
+
+
+def test_a_damaged_artifact_is_refused_as_the_stage_commands_refuse_it(tmp_path):
+    """A digit flipped in ``Q.poly``: the next stage is refused with the stage commands' own
+    message (not a CertificationError advising more digits), nothing is made from it; the file
+    deleted, the API makes it again."""
+    m = rpr3alg.Manipulator.from_text("second", workdir=tmp_path / "w", **SECOND)
+    s = m.slice("2.5", digits=30)
+    Q = s.artifacts("factor")["Q"]
+    lines = Q.read_text().splitlines(keepends=True)
+    k = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+    j = next(i for i, c in enumerate(lines[k]) if c in "12345678")
+    lines[k] = lines[k][:j] + str(int(lines[k][j]) + 1) + lines[k][j + 1:]
+    Q.write_text("".join(lines))
+    with pytest.raises(ArtifactError) as err:
+        s.cusps
+    with pytest.raises(ArtifactError) as direct:
+        check_input(Q)
+    assert str(err.value) == str(direct.value) and "does not match its sidecar" in str(err.value)
+    assert not (Q.parent / "roots.csv").exists()
+    geometry = json.dumps({"name": "second", **SECOND})
+    p = subprocess.run(stage_command("roots", tmp_path / "cmd", Q=Q, geometry=geometry,
+                                     digits=30, method="paper"),
+                       cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and f"rpr3alg roots: error: {err.value}" in p.stderr, p.stderr
+    Q.unlink()
+    assert len(s.cusps) == len(analyse_slice(m.geometry, Fraction(5, 2), digits=30).cusps)
+    assert check_input(Q) == Q

@@ -75,7 +75,7 @@ def leg_length(value: object, key: str = "rho1", allow_zero: bool = False) -> Fr
     >>> leg_length(14.98)
     Traceback (most recent call last):
     ...
-    rpr3alg.core.errors.ConfigError: config key 'rho1' = 14.98 must be given as decimal text (a YAML number, a quoted string), an int, a Decimal or a Fraction, not as a binary float: its decimal text is already lost (as a binary float it is exactly 4216495151125627/281474976710656)
+    rpr3alg.core.errors.ConfigError: config key 'rho1' = 14.98 must be given as decimal text (a YAML number, a quoted string), an int, a Decimal or a Fraction, not as a binary float, which does not keep the decimal written (as a float, 14.98 is exactly 4216495151125627/281474976710656, not 749/50): write it as text, '14.98'
     """
     x = parse_decimal(value, key)
     if x < 0 or (x == 0 and not allow_zero):

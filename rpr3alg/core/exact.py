@@ -57,8 +57,8 @@ def parse_decimal(text: object, key: str) -> Fraction:
         return Fraction(text.numerator, text.denominator)
     elif isinstance(text, numbers.Real):
         raise ConfigError(key, text, "must be given as decimal text (a YAML number, a quoted "
-                          "string), an int, a Decimal or a Fraction, not as a binary float: "
-                          f"its decimal text is already lost{_float_value(text)}")
+                          "string), an int, a Decimal or a Fraction, not as a binary float, "
+                          f"which does not keep the decimal written{_float_value(text)}")
     if not isinstance(text, str):
         raise ConfigError(key, text, f"is a {type(text).__name__}, not a number (write a "
                           "decimal such as 17.04)")
@@ -74,17 +74,21 @@ def parse_decimal(text: object, key: str) -> Fraction:
 
 
 def _float_value(x: numbers.Real) -> str:
-    """Why a float ``x`` is refused, shown: `` (as a binary float it is exactly p/q)``, or
-    `` (write n)`` for a whole one; nothing for nan and inf."""
+    """Why the float ``x`` is refused and what to write instead: `` (as a float, 14.98 is
+    exactly 4216495151125627/281474976710656, not 749/50): write it as text, '14.98'``; nothing
+    for nan and inf."""
+    text = str(x)
     try:
         exact = Fraction(*x.as_integer_ratio())
+        meant = Fraction(text)
     except (AttributeError, ValueError, OverflowError, TypeError):
         return ""
-    if exact.denominator == 1:
-        return f" (write {exact.numerator})" if abs(exact.numerator) < 10**17 else ""
-    if len(str(exact)) > 80:
-        return ""
-    return f" (as a binary float it is exactly {exact.numerator}/{exact.denominator})"
+    if exact.denominator == 1 and abs(exact) < 10**17:
+        return f": write {exact.numerator}"
+    if exact != meant and len(str(exact)) <= 80:
+        return (f" (as a float, {text} is exactly {exact.numerator}/{exact.denominator}, not "
+                f"{meant}): write it as text, '{text}'")
+    return f": write it as text, '{text}'"
 
 
 def is_periodic_text(text: str) -> bool:

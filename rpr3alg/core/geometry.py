@@ -65,8 +65,8 @@ class Geometry:
         return cls(name=name, **{k: values[k] for k in PARAMETERS})
 
     def __post_init__(self) -> None:
-        """Parameters as exact rationals (decimal text, int or Fraction; a binary float is
-        refused as in the config), then :meth:`check`: a ``Geometry(...)`` built directly is
+        """Parameters as exact rationals (decimal text, an int, a Decimal or a Fraction; a
+        binary float is refused as in the config: :func:`parse_decimal`), then :meth:`check`: a ``Geometry(...)`` built directly is
         checked like one of the config."""
         if not isinstance(self.name, str) or not self.name:
             raise GeometryError("geometries", self.name, "needs a name (a non-empty string)")

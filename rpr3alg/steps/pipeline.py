@@ -58,8 +58,8 @@ def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper"
                   digits: int = DEFAULT_DIGITS) -> SliceResult:
     """Steps 1-7 for the slice ``rho1`` of geometry ``g``.
 
-    ``rho1`` is exact: a Fraction, an int or decimal text (``"14.98"``); a binary float is
-    refused, as in the config. Arguments are checked with the config's messages.
+    ``rho1`` is exact: decimal text (``"14.98"``), an int, a Decimal or a Fraction; a binary
+    float is refused, as in the config. Arguments are checked with the config's messages.
     """
     g = geometry_argument(g)
     rho1 = leg_length(rho1, "rho1")

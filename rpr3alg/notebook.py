@@ -46,6 +46,12 @@ from .workflow.stages import STAGES, check_stage_inputs, stage_runner
 
 RASTER = {"box": None, "resolution": int(CONTRACT["modes.resolution"].default),
           "config_resolution": int(CONTRACT["modes.config_resolution"].default)}
+# the stages of one slice a Slice runs: its folder (or the geometry's derive/), and parameters
+# it holds (the trajectory, aspects and connect stages take more, from the config)
+SLICE_STAGES = ("derive",) + tuple(
+    name for name, st in STAGES.items()
+    if all("{rho1}" in p and "{cusp}" not in p for p in st.outputs.values())
+    and set(st.params) <= {"geometry", "rho1", "method", "digits", "tolerance", "raster"})
 
 
 # what ran in which results folder, with which parameters, on which files: shared by every
@@ -217,10 +223,12 @@ class Slice:
             ("complete by proof)" if c == "proved" else f"completeness {c})")
 
     def artifacts(self, stage: str) -> dict[str, Path]:
-        """The files of a stage of this slice (``derive`` ... ``figures``), made if needed:
+        """The files of a stage of this slice (``derive`` ... ``figures``, ``table``: the
+        :data:`SLICE_STAGES`), made if needed:
         ``s.artifacts("figures")["joint_png"]`` is the workflow's ``joint.png``."""
-        if stage not in STAGES:
-            raise ConfigError("stage", stage, f"is not a stage (stages: {', '.join(STAGES)})")
+        if stage not in SLICE_STAGES:
+            raise ConfigError("stage", stage, "is not a stage of a slice (stages: "
+                              f"{', '.join(SLICE_STAGES)})")
         return self._run(stage)
 
     # tables

@@ -142,6 +142,7 @@ def test_bad_arguments_are_refused_before_any_work_naming_the_argument(tmp_path)
         (lambda: m.slice(Fraction(1, 3)), "rho1", "no finite decimal expansion"),
         (lambda: m.slice(np.float64(14.98)), "rho1",
          "exactly 4216495151125627/281474976710656"),
+        (lambda: m.slice("5").artifacts("trajectory"), "stage", "not a stage of a slice"),
     ]
     for call, key, words in refused:
         with pytest.raises(ConfigError) as err:

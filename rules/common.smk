@@ -13,8 +13,9 @@ from snakemake.settings.types import DeploymentMethod
 
 BASEDIR = Path(workflow.basedir)
 sys.path.insert(0, str(BASEDIR))
-from rpr3alg.workflow.config import check_results_geometries, load_config, settings  # noqa: E402
-from rpr3alg.core.errors import ConfigError  # noqa: E402
+from rpr3alg.workflow.config import (  # noqa: E402
+    check_results_geometries, check_writable, given_with_slices, load_config, settings)
+from rpr3alg.core.errors import ConfigError, WriteError  # noqa: E402
 from rpr3alg.core.exact import canonical_decimal  # noqa: E402
 from rpr3alg.workflow import jobserver  # noqa: E402
 from rpr3alg.workflow.hooks import run_ended, run_started  # noqa: E402
@@ -31,12 +32,16 @@ def _config_files():
     return [p for p in own if p.exists()] + cli
 
 
+ORIGINS = {}  # the config file that set each key last (load_config)
 try:
-    TEXT_CONFIG = load_config(_config_files(), dict(workflow.config_settings.config))
+    TEXT_CONFIG = load_config(_config_files(), dict(workflow.config_settings.config), ORIGINS)
     SETTINGS = settings(TEXT_CONFIG)
     check_results_geometries(SETTINGS)  # results/ of the working directory
+    check_writable()  # .snakemake/ and results/ of the working directory
 except ConfigError as exc:
     raise WorkflowError(f"invalid config: {exc}") from None
+except WriteError as exc:
+    raise WorkflowError(str(exc)) from None
 
 GEOMETRY_NAMES = sorted(SETTINGS.geometries)
 
@@ -254,8 +259,11 @@ def all_targets():
         if (tr.geometry, tr.rho1_text) in listed:
             out.append(path("trajectory", "table", geometry=tr.geometry, rho1=tr.rho1_text,
                             cusp=tr.cusp))
+    # a connect entry needs only its slice's curve: every one of the study's own runs; those
+    # inherited from the workflow's config, at the study's listed slices only
+    own_connect = given_with_slices(ORIGINS, "connect")
     for geometry, rho1 in CONNECT:
-        if (geometry, rho1) in listed:        # as trajectories: a study runs exactly its slices
+        if own_connect or (geometry, rho1) in listed:
             out += [path("aspects", "table", geometry=geometry, rho1=rho1),
                     path("connect", "pairs", geometry=geometry, rho1=rho1)]
     for geometry in SETTINGS.panels:

@@ -8,6 +8,7 @@ no time stamps, so the same config gives byte-identical sidecars.
 from __future__ import annotations
 
 import csv
+import errno
 import functools
 import glob
 import hashlib
@@ -23,7 +24,7 @@ from pathlib import Path
 
 import flint
 
-from .errors import ArtifactError
+from .errors import ArtifactError, WriteError
 from .polys import VARIABLE_MEANING, degrees, to_text
 
 # Sidecar fields that may differ between two runs of the same config (none at present; the
@@ -63,9 +64,12 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
     ``0o600`` of the temporary file, so results on a shared file system are readable by the
     group or everyone as the user's umask says."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = _temporary_file(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = _temporary_file(path)
+    except OSError as exc:
+        raise write_error(exc, path) from None
     try:
         os.fchmod(fd, 0o666 & ~current_umask())
         with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": "\n"})) as f:
@@ -77,10 +81,35 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
         # file; the job's rerun, which rewrote the artifact, removes it
         for stale in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
             stale.unlink(missing_ok=True)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            # a full disk, a file-size limit (the process ignores SIGXFSZ, so write() fails
+            # with EFBIG), a read-only folder: one line naming the file, not a traceback
+            raise write_error(exc, path) from None
         raise
+
+
+# why a write failed and what to change, by errno
+_WRITE_CAUSES = {
+    errno.ENOSPC: ("no space left on device", "free space and rerun"),
+    errno.EDQUOT: ("disk quota exceeded", "free space within the quota and rerun"),
+    errno.EFBIG: ("file too large", "the file-size limit of this process (ulimit -f) is below "
+                  "the file's size: raise it and rerun"),
+    errno.EROFS: ("read-only file system", "run from a writable copy (or working directory)"),
+    errno.EACCES: ("permission denied", "make its folder writable and rerun"),
+    errno.EPERM: ("operation not permitted", "make its folder writable and rerun"),
+}
+
+
+def write_error(exc: OSError, path: str | Path) -> WriteError:
+    """The :class:`WriteError` of an ``OSError`` met writing ``path``: one line with the file,
+    the cause and what to change (``no space left on device writing results/.../Q.poly: free
+    space and rerun``)."""
+    cause, advice = _WRITE_CAUSES.get(exc.errno, (exc.strerror or str(exc) or type(exc).__name__,
+                                                  "check its folder and rerun"))
+    return WriteError(f"{cause} writing {path}: {advice}")
 
 
 def _temporary_file(path: Path) -> tuple[int, str]:
@@ -416,61 +445,16 @@ def read_sidecar(path: str | Path) -> dict:
 
 # --- inputs checked against the sidecars that made them --------------------------------------
 
-def listing_sidecars(path: str | Path) -> list[tuple[Path, dict, str]]:
-    """The sidecars beside ``path`` that list it (by file name) among their outputs:
-    ``(sidecar path, its document, the recorded sha256)`` each. Sidecars live in their outputs'
-    directory; a JSON file that is not a sidecar, or a damaged one, is passed over here (it is
-    reported when it is read itself)."""
-    p = Path(path)
-    found = []
-    for sc in sorted(p.parent.glob("*.json")):
-        if sc.name == p.name:
-            continue
-        for name, digest in _sidecar_outputs(sc).items():
-            if Path(name).name == p.name:
-                found.append((sc, _sidecar_doc(sc), digest))
-    return found
+SLICE_FOLDER = "rho1_"      # a slice's folder: rho1_{rho1} (the registry's SLICE pattern)
+# what a sidecar and the job that reads its files (or the folder they lie in) must agree on:
+# the geometry (its exact values, and the h2 they give), the slice and the route
+COMPARED = ("geometry", "h2", "rho1", "method")
 
 
-def check_input(path: str | Path) -> Path:
-    """Refuse an input artifact that is missing, has no sidecar, or differs from the checksum
-    its sidecar recorded (changed or damaged after the stage that made it); a directory is
-    checked file by file (every output its sidecars list). Returns ``Path(path)``.
-
-    Raises :class:`ArtifactError` naming the file and what to do.
-    """
-    p = Path(path)
-    if not p.exists():
-        raise ArtifactError(f"input {p} is missing: run the workflow for the target that needs "
-                            "it (Snakemake makes it), or rerun the stage that makes it")
-    if p.is_dir():
-        listed = [p / Path(name).name for sc in sorted(p.glob("*.json"))
-                  for name in _sidecar_outputs(sc)]
-        if not listed:
-            raise ArtifactError(f"input directory {p} holds no sidecar listing its artifacts: "
-                                "delete it and rerun the stage that makes it")
-        for q in listed:
-            check_input(q)
-        return p
-    found = listing_sidecars(p)
-    if not found:
-        raise ArtifactError(f"input {p} has no sidecar (no JSON file beside it lists it among "
-                            "its outputs): it was not made by a rpr3alg stage, or its sidecar "
-                            f"was deleted. Delete {p} and rerun the workflow (Snakemake remakes "
-                            "it)")
-    sc, doc, digest = found[0]
-    if sha256(p) != digest:
-        raise ArtifactError(
-            f"input {p} does not match its sidecar {sc} (stage {doc['stage']}): it was changed "
-            f"or damaged after it was made, and is not used. Delete {p} and rerun the workflow "
-            f"(Snakemake remakes it), or rerun its stage with --forcerun {doc['stage']}")
-    return p
-
-
-def _sidecar_doc(sc: Path) -> dict | None:
+def sidecar_doc(sc: str | Path) -> dict | None:
     """The document of a sidecar, or None for a JSON file that is not one (or is damaged)."""
     try:
-        doc = json.loads(sc.read_text(encoding="utf-8"))
+        doc = json.loads(Path(sc).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError):
         return None
     if not isinstance(doc, dict) or "stage" not in doc or not isinstance(doc.get("outputs"), dict):
@@ -478,11 +462,179 @@ def _sidecar_doc(sc: Path) -> dict | None:
     return doc
 
 
-def _sidecar_outputs(sc: Path) -> dict[str, str]:
-    doc = _sidecar_doc(sc)
-    return doc["outputs"] if doc else {}
+def written_in(doc: Mapping) -> str | None:
+    """The folder a sidecar was written in, as its stage recorded it: the folder of its outputs
+    nearest the top (a stage writes its sidecar beside its outputs, some of them in a subfolder
+    such as ``connect/``). None for a sidecar that lists no output."""
+    outs = doc.get("outputs")
+    if not isinstance(outs, dict) or not outs:
+        return None
+    return min((os.path.dirname(k) for k in outs), key=lambda d: (len(Path(d).parts), d))
 
 
-def check_inputs(paths: Iterable[str | Path]) -> list[Path]:
+def sidecar_files(sc: str | Path, doc: Mapping, field: str = "outputs") -> dict[Path, str]:
+    """The files a sidecar lists under ``field`` (``outputs`` or ``inputs``) with the sha256 it
+    recorded, as paths where they are now. A stage records the paths it was given (relative to
+    its working directory, or absolute); each is read relative to the folder the sidecar was
+    written in (:func:`written_in`), so that the motions in ``connect/``, the inputs in
+    ``../derive/`` and a results folder copied elsewhere are found as they were written."""
+    made_in, files = written_in(doc), doc.get(field)
+    if made_in is None or not isinstance(files, dict):
+        return {}
+    here = Path(sc).parent
+    return {Path(os.path.normpath(here / os.path.relpath(k, made_in or "."))): v
+            for k, v in files.items()}
+
+
+def _same(a: str | Path, b: str | Path) -> bool:
+    return os.path.abspath(a) == os.path.abspath(b)
+
+
+def listing_sidecars(path: str | Path) -> list[tuple[Path, dict, str]]:
+    """The sidecars that list ``path`` among their outputs: ``(sidecar path, its document, the
+    recorded sha256)`` each. Sidecars live in their outputs' folder, or the one above for the
+    outputs a stage writes in a subfolder (the motions of ``connect/``); a JSON file that is
+    not a sidecar, or a damaged one, is passed over here (it is reported when it is read
+    itself)."""
+    p = Path(path)
+    seen: set[str] = set()
+    for folder in (p.parent, Path(os.path.normpath(p.parent / ".."))):
+        if os.path.abspath(folder) in seen:
+            continue
+        seen.add(os.path.abspath(folder))
+        found = []
+        for sc in sorted(folder.glob("*.json")):
+            doc = None if _same(sc, p) else sidecar_doc(sc)
+            if doc is None:
+                continue
+            found += [(sc, doc, digest) for f, digest in sidecar_files(sc, doc).items()
+                      if _same(f, p)]
+        if found:
+            return found
+    return []
+
+
+def slice_of(folder: str | Path | None) -> str | None:
+    """The ``rho1`` text of a slice's folder (``rho1_14.98``: ``14.98``), else None."""
+    name = Path(folder).name if folder else ""
+    if name.startswith(SLICE_FOLDER) and len(name) > len(SLICE_FOLDER):
+        return name[len(SLICE_FOLDER):]
+    return None
+
+
+def recorded_parameters(doc: Mapping) -> dict:
+    """The parameters of :data:`COMPARED` a sidecar records; for a sidecar that records no
+    ``rho1`` (``factors.json``, ``roots.json``), the slice of the folder it was written in."""
+    params = doc.get("parameters") if isinstance(doc.get("parameters"), dict) else {}
+    out = {k: params[k] for k in COMPARED if k in params and not isinstance(params[k], list)}
+    if "rho1" not in out and slice_of(written_in(doc)):
+        out["rho1"] = slice_of(written_in(doc))
+    return out
+
+
+def job_parameters(values: Mapping[str, object]) -> dict:
+    """A job's parameters as sidecars record them, for :func:`check_input`: ``geometry`` as its
+    exact text (with its ``h2``), ``rho1`` as its canonical decimal, ``method``; the others
+    (and a list of ``rho1``) are left out."""
+    from .exact import canonical_decimal
+    out: dict = {}
+    g = values.get("geometry")
+    if hasattr(g, "as_text"):
+        out["geometry"], out["h2"] = g.as_text(), str(g.h2)
+    if "rho1" in values and not isinstance(values["rho1"], (list, tuple)):
+        from fractions import Fraction
+        r = values["rho1"]
+        out["rho1"] = canonical_decimal(r) if isinstance(r, Fraction) else str(r)
+    if isinstance(values.get("method"), str):
+        out["method"] = values["method"]
+    return out
+
+
+def _shown(value: object) -> str:
+    """A recorded exact value as a user writes it: ``749/50`` as ``14.98``."""
+    from fractions import Fraction
+
+    from .exact import canonical_decimal
+    try:
+        return canonical_decimal(Fraction(str(value)))
+    except (ValueError, ZeroDivisionError):
+        return str(value)
+
+
+def parameter_differences(recorded: Mapping, expected: Mapping) -> list[tuple[str, str]]:
+    """The parameters of :data:`COMPARED` that both record, with different values: ``(as
+    recorded, as expected)`` text pairs (``("rho1 = 17", "rho1 = 14.98")``; a geometry by its
+    differing values, ``("d1 = 17.04", "d1 = 17.05")``)."""
+    out = []
+    for k in COMPARED:
+        if k not in recorded or k not in expected or recorded[k] == expected[k]:
+            continue
+        a, b = recorded[k], expected[k]
+        if k == "geometry" and isinstance(a, dict) and isinstance(b, dict):
+            keys = [x for x in sorted({*a, *b}) if a.get(x) != b.get(x)]
+            out.append((", ".join(f"{x} = {_shown(a.get(x))}" for x in keys),
+                        ", ".join(f"{x} = {_shown(b.get(x))}" for x in keys)))
+        elif k == "h2" and out and "geometry" in recorded and "geometry" in expected:
+            continue                                # said by the geometry's values
+        else:
+            out.append((f"{k} = {_shown(a)}", f"{k} = {_shown(b)}"))
+    return out
+
+
+def check_input(path: str | Path, parameters: Mapping | None = None) -> Path:
+    """Refuse an input artifact that is missing, has no sidecar, differs from the checksum its
+    sidecar recorded (changed or damaged after the stage that made it), or was made for another
+    job: its sidecar records another ``rho1``, route or geometry than ``parameters`` (the job's,
+    as :func:`job_parameters` gives them), or was written in another slice's folder than the
+    one it lies in (copied or moved there). A directory is checked file by file (every output
+    its sidecars list in it). Returns ``Path(path)``.
+
+    Raises :class:`ArtifactError` naming the file, the parameter and what to do.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise ArtifactError(f"input {p} is missing: run the workflow for the target that needs "
+                            "it (Snakemake makes it), or rerun the stage that makes it")
+    if p.is_dir():
+        inside = os.path.abspath(p) + os.sep
+        listed = sorted({f for folder in (p, p.parent) for sc in sorted(folder.glob("*.json"))
+                         for f in sidecar_files(sc, sidecar_doc(sc) or {})
+                         if os.path.abspath(f).startswith(inside)})
+        if not listed:
+            raise ArtifactError(f"input directory {p} holds no artifact a sidecar lists: "
+                                "delete it and rerun the stage that makes it")
+        for q in listed:
+            check_input(q, parameters)
+        return p
+    found = listing_sidecars(p)
+    if not found:
+        raise ArtifactError(f"input {p} has no sidecar (no JSON file beside it lists it among "
+                            "its outputs): it was not made by a rpr3alg stage, or its sidecar "
+                            f"was deleted. Delete {p} and rerun the workflow (Snakemake remakes "
+                            "it)")
+    digest = sha256(p)
+    for sc, doc, want in found:
+        if digest != want:
+            raise ArtifactError(
+                f"input {p} does not match its sidecar {sc} (stage {doc['stage']}): it was "
+                f"changed or damaged after it was made, and is not used. Delete {p} and rerun "
+                f"the workflow (Snakemake remakes it), or rerun its stage with --forcerun "
+                f"{doc['stage']}")
+    for sc, doc, _ in found:
+        # the job's own parameters, else the slice of the folder the sidecar lies in
+        expected = {**({"rho1": slice_of(sc.parent)} if slice_of(sc.parent) else {}),
+                    **(parameters or {})}
+        diffs = parameter_differences(recorded_parameters(doc), expected)
+        if diffs:
+            raise ArtifactError(
+                f"input {p} was made for another job: its sidecar {sc} (stage {doc['stage']}) "
+                f"records {'; '.join(f'{a} where this job has {b}' for a, b in diffs)}. It "
+                "was copied or moved from another slice, route or geometry, and is not used. "
+                f"Delete {p} and rerun the workflow (Snakemake remakes it), or rerun its stage "
+                f"with --forcerun {doc['stage']}")
+    return p
+
+
+def check_inputs(paths: Iterable[str | Path], parameters: Mapping | None = None) -> list[Path]:
     """:func:`check_input` on each path."""
-    return [check_input(p) for p in paths]
+    return [check_input(p, parameters) for p in paths]

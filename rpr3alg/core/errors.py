@@ -47,3 +47,9 @@ class ArtifactError(Rpr3algError):
 class LimitError(Rpr3algError):
     """A job reached a limit it declares (a step cap, its memory or its runtime) before its
     result was complete; the message names the limit and the setting to change."""
+
+
+class WriteError(Rpr3algError):
+    """A file or folder the pipeline must write cannot be written (no space left on the
+    device, a file-size limit, a read-only folder); the message names it, the cause and what to
+    change. Nothing partly written is left behind."""

@@ -1,5 +1,6 @@
 """Command line: ``python -m rpr3alg <stage> ...`` runs one stage (the Snakemake rules call
-these), ``python -m rpr3alg inspect PATH`` summarises any artifact, ``python -m rpr3alg
+these), ``python -m rpr3alg inspect PATH`` summarises any artifact, ``python -m rpr3alg verify
+FOLDER`` checks every artifact under a folder against its sidecar, ``python -m rpr3alg
 check-config FILE...`` checks config files as a run would.
 
 The stage commands are generated from the stage registry (:mod:`rpr3alg.workflow.stages`): one
@@ -9,17 +10,20 @@ option per input, parameter and output, named as the keyword of the stage's ``ru
 from __future__ import annotations
 
 import argparse
+import errno
 import functools
+import os
+import signal
 import sys
 import time
 from collections.abc import Iterable
 
-from ..core.artifacts import check_input, versions
+from ..core.artifacts import check_input, job_parameters, versions, write_error
 from ..core.errors import ConfigError, Rpr3algError
 from . import limits
 from .stages import STAGES, is_many, stage_runner
 
-TOOLS = ("inspect", "check-config")       # commands that are not stages of the workflow
+TOOLS = ("inspect", "verify", "check-config")   # commands that are not stages of the workflow
 
 
 def _flag(name: str) -> str:
@@ -61,8 +65,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
                     "job is stopped after it")
     # with one command added, the usage still names them all, as argparse would
     sub = ap.add_subparsers(dest="stage", required=True, **(
-        {} if only is None else {"metavar": "{" + ",".join([*STAGES, "check-config", "inspect"])
-                                 + "}"}))
+        {} if only is None else {"metavar": "{" + ",".join([*STAGES, "check-config", "inspect",
+                                                            "verify"]) + "}"}))
     for name, st in STAGES.items():
         if only is not None and name != only:
             continue
@@ -86,6 +90,12 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     if only in (None, "inspect"):
         p = sub.add_parser("inspect", help="print a short summary of an artifact")
         p.add_argument("path")
+    if only in (None, "verify"):
+        p = sub.add_parser("verify", help="check every artifact under a folder against its "
+                           "sidecar (checksums, parameters, the geometry record); exit status 2 "
+                           "on the first it cannot vouch for")
+        p.add_argument("path", nargs="?", default="results",
+                       help="a results folder (default: %(default)s) or one artifact")
     return ap
 
 
@@ -102,7 +112,8 @@ def warm(stages: Iterable[str]) -> None:
 def stage_arguments(args: argparse.Namespace) -> dict:
     """The keyword arguments of the stage's ``run()``: parameters converted (the values first,
     so that a wrong rho1 is said as such), then every input checked against the sidecar that
-    made it (:func:`rpr3alg.core.artifacts.check_input`)."""
+    made it, its checksum and the job's parameters (geometry, rho1, route) it records
+    (:func:`rpr3alg.core.artifacts.check_input`)."""
     st = STAGES[args.stage]
     kw = {}
     for arg, par in st.params.items():
@@ -111,10 +122,11 @@ def stage_arguments(args: argparse.Namespace) -> dict:
             kw[arg] = [par.convert(x) for x in raw] if par.many else par.convert(raw)
         except ValueError as exc:
             raise ConfigError(arg, raw, f"is not a valid value ({exc})") from None
+    job = job_parameters(kw)
     for arg in st.inputs:
         v = getattr(args, arg)
         for path in v if isinstance(v, list) else [v]:
-            check_input(path)
+            check_input(path, job)
         kw[arg] = v
     kw.update({arg: getattr(args, arg) for arg in st.outputs})
     return kw
@@ -135,13 +147,43 @@ def run(args: argparse.Namespace) -> object:
         from .inspection import summary
         print(summary(args.path))
         return None
+    if args.stage == "verify":
+        from .inspection import verify
+        print(verify(args.path))
+        return None
     return stage_runner(args.stage)(**stage_arguments(args))
+
+
+# errors only a write meets: a full disk, a quota, a file-size limit, a read-only file system
+_WRITE_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS)
 
 
 def main(argv: list[str] | None = None, where: str = "", watchdog: bool = True) -> int:
     """``python -m rpr3alg``: the command ``argv``, its exit status; ``where`` tells the log
     where it runs (the job server's child); ``watchdog=False`` leaves the runtime limit to the
-    caller (the job server keeps its children's deadlines itself)."""
+    caller (the job server keeps its children's deadlines itself). Output to a reader that went
+    away (``inspect curves.csv | head -1``) ends the command quietly, as Unix tools end."""
+    try:
+        return _main(argv, where, watchdog)
+    except BrokenPipeError:
+        return _broken_pipe()
+
+
+def _broken_pipe() -> int:
+    """The exit of a command whose output pipe was closed: no traceback, and none from Python's
+    final flush of the standard streams (pointed at /dev/null); the status of a command ended
+    by SIGPIPE, 128 + 13, as the shell reports ``grep ... | head -1``."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            os.dup2(devnull, stream.fileno())
+        except (OSError, ValueError, AttributeError):
+            pass
+    os.close(devnull)
+    return 128 + signal.SIGPIPE
+
+
+def _main(argv: list[str] | None, where: str, watchdog: bool) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser(command_of(argv)).parse_args(argv)
     t0 = time.perf_counter()
@@ -160,8 +202,16 @@ def main(argv: list[str] | None = None, where: str = "", watchdog: bool = True) 
             limits.limit_memory(args.mem_mb)
         try:
             result = run(args)
+            sys.stdout.flush()          # a closed pipe is met here, not at the exit
         except MemoryError:
             raise limits.memory_error(args.stage, args.mem_mb) from None
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            # a write outside the artifact writer (a folder made by a stage): said as it says it
+            if exc.errno in _WRITE_ERRNOS:
+                raise write_error(exc, exc.filename or f"an output of {args.stage}") from None
+            raise
         except Exception:
             # a C extension out of memory may fail without a MemoryError (SystemError, say):
             # at the address-space cap, that is the limit too

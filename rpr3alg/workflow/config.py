@@ -13,6 +13,7 @@ return the scalar's text), so ``14.98`` becomes ``Fraction(749, 50)`` exactly an
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
@@ -22,7 +23,7 @@ import yaml
 
 from ..core.checks import (DEFAULT_DIGITS, METHODS, MOTIONS, PRECISION_RANGE, SWEEP_DIGITS, Limits,
                            joint_point, stroke_limits, whole_number)
-from ..core.errors import ConfigError, ConfigFileError
+from ..core.errors import ConfigError, ConfigFileError, WriteError
 from ..core.exact import PERIODIC_REPEATS, canonical_decimal, is_periodic_text, parse_decimal
 from ..core.geometry import Geometry
 
@@ -238,14 +239,30 @@ def merge(base: dict, update: Mapping) -> dict:
     return out
 
 
-def load_config(paths: Iterable[str | Path], overrides: Mapping | None = None) -> dict:
-    """Merge config files in order (later ones win), then ``overrides``."""
+def load_config(paths: Iterable[str | Path], overrides: Mapping | None = None,
+                origins: dict[str, int] | None = None) -> dict:
+    """Merge config files in order (later ones win), then ``overrides``. ``origins``, when
+    given, receives for each top-level key the index of the file that set it last (the
+    overrides: the number of files), for :func:`given_with_slices`."""
     cfg: dict = {}
-    for p in paths:
-        cfg = merge(cfg, load_text_yaml(p))
+    layers = [load_text_yaml(p) for p in paths]
     if overrides:
-        cfg = merge(cfg, {k: _textify(v) for k, v in overrides.items()})
+        layers.append({k: _textify(v) for k, v in overrides.items()})
+    for k, layer in enumerate(layers):
+        cfg = merge(cfg, layer)
+        if origins is not None:
+            origins.update({key: k for key in layer})
     return cfg
+
+
+def given_with_slices(origins: Mapping[str, int], key: str) -> bool:
+    """Whether the list ``key`` (``connect``) was given by the config file that gives the
+    slices, or by a later one (``origins``: from :func:`load_config`). Then its entries are the
+    study's own and each runs, its slice listed or not (a ``connect`` entry needs only its
+    slice's curve); inherited from an earlier file (the workflow's own config, under a study
+    file that lists its own slices) they run at the listed slices only, so that a study runs
+    what it lists."""
+    return origins.get(key, -1) >= origins.get("slices", -1)
 
 
 def _textify(v: Any) -> Any:
@@ -752,6 +769,26 @@ def _decimal_text(fraction_text: object) -> str:
         return str(fraction_text)
 
 
+def check_writable(workdir: str | Path = ".") -> None:
+    """Refuse a working directory a run cannot write: Snakemake keeps its records in
+    ``.snakemake/`` there, and the results go to ``results/`` (each made if missing). A
+    :class:`WriteError` naming the folder, why and what to do (Snakemake's own message is a
+    traceback of a ``PermissionError``)."""
+    base = Path(workdir)
+    for name, what in ((".snakemake", "Snakemake's records"), ("results", "the results")):
+        folder = base / name if (base / name).exists() else base
+        if not os.access(folder, os.W_OK | os.X_OK):
+            try:
+                read_only = bool(os.statvfs(folder).f_flag & os.ST_RDONLY)
+            except OSError:
+                read_only = False
+            raise WriteError(f"{os.path.abspath(folder)}: cannot be written "
+                             f"({'a read-only file system' if read_only else 'permission denied'})"
+                             f", and a run writes {what} in {os.path.abspath(base / name)}: run "
+                             "the workflow from a writable copy of it (or make the folder "
+                             "writable)")
+
+
 WORKFLOW_CONFIG = Path("config") / "config.yaml"
 
 
@@ -761,8 +798,10 @@ def check_config_files(paths: Iterable[str | Path], workflow_config: str | Path 
     then ``paths``), names of files and lines included, and against the results already in
     ``results/``. Snakemake reads ``--configfile`` files itself before the workflow starts, and
     its messages for a missing, empty or broken file do not always name the file or the line;
-    ``python -m rpr3alg check-config FILE`` does."""
+    ``python -m rpr3alg check-config FILE`` does. The working directory (the folder of
+    ``results``) must be writable (:func:`check_writable`)."""
     files = [Path(workflow_config)] if workflow_config and Path(workflow_config).exists() else []
     st = settings(load_config(files + [Path(p) for p in paths]))
     check_results_geometries(st, results)
+    check_writable(Path(results).parent)
     return st

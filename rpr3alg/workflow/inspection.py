@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import io
 import json
+import os
 import re
 import struct
 from pathlib import Path
 
-from ..core.artifacts import (POLYS_COUNT, RERUN, header_variables, listing_sidecars, read_json,
-                        read_poly, read_polys, read_text_artifact, sha256)
+from ..core.artifacts import (POLYS_COUNT, RERUN, header_variables, listing_sidecars,
+                              parameter_differences, read_json, read_poly, read_polys,
+                              read_sidecar, read_text_artifact, recorded_parameters, sha256,
+                              sidecar_doc, sidecar_files, slice_of)
 from ..core.errors import ArtifactError
 
 _LISTED = 25  # names shown for a directory
@@ -73,20 +76,143 @@ def _directory(p: Path, path: str) -> ArtifactError:
                          f"{len(names)} entries: {shown}")
 
 
-def sidecar_check(path: str) -> str:
-    """Compare the file's checksum with every sidecar of its directory that lists it (by file
-    name) among its ``outputs``: a line saying which sidecar it matches, or ArtifactError."""
+def geometry_record(folder: str | Path) -> tuple[Path, dict] | None:
+    """The record of the geometry whose results hold ``folder``: ``NAME/derive/derive.json``
+    of the geometry's folder ``NAME`` (``folder`` itself, or the folder of a slice, of
+    ``derive/`` or ``sweep/``, or a slice's subfolder). None where there is none (studies, a
+    loose file); :class:`ArtifactError` for a damaged one."""
+    base = Path(folder)
+    for _ in range(3):
+        record = base / "derive" / "derive.json"
+        if record.is_file():
+            doc = sidecar_doc(record)
+            params = doc.get("parameters") if doc else None
+            if not isinstance(params, dict) or not isinstance(params.get("geometry"), dict):
+                raise ArtifactError(f"{record}: the geometry record of {base} is damaged, so "
+                                    f"nothing in {base} can be matched with its geometry: "
+                                    f"delete {base} (or move it away) and rerun the workflow")
+            return record, doc
+        base = Path(os.path.normpath(base / ".."))
+    return None
+
+
+def check_parameters(sc: Path, doc: dict, record_needed: bool = False,
+                     subject: str | Path | None = None) -> None:
+    """Refuse a sidecar made for another slice or geometry than the folder it lies in: the
+    ``rho1`` it records (or that of the folder it was written in) against its slice folder's,
+    the geometry it records against the geometry record (:func:`geometry_record`).
+    ``record_needed``: a sidecar of a slice's folder (or ``sweep/``) without a geometry record
+    is refused too, as the config refuses such a folder. :class:`ArtifactError` naming it (or
+    ``subject``, a file the sidecar lists)."""
+    recorded = recorded_parameters(doc)
+    folder = sc.parent
+    checks = [({"rho1": slice_of(folder)}, f"its folder {folder}")] if slice_of(folder) else []
+    found = geometry_record(folder)
+    if found is not None:
+        record, rdoc = found
+        checks.append(({k: rdoc["parameters"][k] for k in ("geometry", "h2")
+                        if k in rdoc["parameters"]}, f"the geometry record {record}"))
+    elif record_needed and (slice_of(folder) or folder.name == "sweep"):
+        raise ArtifactError(f"{sc}: cannot be matched with a geometry: the geometry folder "
+                            f"{folder.parent} has no record of its geometry (derive/derive.json "
+                            f"is missing); delete {folder.parent} (or move it away) and rerun "
+                            "the workflow")
+    for expected, where in checks:
+        diffs = parameter_differences(recorded, expected)
+        if diffs:
+            whose = "it records" if subject is None else f"its sidecar {sc} records"
+            raise ArtifactError(
+                f"{subject or sc}: made for another slice or geometry: {whose} "
+                f"{'; '.join(f'{a} where {where} has {b}' for a, b in diffs)}: copied or moved "
+                f"here from another results folder, so not vouched for: delete {sc} and the "
+                "files it lists, and rerun the workflow (Snakemake remakes them)")
+
+
+def sidecar_state(sc: Path, doc: dict) -> tuple[dict[Path, str], list[Path], list[Path]]:
+    """The outputs a sidecar lists (where they are now, with their recorded sha256), those
+    changed since and those missing."""
+    outputs = sidecar_files(sc, doc)
+    missing = [f for f, _ in outputs.items() if not f.is_file()]
+    changed = [f for f, want in outputs.items() if f.is_file() and sha256(f) != want]
+    return outputs, changed, missing
+
+
+def sidecar_check(path: str, strict: bool = False) -> str:
+    """Compare the file's checksum with every sidecar that lists it among its ``outputs`` (in
+    its folder, or the one above for a stage's subfolder such as ``connect/``), and the
+    parameters those sidecars record with the folder's (:func:`check_parameters`): a line
+    saying which sidecar it matches, or ArtifactError. ``strict``: a file no sidecar lists is
+    refused too (``verify``)."""
     p = Path(path)
     listed = listing_sidecars(p)
     if not listed:
+        if strict:
+            raise ArtifactError(f"{path}: no sidecar lists it, so nothing vouches for it (not "
+                                "made by a rpr3alg stage, or its sidecar was deleted): delete it "
+                                "and rerun the workflow (Snakemake remakes it)")
         return "checksum: no sidecar in its directory lists it"
     digest = sha256(p)
     for sc, _, want in listed:
         if digest != want:
-            raise ArtifactError(f"{path}: does not match the sidecar {p.parent / sc.name} "
+            raise ArtifactError(f"{path}: does not match the sidecar {sc} "
                                 f"(changed or damaged after it was made): {RERUN}")
-    return "checksum: matches its sidecar " + ", ".join(str(p.parent / sc.name)
-                                                        for sc, _, _ in listed)
+    for sc, doc, _ in listed:
+        check_parameters(sc, doc, subject=path)
+    return "checksum: matches its sidecar " + ", ".join(str(sc) for sc, _, _ in listed)
+
+
+def _check_sidecar(sc: Path, doc: dict, root: Path) -> None:
+    """A sidecar met by ``verify``: its parameters those of its folder and geometry record, its
+    outputs present with their checksums, the inputs it records under ``root`` unchanged."""
+    check_parameters(sc, doc, record_needed=True)
+    _, changed, missing = sidecar_state(sc, doc)
+    if missing:
+        raise ArtifactError(f"{sc}: lists {missing[0]}, which is missing: rerun the workflow "
+                            "(Snakemake remakes it)")
+    if changed:
+        raise ArtifactError(f"{changed[0]}: does not match the sidecar {sc} (changed or damaged "
+                            f"after it was made): {RERUN}")
+    under = os.path.abspath(root) + os.sep
+    for f, want in sidecar_files(sc, doc, "inputs").items():
+        if os.path.abspath(f).startswith(under) and f.is_file() and sha256(f) != want:
+            raise ArtifactError(f"{sc}: made from another version of {f} (its checksum differs "
+                                "from the one recorded), so what it lists is out of date: "
+                                f"rerun its stage with --forcerun {doc['stage']}")
+
+
+def verify(path: str) -> str:
+    """``python -m rpr3alg verify PATH``: every artifact under the folder ``PATH`` checked
+    against its sidecar, with inspect's checks: each sidecar's outputs present with the
+    checksums it recorded, its parameters those of its folder (the slice's ``rho1``) and of its
+    geometry's record (``derive/derive.json``), the inputs it records that are under ``PATH``
+    unchanged since; every other file listed by a sidecar. Snakemake's ``logs/`` and
+    ``benchmarks/``, hidden files (a write's temporary file) and ``README.md`` are no
+    artifacts and are passed over. Returns a one-line summary; :class:`ArtifactError` names
+    the first file it cannot vouch for."""
+    root = Path(path)
+    if not root.exists():
+        raise ArtifactError(f"{path}: no such file or folder: check the path (the results are "
+                            "under results/)")
+    files = [root] if root.is_file() else []
+    for folder, dirs, names in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if not d.startswith(".")
+                         and d not in ("logs", "benchmarks"))
+        files += [Path(folder) / n for n in sorted(names)
+                  if not n.startswith(".") and n != "README.md"]
+    sidecars = {f: doc for f in files if f.suffix == ".json" and (doc := sidecar_doc(f))}
+    vouched = set()
+    for sc, doc in sidecars.items():
+        _check_sidecar(sc, doc, root if root.is_dir() else root.parent)
+        vouched |= {os.path.abspath(f) for f in sidecar_files(sc, doc)}
+    for f in files:
+        if f in sidecars or os.path.abspath(f) in vouched:
+            continue
+        if f.suffix == ".json" and not listing_sidecars(f):
+            read_sidecar(f)             # damaged JSON, or JSON that is no sidecar: said so
+        sidecar_check(str(f), strict=True)   # listed by a sidecar outside PATH, or by none
+    return (f"verified: {len(files)} artifact(s) under {path}, {len(sidecars)} sidecar(s): "
+            "each listed by its sidecar with its checksum, the parameters those of its folder "
+            "and geometry record (Snakemake's logs and benchmarks not checked)")
 
 
 def _poly_summary(p: Path, path: str) -> str:
@@ -136,14 +262,11 @@ def _json_summary(p: Path, path: str) -> str:
         lines = [f"{path}: sidecar of stage {doc.get('stage')}"]
         for key in ("parameters", "summary", "versions"):
             lines.append(f"  {key}: {json.dumps(doc.get(key, {}), sort_keys=True)}")
-        outputs = doc.get("outputs") if isinstance(doc.get("outputs"), dict) else {}
-        changed = [Path(str(k)).name for k, want in outputs.items()
-                   if (p.parent / Path(str(k)).name).is_file()
-                   and sha256(p.parent / Path(str(k)).name) != want]
-        missing = [Path(str(k)).name for k in outputs if not (p.parent / Path(str(k)).name).is_file()]
+        check_parameters(p, doc)
+        outputs, changed, missing = sidecar_state(p, doc)
         lines.append(f"  outputs: {len(outputs)} listed"
-                     + (f"; changed since: {', '.join(changed)}" if changed else "")
-                     + (f"; missing: {', '.join(missing)}" if missing else "")
+                     + (f"; changed since: {', '.join(_names(p, changed))}" if changed else "")
+                     + (f"; missing: {', '.join(_names(p, missing))}" if missing else "")
                      + ("; all match their checksums" if outputs and not changed and not missing
                         else ""))
         return "\n".join(lines)
@@ -151,6 +274,11 @@ def _json_summary(p: Path, path: str) -> str:
         return "\n".join([f"{path}: JSON document, {len(doc)} key(s)"]
                          + [f"  {k}: {json.dumps(v, sort_keys=True)[:150]}" for k, v in doc.items()])
     return f"{path}: JSON {type(doc).__name__}: {json.dumps(doc)[:150]}"
+
+
+def _names(sc: Path, files: list[Path]) -> list[str]:
+    """Files as paths relative to their sidecar's folder (``connect/connect_1_2_4.csv``)."""
+    return [os.path.relpath(f, sc.parent) for f in files]
 
 
 def _text_summary(p: Path, path: str) -> str:

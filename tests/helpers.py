@@ -195,3 +195,35 @@ def flood_label_of(labels, sign, ang, alpha: float, theta1: float, s: int) -> in
                 if sign[i, j] == s:
                     return int(labels[i, j])
     return -1
+
+
+# --- issue 27: a folder a run cannot write ------------------------------------------------------
+
+def read_only_folder(path: Path):
+    """A context manager: ``path`` read-only while it lasts. For a user, its mode (0o555); for
+    root, whom modes do not stop, a read-only bind mount of it over itself (the test is
+    skipped where mounting is not allowed)."""
+    import contextlib
+    import os
+    import subprocess
+
+    import pytest
+
+    @contextlib.contextmanager
+    def folder():
+        if os.geteuid() != 0:
+            mode = path.stat().st_mode
+            path.chmod(0o555)
+            try:
+                yield path
+            finally:
+                path.chmod(mode)
+            return
+        if subprocess.run(["mount", "--bind", "-o", "ro", str(path), str(path)],
+                          capture_output=True).returncode != 0:
+            pytest.skip("a read-only bind mount is not allowed here (and root ignores modes)")
+        try:
+            yield path
+        finally:
+            subprocess.run(["umount", str(path)], check=True)
+    return folder()

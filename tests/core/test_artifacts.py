@@ -155,6 +155,131 @@ def test_stage_inputs_are_checked_against_their_sidecars(tmp_path):
         check_input(tmp_path / "roots.csv")
 
 
+def _slice_artifacts(root, rho1: str, method: str = "kernel", geometry=None):
+    """A slice folder as the stages leave it, paths recorded relative to ``root`` (the
+    workflow's directory, as Snakemake runs the stages): ``Q.poly`` with a sidecar that records
+    no rho1 (factors.json), ``cusps.csv`` with one that records the geometry, rho1 and route."""
+    from rpr3alg.core.geometry import Geometry
+
+    from ..helpers import PAPER
+    g = geometry or Geometry.from_text("paper", PAPER)
+    rel = f"results/paper/rho1_{rho1}"
+    a, t, h, r = SLICE.gens()
+    cwd = os.getcwd()
+    os.chdir(root)
+    try:
+        write_poly(f"{rel}/Q.poly", "Q", 3 * t**2 - 17 * h + int(rho1.split(".")[0]), "test")
+        write_sidecar(f"{rel}/factors.json", "factor", {"method": method},
+                      outputs=[f"{rel}/Q.poly"])
+        write_atomic(f"{rel}/cusps.csv", f"cusp,rho1\nA,{rho1}\n")
+        write_sidecar(f"{rel}/cusps.json", "cusps", {"geometry": g.as_text(), "rho1": rho1,
+                                                      "method": method},
+                      inputs=[f"{rel}/Q.poly"], outputs=[f"{rel}/cusps.csv"])
+    finally:
+        os.chdir(cwd)
+    return root / rel
+
+
+def test_an_input_made_for_another_job_is_refused(tmp_path):
+    """Issue 27, item 6: cusps.csv, cusps.json and the rest of rho1_17 copied into rho1_14.98
+    were used by the 14.98 figures. The sidecar records the job's parameters (geometry, rho1,
+    route), and the folder it was written in: an input made for another job is refused, naming
+    the file and the parameter; the same files in their own folder, or a whole results folder
+    copied elsewhere, are accepted."""
+    import shutil
+    from fractions import Fraction
+
+    from rpr3alg.core.artifacts import check_input, job_parameters
+    from rpr3alg.core.geometry import Geometry
+
+    from ..helpers import PAPER
+    g = Geometry.from_text("paper", PAPER)
+    job = job_parameters({"geometry": g, "rho1": Fraction("14.98"), "method": "kernel"})
+    assert job["rho1"] == "14.98" and job["method"] == "kernel" and job["geometry"] == g.as_text()
+    own = _slice_artifacts(tmp_path, "14.98")
+    other = _slice_artifacts(tmp_path, "17")
+    for name in ("cusps.csv", "Q.poly"):
+        assert check_input(own / name, job) == own / name
+        assert check_input(other / name, {**job, "rho1": "17"}) == other / name
+    for name in ("cusps.csv", "cusps.json", "Q.poly", "factors.json"):
+        shutil.copy2(other / name, own / name)
+    with pytest.raises(ArtifactError, match=rf"input {own / 'cusps.csv'} was made for another "
+                       rf"job: its sidecar {own / 'cusps.json'} \(stage cusps\) records rho1 = 17 "
+                       r"where this job has rho1 = 14.98\. .* rerun its stage with --forcerun "
+                       "cusps"):
+        check_input(own / "cusps.csv", job)
+    # factors.json records no rho1: the folder it was written in says it, for a job with or
+    # without a rho1 of its own (the roots stage has none)
+    for params in (job, {k: v for k, v in job.items() if k != "rho1"}, None):
+        with pytest.raises(ArtifactError, match=r"Q.poly was made for another job: .* records "
+                                                r"rho1 = 17 where this job has rho1 = 14.98"):
+            check_input(own / "Q.poly", params)
+    # another route, another geometry: named by the parameter and the values that differ
+    with pytest.raises(ArtifactError, match=r"records method = kernel where this job has method "
+                                            r"= paper"):
+        check_input(other / "cusps.csv", {**job, "rho1": "17", "method": "paper"})
+    moved = Geometry.from_text("paper", {**PAPER, "d1": "17.05"})
+    with pytest.raises(ArtifactError, match=r"records d1 = 17.04 where this job has d1 = 17.05"):
+        check_input(other / "cusps.csv", job_parameters({"geometry": moved, "rho1": Fraction(17),
+                                                         "method": "kernel"}))
+    # a whole results folder moved elsewhere (the recorded paths are relative to where it ran)
+    shutil.copytree(tmp_path / "results", tmp_path / "elsewhere" / "results")
+    copy = tmp_path / "elsewhere/results/paper/rho1_17"
+    assert check_input(copy / "cusps.csv", {**job, "rho1": "17"}) == copy / "cusps.csv"
+
+
+FSIZE_PROBE = """
+import os, sys
+from rpr3alg.core import artifacts
+from rpr3alg.core.errors import WriteError
+try:
+    artifacts.write_atomic(sys.argv[1], "x" * 100_000)
+except WriteError as exc:
+    print(exc)
+"""
+
+
+def _file_size_limit(limit: int):
+    """A ``preexec_fn``: files of at most ``limit`` bytes (as ``ulimit -f``), SIGXFSZ ignored
+    so that a longer write fails with EFBIG."""
+    def cap():
+        import resource
+        import signal
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return cap
+
+
+def test_a_write_over_the_file_size_limit_is_one_line_and_leaves_nothing(tmp_path):
+    """Issue 27: under ``ulimit -f`` a write ended in a raw ``OSError`` traceback. It is a
+    ``WriteError`` naming the file, the cause and what to change, and neither the artifact nor
+    its temporary file is left behind."""
+    target = tmp_path / "Q.poly"
+    p = subprocess.run([sys.executable, "-c", FSIZE_PROBE, str(target)], capture_output=True,
+                       text=True, cwd=ROOT, preexec_fn=_file_size_limit(10_000))
+    assert p.returncode == 0 and "Traceback" not in p.stderr, p.stderr
+    assert p.stdout == (f"file too large writing {target}: the file-size limit of this process "
+                        "(ulimit -f) is below the file's size: raise it and rerun\n")
+    assert list(tmp_path.iterdir()) == []
+    p = subprocess.run([sys.executable, "-c", FSIZE_PROBE, str(target)], capture_output=True,
+                       text=True, cwd=ROOT)
+    assert p.stdout == "" and target.read_text() == "x" * 100_000
+
+
+@pytest.mark.parametrize("name, message", [
+    ("ENOSPC", "no space left on device writing {p}: free space and rerun"),
+    ("EROFS", "read-only file system writing {p}: run from a writable copy"),
+    ("EACCES", "permission denied writing {p}: make its folder writable and rerun"),
+])
+def test_write_errors_say_the_cause_and_what_to_change(tmp_path, name, message):
+    import errno
+
+    from rpr3alg.core.artifacts import write_error
+    code = getattr(errno, name)
+    p = tmp_path / "cusps.csv"
+    assert str(write_error(OSError(code, os.strerror(code)), p)).startswith(message.format(p=p))
+
+
 # --- tables without pandas: the same bytes as pandas' writer, the same text as its reader ---
 
 from hypothesis import given, settings as hsettings, strategies as st  # noqa: E402

@@ -32,3 +32,38 @@ def test_errors_read_the_same(argv, capsys):
         messages.append(capsys.readouterr().err)
     assert messages[0] == messages[1] and "error:" in messages[0]
     assert isinstance(build_parser(), argparse.ArgumentParser)
+
+
+def _closed_pipe_run(argv, stream, cwd):
+    """``python -m rpr3alg argv`` with ``stream`` (stdout or stderr) a pipe whose reader has
+    gone (``| head -1`` after its line): the exit status and the other stream."""
+    import os
+    import subprocess
+    import sys
+    r, w = os.pipe()
+    os.close(r)
+    other = "stderr" if stream == "stdout" else "stdout"
+    try:
+        p = subprocess.run([sys.executable, "-m", "rpr3alg", *argv], cwd=cwd, text=True,
+                           **{stream: w, other: subprocess.PIPE}, timeout=120)
+    finally:
+        os.close(w)
+    return p.returncode, getattr(p, other)
+
+
+@pytest.mark.parametrize("command, stream", [("inspect", "stdout"), ("verify", "stdout"),
+                                             ("check-config", "stdout"), ("resultant", "stderr")])
+def test_a_closed_output_pipe_ends_every_command_quietly(tmp_path, command, stream):
+    """Issue 27: ``rpr3alg inspect curves.csv | head -1`` ended in a ``BrokenPipeError``
+    traceback. Every command (the tools and the stages, whose log is standard error) stops
+    quietly with the status of a command ended by SIGPIPE, as Unix tools do."""
+    from rpr3alg.core.artifacts import write_atomic, write_sidecar
+
+    from ..helpers import ROOT
+    table = tmp_path / "curves.csv"
+    write_atomic(table, "branch,point\n" + "".join(f"1,{k}\n" for k in range(5000)))
+    write_sidecar(tmp_path / "curves.json", "curves", {}, outputs=[table])
+    argv = {"inspect": ["inspect", str(table)], "verify": ["verify", str(tmp_path)],
+            "check-config": ["check-config"], "resultant": RESULTANT}[command]
+    status, other = _closed_pipe_run(argv, stream, ROOT if command == "check-config" else tmp_path)
+    assert status == 141 and other == "", other

@@ -223,6 +223,49 @@ def test_check_config_names_the_file(tmp_path):
     assert q.returncode == 2 and "no.yaml': does not exist" in q.stderr and "Traceback" not in q.stderr
 
 
+
+def test_check_config_refuses_a_working_directory_it_cannot_write(tmp_path):
+    """Issue 27: in a read-only checkout Snakemake stops with its own PermissionError
+    traceback on .snakemake/. check-config says what the run needs to write, and where."""
+    import subprocess
+    import sys
+
+    from ..helpers import read_only_folder
+    work = tmp_path / "checkout"
+    work.mkdir()
+    argv = [sys.executable, "-m", "rpr3alg", "check-config", "--workflow-config",
+            str(ROOT / "config" / "config.yaml")]
+    with read_only_folder(work):
+        q = subprocess.run(argv, cwd=work, capture_output=True, text=True)
+    assert q.returncode == 2 and "Traceback" not in q.stderr, q.stderr
+    assert q.stderr.startswith(f"rpr3alg check-config: error: {work}: cannot be written (")
+    assert f"a run writes Snakemake's records in {work / '.snakemake'}" in q.stderr
+    assert "from a writable copy" in q.stderr and q.stderr.count("\n") == 1
+    q = subprocess.run(argv, cwd=work, capture_output=True, text=True)
+    assert q.returncode == 0 and q.stdout.startswith("config OK"), q.stderr
+
+
+def test_the_file_that_gives_each_key_is_recorded(tmp_path):
+    """Which config file set each key last (load_config's origins): a study's connect entries
+    are its own when its file (or a later one) gives them; inherited from the workflow's config
+    under a study that lists its own slices, they are not."""
+    from rpr3alg.workflow.config import given_with_slices
+    own = tmp_path / "own.yaml"
+    own.write_text("slices: []\n")
+    study = tmp_path / "study.yaml"
+    study.write_text("slices: []\nconnect: []\n")
+    for files, overrides, expected in (([ROOT / "config" / "config.yaml"], None, True),
+                                       ([ROOT / "config" / "config.yaml", own], None, False),
+                                       ([ROOT / "config" / "config.yaml", study], None, True),
+                                       ([ROOT / "config" / "config.yaml", own],
+                                        {"connect": []}, True)):
+        origins = {}
+        cfg = load_config(files, overrides, origins)
+        assert cfg == load_config(files, overrides)
+        assert origins["connect"] == (len(files) if overrides else 1 if files[-1] == study else 0)
+        assert given_with_slices(origins, "connect") is expected, files
+
+
 # --- issue 13: completeness over a range without a sweep ---------------------------------------
 
 def test_completeness_entries_are_exact_and_checked():

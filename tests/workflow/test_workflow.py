@@ -120,6 +120,23 @@ def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
     for stage in ("resultant", "factors", "roots", "couples", "cusps"):
         doc = json.loads(runs[0][f"results/paper/rho1_17/{stage}.json"])
         assert doc["parameters"]["method"] == "kernel", stage
+    # issue 27: rho1_27's cusps.csv and cusps.json copied into rho1_17, then --forcerun figures:
+    # the figures of 17 were redrawn with the cusps of 27. The job refuses them, naming the file
+    # and the parameter
+    import shutil
+    import time
+    d17, d27 = w / "results/paper/rho1_17", w / "results/paper/rho1_27"
+    for name in ("cusps.csv", "cusps.json"):
+        shutil.copy2(d27 / name, d17 / name)
+        os.utime(d17 / name, (time.time(), time.time()))   # newer than their inputs
+    p = _run(w, "results/paper/rho1_17/joint.png", "--cores", "1", "--configfile", "my.yaml",
+             "--forcerun", "figures")
+    assert p.returncode != 0
+    log = (w / "results/paper/logs/rho1_17/figures.log").read_text()
+    assert ("input results/paper/rho1_17/cusps.csv was made for another job: its sidecar "
+            "results/paper/rho1_17/cusps.json (stage cusps) records rho1 = 27 where this job has "
+            "rho1 = 17") in log, log
+    assert "Traceback" not in log and not (d17 / "joint.png").exists()
 
 
 def test_code_change_reruns_the_stages_it_affects(tmp_path):
@@ -346,10 +363,32 @@ def test_unusual_rho1_values_reach_their_jobs(tmp_path):
     assert "rho1_1.433333333333333333333e1/cusps.csv" in out and "rho1_1e20/cusps.csv" in out
 
 
+def _file_size_limit(limit):
+    def cap():
+        import resource
+        import signal
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)    # write() then fails with EFBIG
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return cap
+
+
 def test_a_redefined_geometry_does_not_mix_with_its_old_results(tmp_path):
     """results/paper/ made with d1 = 17.04; a study that redefines paper with d1 = 17.05 is
-    refused before any job, naming the geometry and both values; nothing is touched."""
+    refused before any job, naming the geometry and both values; nothing is touched. (Issue 27:
+    first under a file-size limit, ``ulimit -f``, below E1.poly's size: the derive job's log
+    says so in one line instead of an OSError traceback, and leaves no derive/ file.)"""
     w = _workdir(tmp_path)
+    e = dict(os.environ)
+    p = subprocess.run(SNAKEMAKE + ["--cores", "1", "results/paper/derive/F1.poly"], cwd=w,
+                       env=e, capture_output=True, text=True, timeout=600,
+                       preexec_fn=_file_size_limit(200_000))
+    assert p.returncode != 0
+    log = (w / "results/paper/logs/derive.log").read_text()
+    assert log.splitlines()[-1] == (
+        "rpr3alg derive: error: file too large writing results/paper/derive/E1.poly: the "
+        "file-size limit of this process (ulimit -f) is below the file's size: raise it and "
+        "rerun"), log
+    assert not list((w / "results/paper").glob("derive/*"))
     assert _run(w, "--cores", "1", "results/paper/derive/F1.poly").returncode == 0
     before = workflow_artifacts(w)
     cfg = _write(w, "other.yaml", "geometries:\n" + _geometry_line(d1="17.05") +
@@ -435,3 +474,57 @@ def test_connect_entries_run_aspects_and_planner_byte_identically(tmp_path):
         assert verify_motion_table(g, tab, rho, limits, sign, row.motion == "joint") > 0
     assert (d / "connect.gif").stat().st_size > 1000
     assert (w / "results/second/benchmarks/rho1_5/connect.tsv").exists()
+    # issue 27: every file the stages wrote is listed by a sidecar, the motions of connect/ by
+    # connect.json; inspect and verify follow the sidecar's paths
+    def rpr3alg(*args):
+        return subprocess.run([sys.executable, "-m", "rpr3alg", *args], cwd=w, text=True,
+                              capture_output=True)
+    motions = sorted((d / "connect").iterdir())
+    assert motions and len(motions) == (pairs.connected == "yes").sum()
+    q = rpr3alg("inspect", "results/second/rho1_5/connect.json")
+    assert q.returncode == 0 and f"outputs: {len(motions) + 6} listed; all match" in q.stdout
+    q = rpr3alg("verify", "results")
+    assert q.returncode == 0 and q.stdout.startswith("verified: "), q.stdout + q.stderr
+    motion = f"results/second/rho1_5/connect/{motions[0].name}"
+    text = (w / motion).read_text()
+    k = text.index("\n") + 1                      # the first digit of the first row, hand-edited
+    (w / motion).write_text(text[:k] + ("8" if text[k] == "9" else "9") + text[k + 1:])
+    for command in ("inspect", "verify"):
+        q = rpr3alg(command, motion if command == "inspect" else "results")
+        assert q.returncode == 2 and "Traceback" not in q.stderr
+        assert (f"{motion}: does not match the sidecar results/second/rho1_5/connect.json"
+                in q.stderr), q.stderr
+
+
+def test_a_connect_entry_runs_without_its_slice_listed(tmp_path):
+    """Issue 27: a connect entry whose slice is not among the slices was dropped without a word
+    (exit 0, "Nothing to be done"). It runs, with what it needs (the slice's curve and modes,
+    not its cusps); the entries the workflow's own config gives run at a study's listed slices
+    only, so that a study runs what it lists."""
+    w = _workdir(tmp_path)
+    cfg = _write(w, "c.yaml", "slices:\n  - {geometry: paper, rho1: 14.98}\ntrajectories: []\n"
+                 "connect:\n  - {geometry: paper, rho1: 17, rho2: 20, rho3: 20, limits: [10, 30]}\n")
+    p = _run(w, "-n", "--cores", "1", "--configfile", cfg)
+    out = p.stdout + p.stderr
+    assert p.returncode == 0, out[-2000:]
+    for planned in ("rho1_17/connectivity.csv", "rho1_17/aspects.csv", "rho1_14.98/cusps.csv"):
+        assert f"results/paper/{planned}" in out, planned
+    assert "results/paper/rho1_17/cusps.csv" not in out
+    assert "results/paper/rho1_14.98/connectivity.csv" not in out       # the default's entries
+    cfg = _write(w, "s.yaml", "slices:\n  - {geometry: paper, rho1: 17}\ntrajectories: []\n")
+    p = _run(w, "-n", "--cores", "1", "--configfile", cfg)
+    assert p.returncode == 0 and "connectivity.csv" not in p.stdout + p.stderr
+
+
+def test_a_read_only_checkout_is_refused_in_one_message(tmp_path):
+    """Issue 27: in a read-only checkout Snakemake stopped with its own PermissionError
+    traceback on .snakemake/. The workflow says what it needs to write before that."""
+    from ..helpers import read_only_folder
+    w = _workdir(tmp_path)
+    with read_only_folder(w):
+        p = _run(w, "-n", "--cores", "1")
+    out = p.stdout + p.stderr
+    assert p.returncode != 0
+    assert (f"{w}: cannot be written (" in out and "a run writes Snakemake's records in "
+            f"{w / '.snakemake'}" in out), out[-2000:]
+    assert "PermissionError" not in out and "OSError" not in out and "Traceback" not in out

@@ -442,6 +442,7 @@ def run(curves: str, cusps: str, DK: str, geometry: Geometry, rho1: Fraction, cu
         result["contrast"] = summary_of(g, rho1, cres)
     else:                              # declared by the rule: written, empty
         write_table(contrast_table, frame.iloc[:0])
+        outs.append(contrast_table)    # and listed, as every file a stage writes
     outs += figures(g, rho1, frame, ctable, curves, DKpoly, cusps, cusp, stems, gif)
     write_atomic(spath, json.dumps(result, indent=2, sort_keys=True) + "\n")
     write_sidecar(sidecar, "trajectory",

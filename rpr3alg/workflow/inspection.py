@@ -204,7 +204,8 @@ def verify(path: str) -> str:
     for sc, doc in sidecars.items():
         _check_sidecar(sc, doc, root if root.is_dir() else root.parent)
         vouched |= {os.path.abspath(f) for f in sidecar_files(sc, doc)}
-    for f in files:
+    # a damaged sidecar first: it is why the files it listed are listed by none
+    for f in sorted(files, key=lambda f: f.suffix != ".json"):
         if f in sidecars or os.path.abspath(f) in vouched:
             continue
         if f.suffix == ".json" and not listing_sidecars(f):

@@ -1,6 +1,7 @@
 """Non-singular assembly-mode changing trajectories around cusps, and the contrast."""
 import math
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -100,3 +101,20 @@ def test_trajectory_stage_writes_data_figures_and_animation(tmp_path, analysed, 
         assert (tmp_path / f"trajectory_B_{name}.png").exists()
     gif = Image.open(tmp_path / "trajectory_B.gif")
     assert gif.n_frames > 10
+    # issue 27: every file the stage writes is listed by its sidecar, the empty contrast table
+    # of a loop without contrast too (it was written, and listed by none)
+    for contrast in (True, False):
+        out = tmp_path / f"contrast_{contrast}"
+        out.mkdir()
+        outputs = stage_outputs("trajectory", out, cusp="B")
+        if not contrast:
+            run(curves=str(tmp_path / "curves.csv"), cusps=str(tmp_path / "cusps.csv"),
+                DK=str(tmp_path / "DK.poly"), geometry=paper, rho1=Fraction("14.98"), cusp="B",
+                radius=Fraction(1, 2), contrast=False, **outputs)
+        else:
+            for name in outputs.values():
+                (tmp_path / Path(name).name).rename(name)
+        sidecar = Path(outputs.pop("sidecar"))
+        listed = {Path(k).name for k in json.loads(sidecar.read_text())["outputs"]}
+        assert listed == {Path(p).name for p in outputs.values()} == \
+            {p.name for p in out.iterdir()} - {sidecar.name}

@@ -479,7 +479,8 @@ def test_connect_entries_run_aspects_and_planner_byte_identically(tmp_path):
     def rpr3alg(*args):
         return subprocess.run([sys.executable, "-m", "rpr3alg", *args], cwd=w, text=True,
                               capture_output=True)
-    motions = sorted((d / "connect").iterdir())
+    # (Snakemake marks the folder with a hidden .snakemake_timestamp of its own)
+    motions = sorted(p for p in (d / "connect").iterdir() if not p.name.startswith("."))
     assert motions and len(motions) == (pairs.connected == "yes").sum()
     q = rpr3alg("inspect", "results/second/rho1_5/connect.json")
     assert q.returncode == 0 and f"outputs: {len(motions) + 6} listed; all match" in q.stdout

@@ -197,7 +197,19 @@ def flood_label_of(labels, sign, ang, alpha: float, theta1: float, s: int) -> in
     return -1
 
 
-# --- issue 27: a folder a run cannot write ------------------------------------------------------
+# --- issue 27: a file-size limit, a folder a run cannot write ------------------------------------
+
+def file_size_limit(limit: int):
+    """A ``preexec_fn`` for a subprocess: files of at most ``limit`` bytes (as ``ulimit -f``),
+    SIGXFSZ ignored so that a longer write fails with EFBIG instead of killing the process."""
+    def cap():
+        import resource
+        import signal
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return cap
+
+
 
 def read_only_folder(path: Path):
     """A context manager: ``path`` read-only while it lasts. For a user, its mode (0o555); for

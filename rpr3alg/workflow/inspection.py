@@ -4,7 +4,11 @@ A path that is not a readable artifact (missing, a directory, a figure or anothe
 an empty table, text that is not UTF-8, broken JSON, a truncated polynomial) raises an
 :class:`~rpr3alg.core.errors.ArtifactError` whose one-line message names the file and what to do; so
 does an artifact whose checksum differs from the one recorded by the sidecar (a ``*.json`` of
-the same directory) that lists it among its ``outputs``.
+the same directory, or of the one above for a stage's subfolder such as ``connect/``) that lists
+it among its ``outputs``, or whose sidecar records another slice or geometry than its folder's.
+
+``python -m rpr3alg verify FOLDER`` applies the same checks to every artifact under a folder
+(:func:`verify`).
 """
 from __future__ import annotations
 
@@ -73,7 +77,8 @@ def _directory(p: Path, path: str) -> ArtifactError:
     shown = ", ".join(names[:_LISTED]) + (f" and {len(names) - _LISTED} more"
                                           if len(names) > _LISTED else "")
     return ArtifactError(f"{path}: is a directory, not an artifact: inspect one of its "
-                         f"{len(names)} entries: {shown}")
+                         f"{len(names)} entries: {shown} (or check every artifact under it: "
+                         f"python -m rpr3alg verify {path})")
 
 
 def geometry_record(folder: str | Path) -> tuple[Path, dict] | None:
@@ -128,12 +133,13 @@ def check_parameters(sc: Path, doc: dict, record_needed: bool = False,
                 "files it lists, and rerun the workflow (Snakemake remakes them)")
 
 
-def sidecar_state(sc: Path, doc: dict) -> tuple[dict[Path, str], list[Path], list[Path]]:
+def sidecar_state(sc: Path, doc: dict, digest=sha256) -> tuple[dict[Path, str], list[Path],
+                                                                list[Path]]:
     """The outputs a sidecar lists (where they are now, with their recorded sha256), those
-    changed since and those missing."""
+    changed since and those missing (``digest``: the checksum of a file)."""
     outputs = sidecar_files(sc, doc)
     missing = [f for f, _ in outputs.items() if not f.is_file()]
-    changed = [f for f, want in outputs.items() if f.is_file() and sha256(f) != want]
+    changed = [f for f, want in outputs.items() if f.is_file() and digest(f) != want]
     return outputs, changed, missing
 
 
@@ -161,11 +167,11 @@ def sidecar_check(path: str, strict: bool = False) -> str:
     return "checksum: matches its sidecar " + ", ".join(str(sc) for sc, _, _ in listed)
 
 
-def _check_sidecar(sc: Path, doc: dict, root: Path) -> None:
+def _check_sidecar(sc: Path, doc: dict, root: Path, digest) -> None:
     """A sidecar met by ``verify``: its parameters those of its folder and geometry record, its
     outputs present with their checksums, the inputs it records under ``root`` unchanged."""
     check_parameters(sc, doc, record_needed=True)
-    _, changed, missing = sidecar_state(sc, doc)
+    _, changed, missing = sidecar_state(sc, doc, digest)
     if missing:
         raise ArtifactError(f"{sc}: lists {missing[0]}, which is missing: rerun the workflow "
                             "(Snakemake remakes it)")
@@ -174,7 +180,7 @@ def _check_sidecar(sc: Path, doc: dict, root: Path) -> None:
                             f"after it was made): {RERUN}")
     under = os.path.abspath(root) + os.sep
     for f, want in sidecar_files(sc, doc, "inputs").items():
-        if os.path.abspath(f).startswith(under) and f.is_file() and sha256(f) != want:
+        if os.path.abspath(f).startswith(under) and f.is_file() and digest(f) != want:
             raise ArtifactError(f"{sc}: made from another version of {f} (its checksum differs "
                                 "from the one recorded), so what it lists is out of date: "
                                 f"rerun its stage with --forcerun {doc['stage']}")
@@ -200,9 +206,16 @@ def verify(path: str) -> str:
         files += [Path(folder) / n for n in sorted(names)
                   if not n.startswith(".") and n != "README.md"]
     sidecars = {f: doc for f in files if f.suffix == ".json" and (doc := sidecar_doc(f))}
+    digests: dict[str, str] = {}        # a derive/ file is an input of every slice: hashed once
+
+    def digest(f: Path) -> str:
+        key = os.path.abspath(f)
+        if key not in digests:
+            digests[key] = sha256(f)
+        return digests[key]
     vouched = set()
     for sc, doc in sidecars.items():
-        _check_sidecar(sc, doc, root if root.is_dir() else root.parent)
+        _check_sidecar(sc, doc, root if root.is_dir() else root.parent, digest)
         vouched |= {os.path.abspath(f) for f in sidecar_files(sc, doc)}
     # a damaged sidecar first: it is why the files it listed are listed by none
     for f in sorted(files, key=lambda f: f.suffix != ".json"):

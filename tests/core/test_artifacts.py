@@ -10,7 +10,7 @@ from rpr3alg.core.artifacts import read_poly, read_polys, write_atomic, write_po
 from rpr3alg.core.errors import ArtifactError
 from rpr3alg.core.polys import DK, SLICE, from_text, to_text
 
-from ..helpers import ROOT, poly_file
+from ..helpers import ROOT, file_size_limit, poly_file
 
 
 def test_polynomial_text_round_trip(paper_derived, tmp_path):
@@ -239,24 +239,13 @@ except WriteError as exc:
 """
 
 
-def _file_size_limit(limit: int):
-    """A ``preexec_fn``: files of at most ``limit`` bytes (as ``ulimit -f``), SIGXFSZ ignored
-    so that a longer write fails with EFBIG."""
-    def cap():
-        import resource
-        import signal
-        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
-    return cap
-
-
 def test_a_write_over_the_file_size_limit_is_one_line_and_leaves_nothing(tmp_path):
     """Issue 27: under ``ulimit -f`` a write ended in a raw ``OSError`` traceback. It is a
     ``WriteError`` naming the file, the cause and what to change, and neither the artifact nor
     its temporary file is left behind."""
     target = tmp_path / "Q.poly"
     p = subprocess.run([sys.executable, "-c", FSIZE_PROBE, str(target)], capture_output=True,
-                       text=True, cwd=ROOT, preexec_fn=_file_size_limit(10_000))
+                       text=True, cwd=ROOT, preexec_fn=file_size_limit(10_000))
     assert p.returncode == 0 and "Traceback" not in p.stderr, p.stderr
     assert p.stdout == (f"file too large writing {target}: the file-size limit of this process "
                         "(ulimit -f) is below the file's size: raise it and rerun\n")

@@ -9,7 +9,7 @@ from rpr3alg.core.artifacts import read_poly, write_sidecar
 from rpr3alg.core.errors import ArtifactError
 from rpr3alg.core.polys import SLICE
 
-from ..helpers import ROOT, poly_file, stage_command
+from ..helpers import ROOT, file_size_limit, poly_file, stage_command
 
 
 def test_stage_cli_reports_errors_without_traceback(tmp_path):
@@ -71,15 +71,6 @@ def _derived_files(paper, paper_derived, folder):
     return paths
 
 
-def _file_size_limit(limit):
-    def cap():
-        import resource
-        import signal
-        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)    # write() then fails with EFBIG
-        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
-    return cap
-
-
 def _resultant(inputs, out, **kw):
     return subprocess.run(stage_command("resultant", out, rho1="14.98", method="kernel",
                                         **inputs), capture_output=True, text=True, cwd=ROOT, **kw)
@@ -98,7 +89,7 @@ def test_a_file_size_limit_stops_a_stage_in_one_line_and_the_rerun_is_identical(
     assert len(reference["resultant.poly"]) > 20_000
     for p in out.iterdir():
         p.unlink()
-    p = _resultant(inputs, out, preexec_fn=_file_size_limit(20_000))
+    p = _resultant(inputs, out, preexec_fn=file_size_limit(20_000))
     assert p.returncode == 2 and "Traceback" not in p.stderr, p.stderr
     assert p.stderr.splitlines()[-1] == (
         f"rpr3alg resultant: error: file too large writing {out / 'resultant.poly'}: the "

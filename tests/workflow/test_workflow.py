@@ -13,7 +13,7 @@ import pytest
 
 from rpr3alg.workflow.provenance import copy_workflow
 
-from ..helpers import DATA, workflow_artifacts
+from ..helpers import DATA, file_size_limit, workflow_artifacts
 
 pytestmark = pytest.mark.workflow
 
@@ -363,15 +363,6 @@ def test_unusual_rho1_values_reach_their_jobs(tmp_path):
     assert "rho1_1.433333333333333333333e1/cusps.csv" in out and "rho1_1e20/cusps.csv" in out
 
 
-def _file_size_limit(limit):
-    def cap():
-        import resource
-        import signal
-        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)    # write() then fails with EFBIG
-        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
-    return cap
-
-
 def test_a_redefined_geometry_does_not_mix_with_its_old_results(tmp_path):
     """results/paper/ made with d1 = 17.04; a study that redefines paper with d1 = 17.05 is
     refused before any job, naming the geometry and both values; nothing is touched. (Issue 27:
@@ -381,7 +372,7 @@ def test_a_redefined_geometry_does_not_mix_with_its_old_results(tmp_path):
     e = dict(os.environ)
     p = subprocess.run(SNAKEMAKE + ["--cores", "1", "results/paper/derive/F1.poly"], cwd=w,
                        env=e, capture_output=True, text=True, timeout=600,
-                       preexec_fn=_file_size_limit(200_000))
+                       preexec_fn=file_size_limit(200_000))
     assert p.returncode != 0
     log = (w / "results/paper/logs/derive.log").read_text()
     assert log.splitlines()[-1] == (

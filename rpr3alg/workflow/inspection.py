@@ -129,7 +129,7 @@ def check_parameters(sc: Path, doc: dict, record_needed: bool = False,
             raise ArtifactError(
                 f"{subject or sc}: made for another slice or geometry: {whose} "
                 f"{'; '.join(f'{a} where {where} has {b}' for a, b in diffs)}: copied or moved "
-                f"here from another results folder, so not vouched for: delete {sc} and the "
+                f"here from another slice or geometry, so not vouched for: delete {sc} and the "
                 "files it lists, and rerun the workflow (Snakemake remakes them)")
 
 

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .core.artifacts import check_input, read_poly, read_sidecar, sha256
+from .core.artifacts import check_input, job_parameters, read_poly, read_sidecar, sha256
 from .core.checks import (DEFAULT_DIGITS, SWEEP_DIGITS, digits_setting, geometry_argument,
                           geometry_name, leg_length, rho1_interval, route_setting, slice_rho1,
                           stroke_limits)
@@ -74,7 +74,7 @@ def run_stage(stage: str, root: Path, values: dict, many: dict | None = None,
     outputs = {k: root / pattern.format(**fmt) for k, pattern in st.outputs.items()}
     inputs = {k: (many or {}).get(k) or str(root / STAGES[src[0]].outputs[src[1]].format(
         **fmt)) for k, src in st.inputs.items()}
-    check_stage_inputs(stage, inputs)
+    check_stage_inputs(stage, inputs, job_parameters({k: values[k] for k in st.params}))
     key = (str(Path(root).resolve()), stage, tuple(sorted(fmt.items())))
     params = repr(sorted((k, repr(values[k])) for k in st.params)) + repr(many)
     if made is None or made.get(key) != (params, _state(inputs, outputs)):

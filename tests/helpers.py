@@ -237,3 +237,47 @@ class Dual:
     def sin(self):
         c = self.v.cos()
         return Dual(self.v.sin(), [c * x for x in self.d])
+
+
+# --- issue 27: a file-size limit, a folder a run cannot write ------------------------------------
+
+def file_size_limit(limit: int):
+    """A ``preexec_fn`` for a subprocess: files of at most ``limit`` bytes (as ``ulimit -f``),
+    SIGXFSZ ignored so that a longer write fails with EFBIG instead of killing the process."""
+    def cap():
+        import resource
+        import signal
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return cap
+
+
+
+def read_only_folder(path: Path):
+    """A context manager: ``path`` read-only while it lasts. For a user, its mode (0o555); for
+    root, whom modes do not stop, a read-only bind mount of it over itself (the test is
+    skipped where mounting is not allowed)."""
+    import contextlib
+    import os
+    import subprocess
+
+    import pytest
+
+    @contextlib.contextmanager
+    def folder():
+        if os.geteuid() != 0:
+            mode = path.stat().st_mode
+            path.chmod(0o555)
+            try:
+                yield path
+            finally:
+                path.chmod(mode)
+            return
+        if subprocess.run(["mount", "--bind", "-o", "ro", str(path), str(path)],
+                          capture_output=True).returncode != 0:
+            pytest.skip("a read-only bind mount is not allowed here (and root ignores modes)")
+        try:
+            yield path
+        finally:
+            subprocess.run(["umount", str(path)], check=True)
+    return folder()

@@ -49,12 +49,20 @@ from .sweeps.sweep import symbolic_factors, symbolic_Q, sweep_counts
 PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", "d3": "20.84"}
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
            "peak_memory_mb": 1024.0, "pari_ratio": 2.0, "pictures_s": 10.0,
-           "connect_slice_s": 5.0, "connect_joint_s": 60.0,
+           "connect_slice_s": 5.0, "connect_joint_s": 60.0, "thin_case_s": 10.0,
            # issue 15: what studies wait for
            "workflow_ratio": 1.2, "small_job_s": 0.25, "resultant_job_pari_ratio": 0.25,
            "trajectory_job_s": 3.0, "max_cusps_hours": 1.0}
 
 CONNECT_POINT = ("20", "20", ["10", "30"])      # (rho2, rho3, strokes) at the bench's rho1
+
+# thin components, walls and passages that a uniform grid leaves open: (what, geometry, rho1,
+# point (rho2, rho3) or None for the count alone, strokes)
+NARROW = {"A2x": "14.11", "A3x": "3.03", "A3y": "5.95", "d1": "19.99", "d2": "13.35",
+          "d3": "8.4"}
+THIN_CASES = (("count of aspects, two thin components", PAPER, "27", None, ["15", "35"]),
+              ("a pair apart by a thin wall", PAPER, "27", ("16", "19.6"), ["15", "35"]),
+              ("a pair joined by a 1.5-degree passage", NARROW, "16", ("18", "15"), ["8", "26"]))
 
 
 # the default rasters of the config contract
@@ -252,6 +260,21 @@ def slice_pictures_time(g: Geometry, rho1: Fraction, d, roots_cusps) -> float:
     return time.perf_counter() - t0
 
 
+def thin_rows(rep: int) -> None:
+    """The cases a uniform grid leaves open (:data:`THIN_CASES`), each settled by proof."""
+    for what, text, r1, point, lim in THIN_CASES:
+        geo = Geometry.from_text("bench", text)
+        if point is None:
+            t, amap = _median_time(lambda: aspects(geo, r1, lim), rep)
+            got = amap.count_text()
+        else:
+            t, c = _median_time(lambda: connectivity(geo, r1, *point, lim), rep)
+            got = ", ".join(f"{p.i}-{p.j} {p.connected}" for p in c.pairs
+                            if c.modes[p.i - 1].sign == c.modes[p.j - 1].sign)
+        print(f"  {what:<40} {t:6.2f} s   {got} (target <= {TARGETS['thin_case_s']:.0f} s: "
+              f"{_verdict(t, TARGETS['thin_case_s'])})")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m rpr3alg.bench", description=__doc__)
     ap.add_argument("--rho1", default="14.98")
@@ -377,11 +400,12 @@ def main(argv: list[str] | None = None) -> int:
                 return amap, connectivity(g, rho1, r2, r3, lim, motion)
             t, (amap, c) = _median_time(_plan, 1 if motion == "joint" else rep)
             yes = sum(p.connected == "yes" for p in c.pairs)
-            what = (f"{len(amap.aspects)} aspects + " if amap else "") + \
-                f"{len(c.pairs)} pairs ({yes} joined, {len(c.amap.aspects)} aspects)"
+            what = (f"{amap.count_text()} + " if amap else "") + \
+                f"{len(c.pairs)} pairs ({yes} joined; {c.amap.count_text()})"
             print(f"  {'aspects and pairs of a point, slice' if motion == 'slice' else 'pairs of a point, legs all moving'}"
                   f" {t:6.2f} s   {what}, strokes [{lim[0]}, {lim[1]}] (target <= "
                   f"{TARGETS[key]:.0f} s: {_verdict(t, TARGETS[key])})")
+        thin_rows(rep)
     if args.workflow_slices:
         workflow_rows(g, rho1, args.workflow_slices, t_pari, args.digits, rep)
     if args.max_cusps_geometries:

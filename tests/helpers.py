@@ -133,17 +133,23 @@ def verify_motion_table(g: Geometry, table, rho: tuple, limits, sign: int, joint
     return lowest
 
 
-def flood_fill_labels(g: Geometry, rho1, limits, n: int = 600):
+def flood_fill_labels(g: Geometry, rho1, limits, n: int = 600, window=None):
     """An independent labelling of the torus: the pixel centres of an ``n x n`` grid, free of
     each sign by floats (the pose-built determinant, legs in the strokes), joined by a
     breadth-first search over the 4 neighbours with the seam wrapped. Returns ``(labels,
-    sign_of_pixel, angles)``, labels -1 where no sign is free."""
+    sign_of_pixel, angles)``, labels -1 where no sign is free. With ``window = ((a0, a1), (t0,
+    t1))`` (radians) the grid covers that rectangle only, nothing wrapped, and ``angles`` is
+    the pair of pixel-centre arrays."""
     import math
     from collections import deque
 
     import numpy as np
-    ang = -math.pi + (np.arange(n) + 0.5) * 2 * math.pi / n
-    A, T = np.meshgrid(ang, ang, indexing="ij")
+    if window is None:
+        ang = -math.pi + (np.arange(n) + 0.5) * 2 * math.pi / n
+        axes = (ang, ang)
+    else:
+        axes = tuple(lo + (np.arange(n) + 0.5) * (hi - lo) / n for lo, hi in window)
+    A, T = np.meshgrid(*axes, indexing="ij")
     r = float(rho1)
     d1, p, h = float(g.d1), float(g.p), math.sqrt(float(g.h2))
     B1 = (r * np.cos(T), r * np.sin(T))
@@ -162,6 +168,7 @@ def flood_fill_labels(g: Geometry, rho1, limits, n: int = 600):
             ok &= (R >= lo2) & (R <= hi2)
     sign = np.where(ok, np.sign(det), 0).astype(int)
     labels = -np.ones((n, n), int)
+    wrap = window is None
     current = 0
     for i0 in range(n):
         for j0 in range(n):
@@ -172,13 +179,16 @@ def flood_fill_labels(g: Geometry, rho1, limits, n: int = 600):
             queue = deque([(i0, j0)])
             while queue:
                 i, j = queue.popleft()
-                for a, b in (((i + 1) % n, j), ((i - 1) % n, j), (i, (j + 1) % n),
-                             (i, (j - 1) % n)):
+                for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+                    if wrap:
+                        a, b = a % n, b % n
+                    elif not (0 <= a < n and 0 <= b < n):
+                        continue
                     if labels[a, b] < 0 and sign[a, b] == s:
                         labels[a, b] = current
                         queue.append((a, b))
             current += 1
-    return labels, sign, ang
+    return labels, sign, (axes[0] if wrap else axes)
 
 
 def flood_label_of(labels, sign, ang, alpha: float, theta1: float, s: int) -> int:

@@ -319,33 +319,43 @@ def colour_of(a: Aspect, cmap):
 def draw_aspects(ax, amap: AspectMap, cmap, alpha: float = 1.0, refined: bool = True):
     """The slice's torus in degrees as vector boxes: each aspect's free boxes in its colour, the
     undecided boxes along its boundary lighter, and (``refined``) the outlines of the boxes the
-    subdivision refined (thin passages, walls, the curves)."""
-    from matplotlib.collections import PolyCollection
+    subdivision refined (thin passages, walls, the curves). One compound path per colour (an
+    SVG of a few paths, not one element per box)."""
+    import numpy as np
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MPath
     sub = amap.sub
     refined_below = 360 / sub.base[-1] / 4          # boxes split at least twice per side
-    polys, colours, edges = [], [], []
+    groups: dict = {}                               # colour -> rectangles
+    edges = []
     for key, st in sub.status.items():
         (a0, a1), (t0, t1) = (tuple(math.degrees(x) for x in side) for side in sub.float_box(key))
-        rect = [(a0, t0), (a1, t0), (a1, t1), (a0, t1)]
+        rect = ((a0, t0), (a1, t0), (a1, t1), (a0, t1), (a0, t0))
         col = None
         for n, s in enumerate((1, -1)):
             asp = amap.aspect_at(key, s)
             if asp is None:
                 continue
-            c = colour_of(asp, cmap)
-            col = c if st[n] == FREE else (0.5 + c[0] / 2, 0.5 + c[1] / 2, 0.5 + c[2] / 2, 1)
+            c = tuple(colour_of(asp, cmap)[:3])
+            col = c if st[n] == FREE else tuple(0.5 + x / 2 for x in c)
             if st[n] == FREE:
                 break
         if col is not None:
-            polys.append(rect)
-            colours.append(col)
+            groups.setdefault(col, []).append(rect)
         if refined and sub.width_deg(key) <= refined_below:
             edges.append(rect)
-    ax.add_collection(PolyCollection(polys, facecolors=colours, edgecolors="none",
-                                     alpha=alpha, rasterized=False))
+
+    def compound(rects):
+        verts = np.array(rects, float).reshape(-1, 2)
+        codes = np.tile([MPath.MOVETO] + [MPath.LINETO] * 3 + [MPath.CLOSEPOLY], len(rects))
+        return MPath(verts, codes)
+
+    # add_artist: the limits are set below (add_patch would walk every box for them)
+    for col in sorted(groups):
+        ax.add_artist(PathPatch(compound(groups[col]), facecolor=col, edgecolor="none",
+                                alpha=alpha, lw=0))
     if edges:
-        ax.add_collection(PolyCollection(edges, facecolors="none", edgecolors="0.25",
-                                         linewidths=0.1))
+        ax.add_artist(PathPatch(compound(edges), facecolor="none", edgecolor="0.25", lw=0.1))
     ax.set_xlim(-180, 180)
     ax.set_ylim(-180, 180)
 

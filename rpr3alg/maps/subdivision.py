@@ -66,7 +66,7 @@ BLOCKED, UNRESOLVED, REGULAR, FREE = 0, 1, 2, 3
 STATUS_NAMES = {BLOCKED: "blocked", UNRESOLVED: "unresolved", REGULAR: "regular", FREE: "free"}
 
 BASE_CELLS = 16                 # cells per side of the torus at the start
-MAX_LEVEL = 12                  # halvings per axis: the finest boxes 360 / 2^16, 0.0055 degrees
+MAX_LEVEL = 16                  # halvings per axis: the finest boxes 360 / 2^20, 0.00034 degrees
 FRONT_DEPTH = 2                 # a box marked for a pair is split this many times over in a round
 MAX_BOXES = {2: 200_000, 3: 30_000}     # box evaluations allowed (the budget), per dimension
 

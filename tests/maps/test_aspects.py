@@ -99,6 +99,51 @@ def test_within_strokes_the_count_is_a_theorem_that_the_flood_fill_confirms(pape
         assert amap.count == count
 
 
+def test_a_sliver_that_a_fine_grid_misses_is_counted_and_confirmed_up_close():
+    """A design with two slivers of about one square degree (each thinner than a pixel of
+    the 512- and 1024-pixel flood fills, which see only scattered pixels there): the count
+    proves 4 aspects, and a flood fill of a window round each sliver finds one component, off
+    the window's edge (so it is a component of the torus), within the proved area bounds."""
+    from rpr3alg.core.geometry import Geometry
+    g = Geometry.from_text("sliver", {"A2x": "12.5", "A3x": "7.21", "A3y": "16.88",
+                                      "d1": "23.68", "d2": "16.19", "d3": "20.48"})
+    rho1 = Fraction(721, 25)
+    lim = Limits(Fraction(1367, 79), Fraction(586070, 6399))
+    amap = aspects(g, rho1, lim)
+    assert amap.count_proved and amap.count == 4
+    slivers = [a for a in amap.aspects if a.size_upper < 5]
+    assert len(slivers) == 2 and {a.sign for a in slivers} == {1, -1}
+    for n in (512, 1024):                       # the whole-torus fills miss them
+        labels, _, _ = flood_fill_labels(g, rho1, lim, n)
+        sizes = np.bincount(labels[labels >= 0]) * (360 / n) ** 2
+        assert (sizes >= MIN_AREA).sum() == 2 and (sizes[sizes < MIN_AREA] < 0.6).all()
+    sub = amap.sub
+    for a in slivers:
+        centre = [float(a.point[1]), float(a.point[2])]
+        sides = [[], []]                        # the region's boxes next to the point
+        for k in amap.analysis.regions[a.sign][a.region].leaves:
+            for ax, (lo, hi) in enumerate(sub.float_box(k)):
+                shift = 2 * math.pi * round((centre[ax] - (lo + hi) / 2) / (2 * math.pi))
+                sides[ax].append((lo + shift, hi + shift))
+        (a0, a1), (t0, t1) = ((min(x[0] for x in sd), max(x[1] for x in sd)) for sd in sides)
+        pad_a, pad_t = (a1 - a0) / 4, (t1 - t0) / 4
+        window = ((a0 - pad_a, a1 + pad_a), (t0 - pad_t, t1 + pad_t))
+        n = 800
+        labels, sign, (ia, it) = flood_fill_labels(g, rho1, lim, n, window)
+        i = int(np.argmin(abs(ia - float(a.point[1]))))
+        j = int(np.argmin(abs(it - float(a.point[2]))))
+        lab = labels[i, j]
+        assert lab >= 0 and sign[i, j] == a.sign
+        comp = labels == lab
+        assert not (comp[0].any() or comp[-1].any() or comp[:, 0].any() or comp[:, -1].any())
+        pixel = math.degrees(ia[1] - ia[0]) * math.degrees(it[1] - it[0])
+        assert a.size_lower <= comp.sum() * pixel <= a.size_upper
+        # and no other component of that sign in the window (the sliver is one aspect)
+        others = np.unique(labels[(sign == a.sign) & ~comp])
+        assert all((labels == k).sum() * pixel < 0.01 or (labels == k)[[0, -1]].any()
+                   or (labels == k)[:, [0, -1]].any() for k in others)
+
+
 def test_the_second_manipulator_and_random_geometries(second):
     cases = [(second, Fraction(5))] + [random_case(seed) for seed in (2, 5, 11)]
     for g, rho1 in cases:

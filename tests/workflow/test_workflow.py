@@ -520,3 +520,42 @@ def test_a_read_only_checkout_is_refused_in_one_message(tmp_path):
     assert (f"{w}: cannot be written (" in out and "a run writes Snakemake's records in "
             f"{w / '.snakemake'}" in out), out[-2000:]
     assert "PermissionError" not in out and "OSError" not in out and "Traceback" not in out
+
+
+def test_connect_entries_settle_thin_walls_and_passages(tmp_path):
+    """The issue's cases through ``connect:`` entries of slices not otherwise listed: the
+    paper's manipulator at rho1 = 27 within [15, 35] has 6 aspects (count proved) and modes 1
+    and 3 of (16, 19.6) are apart (a wall); a design's modes 1 and 4 are joined through a
+    passage about 1.5 degrees wide (a motion re-verified from its table alone)."""
+    from fractions import Fraction
+
+    from ..helpers import verify_motion_table
+    from rpr3alg.core.checks import Limits
+    from rpr3alg.core.geometry import Geometry
+    w = _workdir(tmp_path)
+    cfg = _write(w, "three.yaml", "geometries:\n" + PAPER_LINE +
+                 "  narrow: {A2x: 14.11, A3x: 3.03, A3y: 5.95, d1: 19.99, d2: 13.35, d3: 8.4}\n"
+                 "slices: []\ntrajectories: []\nconnect:\n"
+                 "  - {geometry: paper, rho1: 27, rho2: 16, rho3: 19.6, limits: [15, 35]}\n"
+                 "  - {geometry: narrow, rho1: 16, rho2: 18, rho3: 15, limits: [8, 26]}\n")
+    p = _run(w, "--cores", "2", "--configfile", cfg)
+    assert p.returncode == 0, p.stderr
+    d = w / "results" / "paper" / "rho1_27"
+    side = json.loads((d / "aspects.json").read_text())["summary"]["15..35"]
+    assert side["count"] == 6 and side["count_proved"] is True
+    pairs = pd.read_csv(d / "connectivity.csv")
+    row = pairs[(pairs.mode_i == 1) & (pairs.mode_j == 3)].iloc[0]
+    assert row.connected == "no" and "wall of" in row.reason
+    assert "undecided" not in set(pairs.connected)
+    d = w / "results" / "narrow" / "rho1_16"
+    pairs = pd.read_csv(d / "connectivity.csv")
+    modes = pd.read_csv(d / "connect_modes.csv")
+    row = pairs[(pairs.mode_i == 1) & (pairs.mode_j == 4)].iloc[0]
+    assert row.connected == "yes" and "undecided" not in set(pairs.connected)
+    g = Geometry.from_text("narrow", {"A2x": "14.11", "A3x": "3.03", "A3y": "5.95",
+                                      "d1": "19.99", "d2": "13.35", "d3": "8.4"})
+    sign = 1 if modes[modes["mode"] == 1].det_sign.iloc[0] == "+" else -1
+    tab = pd.read_csv(d / row.path, dtype=str)
+    assert verify_motion_table(g, tab, (Fraction(16), Fraction(18), Fraction(15)),
+                               Limits(Fraction(8), Fraction(26)), sign, False) > 0
+

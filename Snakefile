@@ -1,6 +1,7 @@
-# rpr3alg: the cusp pipeline of Zein, Wenger and Chablat (Section 4.2, steps 1-7), one rule per
-# stage: derive -> resultant -> factor -> roots -> backsub -> cusps; then, per slice, the
-# singular curves, the assembly modes over the slice and the figures.
+# rpr3alg: the cusp pipeline of Zein, Wenger and Chablat (Section 4.2, steps 1-7) and what
+# follows from it (curves, modes, figures, aspects, the planner, sweeps, critical values, the
+# studies). One rule per stage, each made from its entry of the stage registry
+# (rpr3alg/workflow/stages.py: `python -m rpr3alg --help` lists them) by rules/stages.smk.
 from snakemake.utils import min_version
 
 min_version("9.27")  # as pyproject.toml
@@ -13,22 +14,10 @@ report: "report/workflow.rst"
 
 
 include: "rules/common.smk"
-include: "rules/derive.smk"
-include: "rules/resultant.smk"
-include: "rules/factor.smk"
-include: "rules/roots.smk"
-include: "rules/backsub.smk"
-include: "rules/cusps.smk"
-include: "rules/curves.smk"
-include: "rules/modes.smk"
-include: "rules/figures.smk"
-include: "rules/sweep.smk"
-include: "rules/trajectory.smk"
-include: "rules/aspects.smk"
-include: "rules/connect.smk"
-include: "rules/explorer.smk"
-include: "rules/panel.smk"
+include: "rules/maps.smk"
+include: "rules/sweeps.smk"
 include: "rules/studies.smk"
+include: "rules/stages.smk"
 
 
 # Trivial rules run on the submitting host under a cluster executor (profiles/slurm).

@@ -20,7 +20,7 @@ from rpr3alg.core.exact import canonical_decimal  # noqa: E402
 from rpr3alg.workflow import jobserver  # noqa: E402
 from rpr3alg.workflow.hooks import run_ended, run_started  # noqa: E402
 from rpr3alg.workflow.provenance import source_hash  # noqa: E402
-from rpr3alg.workflow.stages import STAGES, is_many, output_path  # noqa: E402
+from rpr3alg.workflow.stages import STAGES, log_path, output_path  # noqa: E402
 
 
 def _config_files():
@@ -114,30 +114,89 @@ def stage_hash(stage):
     return source_hash(STAGES[stage].module)
 
 
-# Paths and commands of the rules come from the stage registry (rpr3alg/workflow/stages.py).
+# Every rule is made from its entry of the stage registry (rpr3alg/workflow/stages.py) by
+# rules/stages.smk with the functions below; a wing's file of rules/ holds what the registry
+# names and cannot hold itself (the functions of the wildcards that feed its parameters).
 
-def stage_inputs(stage, **lists):
+def source(stage, name):
+    """Where the workflow takes parameter ``name`` of ``stage`` from (its ``Param.source``):
+    the job's wildcard, its geometry, a config setting (read when the job is made: a study's
+    settings exist only when the study is configured), or a function of the wing."""
+    src = STAGES[stage].params[name].source
+    if src == "wildcard":
+        return wildcard(name)
+    if src == "geometry":
+        return geometry_json
+    if src.startswith("settings."):
+        attrs = src.split(".")[1:]
+
+        def setting(wc):
+            value = SETTINGS
+            for a in attrs:
+                value = getattr(value, a)
+            return value
+        return setting
+    return globals()[src]
+
+
+def stage_params(stage):
+    """The parameters of ``stage``'s rule: each from its source, and the hash of its code."""
+    out = {name: source(stage, name) for name in STAGES[stage].params}
+    out["code"] = stage_hash(stage)
+    return out
+
+
+def expansion(stage, name):
+    """The files of the list input ``name`` of ``stage`` (a function of the job's wildcards):
+    one per batch of the stage that makes them, or per wildcards a wing function gives."""
+    src, art, how = STAGES[stage].inputs[name]
+
+    def files(wc):
+        if how == "batches":
+            count = source(src, "batches")(wc)
+            each = [{"batch": i} for i in range(count)]
+        else:
+            each = globals()[how](wc)
+        return [path(src, art, **{**dict(wc), **w}) for w in each]
+    return files
+
+
+def stage_inputs(stage):
     """The inputs of ``stage``, named as its run() keywords, paths from the stages that make
-    them; ``lists``: the inputs that are lists of files (functions of the wildcards)."""
+    them (a list of files for those the registry expands)."""
     out = {}
     for name, (src, art, *many) in STAGES[stage].inputs.items():
-        out[name] = lists[name] if many else output_path(src, art)
+        out[name] = expansion(stage, name) if many else output_path(src, art)
     return out
 
 
-def stage_outputs(stage, reports=None, directories=()):
-    """The outputs of ``stage`` (patterns of the registry); ``reports``: ``{name: kwargs of
-    report()}`` for the outputs shown in the HTML report; ``directories``: outputs that are
-    folders."""
-    reports = reports or {}
+def stage_outputs(stage):
+    """The outputs of ``stage`` (patterns of the registry): those its rule shows in the HTML
+    report marked so, those that are folders as directories."""
+    r = STAGES[stage].rule
     out = {}
-    for name, path in STAGES[stage].outputs.items():
-        if name in directories:
-            path = directory(path)
-        elif name in reports:
-            path = report(path, **reports[name])
-        out[name] = path
+    for name, pattern in STAGES[stage].outputs.items():
+        if name in r.directories:
+            pattern = directory(pattern)
+        elif name in r.reports:
+            caption, category, sub = r.reports[name]
+            pattern = report(pattern, caption=caption, category=category,
+                             **({"subcategory": sub} if sub else {}))
+        out[name] = pattern
     return out
+
+
+def stage_resources(stage):
+    """The memory (MB) and time (minutes) a job of ``stage`` may take (its rule in the
+    registry: plus the mode rasters it holds, per slice of its list inputs)."""
+    r = STAGES[stage].rule
+    mem = r.mem_mb
+    if r.memory == "raster":
+        mem = raster_mem_mb(r.mem_mb)
+    elif r.memory == "raster per slice":
+        first = next(n for n, spec in STAGES[stage].inputs.items() if len(spec) == 3)
+        mem = lambda wc: raster_mem_mb(r.mem_mb, len(expansion(stage, first)(wc)))
+    return {"mem_mb": mem, "runtime": r.runtime}
 
 
 def stage_shell(stage):
@@ -157,93 +216,6 @@ def stage_shell(stage):
     for name in st.outputs:
         words.append(f"--{name.replace('_', '-')} {{output.{name}}}")
     return " ".join(words) + " 2> {log}"
-
-
-SWEEPS = {s.geometry: s for s in SETTINGS.sweeps}
-# the range of the completeness proof of a geometry: its sweep's, or its completeness entry's
-PROOF_RANGES = {**{s.geometry: s for s in SETTINGS.sweeps},
-                **{c.geometry: c for c in SETTINGS.completeness}}
-
-
-def sweep_range(wildcards):
-    """A sweep's range as exact text ``from:to:step``."""
-    s = SWEEPS[wildcards.geometry]
-    return f"{s.start}:{s.stop}:{s.step}"
-
-
-def surface_range(wildcards):
-    """The surface's rho1 grid: the sweep's range in 100 steps (at least its own step)."""
-    s = SWEEPS[wildcards.geometry]
-    step = max(s.step, (s.stop - s.start) / 100)
-    return f"{s.start}:{s.stop}:{step}"
-
-
-def sweep_batches(stage, output):
-    """The files of ``output`` of every batch of a geometry's sweep."""
-    def files(wildcards):
-        return [path(stage, output, geometry=wildcards.geometry, batch=i)
-                for i in range(SETTINGS.sweep_batches)]
-    return files
-
-
-TRAJECTORIES = {(t.geometry, t.rho1_text, t.cusp): t for t in SETTINGS.trajectories}
-
-
-def trajectory_setting(name):
-    """A setting of the trajectory of a job, as text for the shell."""
-    def get(wc):
-        t = TRAJECTORIES[(wc.geometry, wc.rho1, wc.cusp)]
-        if name == "contrast":
-            return "true" if t.contrast else "false"
-        return str(getattr(t, name))
-    return get
-
-
-CONNECT = {}     # (geometry, rho1 text) -> the slice's connect entries
-for _c in SETTINGS.connect:
-    CONNECT.setdefault((_c.geometry, _c.rho1_text), []).append(_c)
-
-
-def connect_points(wc):
-    """The connect entries of a slice as JSON text, for the shell."""
-    return json.dumps([c.as_json() for c in CONNECT[(wc.geometry, wc.rho1)]], sort_keys=True)
-
-
-def connect_limits(wc):
-    """The distinct strokes of a slice's connect entries (JSON), for its aspects."""
-    seen = []
-    for c in CONNECT[(wc.geometry, wc.rho1)]:
-        lim = c.as_json()["limits"]
-        if lim is not None and lim not in seen:
-            seen.append(lim)
-    return json.dumps(seen)
-
-
-def panel_inputs(stage, output):
-    """The per-slice files a geometry's panel needs (``output`` of ``stage`` of each slice)."""
-    def files(wildcards):
-        return [path(stage, output, geometry=wildcards.geometry, rho1=canonical_decimal(r))
-                for r in SETTINGS.panels[wildcards.geometry]]
-    return files
-
-
-def panel_rho1(wildcards):
-    return " ".join(canonical_decimal(r) for r in SETTINGS.panels[wildcards.geometry])
-
-
-# Studies over many geometries (rules/studies.smk)
-STUDIES = "results/studies"   # their logs and benchmarks
-
-
-def study_batches(stage, n):
-    """The tables of the ``n`` batches of a study."""
-    return [path(stage, "table", batch=i) for i in range(n)]
-
-
-def included_geometries():
-    """The named geometries of the maximum-cusp study, as a JSON list for the shell."""
-    names = SETTINGS.max_cusps.include if SETTINGS.max_cusps else ()
-    return json.dumps([json.loads(SETTINGS.geometry_json(n)) for n in names], sort_keys=True)
 
 
 def all_targets():

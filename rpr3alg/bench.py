@@ -67,7 +67,7 @@ THIN_CASES = (("count of aspects, two thin components", PAPER, "27", None, ["15"
 
 # the default rasters of the config contract
 RESOLUTION = int(CONTRACT["modes.resolution"].default)
-C_RESOLUTION = int(CONTRACT["modes.config_resolution"].default)
+C_RESOLUTION = int(CONTRACT["modes.cspace_resolution"].default)
 
 def _median_time(fn, repeat: int) -> tuple[float, object]:
     times, out = [], None

@@ -6,7 +6,7 @@ workflow's own artifact, with no Snakemake and no second implementation.
 ...                           d2="16.54", d3="20.84")
 >>> m
 Manipulator('paper', A2x=15.91, A3x=0, A3y=10, d1=17.04, d2=16.54, d3=20.84)
->>> s = m.slice("14.98", method="kernel", digits=40)
+>>> s = m.slice("14.98", route="kernel", digits=40)
 >>> len(s.cusps), s.complete
 (6, 'proved')
 >>> s
@@ -41,11 +41,12 @@ from .core.polys import DK as DK_RING
 from .maps.aspects import located_modes
 from .maps.connect import connectivity, motion_table, pair_rows
 from .maps.figures import draw_cspace, draw_joint
-from .workflow.config import CONTRACT, check_results_folder
-from .workflow.stages import STAGES, check_stage_inputs, stage_runner
+from .workflow.config import CONTRACT
+from .workflow.folders import check_results_folder
+from .workflow.stages import RESULTS, STAGES, check_stage_inputs, stage_runner
 
 RASTER = {"box": None, "resolution": int(CONTRACT["modes.resolution"].default),
-          "config_resolution": int(CONTRACT["modes.config_resolution"].default)}
+          "config_resolution": int(CONTRACT["modes.cspace_resolution"].default)}
 # the stages of one slice a Slice runs: its folder (or the geometry's derive/), and parameters
 # it holds (the trajectory, aspects and connect stages take more, from the config)
 SLICE_STAGES = ("derive",) + tuple(
@@ -139,13 +140,20 @@ class Manipulator:
     def _run(self, stage: str, values: dict, many: dict | None = None,
              **wildcards) -> dict[str, Path]:
         # the workflow's rule: results/NAME/ holds the results of one geometry, on every call
-        check_results_folder(self.geometry, self.root / "results", "name", self.geometry.name)
+        check_results_folder(self.geometry, self.root / RESULTS, "name", self.geometry.name)
         return run_stage(stage, self.root, {**self._values(), **values}, many, MADE,
                          geometry=self.geometry.name, **wildcards)
 
-    def slice(self, rho1, method: str = "paper", digits: int = DEFAULT_DIGITS) -> "Slice":
-        """The slice ``rho1`` (exact: decimal text, an int, a Decimal or a Fraction)."""
-        return Slice(self, slice_rho1(rho1, "rho1"), route_setting(method),
+    def slice(self, rho1, route: str = "paper", digits: int = DEFAULT_DIGITS,
+              method: str | None = None) -> "Slice":
+        """The slice ``rho1`` (exact: decimal text, an int, a Decimal or a Fraction), by the
+        ``route`` (``paper`` or ``kernel``; ``method`` is its older name, still accepted)."""
+        if method is not None:
+            if route != "paper" and route != method:
+                raise ConfigError("route", route, f"and method = {method!r} are one argument "
+                                  "(method is its older name): give route only")
+            route = method
+        return Slice(self, slice_rho1(rho1, "rho1"), route_setting(route),
                      digits_setting(digits, "digits"))
 
     def sweep(self, start, stop, step, digits: int = SWEEP_DIGITS) -> pd.DataFrame:

@@ -13,8 +13,9 @@ from snakemake.settings.types import DeploymentMethod
 
 BASEDIR = Path(workflow.basedir)
 sys.path.insert(0, str(BASEDIR))
-from rpr3alg.workflow.config import (  # noqa: E402
-    check_results_geometries, check_writable, given_with_slices, load_config, settings)
+from rpr3alg.workflow.config import settings  # noqa: E402
+from rpr3alg.workflow.folders import check_results_geometries, check_writable  # noqa: E402
+from rpr3alg.workflow.loader import given_with_slices, load_config  # noqa: E402
 from rpr3alg.core.errors import ConfigError, WriteError  # noqa: E402
 from rpr3alg.core.exact import canonical_decimal  # noqa: E402
 from rpr3alg.workflow import jobserver  # noqa: E402
@@ -89,7 +90,7 @@ def raster_mem_mb(base, slices=1):
     """Memory (MB, the address space a job may take) of a stage that holds the mode rasters of
     ``slices`` slices: ``base`` plus 150 bytes a pixel (measured: modes at 2001 x 2001 peaks
     below 1000 MB, figures below 1500 MB)."""
-    pixels = SETTINGS.modes_resolution ** 2 + SETTINGS.config_resolution ** 2
+    pixels = SETTINGS.modes_resolution ** 2 + SETTINGS.cspace_resolution ** 2
     return base + (150 * pixels * slices) // 10**6
 
 

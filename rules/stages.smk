@@ -2,28 +2,34 @@
 # message, log, benchmark and resources all come from the stage's entry (rules/common.smk),
 # the parameters' sources from the functions of its wing (rules/maps.smk, sweeps.smk,
 # studies.smk). Adding a stage: its entry and its module; a rule file only for a new source.
+#
+# The loop's variable is named `rule` on purpose: Snakemake evaluates a rule's shell command
+# again when the job runs, inside a function whose argument `rule` is the rule's name (the
+# stage's), so the command is the stage's own there too (a test runs a rule of every wing).
 
-for _stage in STAGES:
+for rule in STAGES:
 
     rule:
         name:
-            _stage
+            rule
         message:
-            STAGES[_stage].rule.message
+            STAGES[rule].rule.message
         input:
-            **stage_inputs(_stage),
+            **stage_inputs(rule),
         output:
-            **stage_outputs(_stage),
+            **stage_outputs(rule),
         params:
-            **stage_params(_stage),
+            **stage_params(rule),
         log:
-            log_path(_stage, "logs"),
+            log_path(rule, "logs"),
         benchmark:
-            log_path(_stage, "benchmarks")
+            log_path(rule, "benchmarks")
         conda:
             "../envs/rpr3alg.yaml"
         threads: 1
         resources:
-            **stage_resources(_stage),
+            **stage_resources(rule),
         shell:
-            stage_shell(_stage)
+            stage_shell(rule)
+
+del rule

@@ -26,7 +26,9 @@ def test_repr_and_checks():
         rpr3alg.Manipulator.from_text("bad", **{**SECOND, "d1": "-1"})
     with pytest.raises(ConfigError, match="binary float"):
         m.slice(14.98)
-    with pytest.raises(ConfigError, match="method"):
+    with pytest.raises(ConfigError, match="'route' = 'fastest' must be one of paper, kernel"):
+        m.slice("5", route="fastest")
+    with pytest.raises(ConfigError, match="route"):     # its older name, still accepted
         m.slice("5", method="fastest")
 
 
@@ -90,7 +92,7 @@ def test_sweep_and_explorer_from_the_api():
     assert [Fraction(x) for x in sweep.rho1] == [Fraction(k, 2) for k in range(1, 11)]
     for k in (0, 4, 9):
         r = sweep.rho1.iloc[k]
-        assert len(m.slice(r, method="kernel", digits=30).cusps) == sweep.cusps.iloc[k], r
+        assert len(m.slice(r, route="kernel", digits=30).cusps) == sweep.cusps.iloc[k], r
     assert sweep.attrs["complete"] == "proved for every rho1 of the range"
     assert len(sweep.attrs["cusps"]) == sweep.cusps.sum()
     html = m.explorer().read_text()
@@ -223,7 +225,7 @@ def test_a_damaged_artifact_is_refused_as_the_stage_commands_refuse_it(tmp_path)
     assert not (Q.parent / "roots.csv").exists()
     geometry = json.dumps({"name": "second", **SECOND})
     p = subprocess.run(stage_command("roots", tmp_path / "cmd", Q=Q, geometry=geometry,
-                                     digits=30, method="paper"),
+                                     digits=30, route="paper"),
                        cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and f"rpr3alg roots: error: {err.value}" in p.stderr, p.stderr
     Q.unlink()

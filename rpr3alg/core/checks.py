@@ -23,24 +23,17 @@ RESERVED_GEOMETRY_NAMES = ("studies",)   # results/studies/ holds the studies
 MAX_NAME_LENGTH = 64                   # a geometry name is a folder name
 MAX_RHO1_TEXT = 64                     # ... and so is a slice's rho1 (rho1_<text>)
 MAX_SWEEP_SLICES = 1_000_000
-_UNITS = {"precision_digits": "decimal digits", "digits": "decimal digits",
-          "resolution": "pixels per side", "config_resolution": "pixels per side",
-          "batches": "jobs", "sweep_batches": "jobs", "geometries": "geometries",
-          "slices": "slices per geometry"}
-
-
-def whole_number(value: object, key: str, lo: int, hi: int) -> int:
+def whole_number(value: object, key: str, lo: int, hi: int, unit: str = "") -> int:
     """``value`` (text or int) as a whole number in ``[lo, hi]``; the message says what it
-    counts (digits, pixels, jobs ...) by the last part of ``key``. The one parser of the
-    config's whole numbers: a float literal (``1e2``, ``100.0``, which YAML and JSON read as
-    floats) is refused saying the whole number to write.
+    counts (``unit``: digits, pixels, jobs ...; the config contract's unit of ``key``). The one
+    parser of the config's whole numbers: a float literal (``1e2``, ``100.0``, which YAML and
+    JSON read as floats) is refused saying the whole number to write.
 
-    >>> whole_number("1e2", "precision_digits", 20, 2000)
+    >>> whole_number("1e2", "precision_digits", 20, 2000, "decimal digits")
     Traceback (most recent call last):
     ...
     rpr3alg.core.errors.ConfigError: config key 'precision_digits' = '1e2' is a float literal (YAML and JSON read 1e2 as a float, not a whole number): write 100, a whole number of decimal digits in [20, 2000]
     """
-    unit = _UNITS.get(key.rsplit(".", 1)[-1], "")
     what = f"a whole number{' of ' + unit if unit else ''} in [{lo}, {hi}]"
     if isinstance(value, bool):
         raise ConfigError(key, value, f"is a boolean: give {what}")
@@ -187,15 +180,15 @@ def rho1_interval(start: object, stop: object, step: object = None,
 
 
 def route_setting(value: object) -> str:
-    """A route (``paper`` or ``kernel``, the config key ``method``), checked."""
+    """A route (``paper`` or ``kernel``, the config key ``route``), checked."""
     if value not in METHODS:
-        raise ConfigError("method", value, f"must be one of {', '.join(METHODS)}")
+        raise ConfigError("route", value, f"must be one of {', '.join(METHODS)}")
     return value
 
 
 def digits_setting(value: object, key: str = "precision_digits") -> int:
     """Decimal digits of the certified balls, checked against :data:`PRECISION_RANGE`."""
-    return whole_number(value, key, *PRECISION_RANGE)
+    return whole_number(value, key, *PRECISION_RANGE, "decimal digits")
 
 
 def geometry_argument(g: object) -> Geometry:

@@ -138,7 +138,7 @@ def run(args: argparse.Namespace) -> object:
               f" ({', '.join(sorted(st.geometries))}), {len(st.slices)} slice(s), "
               f"{len(st.sweeps)} sweep(s), {len(st.completeness)} completeness range(s), "
               f"{len(st.trajectories)} trajectory(ies), "
-              f"{len(st.panels)} panel(s), method {st.method}, {st.precision_digits} digits")
+              f"{len(st.panels)} panel(s), route {st.route}, {st.precision_digits} digits")
         return None
     if args.stage == "inspect":
         from .inspection import summary

@@ -32,11 +32,17 @@ from ..core.checks import leg_length, route_setting
 from ..core.exact import parse_decimal
 from ..core.geometry import Geometry
 
-GEOMETRY = "results/{geometry}"
+# The results layout, written once: a folder per geometry (its derive record, a folder per
+# slice, its sweep), the studies beside them.
+RESULTS = "results"
+GEOMETRY = f"{RESULTS}/{{geometry}}"
 DERIVE = f"{GEOMETRY}/derive"
-SLICE = f"{GEOMETRY}/rho1_{{rho1}}"
-SWEEP = f"{GEOMETRY}/sweep"
-STUDIES = "results/studies"
+SLICE_FOLDER_PREFIX = "rho1_"
+SLICE = f"{GEOMETRY}/{SLICE_FOLDER_PREFIX}{{rho1}}"
+SWEEP_FOLDER = "sweep"
+SWEEP = f"{GEOMETRY}/{SWEEP_FOLDER}"
+STUDIES = f"{RESULTS}/studies"
+DERIVE_RECORD = "derive/derive.json"         # in a geometry's folder: the geometry that made it
 
 
 # --- parameter types: text of the command line -> the value run() receives -------------------
@@ -159,7 +165,7 @@ RHO1 = Param(rho1, help="the slice's rho1 (decimal text)", source="wildcard")
 DIGITS = Param(int, help="decimal digits of the certified balls",
                source="settings.precision_digits")
 ROUTE = Param(route_setting, help="paper (McAree's condition) or kernel (the kernel's tangency)",
-              source="settings.method")
+              source="settings.route")
 BATCH = Param(int, help="the batch's number", source="wildcard")
 AT_SLICE = "{wildcards.geometry} rho1={wildcards.rho1}"        # in the messages
 
@@ -180,7 +186,8 @@ STAGES: dict[str, Stage] = {
     "derive": Stage(
         "steps.derive", "derive F1, E1, J, K and the direct kinematics (equations (1)-(17))",
         outputs={**{n: f"{DERIVE}/{n}.poly" for n in ("F1", "E1", "J", "K", "K2", "DK")},
-                 "equations": f"{DERIVE}/equations.txt", "sidecar": f"{DERIVE}/derive.json"},
+                 "equations": f"{DERIVE}/equations.txt",
+                 "sidecar": f"{GEOMETRY}/{DERIVE_RECORD}"},
         params={"geometry": GEO},
         rule=Rule("derive: F1 (16), E1 (17), the kernel-route pair and the direct kinematics of "
                   "{wildcards.geometry}")),

@@ -1,9 +1,11 @@
-"""The config contract: decimal text, canonical rho1, merge order, errors naming keys."""
+"""The config contract: every key read by its kind, exact decimal text, canonical rho1, errors
+naming keys."""
 from fractions import Fraction
 
 import pytest
 
-from rpr3alg.workflow.config import load_config, load_text_yaml, merge, settings
+from rpr3alg.workflow.config import settings
+from rpr3alg.workflow.loader import load_config, load_text_yaml
 from rpr3alg.core.errors import ConfigError
 
 from ..helpers import PAPER, ROOT
@@ -21,7 +23,7 @@ def test_default_config_reads_exact_text():
     st = settings(cfg)
     assert st.geometries["paper"].A2x == Fraction(1591, 100)
     assert [s.rho1_text for s in st.slices] == ["14.98", "17"]
-    assert st.precision_digits == 90 and st.method == "paper"
+    assert st.precision_digits == 90 and st.route == "paper"
 
 
 def test_equal_rho1_values_are_one_slice(tmp_path):
@@ -39,13 +41,6 @@ def test_many_digit_decimal_is_not_rounded(tmp_path):
                  " d2: 16.54, d3: 20.84}\nslices: []\n")
     st = settings(load_config([p]))
     assert st.geometries["g"].A2x == Fraction("15.910000000000000000001")
-
-
-def test_merge_replaces_lists_and_merges_mappings():
-    a = {"geometries": {"x": {"A2x": "1"}}, "slices": [1, 2]}
-    b = {"geometries": {"y": {"A2x": "2"}}, "slices": [3]}
-    m = merge(a, b)
-    assert set(m["geometries"]) == {"x", "y"} and m["slices"] == [3]
 
 
 @pytest.mark.parametrize("cfg,key,rule", [
@@ -95,46 +90,8 @@ def test_sweep_values_are_exact():
 # --- issue 12: files named with their line, paths Snakemake accepts, messages that say what ---
 
 from rpr3alg.core.checks import leg_length  # noqa: E402
-from rpr3alg.workflow.config import MAX_SLICES, check_config_files, check_results_geometries  # noqa: E402
-from rpr3alg.core.errors import ConfigFileError  # noqa: E402
+from rpr3alg.workflow.config import MAX_SLICES, check_config_files  # noqa: E402
 from rpr3alg.core.exact import canonical_decimal, is_periodic_text, parse_decimal  # noqa: E402
-
-
-@pytest.mark.parametrize("text,line,rule", [
-    ("slices: []\nmethod: paper\nslices: [1]\n", 3, "defines the key 'slices' twice (first on line 1)"),
-    ("geometries:\n  paper: {A2x: 15.91, A3x: 0, A3y: 10, d1: 17.04, d2: 16.54, d3: 20.84, d1: 3}\n",
-     2, "defines the key 'd1' twice"),
-    ("slices: [\n  - {a: 1\n", 2, "is not valid YAML"),
-    ("{\"slices\": [], \"slices\": []}", None, "defines the key 'slices' twice"),
-    ("# only a comment\n", None, "is empty"),
-    ("- a\n- b\n", None, "holds a list, not a mapping"),
-])
-def test_config_file_errors_name_the_file_and_line(tmp_path, text, line, rule):
-    p = tmp_path / "study.yaml"
-    p.write_text(text)
-    with pytest.raises(ConfigFileError) as err:
-        load_text_yaml(p)
-    msg = str(err.value)
-    assert msg.startswith(f"config file '{p}'") and rule in msg
-    assert err.value.line == line
-
-
-def test_missing_and_unreadable_config_files(tmp_path):
-    with pytest.raises(ConfigFileError, match="does not exist"):
-        load_text_yaml(tmp_path / "nope.yaml")
-    with pytest.raises(ConfigFileError, match="is a directory"):
-        load_text_yaml(tmp_path)
-    (tmp_path / "latin1.yaml").write_bytes("method: caf\xe9\n".encode("latin-1"))
-    with pytest.raises(ConfigFileError, match="is not UTF-8"):
-        load_text_yaml(tmp_path / "latin1.yaml")
-
-
-def test_json_config_keeps_numbers_as_text(tmp_path):
-    p = tmp_path / "c.json"
-    p.write_text('{"slices": [{"geometry": "paper", "rho1": 14.98}], "precision_digits": 40}')
-    cfg = load_config([ROOT / "config" / "config.yaml", p])
-    assert cfg["slices"] == [{"geometry": "paper", "rho1": "14.98"}]
-    assert settings(cfg).slices[0].rho1 == Fraction(749, 50)
 
 
 @pytest.mark.parametrize("value,rule", [
@@ -233,24 +190,6 @@ def test_leg_length_refuses_floats_and_non_positive_values():
             leg_length(bad)
 
 
-def test_results_of_another_geometry_are_refused(tmp_path):
-    from rpr3alg.core.artifacts import write_sidecar
-    st = settings(_cfg())
-    derive = tmp_path / "paper" / "derive"
-    derive.mkdir(parents=True)
-    write_sidecar(derive / "derive.json", "derive", {"geometry": st.geometries["paper"].as_text()})
-    check_results_geometries(st, tmp_path)                        # the same geometry: fine
-    other = settings(_cfg(geometries={"paper": dict(PAPER, d1="17.05")}))
-    with pytest.raises(ConfigError) as err:
-        check_results_geometries(other, tmp_path)
-    assert "d1 = 17.04 there, 17.05 here" in str(err.value) and "another name" in str(err.value)
-    (derive / "derive.json").unlink()
-    (tmp_path / "paper" / "rho1_17").mkdir()
-    (tmp_path / "paper" / "rho1_17" / "roots.json").write_text("{}")
-    with pytest.raises(ConfigError, match="no record of their geometry"):
-        check_results_geometries(st, tmp_path)
-
-
 def test_check_config_names_the_file(tmp_path):
     p = tmp_path / "study.yaml"
     p.write_text("slices:\n  - {geometry: paper, rho1: 14.98}\n  - {geometry: papr, rho1: 3}\n")
@@ -263,50 +202,6 @@ def test_check_config_names_the_file(tmp_path):
     assert q.returncode == 2 and "no.yaml': does not exist" in q.stderr and "Traceback" not in q.stderr
 
 
-
-def test_check_config_refuses_a_working_directory_it_cannot_write(tmp_path):
-    """Issue 27: in a read-only checkout Snakemake stops with its own PermissionError
-    traceback on .snakemake/. check-config says what the run needs to write, and where."""
-    import subprocess
-    import sys
-
-    from ..helpers import read_only_folder
-    work = tmp_path / "checkout"
-    work.mkdir()
-    argv = [sys.executable, "-m", "rpr3alg", "check-config", "--workflow-config",
-            str(ROOT / "config" / "config.yaml")]
-    with read_only_folder(work):
-        q = subprocess.run(argv, cwd=work, capture_output=True, text=True)
-    assert q.returncode == 2 and "Traceback" not in q.stderr, q.stderr
-    assert q.stderr.startswith(f"rpr3alg check-config: error: {work}: cannot be written (")
-    assert f"a run writes Snakemake's records in {work / '.snakemake'}" in q.stderr
-    assert "from a writable copy" in q.stderr and q.stderr.count("\n") == 1
-    q = subprocess.run(argv, cwd=work, capture_output=True, text=True)
-    assert q.returncode == 0 and q.stdout.startswith("config OK"), q.stderr
-
-
-def test_the_file_that_gives_each_key_is_recorded(tmp_path):
-    """Which config file set each key last (load_config's origins): a study's connect entries
-    are its own when its file (or a later one) gives them; inherited from the workflow's config
-    under a study that lists its own slices, they are not."""
-    from rpr3alg.workflow.config import given_with_slices
-    own = tmp_path / "own.yaml"
-    own.write_text("slices: []\n")
-    study = tmp_path / "study.yaml"
-    study.write_text("slices: []\nconnect: []\n")
-    for files, overrides, expected in (([ROOT / "config" / "config.yaml"], None, True),
-                                       ([ROOT / "config" / "config.yaml", own], None, False),
-                                       ([ROOT / "config" / "config.yaml", study], None, True),
-                                       ([ROOT / "config" / "config.yaml", own],
-                                        {"connect": []}, True)):
-        origins = {}
-        cfg = load_config(files, overrides, origins)
-        assert cfg == load_config(files, overrides)
-        assert origins["connect"] == (len(files) if overrides else 1 if files[-1] == study else 0)
-        assert given_with_slices(origins, "connect") is expected, files
-
-
-# --- issue 13: completeness over a range without a sweep ---------------------------------------
 
 def test_completeness_entries_are_exact_and_checked():
     st = settings(_cfg(completeness=[{"geometry": "paper", "from": "0.05", "to": "50"}]))

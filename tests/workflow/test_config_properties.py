@@ -15,7 +15,8 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, assume, given, settings as hsettings, strategies as st
 
-from rpr3alg.workflow.config import check_results_geometries, settings
+from rpr3alg.workflow.config import settings
+from rpr3alg.workflow.folders import check_results_geometries
 from rpr3alg.core.errors import ConfigError
 from rpr3alg.core.exact import is_periodic_text
 

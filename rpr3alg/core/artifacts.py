@@ -17,7 +17,6 @@ import json
 import os
 import platform
 import re
-import sys
 import threading
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -320,72 +319,16 @@ def sha256(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-_SEPARATORS = re.compile(r"[-_.]+")
+_version_reader = None       # a quicker reader of installed versions (workflow.startup)
 
 
-def _normalized(name: str) -> str:
-    """A distribution name as ``importlib.metadata`` matches it (``python-flint`` and the
-    folder ``python_flint-0.9.0.dist-info`` both ``python_flint``)."""
-    return _SEPARATORS.sub("-", name).lower().replace("-", "_")
-
-
-_HEADER_NAME = re.compile(r"[\x21-\x39\x3b-\x7e]+")     # what the email parser takes as one
-
-
-def _header_version(folder: str) -> str | None:
-    """The ``Version:`` of a ``.dist-info`` / ``.egg-info`` folder's METADATA (else PKG-INFO),
-    as ``importlib.metadata`` reads it; None when neither file is there or its headers are not
-    plain (``importlib.metadata`` decides those)."""
-    for name in ("METADATA", "PKG-INFO"):
-        try:
-            with open(os.path.join(folder, name), encoding="utf-8") as f:
-                text = f.read()
-        except OSError:
-            continue
-        if not text:
-            continue                           # an empty file counts as missing there too
-        lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")  # its line ends
-        for k, line in enumerate(lines):
-            key, sep, value = line.partition(":")
-            if not sep or not _HEADER_NAME.fullmatch(key):
-                return None                    # the end of the headers, or not a plain one
-            if key.lower() == "version":
-                if lines[k + 1:k + 2] and lines[k + 1][:1] in (" ", "\t"):
-                    return None                # a folded header
-                return value.lstrip(" \t")
-        return None
-    return None
-
-
-def _installed_version(pkg: str) -> str | None:
-    """``importlib.metadata.version(pkg)`` in the plain case, without importing
-    ``importlib.metadata`` (with ``email`` and ``zipfile``, 20 ms of every job's start): the
-    first ``.dist-info`` or ``.egg-info`` folder of ``pkg`` on ``sys.path``, searched as its
-    path finder searches (path order, then listing order). None when the case is not plain (a
-    zip or an egg on the path, another finder of distributions, no such folder, unusual
-    metadata): then ``importlib.metadata`` itself answers."""
-    from importlib.machinery import PathFinder
-    if [f for f in sys.meta_path if hasattr(f, "find_distributions")] != [PathFinder]:
-        return None
-    want = _normalized(pkg)
-    for entry in sys.path:
-        if not isinstance(entry, str):
-            return None
-        root = entry or "."
-        if not os.path.isdir(root) or root.lower().endswith(".egg"):
-            if os.path.exists(root):
-                return None
-            continue                           # a missing path entry holds nothing
-        try:
-            children = os.listdir(root)
-        except OSError:
-            return None
-        for child in children:
-            low = child.lower()
-            if (low.endswith((".dist-info", ".egg-info"))
-                    and _normalized(low.rpartition(".")[0].partition("-")[0]) == want):
-                return _header_version(os.path.join(root, child))
-    return None
+def use_version_reader(reader) -> None:
+    """Read installed versions with ``reader(pkg)`` (a version, or None to ask
+    ``importlib.metadata``): the stage commands install a quicker one
+    (:func:`rpr3alg.workflow.startup.installed_version`)."""
+    global _version_reader
+    _version_reader = reader
+    _package_versions.cache_clear()
 
 
 def versions() -> dict[str, str]:
@@ -398,7 +341,7 @@ def versions() -> dict[str, str]:
 def _package_versions() -> dict[str, str]:
     out = {}
     for pkg in ("rpr3alg", "sympy", "python-flint", "pandas"):
-        version = _installed_version(pkg)
+        version = None if _version_reader is None else _version_reader(pkg)
         if version is None:
             from importlib import metadata
             try:

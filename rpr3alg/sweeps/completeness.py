@@ -83,7 +83,7 @@ def _common(ps: list[flint.fmpz_poly | None]) -> flint.fmpz_poly | None:
 
 
 @dataclass
-class Exception_:
+class ExceptionalValue:
     """A value of ``rho1`` where the exact tests cannot exclude a cusp outside ``Q``."""
 
     rho1: flint.arb
@@ -99,7 +99,7 @@ class Exception_:
 class _Range:
     def __init__(self, g: Geometry, lo: Fraction, hi: Fraction):
         self.g, self.lo, self.hi = g, lo, hi
-        self.found: list[Exception_] = []
+        self.found: list[ExceptionalValue] = []
         self.unproved: list[str] = []
         self.chart = "first chart"
 
@@ -113,7 +113,7 @@ class _Range:
         if N is None:
             self.unproved.append(f"{where}: {condition} for every rho1")
             return
-        self.found += [Exception_(x, where, condition,
+        self.found += [ExceptionalValue(x, where, condition,
                                   None if line is None else (self.chart, line), witness=witness)
                        for x in roots_in(N, self.lo, self.hi)]
 
@@ -243,7 +243,7 @@ def _at(p: flint.fmpq_mpoly, h: flint.arb, rho1: flint.arb) -> flint.acb:
     return evaluate(p, [0, 0, h, rho1])
 
 
-def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
+def decide(g: Geometry, e: ExceptionalValue, J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
            K2: flint.fmpq_mpoly, DK: flint.fmpq_mpoly, digits: int, Q: flint.fmpq_mpoly) -> None:
     """Decide an exception at its ``rho1`` (a ball): every real point of ``J = 0`` on every
     line ``theta1 = const`` where its factor vanishes
@@ -309,7 +309,7 @@ def decide(g: Geometry, e: Exception_, J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
                     "and the factor share a root: over a root of Q)" if of_Q else ""))
 
 
-def decide_all(g: Geometry, found: list[Exception_], J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
+def decide_all(g: Geometry, found: list[ExceptionalValue], J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,
                K2: flint.fmpq_mpoly, DK: flint.fmpq_mpoly, digits: int, Q: flint.fmpq_mpoly
                ) -> None:
     """:func:`decide` each exception; a line of the turned chart that is a line of the first
@@ -345,7 +345,7 @@ def _turned_to_first(u: flint.arb):
     return (1 + u) / d
 
 
-def completeness_table(found: list[Exception_], unproved: list[str], digits: int
+def completeness_table(found: list[ExceptionalValue], unproved: list[str], digits: int
                        ) -> pd.DataFrame:
     """The rows of ``completeness_rho1.csv``: each exceptional value with its decision, then
     what was not reduced to finitely many values (``rho1 = every``)."""

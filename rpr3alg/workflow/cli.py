@@ -18,10 +18,14 @@ import sys
 import time
 from collections.abc import Iterable
 
-from ..core.artifacts import job_parameters, versions, write_error
+from ..core.artifacts import job_parameters, use_version_reader, versions, write_error
 from ..core.errors import ConfigError, Rpr3algError
-from . import limits
+from . import resources
 from .stages import STAGES, check_stage_inputs, is_many, stage_runner
+from .startup import installed_version
+
+# the stage commands read the installed versions their sidecars record the quick way
+use_version_reader(installed_version)
 
 TOOLS = ("inspect", "verify", "check-config")   # commands that are not stages of the workflow
 
@@ -30,7 +34,7 @@ def _flag(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
-def command_limits(argv: list[str]) -> tuple[str | None, int | None, float | None]:
+def command_resources(argv: list[str]) -> tuple[str | None, int | None, float | None]:
     """A command line as the rules write it, ``--mem-mb N --runtime M <command> ...``: the
     command word (None if there is none after those options) and the two limits (None where
     not given in that form, or not numbers; the whole parser then reads them)."""
@@ -48,9 +52,9 @@ def command_limits(argv: list[str]) -> tuple[str | None, int | None, float | Non
 
 
 def command_of(argv: list[str]) -> str | None:
-    """The command of a plain command line (:func:`command_limits`); None for any other (help,
+    """The command of a plain command line (:func:`command_resources`); None for any other (help,
     ``--mem-mb=N``, an abbreviated option, an unknown command), which the whole parser reads."""
-    word = command_limits(argv)[0]
+    word = command_resources(argv)[0]
     return word if word in STAGES or word in TOOLS else None
 
 
@@ -194,14 +198,14 @@ def _main(argv: list[str] | None, where: str, watchdog: bool) -> int:
               file=sys.stderr, flush=True)
     try:
         if args.runtime and use_watchdog:
-            watchdog = limits.start_watchdog(args.stage, args.runtime)
+            watchdog = resources.start_watchdog(args.stage, args.runtime)
         if args.mem_mb:
-            limits.limit_memory(args.mem_mb)
+            resources.limit_memory(args.mem_mb)
         try:
             result = run(args)
             sys.stdout.flush()          # a closed pipe is met here, not at the exit
         except MemoryError:
-            raise limits.memory_error(args.stage, args.mem_mb) from None
+            raise resources.memory_error(args.stage, args.mem_mb) from None
         except BrokenPipeError:
             raise
         except OSError as exc:
@@ -212,15 +216,15 @@ def _main(argv: list[str] | None, where: str, watchdog: bool) -> int:
         except Exception:
             # a C extension out of memory may fail without a MemoryError (SystemError, say):
             # at the address-space cap, that is the limit too
-            if args.mem_mb and limits.at_memory_cap():
-                raise limits.memory_error(args.stage, args.mem_mb) from None
+            if args.mem_mb and resources.at_memory_cap():
+                raise resources.memory_error(args.stage, args.mem_mb) from None
             raise
     except Rpr3algError as exc:
         print(f"rpr3alg {args.stage}: error: {exc}", file=sys.stderr)
         return 2
     finally:
-        limits.stop_watchdog(watchdog)
+        resources.stop_watchdog(watchdog)
     if not quiet:
         print(f"rpr3alg {args.stage}: done in {time.perf_counter() - t0:.2f} s (peak memory "
-              f"{limits.peak_memory_mb():.0f} MB): {result}", file=sys.stderr, flush=True)
+              f"{resources.peak_memory_mb():.0f} MB): {result}", file=sys.stderr, flush=True)
     return 0

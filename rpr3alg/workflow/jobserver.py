@@ -236,8 +236,8 @@ def _start(conn, main, stages: tuple[str, ...], others: list, server: int, die_w
     import socket
     import time
 
-    from .cli import command_limits
-    from .limits import runtime_message
+    from .cli import command_resources
+    from .resources import runtime_message
     fds: list[int] = []
     try:
         conn.settimeout(2.0)                # a stalled client must not stop the server
@@ -250,7 +250,7 @@ def _start(conn, main, stages: tuple[str, ...], others: list, server: int, die_w
             raise ValueError("a request cut short")
         request = _parse_request(body)
         conn.settimeout(None)
-        stage, mb, runtime = command_limits(request[1])
+        stage, mb, runtime = command_resources(request[1])
         if stage not in stages:
             raise _NotServed(stage)
         sys.stdout.flush()
@@ -296,13 +296,13 @@ def _child(request: tuple[str, list[str], dict[bytes, bytes]],
     never returns."""
     import signal
 
-    from . import limits
+    from . import resources
     code = 1
     # said without allocating if the job fails at its memory cap (then even a traceback may not
     # print): the stage and the limit from the command, as cli.main would say them
     cwd, argv, env = request
     stage, mb, runtime = command
-    at_cap = (f"rpr3alg {stage}: error: {limits.memory_error(stage, mb)}\n".encode()
+    at_cap = (f"rpr3alg {stage}: error: {resources.memory_error(stage, mb)}\n".encode()
               if mb is not None else None)
     try:
         if die_with_parent is not None and not (die_with_parent() and os.getppid() == server):
@@ -335,7 +335,7 @@ def _child(request: tuple[str, list[str], dict[bytes, bytes]],
         code = 130
     except BaseException:                       # noqa: BLE001 - the job's traceback, its log
         try:
-            capped = at_cap is not None and limits.at_memory_cap()
+            capped = at_cap is not None and resources.at_memory_cap()
         except BaseException:                   # noqa: BLE001 - out of memory even for this
             capped = at_cap is not None
         if capped:

@@ -368,32 +368,14 @@ def test_normalize_in_flint_integers_is_the_plain_one():
 
 
 def test_versions_are_those_importlib_metadata_reads():
+    """The sidecars' versions, read by importlib.metadata or by the stage commands' quicker
+    reader (tests/workflow/test_startup.py): the same."""
     from importlib import metadata
 
-    from rpr3alg.core.artifacts import _installed_version, versions
-    for pkg in ("rpr3alg", "sympy", "python-flint", "Python_Flint", "pandas", "numpy", "pip"):
-        assert _installed_version(pkg) == metadata.version(pkg)
-    assert _installed_version("no-such-package-here") is None
-    v = versions()
-    assert v["python-flint"] == metadata.version("python-flint") and v["sympy"] != ""
-
-
-@pytest.mark.parametrize("metadata_text, fast", [
-    ("Metadata-Version: 2.1\nName: demo-pkg\nVersion: 1.2.3\n\nbody\n", "1.2.3"),
-    ("Metadata-Version: 2.1\nName: demo-pkg\nVersion:  4.5 \r\n", "4.5 "),
-    ("Metadata-Version: 2.1\nName: demo-pkg\n\nVersion: 9\n", None),          # in the body
-    ("Metadata-Version: 2.1\nVersion: 1\n continued\n", None),                # folded
-    ("", None),                                                               # empty
-])
-def test_versions_of_an_unusual_metadata_file(tmp_path, monkeypatch, metadata_text, fast):
-    """A distribution's version as importlib.metadata reads it: the quick reader answers the
-    plain files, importlib.metadata the others, and both agree."""
-    from importlib import metadata
-
-    from rpr3alg.core.artifacts import _installed_version
-    (tmp_path / "demo_pkg-0.0.dist-info").mkdir()
-    (tmp_path / "demo_pkg-0.0.dist-info" / "METADATA").write_text(metadata_text, newline="")
-    monkeypatch.syspath_prepend(str(tmp_path))
-    assert _installed_version("demo-pkg") == fast
-    if fast is not None:
-        assert metadata.version("demo-pkg") == fast
+    from rpr3alg.core.artifacts import use_version_reader, versions
+    from rpr3alg.workflow.startup import installed_version
+    use_version_reader(None)
+    plain = versions()
+    use_version_reader(installed_version)
+    assert versions() == plain
+    assert plain["python-flint"] == metadata.version("python-flint") and plain["sympy"] != ""

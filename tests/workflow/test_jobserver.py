@@ -217,10 +217,10 @@ def test_the_request_and_the_commands_limits_read_back():
     argv = ["--mem-mb", "1000", "--runtime", "0.5", "roots", "--geometry", '{"a": "1 2"}']
     assert jobserver._parse_request(jobserver._request("/tmp/x y", argv, env)) == (
         "/tmp/x y", argv, env)
-    from rpr3alg.workflow.cli import command_limits
-    assert command_limits(argv) == ("roots", 1000, 0.5)
-    assert command_limits(["inspect", "f"]) == ("inspect", None, None)
-    assert command_limits(["--runtime", "x", "derive"]) == ("derive", None, None)
+    from rpr3alg.workflow.cli import command_resources
+    assert command_resources(argv) == ("roots", 1000, 0.5)
+    assert command_resources(["inspect", "f"]) == ("inspect", None, None)
+    assert command_resources(["--runtime", "x", "derive"]) == ("derive", None, None)
     for junk in (b"", b"cwd", b"cwd\0x\0a", b"cwd\x002\0a", b"cwd\x001\0a\0NOEQUALS"):
         with pytest.raises(ValueError):
             jobserver._parse_request(junk)

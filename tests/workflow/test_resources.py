@@ -42,7 +42,7 @@ def test_a_failure_at_the_address_space_cap_is_the_memory_limits():
     cap, far below it, or after one large allocation refused (a MemoryError says it anyway);
     True once the address space was filled up to the cap."""
     import sys
-    code = ("from rpr3alg.workflow.limits import at_memory_cap, limit_memory\n"
+    code = ("from rpr3alg.workflow.resources import at_memory_cap, limit_memory\n"
             "print(at_memory_cap())\nlimit_memory(2000)\nprint(at_memory_cap())\n"
             "limit_memory(300)\ntry:\n    b = bytearray(600 << 20)\nexcept MemoryError:\n"
             "    print(at_memory_cap())\nchunks = []\ntry:\n    while True:\n"

@@ -7,7 +7,6 @@ import inspect
 
 import pytest
 
-from rpr3alg.workflow.startup import installed_version
 
 
 def test_versions_are_those_importlib_metadata_reads():

@@ -54,3 +54,11 @@ def panel_rho1(wc):
 
 def panel_title(wc):
     return f"Singular curves and cusps of {wc.geometry} for increasing rho1"
+
+
+def surface_range(wc):
+    """The surface's rho1 grid: its geometry's sweep's range (rules/sweeps.smk) in 100 steps
+    (at least the sweep's own step)."""
+    s = SWEEPS[wc.geometry]
+    step = max(s.step, (s.stop - s.start) / 100)
+    return f"{s.start}:{s.stop}:{step}"

@@ -1,5 +1,5 @@
-# The sweeps wing (rpr3alg/sweeps/, with the surface and explorer of a sweep): what its rules
-# take beyond the stage registry, functions of a job's wildcards named by Param.source.
+# The sweeps wing (rpr3alg/sweeps/): what its rules take beyond the stage registry, functions
+# of a job's wildcards named by Param.source.
 
 SWEEPS = {s.geometry: s for s in SETTINGS.sweeps}
 # the range of the completeness proof of a geometry: its sweep's, or its completeness entry's
@@ -31,10 +31,3 @@ def proof_interval(wc):
 
 def proof_digits(wc):
     return PROOF_RANGES[wc.geometry].digits
-
-
-def surface_range(wc):
-    """The surface's rho1 grid: the sweep's range in 100 steps (at least its own step)."""
-    s = SWEEPS[wc.geometry]
-    step = max(s.step, (s.stop - s.start) / 100)
-    return f"{s.start}:{s.stop}:{step}"

@@ -14,6 +14,8 @@ def test_benchmark_prints_all_figures():
                   "whole certified slice, paper", "symbolic Q", "certified sweep, 2 process",
                   "curves + modes + figures", "conjecture study, every factor",
                   "aspects and pairs of a point, slice", "pairs of a point, legs all moving",
+                  "count of aspects, two thin components", "a pair apart by a thin wall",
+                  "a pair joined by a 1.5-degree passage",
                   "slices, snakemake --cores 2, cusps only", "with the slice completeness proof",
                   "a 0.02 s stage (roots) as a job", "without the job server (job_server: false)",
                   "resultant job, median", "trajectory job", "maximum-cusp study, per geometry",

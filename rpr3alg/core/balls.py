@@ -11,13 +11,19 @@ True
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+import sys
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from fractions import Fraction
+from typing import TypeVar
 
 import flint
 
+from .checks import PRECISION_RANGE
+from .errors import CertificationError
+
 GUARD_BITS = 64
+T = TypeVar("T")
 
 
 def bits_for_digits(digits: int) -> int:
@@ -34,6 +40,65 @@ def working_digits(digits: int) -> Iterator[int]:
         yield flint.ctx.prec
     finally:
         flint.ctx.prec = old
+
+
+def precision_ladder(digits: int) -> tuple[int, ...]:
+    """The precisions a certified stage tries, in order: the configured ``digits``, then ten
+    thirds of the one before, up to the cap of ``precision_digits`` (the contract's range).
+
+    >>> precision_ladder(90), precision_ladder(2000)
+    ((90, 300, 1000, 2000), (2000,))
+    """
+    out = [int(digits)]
+    while out[-1] < PRECISION_RANGE[1]:
+        out.append(min(PRECISION_RANGE[1], -(-out[-1] * 10 // 3)))
+    return tuple(out)
+
+
+def _no_advice(reason: object) -> str:
+    """A certification message without its advice to raise the precision (already done)."""
+    text = str(reason)
+    for advice in ("; raise precision_digits", ", raise precision_digits"):
+        text = text.replace(advice, "")
+    return text
+
+
+def _stderr(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
+def escalated(attempt: Callable[[int], T], digits: int, what: str,
+              log: Callable[[str], None] = _stderr,
+              unsettled: Callable[[T], str | None] | None = None
+              ) -> tuple[T, int, tuple[int, ...]]:
+    """``attempt(d)`` at each precision of :func:`precision_ladder` until one certifies (raises
+    no :class:`CertificationError`): ``(result, digits used, digits tried)``. A valid input
+    thus gets its answer at the precision it needs; past the cap, the error says what was
+    tried. ``unsettled(result)``: why a result that certifies is still not the whole answer
+    (a completeness proof left open), or None; such a result is tried again at more digits
+    and returned as it is from the cap. ``log`` gets a line at each raise (standard error: a
+    stage's log)."""
+    ladder = precision_ladder(digits)
+    kept: tuple[T, int, tuple[int, ...]] | None = None     # the last unsettled result
+    for k, d in enumerate(ladder):
+        try:
+            result = attempt(d)
+        except CertificationError as exc:
+            last, why = exc, _no_advice(exc)
+        else:
+            why = unsettled(result) if unsettled is not None else None
+            if why is None or k + 1 == len(ladder):
+                return result, d, ladder[:k + 1]
+            kept = (result, d, ladder[:k + 1])
+        if k + 1 < len(ladder):
+            log(f"{what}: undecided at {d} digits ({why}); trying {ladder[k + 1]} digits")
+    if kept is not None:
+        return kept
+    tried = ", ".join(str(d) for d in ladder)
+    raise CertificationError(
+        f"{what}: undecided at every precision tried ({tried} digits; precision_digits is "
+        f"raised by itself up to {PRECISION_RANGE[1]}, the cap of the config contract): "
+        f"{_no_advice(last)}") from last
 
 
 def arb_q(x: Fraction | int | flint.fmpq | flint.arb) -> flint.arb:

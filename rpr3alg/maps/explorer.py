@@ -80,6 +80,9 @@ def run(sweep: str, cusps: str, critical: str, F1: str, DK: str, geometry: Geome
     every = pd.read_csv(cusps, dtype={"rho1": str})
     crit = pd.read_csv(critical, dtype={"rho1_lo": str, "rho1_hi": str})
     F1p, DKp = read_poly(F1, SLICE), read_poly(DK, DK_RING)
+    table = table[pd.to_numeric(table["cusps"], errors="coerce").notna()]   # decided slices
+    crit = crit[pd.to_numeric(crit["cusps_before"], errors="coerce").notna()
+                & pd.to_numeric(crit["cusps_after"], errors="coerce").notna()]
     rho1s = [Fraction(x) for x in table["rho1"]]
     counts = dict(zip(rho1s, table["cusps"]))
     slices = []

@@ -20,7 +20,7 @@ from ..core.balls import arb_q, h_ball, working_digits
 from ..core.checks import (DEFAULT_DIGITS, digits_setting, geometry_argument, leg_length,
                            route_setting)
 from ..core.geometry import Geometry
-from .backsub import Backsub, backsubstitute, check_irreducible_curve, test_pair
+from .backsub import Backsub, ExactSlice, backsubstitute, check_irreducible_curve, test_pair
 from .completeness import Completeness, prove_slice
 from .derive import derived
 from .direct_kinematics import CuspCheck, triple_solution_check
@@ -74,7 +74,8 @@ def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper"
     check_irreducible_curve(d.F1, g.h2, rho1)
     roots = real_roots_of_Q(Q, g.h2, digits)
     with working_digits(digits):
-        bs = backsubstitute(f, e, [r.t for r in roots], h_ball(g.h2), arb_q(rho1), digits)
+        bs = backsubstitute(f, e, [r.t for r in roots], h_ball(g.h2), arb_q(rho1), digits,
+                            ExactSlice(Q, g.h2, rho1))
         checks = [triple_solution_check(g, rho1, c.a.real, roots[c.root].t, digits, d.DK,
                                         c.chart) for c in bs.couples]
     return SliceResult(R, factors, Q, roots, bs, checks, g, rho1, digits)

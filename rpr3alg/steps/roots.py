@@ -19,8 +19,9 @@ import flint
 
 from ..algebra import rational_sqrt
 from ..core.artifacts import read_poly, read_table, write_sidecar, write_table
-from ..core.balls import (arb_q, ball_from_text, ball_text, display, h_ball, half_angle_to_degrees,
-                          radius, refine_real_root, squarefree_part, working_digits)
+from ..core.balls import (arb_q, ball_from_text, ball_text, display, escalated, h_ball,
+                          half_angle_to_degrees, radius, refine_real_root, squarefree_part,
+                          working_digits)
 from ..core.errors import CertificationError
 from ..core.geometry import Geometry
 from ..core.polys import SLICE, fmpq, univariate
@@ -122,23 +123,27 @@ def _eval_poly(p: flint.fmpq_poly, x: flint.arb) -> flint.arb:
 
 
 def run(Q: str, geometry: Geometry, digits: int, method: str, table: str, sidecar: str) -> dict:
-    """The stage: the certified real roots of ``Q`` at the geometry's exact ``h``."""
+    """The stage: the certified real roots of ``Q`` at the geometry's exact ``h``, at ``digits``
+    or, where that does not decide, at the next precision of
+    :func:`rpr3alg.core.balls.precision_ladder` (the sidecar records the precision used)."""
     h2 = geometry.h2
     Q_path, Q = Q, read_poly(Q, SLICE)
-    roots = real_roots_of_Q(Q, h2, digits)
-    with working_digits(digits):
+    roots, used, tried = escalated(lambda d: real_roots_of_Q(Q, h2, d), digits,
+                                   f"roots of Q at h^2 = {h2}")
+    with working_digits(used):
         rows = []
         for i, rt in enumerate(roots, 1):
             th = rt.theta1_deg
             rows.append({"root": i, "theta1_deg": display(th), "theta1_radius": f"{radius(th):.3e}",
                          "multiplicity": rt.multiplicity,
-                         "t": "inf" if rt.t is None else ball_text(rt.t, digits + 5)})
+                         "t": "inf" if rt.t is None else ball_text(rt.t, used + 5)})
     write_table(table, rows, ["root", "theta1_deg", "theta1_radius", "multiplicity", "t"])
     write_sidecar(sidecar, "roots",
                   {"h2": str(h2), "precision_digits": digits, "method": method}, inputs=[Q_path],
                   outputs=[table],
-                  summary={"real_roots": len(roots)})
-    return {"real_roots": len(roots)}
+                  summary={"real_roots": len(roots), "digits_used": used,
+                           "digits_tried": list(tried)})
+    return {"real_roots": len(roots), "digits_used": used}
 
 
 def read_roots(path: str) -> list[flint.arb | None]:

@@ -22,6 +22,7 @@ import pandas as pd
 from ..core.checks import SWEEP_DIGITS
 from ..core.artifacts import write_atomic, write_sidecar, write_table
 from ..core.balls import ball_text, display
+from ..core.errors import CertificationError
 from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
 from ..core.scale import round_outward
@@ -54,6 +55,11 @@ def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction,
     crit, gaps, _, primes = critical_values(g, start, stop, digits, Q)
     complete, _table = range_completeness(g, start, stop, Q, list(cofactors), digits)
     visited = [gp for gp in gaps if gp is not None]
+    undecided = [gp for gp in visited if gp[1] is None]    # no route decided their sample
+    visited = [gp for gp in visited if gp[1] is not None]
+    if not visited:
+        raise CertificationError(f"geometry {g.name}: no interval of rho1 in [{start}, {stop}] "
+                                 "has a decided cusp count")
     best = max(visited, key=lambda gp: gp[1])   # the first interval reaching the maximum
     # the widest interval of the maximal count is the easiest slice to look at
     widest = max((gp for gp in visited if gp[1] == best[1]), key=lambda gp: gp[3] - gp[2])
@@ -63,7 +69,8 @@ def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction,
             "max_cusps": best[1], "best_rho1_lo": _dec(widest[2], "floor"),
             "best_rho1_hi": _dec(widest[3], "ceil"),
             "best_rho1": canonical_decimal(shortest_decimal_between(widest[2], widest[3])),
-            "counts_seen": " ".join(str(c) for c in sorted({gp[1] for gp in visited})),
+            "counts_seen": " ".join(str(c) for c in sorted({gp[1] for gp in visited}))
+            + (f" (and {len(undecided)} interval(s) undecided)" if undecided else ""),
             "complete": complete}
 
 

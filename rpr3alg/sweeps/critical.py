@@ -74,8 +74,8 @@ def merge_candidates(cands: list[tuple[flint.arb, str]]) -> list[tuple[flint.arb
 class Critical:
     lo: Fraction          # exact enclosure [lo, hi] of the critical value
     hi: Fraction
-    before: int
-    after: int
+    before: int | None    # None: the neighbouring gap's sample is undecided
+    after: int | None
     kind: str
 
 
@@ -148,7 +148,8 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = SWEEP
                     cofactors=None):
     """Every ``rho1`` in ``[lo, hi]`` where the number of cusps changes, and the gaps between
     candidates: ``(sample, certified count at the sample, gap_lo, gap_hi)``, or None for a gap
-    of no width."""
+    of no width (the count None where no route decides the sample,
+    :meth:`rpr3alg.sweeps.sweep.Sweeper.slice`)."""
     g = geometry_argument(g)
     lo, hi = leg_length(lo, "from"), leg_length(hi, "to")
     if lo >= hi:
@@ -178,12 +179,16 @@ def critical_values(g: Geometry, lo: Fraction, hi: Fraction, digits: int = SWEEP
         if not a < mid < b:
             mid = (a + b) / 2
         s = sw.slice(mid)
-        gaps.append((mid, len(s.cusps), a, b))
+        gaps.append((mid, s.count, a, b))
     out = []
     for k, (_, kind) in enumerate(cands):
         left, right = gaps[k], gaps[k + 1]
         if left and right and left[1] != right[1]:
-            out.append(Critical(bounds[2 * k + 1], bounds[2 * k + 2], left[1], right[1], kind))
+            # a gap whose sample no route decides: the candidate may be critical, kept as such
+            note = "" if None not in (left[1], right[1]) else \
+                " (the count of a neighbouring gap is undecided)"
+            out.append(Critical(bounds[2 * k + 1], bounds[2 * k + 2], left[1], right[1],
+                                kind + note))
     return out, gaps, cands, primes
 
 

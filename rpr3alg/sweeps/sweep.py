@@ -24,6 +24,7 @@ from fractions import Fraction
 from functools import lru_cache
 
 import flint
+import numpy as np
 import pandas as pd
 
 from ..algebra import resultant_interpolated
@@ -69,12 +70,19 @@ def symbolic_Q(g: Geometry) -> flint.fmpq_mpoly:
 @dataclass
 class SweepSlice:
     rho1: Fraction
-    cusps: list[CuspCheck]
-    technique: str  # "symbolic Q" or "exact pipeline" (fallback)
+    cusps: list[CuspCheck] | None      # None: undecided by every route (``technique`` says why)
+    technique: str  # "symbolic Q", "exact pipeline" (fallback), "exact pipeline, paper route"
+                    # or "undecided: ..."
+
+    @property
+    def count(self) -> int | None:
+        """The number of certified cusps, None for an undecided slice."""
+        return None if self.cusps is None else len(self.cusps)
 
 
 #: the factors of the digits a sweep's slice is retried with when a check stays undecided
 ESCALATION = (1, 2, 4, 8)
+UNDECIDED = "undecided"     # the start of the route of a slice no route decided
 
 
 class Sweeper:
@@ -95,23 +103,36 @@ class Sweeper:
         pipeline, at the sweep's digits and, where a check stays undecided (a fourth
         direct-kinematic solution too close to a cusp to tell apart), at twice, four and eight
         times as many: a study of many random geometries meets such slices, and each has an
-        answer at some precision."""
+        answer at some precision. Where the kernel route stays undecided at every precision
+        (its condition degenerate at the slice), the paper route decides; where neither does,
+        the slice is returned undecided (``cusps`` None, the reasons in ``technique``): a sweep
+        or a study never stops for one slice."""
         with working_digits(self.digits):
             try:
                 return SweepSlice(rho1, self._fast(rho1), "symbolic Q")
             except (ValueError, CertificationError):
                 pass
         # each precision once (the contract's cap may make two factors the same)
-        for digits in sorted({min(self.digits * k, PRECISION_RANGE[1]) for k in ESCALATION}):
-            try:
-                cusps = analyse_slice(self.g, rho1, "kernel", digits).cusps
-            except CertificationError as exc:
-                undecided = exc
-                continue
-            return SweepSlice(rho1, cusps, "exact pipeline" if digits == self.digits else
-                              f"exact pipeline, {digits} digits")
-        raise CertificationError(f"geometry {self.g.name}, rho1 = {canonical_decimal(rho1)}: "
-                                 f"undecided up to {digits} digits ({undecided})")
+        ladder = sorted({min(self.digits * k, PRECISION_RANGE[1]) for k in ESCALATION})
+        reasons = []
+        for route in ("kernel", "paper"):
+            for digits in ladder:
+                try:
+                    cusps = analyse_slice(self.g, rho1, route, digits).cusps
+                except CertificationError as exc:
+                    undecided = exc
+                    continue
+                except DegenerateError as exc:
+                    undecided = exc
+                    break
+                name = "exact pipeline" + (", paper route" if route == "paper" else "")
+                return SweepSlice(rho1, cusps, name if digits == self.digits else
+                                  f"{name}, {digits} digits")
+            reasons.append(f"{route} route up to {digits} digits: {undecided}")
+        why = "; ".join(reasons)
+        print(f"sweep: geometry {self.g.name}, rho1 = {canonical_decimal(rho1)} undecided "
+              f"({why}); the sweep goes on", file=sys.stderr, flush=True)
+        return SweepSlice(rho1, None, f"{UNDECIDED}: {why}")
 
     def _fast(self, rho1: Fraction) -> list[CuspCheck]:
         r = arb_q(rho1)
@@ -134,14 +155,15 @@ def _init_worker(g: Geometry, digits: int, Q: flint.fmpq_mpoly | None = None) ->
     _WORKER = Sweeper(g, digits, Q)
 
 
-def _count(rho1: Fraction) -> tuple[Fraction, int, str]:
+def _count(rho1: Fraction) -> tuple[Fraction, int | None, str]:
     s = _WORKER.slice(rho1)
-    return rho1, len(s.cusps), s.technique
+    return rho1, s.count, s.technique
 
 
 def sweep_counts(g: Geometry, rho1s: list[Fraction], digits: int = SWEEP_DIGITS,
-                 workers: int = 1) -> list[tuple[Fraction, int, str]]:
-    """Certified number of cusps of every slice, in the order given; ``workers`` processes."""
+                 workers: int = 1) -> list[tuple[Fraction, int | None, str]]:
+    """Certified number of cusps of every slice, in the order given (None for a slice no route
+    decides, :meth:`Sweeper.slice`); ``workers`` processes."""
     g = geometry_argument(g)
     rho1s = [leg_length(r, f"rho1s[{k}]") for k, r in enumerate(rho1s)]
     digits = digits_setting(digits, "digits")
@@ -193,9 +215,10 @@ def run_sweep_batch(Q: str, geometry: Geometry, rho1_range: tuple[Fraction, ...]
     for k, r in enumerate(values):
         s = sw.slice(r)
         text = canonical_decimal(r)
-        rows.append({"rho1": text, "cusps": len(s.cusps), "route": s.technique})
+        rows.append({"rho1": text, "cusps": "" if s.count is None else s.count,
+                     "route": s.technique})
         with working_digits(digits):
-            for i, c in enumerate(s.cusps):
+            for i, c in enumerate(s.cusps or []):
                 vals = (c.alpha_deg, c.theta1_deg, c.rho2, c.rho3)
                 cusp_rows.append({"rho1": text, "cusp": cusp_label(i),
                                   "alpha_deg": display(c.alpha_deg),
@@ -210,8 +233,14 @@ def run_sweep_batch(Q: str, geometry: Geometry, rho1_range: tuple[Fraction, ...]
     write_sidecar(sidecar, "sweep_batch",
                   {"geometry": g.as_text(), "from": str(start), "to": str(stop),
                    "step": str(step), "batch": batch, "batches": batches, "digits": digits},
-                  inputs=[Q_path], outputs=[out, out_cusps], summary={"slices": len(rows)})
+                  inputs=[Q_path], outputs=[out, out_cusps],
+                  summary={"slices": len(rows), "undecided": undecided_rho1(rows)})
     return {"slices": len(rows)}
+
+
+def undecided_rho1(rows) -> list[str]:
+    """The ``rho1`` of the slices no route decided (rows of a sweep table)."""
+    return [r["rho1"] for r in rows if str(r["route"]).startswith(UNDECIDED)]
 
 
 def run(batches: list[str], batch_cusps: list[str], critical: str, completeness: str,
@@ -228,7 +257,7 @@ def run(batches: list[str], batch_cusps: list[str], critical: str, completeness:
     cusps = cusps.sort_values("rho1", key=key, kind="stable").reset_index(drop=True)
     write_table(out, sweep)
     write_table(out_cusps, cusps)
-    counts = sweep["cusps"].astype(int)
+    counts = pd.to_numeric(sweep["cusps"], errors="coerce")     # NaN: undecided slices
     critical = pd.read_csv(critical_path, dtype=str) if critical_path else None
     proof = (pd.read_csv(completeness, dtype=str, keep_default_na=False) if completeness
              else None)
@@ -237,8 +266,10 @@ def run(batches: list[str], batch_cusps: list[str], critical: str, completeness:
     write_sidecar(sidecar, "sweep", {},
                   inputs=batch_paths + cusp_paths + [p for p in (critical_path, completeness) if p],
                   outputs=[out, out_cusps] + figure,
-                  summary={"slices": len(sweep), "max_cusps": int(counts.max()),
+                  summary={"slices": len(sweep),
+                           "max_cusps": None if counts.isna().all() else int(counts.max()),
                            "fallbacks": int((sweep["route"] != "symbolic Q").sum()),
+                           "undecided": undecided_rho1(sweep.to_dict("records")),
                            "complete": complete})
     return {"slices": len(sweep)}
 
@@ -249,10 +280,19 @@ def sweep_figure(sweep, stem, critical=None, proof=None) -> list:
     (``proof``: the table of the ``completeness`` stage): its verdict in the title, its
     exceptional values (each decided) as ticks under the axis."""
     plt = mpl()
-    r = sweep["rho1"].map(lambda x: float(Fraction(x))).to_numpy()
-    n = sweep["cusps"].astype(int).to_numpy()
+    counts = pd.to_numeric(sweep["cusps"], errors="coerce")
+    decided = counts.notna().to_numpy()
+    r_all = sweep["rho1"].map(lambda x: float(Fraction(x))).to_numpy()
+    r, n = r_all[decided], counts[decided].astype(int).to_numpy()
+    if not len(n):
+        n = np.zeros(1, dtype=int)          # every slice undecided: an empty frame of axes
     fig, ax = plt.subplots(figsize=(7.0, 3.2))
-    ax.step(r, n, where="mid", color=CUSP_COLOUR, lw=1.2, label="sweep (certified slices)")
+    ax.step(r, n[:len(r)], where="mid", color=CUSP_COLOUR, lw=1.2,
+            label="sweep (certified slices)")
+    if not decided.all():
+        ax.plot(r_all[~decided], [-0.2] * int((~decided).sum()), "x", color=CURVE_COLOUR,
+                label=f"undecided slices ({int((~decided).sum())})")
+        ax.legend(fontsize=7, loc="upper left")
     if critical is not None and len(critical):
         xs = critical["rho1_lo"].map(lambda x: float(Fraction(x))).to_numpy()
         ax.vlines(xs, -0.5, int(n.max()) + 2, colors=CURVE_COLOUR, lw=0.6, alpha=0.7,
@@ -268,7 +308,7 @@ def sweep_figure(sweep, stem, critical=None, proof=None) -> list:
     ax.set_ylabel("number of cusps")
     ax.set_yticks(range(0, int(n.max()) + 3, 2))
     verdict = "" if proof is None else f"\nno cusp outside Q: {range_verdict(proof)}"
-    ax.set_title(f"Certified cusp count of {len(n)} slices; critical values from the "
+    ax.set_title(f"Certified cusp count of {len(r)} slices; critical values from the "
                  f"discriminant of Q{verdict}", fontsize=9)
     ax.grid(alpha=0.3)
     return save(fig, stem)

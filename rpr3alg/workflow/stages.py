@@ -151,13 +151,14 @@ STAGES: dict[str, Stage] = {
         params={"geometry": GEO, "digits": DIGITS, "method": ROUTE}),
     "backsub": Stage(
         "steps.backsub", "alpha for each root of Q and the cusp condition (steps 5'-6')",
-        inputs={**_derive("F1", "E1", "J", "K"), "roots": ("roots", "table")},
+        inputs={**_derive("F1", "E1", "J", "K"), "Q": ("factor", "Q"),
+                "roots": ("roots", "table")},
         outputs={"table": f"{SLICE}/couples.csv", "sidecar": f"{SLICE}/couples.json"},
         params={"geometry": GEO, "rho1": RHO1, "digits": DIGITS, "method": ROUTE}),
     "cusps": Stage(
         "steps.cusps", "the triple-solution check (step 7)",
         inputs={"couples": ("backsub", "table"), "roots": ("roots", "table"),
-                **_derive("DK", "J", "K", "K2"), "Q": ("factor", "Q")},
+                **_derive("DK", "F1", "E1", "J", "K", "K2"), "Q": ("factor", "Q")},
         outputs={"cusps": f"{SLICE}/cusps.csv", "rejected": f"{SLICE}/rejected.csv",
                  "completeness": f"{SLICE}/completeness.csv", "sidecar": f"{SLICE}/cusps.json"},
         params={"geometry": GEO, "rho1": RHO1, "digits": DIGITS, "method": ROUTE}),

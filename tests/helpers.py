@@ -195,3 +195,63 @@ def flood_label_of(labels, sign, ang, alpha: float, theta1: float, s: int) -> in
                 if sign[i, j] == s:
                     return int(labels[i, j])
     return -1
+
+
+# --- issue 27: valid slices that get an answer ---------------------------------------------------
+
+# a critical point of rho3^2 on the singular curve, where McAree's E1 vanishes at a second root
+# of F1 over the root theta1 = 53.13 degrees of Q (a 3-4-5 platform: h = 348 rational)
+CRITICAL_RHO3 = {"A2x": "1044", "A3x": "336", "A3y": "448", "d1": "913.5", "d2": "739.5",
+                 "d3": "435"}
+# a cusp at exactly (theta1, alpha) = (0, 0) at rho1 = 77, where J = K = 0 has two points
+CUSP_AT_ORIGIN = {"A2x": "189", "A3x": "55", "A3y": "88", "d1": "115.5", "d2": "93.5",
+                  "d3": "55"}
+
+
+def slice_stages(root: Path, g: Geometry, rho1: str, method: str, last: str = "cusps",
+                 digits: int = 90) -> dict:
+    """The stages ``derive`` ... ``last`` of one slice run into ``root`` as the workflow runs
+    them (the registry's paths, by :func:`rpr3alg.notebook.run_stage`): the outputs of
+    ``last``."""
+    from rpr3alg.notebook import run_stage
+    values = {"geometry": g, "rho1": Fraction(rho1), "method": method, "digits": digits}
+    for stage in ("derive", "resultant", "factor", "roots", "backsub", "cusps"):
+        out = run_stage(stage, Path(root), values, geometry=g.name, rho1=rho1)
+        if stage == last:
+            return {k: Path(v) for k, v in out.items()}
+    raise ValueError(last)
+
+
+def ball_mid(text) -> str:
+    """The midpoint of a ball's text ``[m +/- r]``, ``[+/- r]`` (midpoint 0) or a plain
+    number, as decimal text."""
+    body = str(text).strip().lstrip("[")
+    return "0" if body.startswith("+/-") else body.split(" +/-")[0].rstrip("]")
+
+
+def sextic_roots_near(g: Geometry, rho1, alpha_deg, rho2, rho3, radius: float = 1e-6,
+                      dps: int = 80) -> int:
+    """How many roots of the direct-kinematics sextic at the leg lengths ``(rho1, rho2,
+    rho3)`` lie within ``radius`` of the orientation ``alpha_deg`` (decimal text or numbers):
+    3 at a cusp. By mpmath alone (its own evaluation of the derived sextic and its own root
+    finder, not the ball code), in ``tan(alpha/2)``, or ``cot(alpha/2)`` past 90 degrees."""
+    import mpmath
+    from rpr3alg.steps.derive import derived
+    with mpmath.workdps(dps):
+        q = lambda x: mpmath.mpf(Fraction(x).numerator) / Fraction(x).denominator  # noqa: E731
+        h = mpmath.sqrt(q(g.h2))
+        R1 = q(Fraction(rho1)) ** 2
+        R2, R3 = (mpmath.mpf(ball_mid(x)) ** 2 for x in (rho2, rho3))
+        c = [mpmath.mpf(0)] * 7
+        for exps, v in derived(g).DK.terms():
+            ka, kh, e1, e2, e3 = (int(e) for e in exps)
+            c[ka] += q(Fraction(int(v.p), int(v.q))) * h ** kh * R1 ** e1 * R2 ** e2 * R3 ** e3
+        alpha = mpmath.radians(mpmath.mpf(ball_mid(alpha_deg)))
+        if abs(alpha) > mpmath.pi / 2:
+            c, centre = c[::-1], mpmath.cot(alpha / 2)
+        else:
+            centre = mpmath.tan(alpha / 2)
+        while c and c[-1] == 0:
+            c = c[:-1]
+        roots = mpmath.polyroots(c[::-1], maxsteps=500, extraprec=4 * dps)
+        return sum(1 for z in roots if abs(z - centre) < radius)

@@ -1,4 +1,5 @@
 """Step 7, the triple-solution check, and the paper's Table 1 and Section 5 counts."""
+import json
 import math
 from fractions import Fraction
 
@@ -142,3 +143,43 @@ def test_a_fourth_close_solution_is_undecided_not_a_rejection():
         analyse_slice(g, "0.7", "paper", 40)
     res = analyse_slice(g, "0.7", "paper", 90)
     assert len(res.cusps) == 6 and {c.multiplicity for c in res.checks} == {3}
+
+
+# --- issue 27, item 9: a valid slice gets its answer ---------------------------------------------
+
+def test_the_stage_raises_its_precision_by_itself(tmp_path, paper):
+    """Issue 27: at rho1 = 4.1990122982 a cusp lies within 1e-6 degrees of (alpha, theta1) =
+    (180, 0), near a node of the singular curve; at the default 90 digits its triple-solution
+    check stays undecided and the cusps stage used to stop with a CertificationError. It now
+    tries 300 digits by itself (roots and couples computed again from Q and J, K at 300
+    digits), records the precision used, and proves 6 cusps; each is a triple root of the
+    direct-kinematics sextic by mpmath."""
+    from ..helpers import sextic_roots_near, slice_stages
+    out = slice_stages(tmp_path, paper, "4.1990122982", "kernel")
+    side = json.loads(out["sidecar"].read_text())
+    assert side["parameters"]["precision_digits"] == 90
+    assert side["summary"]["digits_tried"] == [90, 300]
+    assert side["summary"]["digits_used"] == 300 and side["summary"]["complete"] == "proved"
+    cusps = pd.read_csv(out["cusps"])
+    assert len(cusps) == 6
+    for c in cusps.itertuples():
+        assert sextic_roots_near(paper, "4.1990122982", c.alpha_ball, c.rho2_ball,
+                                 c.rho3_ball) == 3
+
+
+def test_a_slice_undecided_at_every_precision_says_what_was_tried():
+    """Past the cap of precision_digits the error lists the precisions tried and no longer
+    advises to raise precision_digits."""
+    from rpr3alg.core.balls import escalated, precision_ladder
+    from rpr3alg.core.errors import CertificationError
+    tried = []
+
+    def never(d):
+        tried.append(d)
+        raise CertificationError(f"undecided at {d} digits; raise precision_digits")
+    with pytest.raises(CertificationError) as exc:
+        escalated(never, 90, "cusps of x at rho1 = 1", log=lambda line: None)
+    assert tried == list(precision_ladder(90)) == [90, 300, 1000, 2000]
+    assert "90, 300, 1000, 2000 digits" in str(exc.value)
+    assert "raise precision_digits" not in str(exc.value)
+    assert escalated(lambda d: d, 300, "x", log=lambda line: None) == (300, 300, (300,))

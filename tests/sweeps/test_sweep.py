@@ -64,3 +64,60 @@ def test_an_undecided_slice_is_retried_at_more_digits():
     assert len(s.cusps) == len(paper_route) == 8
     for a, b in zip(s.cusps, paper_route):
         assert a.rho2.overlaps(b.rho2) and a.rho3.overlaps(b.rho3)
+
+
+# --- issue 27, item 9: a sweep never stops for one slice -----------------------------------------
+
+def test_a_sweep_goes_through_the_slice_of_a_cusp_at_theta1_alpha_0():
+    """Issue 27: a cusp at exactly (theta1, alpha) = (0, 0) at rho1 = 77 made the kernel route
+    "undecided up to 240 digits", and with it every sweep over 77 (m.sweep("70", "80", "1")
+    aborted whole). The slice is decided (the root of Q decided exactly by the exact
+    pipeline), the sweep goes on, and its cusps are triple roots of the sextic by mpmath."""
+    from rpr3alg.core.balls import working_digits
+    from rpr3alg.core.geometry import Geometry
+    from ..helpers import CUSP_AT_ORIGIN, sextic_roots_near
+    g = Geometry.from_text("cusp_at_origin", CUSP_AT_ORIGIN)
+    counts = sweep_counts(g, [Fraction(76), Fraction(77), Fraction(78)], 30)
+    assert [c for _, c, _ in counts] == [4, 6, 6]
+    assert counts[1][2].startswith("exact pipeline")
+    s = Sweeper(g, 30).slice(Fraction(77))
+    with working_digits(30):
+        for c in s.cusps:
+            assert sextic_roots_near(g, "77", c.alpha_deg.str(30), c.rho2.str(30),
+                                     c.rho3.str(30)) == 3
+
+
+def test_a_slice_no_route_decides_is_listed_and_the_sweep_goes_on(tmp_path, monkeypatch, paper):
+    """A slice that neither route decides at any precision (simulated: the exact pipeline
+    made to fail at rho1 = 15) is a row of the sweep with no count and the reasons as its
+    route; the other slices are counted, the merge and its figure are made, and the sidecars
+    list the undecided slice."""
+    import json
+    import pandas as pd
+    from rpr3alg.core.errors import CertificationError
+    from rpr3alg.sweeps import sweep as sw
+    from ..helpers import poly_file, stage_outputs
+
+    def fast(self, rho1):
+        if rho1 == 15:
+            raise CertificationError("simulated")
+        return real_fast(self, rho1)
+
+    def never(g, rho1, route, digits):
+        raise CertificationError(f"simulated at {digits} digits")
+    real_fast = sw.Sweeper._fast
+    monkeypatch.setattr(sw.Sweeper, "_fast", fast)
+    monkeypatch.setattr(sw, "analyse_slice", never)
+    Q = poly_file(tmp_path, symbolic_Q(paper), "Q_symbolic.poly")
+    out = stage_outputs("sweep_batch", tmp_path, batch=0)
+    sw.run_sweep_batch(str(Q), paper, (Fraction(14), Fraction(16), Fraction(1)), 0, 1, 30,
+                       **out)
+    table = pd.read_csv(out["table"], dtype=str, keep_default_na=False)
+    assert list(table["cusps"]) == ["6", "", "6"]
+    assert table["route"][1].startswith("undecided: kernel route up to 240 digits")
+    assert "paper route up to 240 digits" in table["route"][1]
+    assert json.loads(open(out["sidecar"]).read())["summary"]["undecided"] == ["15"]
+    merged = stage_outputs("sweep", tmp_path)
+    sw.run([out["table"]], [out["cusps"]], "", "", **merged)
+    summary = json.loads(open(merged["sidecar"]).read())["summary"]
+    assert summary["undecided"] == ["15"] and summary["max_cusps"] == 6

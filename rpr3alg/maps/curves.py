@@ -7,7 +7,10 @@ at all. Seeds come from the roots of ``F1`` on a grid of ``theta1`` values *and*
 ``alpha`` values (so vertical and horizontal tangents are both covered); from each seed not yet
 on a traced branch, a predictor-corrector continuation follows the curve in both directions until
 it closes up or meets a singular point of ``F1`` (a node or tangency, where the gradient
-vanishes). The step is controlled so that consecutive points are closer than the tolerance both
+vanishes). Through a node the gradient of ``F1`` reverses along the branch; elsewhere a reversed
+gradient means the corrector landed on another piece of the curve (near a node that is not one:
+an avoided crossing, as for a sliver platform), so a reversal is accepted only at a step as small
+as a node's and the branch keeps to its own piece. The step is controlled so that consecutive points are closer than the tolerance both
 in ``(alpha, theta1)`` and in the joint plane ``(rho2, rho3)`` of equation (9).
 
 The float work is done in units of the slice's length scale (:func:`rpr3alg.core.scale.length_scale`,
@@ -203,14 +206,17 @@ class Tracer:
     are measured in units of the slice's length scale (``tol`` is given in length units)."""
 
     def __init__(self, curve: TrigCurve, g: Geometry, rho1, tol,
-                 max_angle_step: float = 0.02, max_steps: int | None = None):
+                 max_angle_step: float = 0.02, max_steps: int | None = None,
+                 tol_source: str = "config"):
         rho1 = Fraction(rho1)
         self.f, self.g, self.rho1_exact = curve, g, rho1
+        self.tol_source = tol_source      # "auto" (default_tolerance) or "config"
         self.scale = length_scale(g, rho1)
         self.tol_exact = _as_fraction(tol)
         self.tol = float(self.tol_exact / self.scale)       # in units of the scale
         self.hmax = max_angle_step
         self.hmin = 1e-7
+        self.hnode = 4 * self.hmin     # the largest step through a node (reversing the gradient)
         self.max_steps = max_steps if max_steps is not None else \
             step_cap(g, rho1, self.tol_exact, max_angle_step)
         self.rho1, d1, a2x, p, h, a3x, a3y = _scaled_geometry(g, rho1, self.scale)
@@ -248,6 +254,9 @@ class Tracer:
         F, Fa, Ft = self.f.value_grad(a0, t0)
         nrm0 = math.hypot(Fa, Ft)
         tan_prev = (-Ft * direction / nrm0, Fa * direction / nrm0)
+        # the tangent is orient * rot(grad F) / |grad F|; along a smooth branch the gradient turns
+        # continuously, so orient changes only through a node (where the gradient vanishes)
+        orient = 1.0 if direction > 0 else -1.0
         travelled = 0.0
         for _ in range(max_steps):
             a, t = pts[-1]
@@ -259,12 +268,17 @@ class Tracer:
                     _, Fa, Ft = self.f.value_grad(ca, ct)
                     nrm = math.hypot(Fa, Ft)
                     if nrm > 0:
-                        tan = (-Ft / nrm, Fa / nrm)
+                        tan = (-Ft * orient / nrm, Fa * orient / nrm)
                         dot = tan[0] * tan_prev[0] + tan[1] * tan_prev[1]
-                        if dot < 0:
+                        # a reversed gradient at a step larger than a node's: the corrector
+                        # landed on another piece of the curve (the other side of an avoided
+                        # crossing, a sheet close by), not through a node: a smaller step
+                        flip = dot < 0
+                        if flip:
                             tan, dot = (-tan[0], -tan[1]), -dot
                         jn = self.joint(ca, ct)
-                        if dot > COS_MAX_TURN and math.dist(jn, j_prev) <= 0.9 * self.tol:
+                        if (dot > COS_MAX_TURN and math.dist(jn, j_prev) <= 0.9 * self.tol
+                                and (not flip or h <= self.hnode)):
                             ok = True
                             break
                 h /= 2
@@ -273,6 +287,8 @@ class Tracer:
             travelled += math.hypot(ca - a, ct - t)
             pts.append((ca, ct))
             j_prev, tan_prev = jn, tan
+            if flip:
+                orient = -orient
             h = min(self.hmax, h * 1.5)
             # closed up: back at the start (modulo 2 pi) after going some way
             da = (ca - a0 + math.pi) % TWO_PI - math.pi
@@ -289,14 +305,22 @@ class Tracer:
             tol = canonical_decimal(self.tol_exact)
         except ValueError:
             tol = str(self.tol_exact)
+        if self.tol_source == "auto":
+            used = (f"the tolerance (largest gap in the joint plane) {tol} length units, set by "
+                    f"curves.tolerance: auto ({TOLERANCE_DEFAULT})")
+            advice = (f"Set curves.tolerance to a value above the {tol} used (a coarser curve "
+                      "takes fewer steps)")
+        else:
+            used = (f"the tolerance (largest gap in the joint plane) {tol} length units, set by "
+                    "curves.tolerance in the config")
+            advice = (f"Raise curves.tolerance above {tol} (auto gives "
+                      f"{float(default_tolerance(g, rho1)):g} for this slice)")
         return LimitError(
             f"curves: a branch of the singular curve of {g.name} at rho1 = {float(rho1):g} "
-            f"neither closed nor ended within the step cap of {cap} steps, with the tolerance "
-            f"(largest gap in the joint plane) {tol} length units, where the slice's reach is "
-            f"{float(hi2 - lo2):.4g} x {float(hi3 - lo3):.4g} length units (scale "
-            f"{float(self.scale):g}); the branch is not complete, nothing was written. Raise "
-            f"curves.tolerance (the default for this slice is "
-            f"{float(default_tolerance(g, rho1)):g}, or leave it unset to use the default).")
+            f"neither closed nor ended within the step cap of {cap} steps, with {used}, where "
+            f"the slice's reach is {float(hi2 - lo2):.4g} x {float(hi3 - lo3):.4g} length units "
+            f"(scale {float(self.scale):g}); the branch is not complete, nothing was written. "
+            f"{advice}.")
 
 
 def _as_fraction(x) -> Fraction:
@@ -312,17 +336,20 @@ def _cell(a: float, t: float, size: float) -> tuple[int, int]:
 
 
 def trace_singular_curve(F1: flint.fmpq_mpoly, g: Geometry, rho1: Fraction, tol=None,
-                         seeds_per_axis: int = 360, max_steps: int | None = None
-                         ) -> list[Branch]:
+                         seeds_per_axis: int = 360, max_steps: int | None = None,
+                         tol_source: str | None = None) -> list[Branch]:
     """All branches of the singular curve of the slice ``rho1`` (see the module docstring);
     ``tol`` in length units, None for :func:`default_tolerance`; ``max_steps`` per branch
-    direction, None for :func:`step_cap`."""
+    direction, None for :func:`step_cap`; ``tol_source`` (``"auto"`` or ``"config"``, by
+    default from ``tol``) for the message at the step cap."""
     rho1 = Fraction(rho1)
+    if tol_source is None:
+        tol_source = "auto" if tol is None else "config"
     if tol is None:
         tol = default_tolerance(g, rho1)
     s = length_scale(g, rho1)
     curve = TrigCurve(_float_coefficients(F1, g.h2, rho1, s))
-    tracer = Tracer(curve, g, rho1, tol, max_steps=max_steps)
+    tracer = Tracer(curve, g, rho1, tol, max_steps=max_steps, tol_source=tol_source)
     seeds = []
     grid = np.linspace(-math.pi, math.pi, seeds_per_axis, endpoint=False) + 1e-3
     for th in grid:
@@ -405,7 +432,8 @@ def run(F1: str, geometry: Geometry, rho1: Fraction, tolerance, table: str,
         tol, source = default_tolerance(g, rho1), TOLERANCE_DEFAULT
     else:
         tol, source = _as_fraction(tol), "config"
-    branches = trace_singular_curve(read_poly(F1_path, SLICE), g, rho1, tol)
+    branches = trace_singular_curve(read_poly(F1_path, SLICE), g, rho1, tol,
+                                    tol_source="config" if source == "config" else "auto")
     frame = curves_table(branches, g, rho1)
     write_table(out, frame)
     summary = {"branches": len(branches), "closed": sum(b.closed for b in branches),

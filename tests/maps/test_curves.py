@@ -142,3 +142,69 @@ def test_a_large_base_is_traced_completely_with_the_defaults():
         assert np.hypot(*np.diff(xy, axis=0).T).max() <= tol
     assert max(len(b.alpha) for b in branches) < step_cap(g, rho1, default_tolerance(g, rho1)) / 10
     assert elapsed < 30
+
+
+# --- issue 27: the curve's own scale ---------------------------------------------------------------
+
+SLIVER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "17.0399", "d3": "0.0002"}
+TINY_A3 = {"A2x": "15.91", "A3x": "1e-6", "A3y": "1e-6", "d1": "17.04", "d2": "16.54",
+           "d3": "20.84"}
+M7_19 = {"A2x": "19.43", "A3x": "9.49", "A3y": "10.77", "d1": "23.37", "d2": "11.13",
+         "d3": "21.86"}     # the best design of the maximum-cusp study of seed 7
+
+
+def assert_traced_whole(g, rho1: str, branches) -> None:
+    """Every branch closed, no gap in the joint plane above the default tolerance, and every
+    certified real root alpha of F1 on a grid of theta1 values (not the tracer's seeds) on
+    the traced curve."""
+    from rpr3alg.maps.curves import default_tolerance
+    from rpr3alg.steps.derive import derived
+    tol = float(default_tolerance(g, Fraction(rho1)))
+    tab = curves_table(branches, g, Fraction(rho1))
+    assert all(b.closed for b in branches)
+    for _, grp in tab.groupby("branch"):
+        xy = grp[["rho2", "rho3"]].to_numpy()
+        assert np.hypot(*np.diff(xy, axis=0).T).max() <= tol
+    pts = np.radians(tab[["alpha_deg", "theta1_deg"]].to_numpy())
+    with working_digits(30):
+        for th in np.linspace(-3.1, 3.1, 31):
+            t = arb_q(Fraction(np.tan(th / 2)).limit_denominator(10**9))
+            f = specialize(derived(g).F1, "a", {"t": t, "h": h_ball(g.h2),
+                                                "r": arb_q(Fraction(rho1))})
+            thq = 2 * np.arctan(float(t.mid()))
+            for z in f.roots(tol=flint.arb(10) ** -20):
+                if abs(float(z.imag.mid())) > 1e-12:
+                    continue
+                al = 2 * np.arctan(float(z.real.mid()))
+                da = (pts[:, 0] - al + np.pi) % (2 * np.pi) - np.pi
+                dt = (pts[:, 1] - thq + np.pi) % (2 * np.pi) - np.pi
+                assert np.hypot(da, dt).min() < 0.03, (th, al)
+
+
+@pytest.mark.parametrize("design,rho1", [(SLIVER, "14.98"), (TINY_A3, "14.98"),
+                                         (M7_19, "7.4113")])
+def test_a_curve_near_an_avoided_crossing_is_traced_with_the_defaults(design, rho1):
+    """Issue 27: a sliver platform (d3 = 0.0002), a base joint A3 = (1e-6, 1e-6) and the
+    design m7_19 of the seed-7 study: two pieces of the singular curve pass within a hair of
+    each other (a near-node), the tracer jumped from one to the other as through a node and
+    ran on around the torus to its step cap (144,376 steps for m7_19). A reversal of the
+    gradient is now accepted only at a node's step size: each branch closes, whole."""
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.steps.derive import derived
+    g = Geometry.from_text("near_node", design)
+    branches = trace_singular_curve(derived(g).F1, g, Fraction(rho1))
+    assert_traced_whole(g, rho1, branches)
+
+
+def test_the_step_cap_message_states_the_tolerance_used(paper, paper_derived):
+    """The message at the step cap says which tolerance was used and where it came from (it
+    advised raising curves.tolerance "(the default is 0.05)" when the tolerance was auto)."""
+    from rpr3alg.core.errors import LimitError
+    with pytest.raises(LimitError) as err:
+        trace_singular_curve(paper_derived.F1, paper, Fraction(17), max_steps=50)
+    msg = str(err.value)
+    assert "tolerance (largest gap in the joint plane) 0.05 length units, set by " \
+        "curves.tolerance: auto" in msg and "above the 0.05 used" in msg
+    with pytest.raises(LimitError) as err:
+        trace_singular_curve(paper_derived.F1, paper, Fraction(17), "0.2", max_steps=50)
+    assert "0.2 length units, set by curves.tolerance in the config" in str(err.value)

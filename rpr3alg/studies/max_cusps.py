@@ -21,8 +21,8 @@ import pandas as pd
 
 from ..core.checks import SWEEP_DIGITS
 from ..core.artifacts import write_atomic, write_sidecar, write_table
-from ..core.balls import ball_text, display
-from ..core.errors import CertificationError
+from ..core.balls import ball_text, display, escalated
+from ..core.errors import CertificationError, Rpr3algError
 from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
 from ..core.scale import round_outward
@@ -103,7 +103,14 @@ def run_max_cusps_batch(seed: int, geometries: int, include: list[Geometry],
     geos = batch_pairs(study_geometries(seed, n, named), batch, batches)
     rows = []
     for k, g in enumerate(geos, 1):
-        rows.append(geometry_maximum(g, start, stop, digits))
+        try:
+            rows.append(geometry_maximum(g, start, stop, digits))
+        except Rpr3algError as exc:     # one design: recorded, the study goes on
+            rows.append({"geometry": g.name,
+                         **{c: canonical_decimal(v) for c, v in g.values().items()},
+                         "rho1_from": canonical_decimal(start), "rho1_to": canonical_decimal(stop),
+                         "intervals": 0, "max_cusps": "",
+                         "complete": f"{FAILED}: {failure_text(exc)}"})
         print(f"max-cusps batch {batch}: geometry {k}/{len(geos)} {g.name}: "
               f"{rows[-1]['max_cusps']} cusps at most ({rows[-1]['intervals']} intervals)",
               file=sys.stderr, flush=True)
@@ -116,8 +123,20 @@ def run_max_cusps_batch(seed: int, geometries: int, include: list[Geometry],
 
 
 def prove_maximum(g: Geometry, rho1: Fraction, digits: int = 60):
-    """The certified cusps of the slice ``rho1`` of ``g`` by the full exact pipeline."""
-    return analyse_slice(g, rho1, method="paper", digits=digits).cusps
+    """The certified cusps of the slice ``rho1`` of ``g`` by the full exact pipeline, at
+    ``digits`` or at more where that does not decide
+    (:func:`rpr3alg.core.balls.precision_ladder`)."""
+    cusps, _, _ = escalated(lambda d: analyse_slice(g, rho1, method="paper", digits=d).cusps,
+                            digits, f"max-cusps: {g.name} at rho1 = {canonical_decimal(rho1)}")
+    return cusps
+
+
+FAILED = "failed"       # the start of the column complete of a design the batch could not study
+
+
+def failure_text(exc: BaseException) -> str:
+    """One line for a design whose proof or figure failed (its error's message)."""
+    return f"{type(exc).__name__}: {' '.join(str(exc).split())}"
 
 
 def run(batches: list[str], include: list[Geometry], digits: int, table: str, cusps: str,
@@ -128,9 +147,16 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
     batch_paths, out, out_cusps, out_verdict, figure_dir = batches, table, cusps, verdict, figures
     geometries = {g.name: g for g in include}
     frame = pd.concat([pd.read_csv(p, dtype=str, keep_default_na=False) for p in batch_paths])
-    frame["max_cusps"] = frame["max_cusps"].astype(int)
     frame = frame.reset_index(drop=True)
     write_table(out, frame[COLUMNS])
+    # a design the batch could not study (its row says why): left out of the maximum
+    failed: dict[str, str] = {r.geometry: "study: " + r.complete.split(": ", 1)[-1]
+                              for r in frame.itertuples() if r.complete.startswith(FAILED)}
+    frame = frame[~frame["complete"].str.startswith(FAILED)].reset_index(drop=True)
+    if frame.empty:
+        raise CertificationError("max-cusps: no geometry of the study could be studied: "
+                                 + "; ".join(f"{n} ({why})" for n, why in failed.items()))
+    frame["max_cusps"] = frame["max_cusps"].astype(int)
     top = int(frame["max_cusps"].max())
     best = frame[frame["max_cusps"] == top]
     rows, drawn = [], []
@@ -138,7 +164,13 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
         g = geometries.get(r.geometry) or Geometry.from_text(
             r.geometry, {k: getattr(r, k) for k in ("A2x", "A3x", "A3y", "d1", "d2", "d3")})
         rho1 = parse_decimal(r.best_rho1, "best_rho1")
-        proving = prove_maximum(g, rho1, digits)
+        try:
+            proving = prove_maximum(g, rho1, digits)
+        except Rpr3algError as exc:
+            failed[g.name] = f"proof: {failure_text(exc)}"
+            print(f"max-cusps: {g.name} at rho1 = {r.best_rho1}: not proved ({failed[g.name]}); "
+                  "the study goes on", file=sys.stderr, flush=True)
+            continue
         for i, c in enumerate(proving):
             rows.append({"geometry": g.name, "rho1": r.best_rho1, "cusp": i + 1,
                          "alpha_deg": display(c.alpha_deg), "theta1_deg": display(c.theta1_deg),
@@ -146,7 +178,14 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
                          "multiplicity": c.multiplicity,
                          "rho2_ball": ball_text(c.rho2, 25), "rho3_ball": ball_text(c.rho3, 25)})
         stem = Path(figure_dir) / f"{g.name}_rho1_{r.best_rho1}"
-        drawn += [str(p) for p in maximum_figure(g, rho1, proving, stem)]
+        try:
+            drawn += [str(p) for p in maximum_figure(g, rho1, proving, stem)]
+        except Exception as exc:        # a picture: its failure costs the picture only
+            for p in (stem.with_suffix(".png"), stem.with_suffix(".svg")):
+                p.unlink(missing_ok=True)
+            failed[g.name] = f"figure: {failure_text(exc)}"
+            print(f"max-cusps: {g.name} at rho1 = {r.best_rho1}: figure not drawn "
+                  f"({failed[g.name]}); the study goes on", file=sys.stderr, flush=True)
         print(f"max-cusps: {g.name} at rho1 = {r.best_rho1}: {len(proving)} certified cusps",
               file=sys.stderr, flush=True)
     write_table(out_cusps, pd.DataFrame(rows, columns=["geometry", "rho1", "cusp", "alpha_deg",
@@ -154,7 +193,7 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
                                                        "multiplicity", "rho2_ball",
                                                        "rho3_ball"]))
     proved = {name: int(sum(1 for x in rows if x["geometry"] == name)) for name in
-              best["geometry"].head(max_figures)}
+              best["geometry"].head(max_figures) if not failed.get(name, "").startswith("proof")}
     line = (f"maximum-cusp study: {len(frame)} geometries, every count interval of rho1 in "
             f"[{frame['rho1_from'].iloc[0]}, {frame['rho1_to'].iloc[0]}] visited once "
             f"({int(frame['intervals'].astype(int).sum())} intervals); maximum {top} cusps in a "
@@ -162,17 +201,23 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
             + ", ".join(f"{n}: {k} certified cusps at rho1 = "
                         f"{best[best['geometry'] == n]['best_rho1'].iloc[0]}"
                         for n, k in proved.items())
-            + "); " + ("MORE THAN EIGHT CUSPS FOUND AND PROVED" if top > 8 else
+            + "); " + (("MORE THAN EIGHT CUSPS FOUND AND PROVED"
+                        if any(k == top for k in proved.values()) else
+                        "MORE THAN EIGHT CUSPS FOUND (not proved by the exact pipeline)")
+                       if top > 8 else
                        "no slice with more than eight cusps in the explored space")
             + f"; explored: {coverage(frame)}; counts complete by proof (no cusp outside Q "
             f"for every rho1 of the range) on {int(complete_by_proof(frame).sum())} of "
             f"{len(frame)} geometries")
     if any(k != top for k in proved.values()):
         line += " (WARNING: the exact pipeline disagrees with the sweep count on a best slice)"
+    if failed:
+        line += "; FAILED for " + "; ".join(f"{n} ({why})" for n, why in failed.items())
     write_atomic(out_verdict, line + "\n")
     write_sidecar(sidecar, "max_cusps", {"digits": digits},
                   inputs=batch_paths, outputs=[out, out_cusps, out_verdict, *drawn],
-                  summary={"geometries": len(frame), "maximum": top, "proved": proved})
+                  summary={"geometries": len(frame), "maximum": top, "proved": proved,
+                           "failed": failed})
     print(line, flush=True)             # the verdict, on the terminal of the run
     return line
 

@@ -54,3 +54,88 @@ def test_merge_proves_and_draws_the_maximum(paper, batch, tmp_path):
     assert len(cusps) == 10 and set(cusps["multiplicity"]) == {3}
     assert (tmp_path / "verdict.txt").read_text().strip() == line
     assert (tmp_path / "figures" / "paper_rho1_28.1.png").stat().st_size > 10_000
+
+
+# --- issue 27: a study never loses its verdict for one design ------------------------------------
+
+def _merge(tmp_path, batches, include, digits=30):
+    from rpr3alg.studies.max_cusps import run as merge
+    return merge(batches=[str(b) for b in batches], include=include, digits=digits,
+                 table=str(tmp_path / "max.csv"), cusps=str(tmp_path / "cusps.csv"),
+                 verdict=str(tmp_path / "verdict.txt"), sidecar=str(tmp_path / "max.json"),
+                 figures=str(tmp_path / "figures"))
+
+
+def test_the_best_design_of_seed_7_is_proved_and_drawn(tmp_path):
+    """Issue 27: the study of seed 7 (geometries: 20) failed whole on the figure of its best
+    design m7_19 at rho1 = 7.4113, whose singular curve stopped at the tracer's step cap
+    (144,376 steps). The merge now proves its 10 cusps, each a triple root of the sextic by
+    mpmath, and draws it."""
+    import json
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.studies.max_cusps import COLUMNS
+    from ..helpers import sextic_roots_near
+    design = {"A2x": "19.43", "A3x": "9.49", "A3y": "10.77", "d1": "23.37", "d2": "11.13",
+              "d3": "21.86"}
+    g = Geometry.from_text("m7_19", design)
+    assert [x.as_text() for x in study_geometries(7, 20, [])[19:]] == [g.as_text()]
+    row = {"geometry": "m7_19", **design, "rho1_from": "0.05", "rho1_to": "50",
+           "intervals": "1", "critical_values": "0", "primes": "0", "max_cusps": "10",
+           "best_rho1_lo": "7.4", "best_rho1_hi": "7.42", "best_rho1": "7.4113",
+           "counts_seen": "10", "complete": "proved for every rho1 of the range"}
+    pd.DataFrame([row], columns=COLUMNS).to_csv(tmp_path / "batch_0.csv", index=False)
+    line = _merge(tmp_path, [tmp_path / "batch_0.csv"], [])
+    assert "m7_19: 10 certified cusps at rho1 = 7.4113" in line
+    assert "WARNING" not in line and "FAILED" not in line
+    assert json.loads((tmp_path / "max.json").read_text())["summary"]["failed"] == {}
+    assert (tmp_path / "figures" / "m7_19_rho1_7.4113.png").stat().st_size > 10_000
+    cusps = pd.read_csv(tmp_path / "cusps.csv")
+    assert len(cusps) == 10
+    for c in cusps.itertuples():
+        assert sextic_roots_near(g, "7.4113", c.alpha_deg, c.rho2_ball, c.rho3_ball,
+                                 radius=1e-3) == 3
+
+
+def test_a_design_whose_figure_fails_is_recorded_and_the_study_goes_on(paper, batch, tmp_path,
+                                                                        monkeypatch):
+    """A figure that cannot be drawn costs that figure only: the verdict, the table and the
+    proving cusps are written, and the failure is named in the verdict and the sidecar."""
+    import json
+    from rpr3alg.core.errors import LimitError
+    from rpr3alg.studies import max_cusps
+
+    def broken(g, rho1, cusps, stem):
+        raise LimitError("curves: a branch ... step cap (simulated)")
+    monkeypatch.setattr(max_cusps, "maximum_figure", broken)
+    line = _merge(tmp_path, [batch], [paper])
+    assert "maximum 10 cusps" in line and "paper: 10 certified cusps" in line
+    assert "FAILED for paper (figure: LimitError: curves: a branch ... step cap" in line
+    assert (tmp_path / "verdict.txt").read_text().strip() == line
+    assert len(pd.read_csv(tmp_path / "cusps.csv")) == 10
+    summary = json.loads((tmp_path / "max.json").read_text())["summary"]
+    assert summary["failed"]["paper"].startswith("figure: LimitError")
+    assert not list((tmp_path / "figures").glob("paper*"))
+
+
+def test_a_design_the_batch_cannot_study_is_recorded_and_the_others_go_on(paper, batch,
+                                                                           tmp_path, monkeypatch):
+    """A geometry whose count intervals cannot be decided is a row saying why; the batch and
+    the merge go on with the others."""
+    from rpr3alg.core.errors import CertificationError
+    from rpr3alg.studies import max_cusps
+    done = pd.read_csv(batch, dtype=str, keep_default_na=False)
+
+    def maximum(g, start, stop, digits):
+        if g.name == "m2_0":
+            raise CertificationError("simulated: undecided at every precision")
+        return done[done["geometry"] == g.name].iloc[0].to_dict()
+    monkeypatch.setattr(max_cusps, "geometry_maximum", maximum)
+    out = tmp_path / "batch_0.csv"
+    run_max_cusps_batch(seed=2, geometries=1, include=[paper], rho1_range=(LO, HI), batch=0,
+                        batches=1, digits=30, table=str(out), sidecar=str(out.with_suffix(".json")))
+    rows = pd.read_csv(out, dtype=str, keep_default_na=False)
+    assert list(rows["geometry"]) == ["paper", "m2_0"]
+    assert rows["complete"][1].startswith("failed: CertificationError: simulated")
+    line = _merge(tmp_path, [out], [paper])
+    assert "maximum 10 cusps" in line and "1 geometries" in line
+    assert "FAILED for m2_0 (study: CertificationError: simulated" in line

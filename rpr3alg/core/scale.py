@@ -137,3 +137,10 @@ def default_box(g: Geometry, rho1: Fraction) -> tuple[Fraction, Fraction, Fracti
             round_outward(hi2 + margin, grain, up=True),
             max(Fraction(0), round_outward(lo3 - margin, grain, up=False)),
             round_outward(hi3 + margin, grain, up=True))
+
+
+def joint_origin(g: Geometry, rho1: Fraction) -> tuple[Fraction, Fraction]:
+    """The exact origin ``(rho2, rho3)`` of the offsets of a slice far from 0: the lower corner
+    of :func:`default_box` (short decimals, a function of the slice alone)."""
+    lo2, _, lo3, _ = default_box(g, Fraction(rho1))
+    return lo2, lo3

@@ -194,6 +194,34 @@ def joint_coordinates(g: Geometry, rho1, alpha, theta, unit: Fraction = Fraction
     return np.hypot(x2, y2) * back, np.hypot(x3, y3) * back
 
 
+def joint_offsets(g: Geometry, rho1, alpha, theta, origin: tuple[Fraction, Fraction],
+                  unit: Fraction = Fraction(1)):
+    """Equation (9) as offsets ``(rho2 - o2, rho3 - o3)`` from an exact ``origin``, in
+    multiples of ``unit`` (floats, arrays ok): accurate whatever the distance of the slice from
+    0 (at ``rho1 = 1e20`` the leg lengths differ from each other in their 20th digit, beyond a
+    double, their offsets from the box do not).
+
+    With ``L = rho1 e(theta1) + v(alpha)``: ``|L| - o = N / (|L| + o)``,
+    ``N = 2 rho1 (e0 + e.v) + |v|^2 - e0^2`` for ``e0 = rho1 - o`` (exact), free of the
+    cancellation of ``|L| - o``."""
+    rho1 = Fraction(rho1)
+    u = Fraction(unit)
+    r = float(rho1 / u)
+    c1, s1, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    d1, a2x, p, a3x, a3y = (float(Fraction(x) / u) for x in (g.d1, g.A2x, g.p, g.A3x, g.A3y))
+    h = math.sqrt(float(g.h2 / u ** 2))
+    out = []
+    for (vx, vy), o in (((d1 * ca - a2x, d1 * sa), origin[0]),
+                        ((p * ca - h * sa - a3x, p * sa + h * ca - a3y), origin[1])):
+        e0, ou = float((rho1 - Fraction(o)) / u), float(Fraction(o) / u)
+        ev = c1 * vx + s1 * vy
+        N = 2 * r * (e0 + ev) + vx * vx + vy * vy - e0 * e0
+        length = np.sqrt(np.maximum(r * r + 2 * r * ev + vx * vx + vy * vy, 0.0))
+        D = length + ou
+        out.append(np.where(D > 0, N / np.where(D > 0, D, 1.0), length - ou))
+    return out[0], out[1]
+
+
 @dataclass
 class Branch:
     alpha: np.ndarray    # unwrapped along the branch (radians)

@@ -22,9 +22,10 @@ from ..core.artifacts import read_poly, write_sidecar
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
+from ..core.scale import joint_origin
 from ..plot import (CUSP_COLOUR, GREYS, circle_cusps, mpl, plot_cspace_curves, plot_joint_curves,
                     save, show_modes, stem_of)
-from .curves import cusp_clearance
+from .curves import cusp_clearance, joint_offsets
 from .modes import count_modes_float
 
 
@@ -58,10 +59,35 @@ def joint_figure(g, rho1: Fraction, modes, curves, cusps, DKpoly, stem: Path) ->
     return save(draw_joint(g, rho1, modes, curves, cusps, DKpoly), stem)
 
 
+def in_offsets(g, rho1: Fraction, modes, curves, cusps):
+    """The frames of a slice far from 0 (``modes.csv`` with offset columns,
+    :func:`rpr3alg.maps.modes.far_box`) with their ``rho2, rho3`` replaced by the offsets from
+    :func:`rpr3alg.core.scale.joint_origin` (the curve and the cusps placed by their angles,
+    :func:`rpr3alg.maps.curves.joint_offsets`), and that origin; the frames as they are, and
+    None, for any other slice."""
+    if "rho2_offset" not in modes.columns:
+        return modes, curves, cusps, None
+    origin = joint_origin(g, Fraction(rho1))
+    modes = modes.assign(rho2=modes["rho2_offset"], rho3=modes["rho3_offset"])
+    out = []
+    for frame in (curves, cusps):
+        a, t = (np.radians(frame[c].to_numpy(dtype=float)) for c in ("alpha_deg", "theta1_deg"))
+        x2, x3 = joint_offsets(g, rho1, a, t, origin)
+        out.append(frame.assign(rho2=x2, rho3=x3))
+    return modes, out[0], out[1], origin
+
+
+def _offset_label(name: str, o) -> str:
+    return f"$\\{name}$ (length units)" if o is None else \
+        f"$\\{name} - {canonical_decimal(o)}$ (length units)"
+
+
 def draw_joint(g, rho1: Fraction, modes, curves, cusps, DKpoly):
     """The joint slice: regions shaded by their number of assembly modes, the singular curves,
-    the cusps circled and labelled, a zoom on a cusp too crowded to read; the figure."""
+    the cusps circled and labelled, a zoom on a cusp too crowded to read; the figure. A slice
+    far from 0 is drawn in offsets from its origin (:func:`in_offsets`), its axes say so."""
     plt = mpl()
+    modes, curves, cusps, origin = in_offsets(g, rho1, modes, curves, cusps)
     r2, r3, box = _box_of(modes)
     grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
     span = r2[-1] - r2[0]
@@ -78,8 +104,8 @@ def draw_joint(g, rho1: Fraction, modes, curves, cusps, DKpoly):
                     color=CUSP_COLOUR, fontweight="bold")
     ax.set_xlim(r2[0], r2[-1])
     ax.set_ylim(r3[0], r3[-1])
-    ax.set_xlabel(r"$\rho_2$ (length units)")
-    ax.set_ylabel(r"$\rho_3$ (length units)")
+    ax.set_xlabel(_offset_label("rho_2", None if origin is None else origin[0]))
+    ax.set_ylabel(_offset_label("rho_3", None if origin is None else origin[1]))
     if curve_inside:
         ax.set_title(f"Singular curves and cusps, $\\rho_1 = {float(rho1):g}$ "
                      f"({len(cusps)} cusps)")
@@ -95,7 +121,7 @@ def draw_joint(g, rho1: Fraction, modes, curves, cusps, DKpoly):
         lr2 = np.linspace(c.rho2 - w, c.rho2 + w, 121)
         lr3 = np.linspace(c.rho3 - w, c.rho3 + w, 121)
         L2, L3 = np.meshgrid(lr2, lr3)
-        show_modes(ins, count_modes_float(DKpoly, g, rho1, L2, L3),
+        show_modes(ins, count_modes_float(DKpoly, g, rho1, L2, L3, origin=origin),
                    (lr2[0], lr2[-1], lr3[0], lr3[-1]))
         plot_joint_curves(ins, curves, lw=1.0)
         circle_cusps(ins, [c.rho2], [c.rho3], s=120, linewidths=2)
@@ -178,14 +204,19 @@ def panel_figure(slices: list[tuple[Fraction, object, object, object]], title: s
     for ax in axes.ravel()[n:]:
         ax.axis("off")
     for ax, (rho1, modes, curves, cusps) in zip(axes.ravel(), slices):
+        far = "rho2_offset" in modes.columns     # offsets from the origin: no geometry here to
+        if far:                                  # place the curve by, the shading alone
+            modes = modes.assign(rho2=modes["rho2_offset"], rho3=modes["rho3_offset"])
         r2, r3, box = _box_of(modes)   # each slice has its own box: each axes is labelled
         grid = modes.pivot(index="rho3", columns="rho2", values="modes").to_numpy()
         show_modes(ax, grid, (r2[0], r2[-1], r3[0], r3[-1]))
-        plot_joint_curves(ax, curves, lw=0.5)
-        circle_cusps(ax, cusps["rho2"], cusps["rho3"], s=30, linewidths=1.0)
+        if not far:
+            plot_joint_curves(ax, curves, lw=0.5)
+            circle_cusps(ax, cusps["rho2"], cusps["rho3"], s=30, linewidths=1.0)
         ax.set_xlim(r2[0], r2[-1])
         ax.set_ylim(r3[0], r3[-1])
-        empty = "" if _in_box(curves, box).any() else "\nno singular curve in the box"
+        empty = ("\noffsets from the box (far from 0)" if far else
+                 "" if _in_box(curves, box).any() else "\nno singular curve in the box")
         ax.set_title(f"$\\rho_1 = {float(rho1):g}$: {len(cusps)} cusps{empty}", fontsize=9)
         ax.tick_params(labelsize=6)
         ax.set_xlabel(r"$\rho_2$", fontsize=8)

@@ -25,9 +25,10 @@ from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal, fraction_text
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING, fmpq
-from ..core.scale import decimals_for, default_box, length_scale, sqrt_bounds
+from ..core.scale import (decimals_for, default_box, floor_log10, joint_origin, length_scale,
+                          sqrt_bounds)
 from ..steps.direct_kinematics import count_assembly_modes, degenerate_sextic_reason
-from .curves import joint_coordinates
+from .curves import joint_coordinates, joint_offsets
 
 BOX_DEFAULT = "default (reach of the slice)"
 
@@ -62,6 +63,44 @@ def _coefficient_table(DKpoly: flint.fmpq_mpoly, h2: Fraction, rho1: Fraction,
     for (ka, e2, e3), v in odd.items():
         w = v * hqf / M
         T[ka, e2, e3] += float(Fraction(int(w.p), int(w.q))) * h_over_hq
+    return T
+
+
+def _offset_table(DKpoly: flint.fmpq_mpoly, h2: Fraction, rho1: Fraction,
+                  origin: tuple[Fraction, Fraction], unit: Fraction) -> np.ndarray:
+    """``T[k, i, j]`` (floats of order one) with the coefficient of ``a^k`` of the sextic
+    proportional to ``sum T[k, i, j] X^i Y^j`` for ``rho2 = o2 + unit X``, ``rho3 = o3 + unit Y``:
+    the sextic expanded exactly about the ``origin`` (its large terms cancel exactly, not in
+    floats), for a slice far from 0 (:func:`far_box`)."""
+    P = DKpoly.subs({"R1": fmpq(Fraction(rho1) ** 2)})
+    o2, o3, u = (fmpq(Fraction(x)) for x in (*origin, unit))
+    h2q = fmpq(h2)
+    degs = [int(d) for d in P.degrees()]
+
+    def binomial_row(o, n):         # (o + u X)^n: coefficients of X^i
+        return [math.comb(n, i) * o ** (n - i) * u ** i for i in range(n + 1)]
+    even: dict[tuple[int, int, int], flint.fmpq] = {}
+    odd: dict[tuple[int, int, int], flint.fmpq] = {}
+    for exps, c in P.terms():
+        ka, kh, _, e2, e3 = (int(e) for e in exps)
+        v = c * h2q ** (kh // 2)
+        d = odd if kh % 2 else even
+        for i, b2 in enumerate(binomial_row(o2, 2 * e2)):
+            for j, b3 in enumerate(binomial_row(o3, 2 * e3)):
+                d[(ka, i, j)] = d.get((ka, i, j), flint.fmpq(0)) + v * b2 * b3
+    hq = sqrt_bounds(Fraction(h2))[1]
+    hqf = fmpq(hq)
+    mags = [abs(v) for v in even.values()] + [abs(v) * hqf for v in odd.values()]
+    M = max(mags, default=flint.fmpq(0))
+    T = np.zeros((7, 2 * degs[3] + 1, 2 * degs[4] + 1))
+    if M == 0:
+        return T
+    h_over_hq = math.sqrt(float(Fraction(h2) / hq ** 2)) if hq else 0.0
+    for (ka, i, j), v in even.items():
+        T[ka, i, j] += float(Fraction(int((v / M).p), int((v / M).q)))
+    for (ka, i, j), v in odd.items():
+        w = v * hqf / M
+        T[ka, i, j] += float(Fraction(int(w.p), int(w.q))) * h_over_hq
     return T
 
 
@@ -110,16 +149,24 @@ def _count_chunk(c: np.ndarray, with_doubt: bool):
 
 def count_modes_float(DKpoly: flint.fmpq_mpoly, g: Geometry, rho1: Fraction,
                       rho2: np.ndarray, rho3: np.ndarray, with_doubt: bool = False,
-                      unit: Fraction = Fraction(1), chunk: int = CHUNK):
+                      unit: Fraction = Fraction(1), chunk: int = CHUNK,
+                      origin: tuple[Fraction, Fraction] | None = None):
     """Number of real roots of the sextic at every point (floating point: for rasters); with
     ``with_doubt``, also the mask of points where a root is too near the real axis to tell.
 
     ``rho2, rho3`` are lengths in multiples of ``unit``; the float work is done in units of the
     slice's :func:`rpr3alg.core.scale.length_scale`, by batches of ``chunk`` points (bounded memory
-    at any resolution)."""
-    s = length_scale(g, rho1)
-    T = _coefficient_table(DKpoly, g.h2, rho1, s)
-    factor = float(Fraction(unit) / s)
+    at any resolution). With an exact ``origin``, ``rho2, rho3`` are offsets from it (in
+    multiples of ``unit``), for a slice far from 0 (:func:`far_box`)."""
+    if origin is not None:
+        T = _offset_table(DKpoly, g.h2, rho1, origin, unit)
+        factor = 1.0
+        evaluate_at = lambda x2, x3: _evaluate_table(T, x2, x3)  # noqa: E731
+    else:
+        s = length_scale(g, rho1)
+        T = _coefficient_table(DKpoly, g.h2, rho1, s)
+        factor = float(Fraction(unit) / s)
+        evaluate_at = lambda x2, x3: _evaluate_table(T, x2 ** 2, x3 ** 2)  # noqa: E731
     shape = np.shape(rho2)
     u2 = np.ravel(rho2).astype(float) * factor
     u3 = np.ravel(rho3).astype(float) * factor
@@ -128,7 +175,7 @@ def count_modes_float(DKpoly: flint.fmpq_mpoly, g: Geometry, rho1: Fraction,
     doubt = np.zeros(n, dtype=bool) if with_doubt else None
     for k in range(0, n, chunk):
         sl = slice(k, min(n, k + chunk))
-        c = _evaluate_table(T, u2[sl] ** 2, u3[sl] ** 2)
+        c = evaluate_at(u2[sl], u3[sl])
         counts[sl], d = _count_chunk(c, with_doubt)
         if with_doubt:
             doubt[sl] = d
@@ -357,24 +404,60 @@ def _labelled(raster: np.ndarray, labels: np.ndarray, regions: list[Region], dou
     return out
 
 
+#: a box farther from 0 than this many times its width is rastered in offsets from its origin
+#: (:func:`rpr3alg.core.scale.joint_origin`): doubles cannot hold both its place and its pixels
+FAR = 10**6
+
+
+def far_box(box: tuple) -> bool:
+    """Whether the raster box lies so far from 0, for its width, that its pixels are no longer
+    apart in double precision (the slice ``rho1 = 1e20`` of the paper's manipulator)."""
+    lo2, hi2, lo3, hi3 = (Fraction(x) for x in box)
+    return max(abs(x) for x in (lo2, hi2, lo3, hi3)) > FAR * max(hi2 - lo2, hi3 - lo3)
+
+
+def offset_unit(box: tuple) -> Fraction:
+    """The unit of the offsets of a far box: the power of ten of its width."""
+    lo2, hi2, lo3, hi3 = (Fraction(x) for x in box)
+    return Fraction(10) ** floor_log10(max(hi2 - lo2, hi3 - lo3))
+
+
 def joint_raster(DKpoly, g: Geometry, rho1: Fraction, box: tuple, resolution: int,
-                 curve_points: np.ndarray):
+                 curve_points: np.ndarray, curve_angles: np.ndarray | None = None):
     """Raster of the joint slice: ``(rho2 grid, rho3 grid, modes, labels, regions)``;
     ``curve_points``: the traced curve as rows ``(rho2, rho3)``. The counting is done in units
-    of the slice's length scale, so the result does not depend on the unit of length."""
+    of the slice's length scale, so the result does not depend on the unit of length. For a
+    box far from 0 (:func:`far_box`) the grids are the offsets from
+    :func:`rpr3alg.core.scale.joint_origin`, counted on the sextic expanded about it, and the
+    curve is placed by its ``curve_angles`` (rows ``(alpha, theta1)`` in degrees) with
+    :func:`rpr3alg.maps.curves.joint_offsets`."""
     lo2, hi2, lo3, hi3 = (Fraction(x) for x in box)
-    s = length_scale(g, rho1)
     step2 = (hi2 - lo2) / (resolution - 1)
     step3 = (hi3 - lo3) / (resolution - 1)
-    r2 = np.array([float(lo2 + k * step2) for k in range(resolution)])
-    r3 = np.array([float(lo3 + k * step3) for k in range(resolution)])
-    u2 = np.array([float((lo2 + k * step2) / s) for k in range(resolution)])
-    u3 = np.array([float((lo3 + k * step3) / s) for k in range(resolution)])
-    U2, U3 = np.meshgrid(u2, u3)          # rows: rho3, columns: rho2
-    raster, doubt = count_modes_float(DKpoly, g, rho1, U2, U3, with_doubt=True, unit=s)
-    cp = np.asarray(curve_points, dtype=float).reshape(-1, 2) / float(s)
-    boundary = curve_mask(raster.shape, (cp[:, 1] - float(lo3 / s)) / float(step3 / s),
-                          (cp[:, 0] - float(lo2 / s)) / float(step2 / s))
+    if far_box(box):
+        origin, s = joint_origin(g, rho1), offset_unit(box)
+        base2, base3 = lo2 - origin[0], lo3 - origin[1]
+        x2 = np.array([float((base2 + k * step2) / s) for k in range(resolution)])
+        x3 = np.array([float((base3 + k * step3) / s) for k in range(resolution)])
+        X2, X3 = np.meshgrid(x2, x3)
+        raster, doubt = count_modes_float(DKpoly, g, rho1, X2, X3, with_doubt=True, unit=s,
+                                          origin=origin)
+        ca = np.radians(np.asarray(curve_angles, dtype=float).reshape(-1, 2))
+        c2, c3 = joint_offsets(g, rho1, ca[:, 0], ca[:, 1], origin, s)
+        boundary = curve_mask(raster.shape, (c3 - float(base3 / s)) / float(step3 / s),
+                              (c2 - float(base2 / s)) / float(step2 / s))
+        r2, r3 = x2 * float(s), x3 * float(s)          # offsets in length units
+    else:
+        s = length_scale(g, rho1)
+        r2 = np.array([float(lo2 + k * step2) for k in range(resolution)])
+        r3 = np.array([float(lo3 + k * step3) for k in range(resolution)])
+        u2 = np.array([float((lo2 + k * step2) / s) for k in range(resolution)])
+        u3 = np.array([float((lo3 + k * step3) / s) for k in range(resolution)])
+        U2, U3 = np.meshgrid(u2, u3)          # rows: rho3, columns: rho2
+        raster, doubt = count_modes_float(DKpoly, g, rho1, U2, U3, with_doubt=True, unit=s)
+        cp = np.asarray(curve_points, dtype=float).reshape(-1, 2) / float(s)
+        boundary = curve_mask(raster.shape, (cp[:, 1] - float(lo3 / s)) / float(step3 / s),
+                              (cp[:, 0] - float(lo2 / s)) / float(step2 / s))
     labels = label_regions(raster, boundary)
 
     def point_of(i, j):
@@ -384,14 +467,23 @@ def joint_raster(DKpoly, g: Geometry, rho1: Fraction, box: tuple, resolution: in
 
 
 def cspace_raster(DKpoly, g: Geometry, rho1: Fraction, resolution: int,
-                  curve_angles: np.ndarray):
+                  curve_angles: np.ndarray, far: bool = False):
     """The same in ``(alpha, theta1)`` (degrees; ``curve_angles`` rows ``(alpha, theta1)``): a
-    configuration has the count of its image by (9)."""
-    s = length_scale(g, rho1)
+    configuration has the count of its image by (9) (placed by its offsets from
+    :func:`rpr3alg.core.scale.joint_origin` when the slice is ``far`` from 0)."""
     ang = np.linspace(-np.pi, np.pi, resolution)
     A, T = np.meshgrid(ang, ang)          # rows: theta1, columns: alpha
-    U2, U3 = joint_coordinates(g, rho1, A, T, unit=s)
-    raster, doubt = count_modes_float(DKpoly, g, rho1, U2, U3, with_doubt=True, unit=s)
+    if far:
+        origin = joint_origin(g, rho1)
+        s = offset_unit(default_box(g, rho1))
+        U2, U3 = joint_offsets(g, rho1, A, T, origin, s)
+        raster, doubt = count_modes_float(DKpoly, g, rho1, U2, U3, with_doubt=True, unit=s,
+                                          origin=origin)
+    else:
+        origin = (Fraction(0), Fraction(0))
+        s = length_scale(g, rho1)
+        U2, U3 = joint_coordinates(g, rho1, A, T, unit=s)
+        raster, doubt = count_modes_float(DKpoly, g, rho1, U2, U3, with_doubt=True, unit=s)
     step = 360.0 / (resolution - 1)
     ca = np.asarray(curve_angles, dtype=float).reshape(-1, 2)
     boundary = curve_mask(raster.shape, (ca[:, 1] + 180.0) / step, (ca[:, 0] + 180.0) / step)
@@ -405,7 +497,8 @@ def cspace_raster(DKpoly, g: Geometry, rho1: Fraction, resolution: int,
     labels = label_regions(raster, boundary | edges)
 
     def point_of(i, j):       # 12 decimals in units of the scale: exact and scale-free
-        return (Fraction(f"{U2[i, j]:.12f}") * s, Fraction(f"{U3[i, j]:.12f}") * s)
+        return (origin[0] + Fraction(f"{U2[i, j]:.12f}") * s,
+                origin[1] + Fraction(f"{U3[i, j]:.12f}") * s)
     regions = certify_regions(g, rho1, raster, labels, point_of)
     return (np.degrees(ang), _labelled(raster, labels, regions, doubt, g, rho1, point_of),
             labels, regions)
@@ -449,19 +542,29 @@ def run(DK: str, curves: str, geometry: Geometry, rho1: Fraction, raster: dict, 
     curves = pd.read_csv(curves_path)
     nd = decimals_for(length_scale(g, rho1))
     joint_pts = curves[["rho2", "rho3"]].to_numpy(dtype=float)
-    r2, r3, labels, _, regions = joint_raster(DKpoly, g, rho1, box, resolution, joint_pts)
+    angles = curves[["alpha_deg", "theta1_deg"]].to_numpy(dtype=float)
+    far = far_box(box)
+    r2, r3, labels, _, regions = joint_raster(DKpoly, g, rho1, box, resolution, joint_pts,
+                                              angles)
     R2, R3 = np.meshgrid(r2, r3)
-    write_table(out_modes, pd.DataFrame({"rho2": np.round(R2.ravel(), nd),
-                                         "rho3": np.round(R3.ravel(), nd),
-                                         "modes": labels.ravel()}))
+    if far:     # the grid as offsets from the origin (the pixels apart), rho2, rho3 beside
+        origin = joint_origin(g, rho1)
+        nd_off = decimals_for(offset_unit(box))
+        table = {"rho2": np.round(R2.ravel() + float(origin[0]), nd),
+                 "rho3": np.round(R3.ravel() + float(origin[1]), nd),
+                 "modes": labels.ravel(),
+                 "rho2_offset": np.round(R2.ravel(), nd_off),
+                 "rho3_offset": np.round(R3.ravel(), nd_off)}
+    else:
+        table = {"rho2": np.round(R2.ravel(), nd), "rho3": np.round(R3.ravel(), nd),
+                 "modes": labels.ravel()}
+    write_table(out_modes, pd.DataFrame(table))
     write_table(out_regions, pd.DataFrame([{
         "region": r.label + 1, "modes": r.modes, "pixels": r.pixels,
         "sample_rho2": str(r.sample[0]), "sample_rho3": str(r.sample[1]),
         "sample_rho2_display": float(r.sample[0]), "sample_rho3_display": float(r.sample[1]),
         "raster_count_agreed": r.float_count == r.modes} for r in regions]))
-    ang, cmodes, cl, cregions = cspace_raster(DKpoly, g, rho1, config_resolution,
-                                              curves[["alpha_deg", "theta1_deg"]].to_numpy(
-                                                  dtype=float))
+    ang, cmodes, cl, cregions = cspace_raster(DKpoly, g, rho1, config_resolution, angles, far)
     A, T = np.meshgrid(ang, ang)
     write_table(out_config_modes, pd.DataFrame({"alpha_deg": np.round(A.ravel(), 12),
                                                 "theta1_deg": np.round(T.ravel(), 12),
@@ -474,7 +577,12 @@ def run(DK: str, curves: str, geometry: Geometry, rho1: Fraction, raster: dict, 
                      "raster_count_agreed": r.float_count == r.modes})
     write_table(out_config, pd.DataFrame(rows))
     summary = {"regions": len(regions), "mode_counts": sorted({r.modes for r in regions}),
-               "config_regions": len(cregions), "curve_in_box": curve_in_box(joint_pts, box)}
+               "config_regions": len(cregions),
+               "curve_in_box": curve_in_box(joint_pts, box) if not far else
+               curve_in_box(np.c_[joint_offsets(g, rho1, *np.radians(angles).T, origin)],
+                            [x - origin[k // 2] for k, x in enumerate(box)])}
+    if far:
+        summary["offsets_from"] = box_text(joint_origin(g, rho1))
     write_sidecar(sidecar, "modes",
                   {"rho1": canonical_decimal(rho1), "box": box_text(box), "box_source": source,
                    "resolution": resolution, "config_resolution": config_resolution},

@@ -114,3 +114,33 @@ def test_panel_axes_follow_each_slice_box(tmp_path, paper, traced, monkeypatch):
     for (xl, yl, xlab, ylab), b in zip(seen, boxes):
         assert xl == (b[0], b[1]) and yl == (b[2], b[3])
         assert "rho_2" in xlab and "rho_3" in ylab
+
+
+def test_figures_of_a_slice_far_from_0(tmp_path, paper):
+    """Issue 27: at rho1 = 1e20 the figures job ended in a pandas ValueError (a raster of
+    duplicate points). The slice is drawn in offsets from its origin, the axes say from what,
+    and the grid is the raster's whole."""
+    from rpr3alg.core.exact import canonical_decimal
+    from rpr3alg.maps.figures import draw_joint
+    from rpr3alg.notebook import run_stage
+    from rpr3alg.core.artifacts import read_poly
+    from rpr3alg.core.polys import DK
+    from ..helpers import slice_stages
+    out = slice_stages(tmp_path, paper, "1e20", "kernel")
+    values = {"geometry": paper, "rho1": Fraction("1e20"), "tolerance": None,
+              "raster": {"box": None, "resolution": 51, "config_resolution": 41}}
+    for stage in ("curves", "modes"):
+        run_stage(stage, tmp_path, values, geometry="paper", rho1="1e20")
+    figs = run_stage("figures", tmp_path, values, geometry="paper", rho1="1e20")
+    assert figs["joint_png"].stat().st_size > 10_000 and figs["config_png"].stat().st_size > 10_000
+    d = out["cusps"].parent
+    modes, curves, cusps = (pd.read_csv(d / f) for f in ("modes.csv", "curves.csv", "cusps.csv"))
+    fig = draw_joint(paper, Fraction("1e20"), modes, curves, cusps,
+                     read_poly(tmp_path / "results/paper/derive/DK.poly", DK))
+    ax = fig.axes[0]
+    from rpr3alg.core.scale import joint_origin
+    o2, o3 = joint_origin(paper, Fraction("1e20"))
+    assert canonical_decimal(o2) in ax.get_xlabel() and canonical_decimal(o3) in ax.get_ylabel()
+    assert ax.images[0].get_array().shape == (51, 51)
+    lo, hi = ax.get_xlim()
+    assert 0 <= lo < hi < 1000           # offsets, not 1e20

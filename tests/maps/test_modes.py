@@ -348,3 +348,47 @@ def test_modes_run_records_the_box_it_used(tmp_path, paper, paper_derived, trace
     side = json.loads((tmp_path / "modes.json").read_text())["parameters"]
     assert side["box"] == ["1", "40", "2.5", "45"] and side["box_source"] == "config"
     assert pd.read_csv(outs[0])["rho3"].min() == 2.5
+
+
+def test_a_slice_far_from_0_is_rastered_in_offsets(tmp_path, paper, paper_derived):
+    """Issue 27: at rho1 = 1e20 the slice's box is 70 units wide at 1e20 from 0, a point in
+    double precision: modes.csv had 40,401 rows all "1e+20, 1e+20, 0". The raster is now
+    computed in offsets from the box's origin (the sextic expanded about it exactly): its rows
+    are apart, and its counts are those of independent certified solves at the exact grid
+    points, wherever the 3 x 3 pixels around agree (away from the curve)."""
+    import json
+
+    import pandas as pd
+
+    from rpr3alg.core.artifacts import write_poly, write_table
+    from rpr3alg.core.scale import default_box
+    from rpr3alg.maps.curves import curves_table, trace_singular_curve
+    from rpr3alg.maps.modes import run as modes_run
+    rho1 = Fraction("1e20")
+    write_table(tmp_path / "curves.csv",
+                curves_table(trace_singular_curve(paper_derived.F1, paper, rho1), paper, rho1))
+    write_poly(tmp_path / "DK.poly", "DK", paper_derived.DK, "direct kinematics")
+    files = stage_outputs("modes", tmp_path)
+    n = 61
+    modes_run(DK=str(tmp_path / "DK.poly"), curves=str(tmp_path / "curves.csv"),
+              geometry=paper, rho1=rho1, **files,
+              raster={"box": None, "resolution": n, "config_resolution": 41})
+    table = pd.read_csv(files["modes"])
+    assert len(table) == n * n
+    assert len(table.drop_duplicates(["rho2_offset", "rho3_offset"])) == n * n
+    from rpr3alg.core.scale import joint_origin
+    summary = json.loads((tmp_path / "modes.json").read_text())["summary"]
+    origin = joint_origin(paper, rho1)
+    assert summary["offsets_from"] == [str(origin[0]), str(origin[1])]
+    assert summary["curve_in_box"] and len(set(table["modes"])) > 1
+    lo2, hi2, lo3, hi3 = default_box(paper, rho1)
+    grid = table.pivot(index="rho3_offset", columns="rho2_offset", values="modes").to_numpy()
+    rng = random.Random(3)
+    checked = 0
+    while checked < 12:
+        i, j = rng.randrange(1, n - 1), rng.randrange(1, n - 1)
+        if len(set(grid[i - 1:i + 2, j - 1:j + 2].ravel())) > 1:
+            continue                                     # near the curve
+        r2, r3 = lo2 + j * (hi2 - lo2) / (n - 1), lo3 + i * (hi3 - lo3) / (n - 1)
+        assert count_assembly_modes(paper, rho1, r2, r3) == grid[i, j], (j, i)
+        checked += 1

@@ -50,20 +50,7 @@ def _coefficient_table(DKpoly: flint.fmpq_mpoly, h2: Fraction, rho1: Fraction,
         v = c * u2 ** (e2 + e3) * h2q ** (kh // 2)
         d = odd if kh % 2 else even
         d[(ka, e2, e3)] = d.get((ka, e2, e3), flint.fmpq(0)) + v
-    hq = sqrt_bounds(Fraction(h2))[1]         # rational upper bound of h (0 for a flat one)
-    hqf = fmpq(hq)
-    mags = [abs(v) for v in even.values()] + [abs(v) * hqf for v in odd.values()]
-    M = max(mags, default=flint.fmpq(0))
-    T = np.zeros((7, degs[3] + 1, degs[4] + 1))
-    if M == 0:
-        return T
-    h_over_hq = math.sqrt(float(Fraction(h2) / hq ** 2)) if hq else 0.0
-    for (ka, e2, e3), v in even.items():
-        T[ka, e2, e3] += float(Fraction(int((v / M).p), int((v / M).q)))
-    for (ka, e2, e3), v in odd.items():
-        w = v * hqf / M
-        T[ka, e2, e3] += float(Fraction(int(w.p), int(w.q))) * h_over_hq
-    return T
+    return _normalised(even, odd, h2, (7, degs[3] + 1, degs[4] + 1))
 
 
 def _offset_table(DKpoly: flint.fmpq_mpoly, h2: Fraction, rho1: Fraction,
@@ -88,19 +75,25 @@ def _offset_table(DKpoly: flint.fmpq_mpoly, h2: Fraction, rho1: Fraction,
         for i, b2 in enumerate(binomial_row(o2, 2 * e2)):
             for j, b3 in enumerate(binomial_row(o3, 2 * e3)):
                 d[(ka, i, j)] = d.get((ka, i, j), flint.fmpq(0)) + v * b2 * b3
-    hq = sqrt_bounds(Fraction(h2))[1]
+    return _normalised(even, odd, h2, (7, 2 * degs[3] + 1, 2 * degs[4] + 1))
+
+
+def _normalised(even: dict, odd: dict, h2: Fraction, shape: tuple) -> np.ndarray:
+    """The table ``even + h odd`` (exact coefficients by index) divided exactly by its largest
+    magnitude (with a rational upper bound of ``h``, 0 for a flat platform), as floats."""
+    hq = sqrt_bounds(Fraction(h2))[1]         # rational upper bound of h (0 for a flat one)
     hqf = fmpq(hq)
     mags = [abs(v) for v in even.values()] + [abs(v) * hqf for v in odd.values()]
     M = max(mags, default=flint.fmpq(0))
-    T = np.zeros((7, 2 * degs[3] + 1, 2 * degs[4] + 1))
+    T = np.zeros(shape)
     if M == 0:
         return T
     h_over_hq = math.sqrt(float(Fraction(h2) / hq ** 2)) if hq else 0.0
-    for (ka, i, j), v in even.items():
-        T[ka, i, j] += float(Fraction(int((v / M).p), int((v / M).q)))
-    for (ka, i, j), v in odd.items():
+    for key, v in even.items():
+        T[key] += float(Fraction(int((v / M).p), int((v / M).q)))
+    for key, v in odd.items():
         w = v * hqf / M
-        T[ka, i, j] += float(Fraction(int(w.p), int(w.q))) * h_over_hq
+        T[key] += float(Fraction(int(w.p), int(w.q))) * h_over_hq
     return T
 
 

@@ -25,13 +25,17 @@ def test_no_gap_along_a_branch(paper, traced, rho1):
 def test_no_piece_missing(paper, paper_derived, traced, rho1):
     """Independent check: every certified real root alpha of F1 on a grid of theta1 values
     (not the seed grid) lies on the traced curve."""
-    tab = traced(paper, rho1)
+    assert_no_piece_missing(paper, paper_derived.F1, rho1, traced(paper, rho1), 53)
+
+
+def assert_no_piece_missing(g, F1, rho1: str, tab, n: int) -> None:
+    """Every certified real root alpha of ``F1`` on ``n`` values of theta1 lies on the traced
+    curve ``tab`` (within 0.03 rad on the torus)."""
     pts = np.radians(tab[["alpha_deg", "theta1_deg"]].to_numpy())
     with working_digits(30):
-        for th in np.linspace(-3.1, 3.1, 53):
+        for th in np.linspace(-3.1, 3.1, n):
             t = arb_q(Fraction(np.tan(th / 2)).limit_denominator(10**9))
-            f = specialize(paper_derived.F1, "a",
-                           {"t": t, "h": h_ball(paper.h2), "r": arb_q(Fraction(rho1))})
+            f = specialize(F1, "a", {"t": t, "h": h_ball(g.h2), "r": arb_q(Fraction(rho1))})
             thq = 2 * np.arctan(float(t.mid()))
             for z in f.roots(tol=flint.arb(10) ** -20):
                 if abs(float(z.imag.mid())) > 1e-12:
@@ -165,20 +169,7 @@ def assert_traced_whole(g, rho1: str, branches) -> None:
     for _, grp in tab.groupby("branch"):
         xy = grp[["rho2", "rho3"]].to_numpy()
         assert np.hypot(*np.diff(xy, axis=0).T).max() <= tol
-    pts = np.radians(tab[["alpha_deg", "theta1_deg"]].to_numpy())
-    with working_digits(30):
-        for th in np.linspace(-3.1, 3.1, 31):
-            t = arb_q(Fraction(np.tan(th / 2)).limit_denominator(10**9))
-            f = specialize(derived(g).F1, "a", {"t": t, "h": h_ball(g.h2),
-                                                "r": arb_q(Fraction(rho1))})
-            thq = 2 * np.arctan(float(t.mid()))
-            for z in f.roots(tol=flint.arb(10) ** -20):
-                if abs(float(z.imag.mid())) > 1e-12:
-                    continue
-                al = 2 * np.arctan(float(z.real.mid()))
-                da = (pts[:, 0] - al + np.pi) % (2 * np.pi) - np.pi
-                dt = (pts[:, 1] - thq + np.pi) % (2 * np.pi) - np.pi
-                assert np.hypot(da, dt).min() < 0.03, (th, al)
+    assert_no_piece_missing(g, derived(g).F1, rho1, tab, 31)
 
 
 @pytest.mark.parametrize("design,rho1", [(SLIVER, "14.98"), (TINY_A3, "14.98"),

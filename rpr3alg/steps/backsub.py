@@ -228,7 +228,7 @@ def _value(p: flint.fmpq_poly, x) -> flint.acb:
 
 
 def _theta_text(t: flint.arb | None) -> str:
-    return "180 deg" if t is None else f"{float((2 * t.atan() * 180 / flint.arb.pi()).mid()):.9g} deg"
+    return "180 deg" if t is None else f"{float(to_degrees(2 * t.atan()).mid()):.9g} deg"
 
 
 def in_field(P: flint.fmpq_mpoly, x: ExactSlice, m: flint.fmpq_poly, hK: flint.fmpq_poly,

@@ -113,7 +113,7 @@ def run(couples: str, roots: str, DK: str, F1: str, E1: str, J: str, K: str, K2:
     sextic = read_poly(dk_path, DK_RING)
     Jp, Kp, K2p, Qp = (read_poly(p, SLICE) for p in kernel_paths)
     f_name, g_name, _ = test_pair(method, g.h2 == 0)
-    polys = {n: read_poly(pair_paths[n], SLICE) for n in (f_name, g_name)}
+    polys: dict = {}            # the route's pair, read when first needed (E1 is large)
 
     def attempt(d: int):
         with working_digits(d):
@@ -121,6 +121,8 @@ def run(couples: str, roots: str, DK: str, F1: str, E1: str, J: str, K: str, K2:
             if d == digits:
                 rows, ts = _couples_of(table), listed
             else:
+                polys.update((n, read_poly(pair_paths[n], SLICE)) for n in (f_name, g_name)
+                             if n not in polys)
                 rows, ts = _couples_again(polys, Qp, g, rho1, method, d, listed, roots_path)
             return check_couples(g, rho1, rows, ts, sextic, Jp, Kp, K2p, Qp, d)
 

@@ -148,7 +148,7 @@ def test_a_large_base_is_traced_completely_with_the_defaults():
     assert elapsed < 30
 
 
-# --- issue 27: the curve's own scale ---------------------------------------------------------------
+# --- issue 27: the curve's own scale ------------------------------------------------------------
 
 SLIVER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "17.0399", "d3": "0.0002"}
 TINY_A3 = {"A2x": "15.91", "A3x": "1e-6", "A3y": "1e-6", "d1": "17.04", "d2": "16.54",

@@ -193,29 +193,24 @@ class Subdivision:
 
     def box(self, key) -> tuple:
         """``(rho1, alpha, theta1)`` balls of a closed leaf (at the working precision)."""
-        d = self.dim
-        out = []
-        for ax in range(d):
-            lo, hi = key[ax], key[d + ax]
-            if self.joint and ax == 0:
-                out.append(arb_q(self._rho(lo)).union(arb_q(self._rho(hi))))
-            else:
-                out.append(self._angle(lo, self.M[ax]).union(self._angle(hi, self.M[ax])))
-        if not self.joint:
-            out.insert(0, self._rho1)
-        return tuple(out)
+        return self._balls(key, centre=False)
 
     def box_centre(self, key) -> tuple:
         """The leaf's exact centre as balls ``(rho1, alpha, theta1)``."""
+        return self._balls(key, centre=True)
+
+    def _balls(self, key, centre: bool) -> tuple:
         d = self.dim
         out = []
         for ax in range(d):
             lo, hi = key[ax], key[d + ax]
             if self.joint and ax == 0:
-                out.append(arb_q((self._rho(lo) + self._rho(hi)) / 2))
+                out.append(arb_q((self._rho(lo) + self._rho(hi)) / 2) if centre else
+                           arb_q(self._rho(lo)).union(arb_q(self._rho(hi))))
             else:
                 m = self.M[ax]
-                out.append(self._pi * (lo + hi - m) / m)
+                out.append(self._pi * (lo + hi - m) / m if centre else
+                           self._angle(lo, m).union(self._angle(hi, m)))
         if not self.joint:
             out.insert(0, self._rho1)
         return tuple(out)

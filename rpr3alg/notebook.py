@@ -38,6 +38,7 @@ from .core.errors import ArtifactError, ConfigError
 from .core.exact import canonical_decimal
 from .core.geometry import PARAMETERS, Geometry
 from .core.polys import DK as DK_RING
+from .core.verdicts import RangeCompleteness, SliceCompleteness
 from .maps.aspects import located_modes
 from .maps.connect import connectivity, motion_table, pair_rows
 from .maps.figures import draw_cspace, draw_joint
@@ -195,7 +196,8 @@ class Manipulator:
         comp = self._run("completeness", values)
         out = self._run("critical", values)
         frame = pd.read_csv(out["table"], dtype={"rho1_lo": str, "rho1_hi": str})
-        frame.attrs["complete"] = read_sidecar(comp["sidecar"])["summary"]["complete"]
+        frame.attrs["complete"] = RangeCompleteness.read(
+            read_sidecar(comp["sidecar"])["summary"]["complete"])
         return frame
 
 
@@ -228,7 +230,7 @@ class Slice:
             return head + ": not computed yet)"
         c = self.complete
         return head + f": {len(self.cusps)} cusps, " + \
-            ("complete by proof)" if c == "proved" else f"completeness {c})")
+            ("complete by proof)" if c.proved else f"completeness {c})")
 
     def artifacts(self, stage: str) -> dict[str, Path]:
         """The files of a stage of this slice (``derive`` ... ``figures``, ``table``: the
@@ -246,9 +248,10 @@ class Slice:
         return pd.read_csv(self._run("cusps")["cusps"])
 
     @property
-    def complete(self) -> str:
+    def complete(self) -> SliceCompleteness:
         """``proved`` when no cusp lies outside ``Q`` (the slice's completeness proof)."""
-        return read_sidecar(self._run("cusps")["sidecar"])["summary"]["complete"]
+        return SliceCompleteness.read(
+            read_sidecar(self._run("cusps")["sidecar"])["summary"]["complete"])
 
     @property
     def curves(self) -> pd.DataFrame:

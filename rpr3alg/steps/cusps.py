@@ -23,6 +23,7 @@ from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
 from ..core.polys import SLICE
+from ..core.verdicts import SliceCompleteness
 from .backsub import ExactSlice, backsubstitute, roots_at, test_pair
 from .completeness import complete_cusps, prove_slice
 from .direct_kinematics import triple_solution_check
@@ -153,7 +154,7 @@ def run(couples: str, roots: str, DK: str, F1: str, E1: str, J: str, K: str, K2:
     undecided = [f"{r['where']}: {r['verdict']}" for r in comp_rows if r["decided"] != "yes"]
     summary = {"cusps": len(rows), "rejected": len(rejected),
                "outside_Q": sum(1 for r in rows if not r["factor"].startswith("Q")),
-               "complete": "not proved" if undecided else "proved", "undecided": undecided,
+               "complete": SliceCompleteness.of(not undecided), "undecided": undecided,
                "digits_used": used, "digits_tried": list(tried),
                "couples": "couples.csv" if used == digits else
                f"computed again at {used} digits from Q and the route's pair"}

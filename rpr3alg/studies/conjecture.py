@@ -36,6 +36,7 @@ from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import degree
+from ..core.verdicts import SliceCompleteness
 from ..steps.backsub import candidates_at, lazy_slice_tables, subresultant_couple, test_pair
 from ..steps.completeness import prove_slice
 from ..steps.derive import derived
@@ -159,7 +160,8 @@ def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
         iq = find_Q(factors)
     except DegenerateError as exc:
         return [{**base, "factor": 0, "degree_t": 0, "degree_h": 0, "multiplicity": 0,
-                 "is_Q": False, **EMPTY_RECORD, "undecided": 1, "complete": "not proved",
+                 "is_Q": False, **EMPTY_RECORD, "undecided": 1,
+                 "complete": SliceCompleteness.NOT_PROVED,
                  "note": str(exc)}]
     f_name, e_name, _ = test_pair("paper", g.is_flat)
     F1, E1 = getattr(d, f_name), getattr(d, e_name)
@@ -177,7 +179,7 @@ def _examine_pair(g: Geometry, rho1: Fraction, digits: int) -> list[dict]:
         Q = factors[iq].poly
         comp = prove_slice(g, rho1, d.J, d.K, d.K2, d.DK, Q,
                            [x.t for x in real_roots_of_Q(Q, g.h2, digits)], digits)
-    complete = "proved" if comp.proved and not comp.outside_Q else "not proved"
+    complete = SliceCompleteness.of(comp.proved and not comp.outside_Q)
     return [{**r, "complete": complete} for r in rows]
 
 
@@ -206,10 +208,10 @@ def study_verdict(frame, seed: int) -> str:
             f"{int(other['cusps'].sum() - other['shared_with_Q'].sum())} genuine cusps; "
             f"undecided: {undecided}")
     pair_proofs = frame.groupby("pair")["complete"].first()
-    proved = int((pair_proofs == "proved").sum())
+    proved = int((pair_proofs == SliceCompleteness.PROVED).sum())
     head += (f"; completeness (no cusp outside Q) proved on {proved} of {pairs} pairs"
              + ("" if proved == pairs else
-                f", not proved on pairs {', '.join(str(p) for p in pair_proofs.index[pair_proofs != 'proved'])}"))
+                f", not proved on pairs {', '.join(str(p) for p in pair_proofs.index[pair_proofs != SliceCompleteness.PROVED])}"))
     if len(ex) == 0 and undecided == 0:
         return head + ". VERDICT: the conjecture holds on every pair (every cusp comes from Q, " \
                       "every real root of Q is a cusp)"

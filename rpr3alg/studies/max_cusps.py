@@ -26,6 +26,7 @@ from ..core.errors import CertificationError, Rpr3algError
 from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
 from ..core.scale import round_outward
+from ..core.verdicts import RangeCompleteness
 from ..maps.curves import curves_table, trace_singular_curve
 from ..plot import CUSP_COLOUR, circle_cusps, mpl, plot_joint_curves, save
 from ..steps.derive import derived
@@ -224,7 +225,7 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
 
 def complete_by_proof(frame):
     """The geometries whose counts are proved complete over the whole range."""
-    return frame["complete"] == "proved for every rho1 of the range"
+    return frame["complete"] == RangeCompleteness.PROVED
 
 
 def coverage(frame) -> str:

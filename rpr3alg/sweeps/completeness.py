@@ -40,6 +40,7 @@ from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
 from ..core.polys import KERNEL_FORMAL_DEGREES, SLICE, degree, normalize, strip_factor
+from ..core.verdicts import RangeCompleteness
 from ..steps.completeness import (decide_line, has_real_root, isolated_real_roots,
                                   line_polys, line_tables, top_coefficient)
 from ..steps.derive import derived
@@ -358,26 +359,26 @@ def completeness_table(found: list[ExceptionalValue], unproved: list[str], digit
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
-def read_range_verdict(path: str) -> str:
+def read_range_verdict(path: str) -> RangeCompleteness:
     """:func:`range_verdict` of a ``completeness_rho1.csv``."""
     return range_verdict(pd.read_csv(path, dtype=str, keep_default_na=False))
 
 
-def range_verdict(table: pd.DataFrame) -> str:
+def range_verdict(table: pd.DataFrame) -> RangeCompleteness:
     """The range's verdict from its table (``completeness_rho1.csv``): every exceptional
     ``rho1`` decided, and whether a cusp outside ``Q`` was found at one."""
     if (table["rho1"] == "every").any():
-        return "not proved"
+        return RangeCompleteness.NOT_PROVED
     if (table["decided"] != "yes").any():
-        return "proved except at the undecided rho1 listed"
+        return RangeCompleteness.UNDECIDED_LISTED
     if table["cusps_outside_Q"].astype(int).gt(0).any():
-        return "proved: cusps outside Q only at the listed rho1"
-    return "proved for every rho1 of the range"
+        return RangeCompleteness.OUTSIDE_Q_LISTED
+    return RangeCompleteness.PROVED
 
 
 def range_completeness(g: Geometry, lo, hi, Q: flint.fmpq_mpoly,
                        cofactors: list[flint.fmpq_mpoly], digits: int = SWEEP_DIGITS
-                       ) -> tuple[str, pd.DataFrame]:
+                       ) -> tuple[RangeCompleteness, pd.DataFrame]:
     """The verdict and the table of :func:`prove_range` over ``[lo, hi]``, each exceptional
     value decided (``Q``, ``cofactors``: :func:`rpr3alg.sweeps.sweep.symbolic_factors`).
 
@@ -385,8 +386,8 @@ def range_completeness(g: Geometry, lo, hi, Q: flint.fmpq_mpoly,
     >>> from rpr3alg.sweeps.sweep import symbolic_factors
     >>> g = Geometry.from_text("second", {"A2x": "3", "A3x": "1.1", "A3y": "2.7", "d1": "1.3",
     ...                                   "d2": "0.9", "d3": "0.4"})
-    >>> range_completeness(g, "0.05", "5", *symbolic_factors(g))[0]
-    'proved for every rho1 of the range'
+    >>> print(range_completeness(g, "0.05", "5", *symbolic_factors(g))[0])
+    proved for every rho1 of the range
     """
     g = geometry_argument(g)
     d = derived(g)

@@ -37,6 +37,7 @@ from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import SLICE, degree, degrees
+from ..core.verdicts import RangeCompleteness
 from ..plot import CURVE_COLOUR, CUSP_COLOUR, mpl, save, stem_of
 from ..steps.backsub import backsubstitute
 from ..steps.cusps import cusp_label
@@ -261,7 +262,7 @@ def run(batches: list[str], batch_cusps: list[str], critical: str, completeness:
     critical = pd.read_csv(critical_path, dtype=str) if critical_path else None
     proof = (pd.read_csv(completeness, dtype=str, keep_default_na=False) if completeness
              else None)
-    complete = range_verdict(proof) if proof is not None else "not checked"
+    complete = range_verdict(proof) if proof is not None else RangeCompleteness.NOT_CHECKED
     figure = sweep_figure(sweep, stem_of(png, svg), critical, proof)
     write_sidecar(sidecar, "sweep", {},
                   inputs=batch_paths + cusp_paths + [p for p in (critical_path, completeness) if p],

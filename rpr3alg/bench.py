@@ -50,7 +50,7 @@ PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", 
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
            "peak_memory_mb": 1024.0, "pari_ratio": 2.0, "pictures_s": 10.0,
            "connect_slice_s": 5.0, "connect_joint_s": 60.0, "thin_case_s": 10.0,
-           # issue 15: what studies wait for
+           # what studies wait for
            "workflow_ratio": 1.2, "small_job_s": 0.25, "resultant_job_pari_ratio": 0.25,
            "trajectory_job_s": 3.0, "max_cusps_hours": 1.0}
 
@@ -130,7 +130,7 @@ def _benchmark_seconds(path: Path) -> float:
 
 def workflow_rows(g: Geometry, rho1: Fraction, slices: int, t_pari: float | None,
                   digits: int, repeat: int = 1) -> None:
-    """The rows of issue 15 that need the workflow: ``slices`` slices by ``snakemake --cores 2``
+    """The rows that need the workflow: ``slices`` slices by ``snakemake --cores 2``
     (cusps only) against the same slices by :func:`analyse_slice` in one process, the median
     job of a stage that works 0.02 s (roots), the resultant job against PARI/GP, and the
     trajectory job (the default loop around cusp B). The two sides of the ratio alternate

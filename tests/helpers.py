@@ -63,7 +63,7 @@ def stage_command(stage: str, folder, *limits: str, **values) -> list[str]:
     return argv
 
 
-# --- issue 14: an independent check of planned motions and of the aspects ----------------------
+# --- an independent check of planned motions and of the aspects ----------------------
 
 def pose_determinant_balls(g: Geometry, r, a, t):
     """``(det d(f2/2, f3/2)/d(alpha, theta1), rho1^2, rho2^2, rho3^2)`` from the platform pose
@@ -249,7 +249,7 @@ class Dual:
         return Dual(self.v.sin(), [c * x for x in self.d])
 
 
-# --- issue 27: a file-size limit, a folder a run cannot write ------------------------------------
+# --- a file-size limit, a folder a run cannot write ------------------------------------
 
 def file_size_limit(limit: int):
     """A ``preexec_fn`` for a subprocess: files of at most ``limit`` bytes (as ``ulimit -f``),
@@ -291,7 +291,7 @@ def read_only_folder(path: Path):
         finally:
             subprocess.run(["umount", str(path)], check=True)
     return folder()
-# --- issue 27: valid slices that get an answer ---------------------------------------------------
+# --- valid slices that get an answer ---------------------------------------------------
 
 # a critical point of rho3^2 on the singular curve, where McAree's E1 vanishes at a second root
 # of F1 over the root theta1 = 53.13 degrees of Q (a 3-4-5 platform: h = 348 rational)

@@ -1,4 +1,4 @@
-"""The documentation (issue 17): Sphinx builds it with warnings as errors, it covers every
+"""The documentation: Sphinx builds it with warnings as errors, it covers every
 config key and every artifact, and the tutorial notebook runs (its figure is the workflow's)."""
 from __future__ import annotations
 

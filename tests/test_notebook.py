@@ -1,4 +1,4 @@
-"""The notebook API (issue 17): the same stages called in process, so its tables and figures
+"""The notebook API: the same stages called in process, so its tables and figures
 are the workflow's artifacts byte for byte; inputs checked as the config checks them."""
 from __future__ import annotations
 
@@ -102,7 +102,7 @@ def test_sweep_and_explorer_from_the_api():
     assert other.attrs["complete"] == "proved for every rho1 of the range"
 
 
-# --- issue 27: the workflow's guarantees on the notebook's path --------------------------------
+# --- the workflow's guarantees on the notebook's path --------------------------------
 
 import json  # noqa: E402
 from decimal import Decimal  # noqa: E402

@@ -1,4 +1,4 @@
-"""Property-based (issue 27): the notebook API called as a user calls it, with names, numbers of
+"""Property-based: the notebook API called as a user calls it, with names, numbers of
 every Python type, ranges, and workdirs shared by several manipulators and reused from call to
 call, gives a right answer or a refusal that names the argument at fault; nothing is written
 outside the workdir, and every file in it is vouched for by its sidecar.

@@ -181,7 +181,7 @@ def _slice_artifacts(root, rho1: str, method: str = "kernel", geometry=None):
 
 
 def test_an_input_made_for_another_job_is_refused(tmp_path):
-    """Issue 27, item 6: cusps.csv, cusps.json and the rest of rho1_17 copied into rho1_14.98
+    """``cusps.csv``, ``cusps.json`` and the rest of rho1_17 copied into rho1_14.98
     were used by the 14.98 figures. The sidecar records the job's parameters (geometry, rho1,
     route), and the folder it was written in: an input made for another job is refused, naming
     the file and the parameter; the same files in their own folder, or a whole results folder
@@ -240,7 +240,7 @@ except WriteError as exc:
 
 
 def test_a_write_over_the_file_size_limit_is_one_line_and_leaves_nothing(tmp_path):
-    """Issue 27: under ``ulimit -f`` a write ended in a raw ``OSError`` traceback. It is a
+    """Under ``ulimit -f`` a write ended in a raw ``OSError`` traceback. It is a
     ``WriteError`` naming the file, the cause and what to change, and neither the artifact nor
     its temporary file is left behind."""
     target = tmp_path / "Q.poly"
@@ -316,7 +316,7 @@ def test_small_stages_import_neither_pandas_nor_sympy():
     assert out.stdout.strip() == "[]"
 
 
-# --- speed paths that must give what the plain ones gave (issue 15) ---------------------------
+# --- speed paths that must give what the plain ones gave ---------------------------
 
 def _text_term_by_term(p) -> str:
     """The text form as it was printed before, term by term (the reference)."""

@@ -1,6 +1,6 @@
 """The problem is homogeneous in lengths: a geometry and slice scaled by ``s`` have the same
 singular curve in ``(alpha, theta1)``, their joint curve and box scaled by ``s``, and the same
-mode counts. The float code must not care about the unit of length (issue 12)."""
+mode counts. The float code must not care about the unit of length."""
 import json
 from fractions import Fraction
 

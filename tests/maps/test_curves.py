@@ -148,7 +148,7 @@ def test_a_large_base_is_traced_completely_with_the_defaults():
     assert elapsed < 30
 
 
-# --- issue 27: the curve's own scale ------------------------------------------------------------
+# --- the curve's own scale ------------------------------------------------------------
 
 SLIVER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "17.0399", "d3": "0.0002"}
 TINY_A3 = {"A2x": "15.91", "A3x": "1e-6", "A3y": "1e-6", "d1": "17.04", "d2": "16.54",
@@ -175,7 +175,7 @@ def assert_traced_whole(g, rho1: str, branches) -> None:
 @pytest.mark.parametrize("design,rho1", [(SLIVER, "14.98"), (TINY_A3, "14.98"),
                                          (M7_19, "7.4113")])
 def test_a_curve_near_an_avoided_crossing_is_traced_with_the_defaults(design, rho1):
-    """Issue 27: a sliver platform (d3 = 0.0002), a base joint A3 = (1e-6, 1e-6) and the
+    """A sliver platform (d3 = 0.0002), a base joint A3 = (1e-6, 1e-6) and the
     design m7_19 of the seed-7 study: two pieces of the singular curve pass within a hair of
     each other (a near-node), the tracer jumped from one to the other as through a node and
     ran on around the torus to its step cap (144,376 steps for m7_19). A reversal of the

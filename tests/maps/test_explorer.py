@@ -1,4 +1,4 @@
-"""The explorer page (issue 17): built by the workflow after a sweep, self-contained, and
+"""The explorer page: built by the workflow after a sweep, self-contained, and
 checked in a real headless browser (Debian's chromium; the test is skipped, saying so, where it
 is missing): the page loads without errors, the slider's slice draws the sweep's cusp count, a
 click draws as many assembly modes as the certified direct kinematics finds there."""

@@ -117,7 +117,7 @@ def test_panel_axes_follow_each_slice_box(tmp_path, paper, traced, monkeypatch):
 
 
 def test_figures_of_a_slice_far_from_0(tmp_path, paper):
-    """Issue 27: at rho1 = 1e20 the figures job ended in a pandas ValueError (a raster of
+    """At rho1 = 1e20 the figures job ended in a pandas ValueError (a raster of
     duplicate points). The slice is drawn in offsets from its origin, the axes say from what,
     and the grid is the raster's whole."""
     from rpr3alg.core.exact import canonical_decimal

@@ -92,7 +92,7 @@ def test_configuration_regions_carry_certified_labels(paper, paper_derived, trac
     assert all(r.modes == r.float_count for r in regions)
 
 
-# --- no hang, bounded memory, defaults that follow the slice (issue 12) -----------------------
+# --- no hang, bounded memory, defaults that follow the slice -----------------------
 
 _NO_CURVE_SCRIPT = r"""
 import json, sys
@@ -351,7 +351,7 @@ def test_modes_run_records_the_box_it_used(tmp_path, paper, paper_derived, trace
 
 
 def test_a_slice_far_from_0_is_rastered_in_offsets(tmp_path, paper, paper_derived):
-    """Issue 27: at rho1 = 1e20 the slice's box is 70 units wide at 1e20 from 0, a point in
+    """At rho1 = 1e20 the slice's box is 70 units wide at 1e20 from 0, a point in
     double precision: modes.csv had 40,401 rows all "1e+20, 1e+20, 0". The raster is now
     computed in offsets from the box's origin (the sextic expanded about it exactly): its rows
     are apart, and its counts are those of independent certified solves at the exact grid

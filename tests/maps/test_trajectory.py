@@ -101,7 +101,7 @@ def test_trajectory_stage_writes_data_figures_and_animation(tmp_path, analysed, 
         assert (tmp_path / f"trajectory_B_{name}.png").exists()
     gif = Image.open(tmp_path / "trajectory_B.gif")
     assert gif.n_frames > 10
-    # issue 27: every file the stage writes is listed by its sidecar, the empty contrast table
+    # every file the stage writes is listed by its sidecar, the empty contrast table
     # of a loop without contrast too (it was written, and listed by none)
     for contrast in (True, False):
         out = tmp_path / f"contrast_{contrast}"

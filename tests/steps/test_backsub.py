@@ -118,7 +118,7 @@ def test_couple_at_theta1_180_uses_the_chart_1_over_t():
     assert abs(float(c.a.real.mid()) - 1.0) < 1e-30 and c.chart == "a"
 
 
-# --- issue 27, item 9: roots the balls cannot decide at any precision ----------------------------
+# --- roots the balls cannot decide at any precision ----------------------------
 
 def _exact(Q, h2, rho1=1):
     from fractions import Fraction
@@ -158,7 +158,7 @@ def test_the_exact_test_places_an_irrational_h_in_the_field_of_theta1():
 
 
 def test_paper_route_at_a_critical_point_of_rho3_squared(tmp_path):
-    """Issue 27: at rho1 = 609 of this design, E1 vanishes over the root theta1 = 53.13 degrees
+    """At rho1 = 609 of this design, E1 vanishes over the root theta1 = 53.13 degrees
     of Q at alpha = 0 (the cusp) and at alpha = 180 degrees (a critical point of rho3^2, no
     cusp): "2 roots of F1 have an E1 enclosure containing 0" at 90, 300 and 1000 digits. The
     root is decided exactly (couples.csv: method "exact gcd"), step 7 rejects the second
@@ -190,7 +190,7 @@ def test_paper_route_at_a_critical_point_of_rho3_squared(tmp_path):
 
 
 def test_kernel_route_at_a_cusp_at_theta1_alpha_0():
-    """Issue 27: at rho1 = 77 of this design a cusp sits exactly at (theta1, alpha) = (0, 0),
+    """At rho1 = 77 of this design a cusp sits exactly at (theta1, alpha) = (0, 0),
     and J = K = 0 has a second point over theta1 = 0 (alpha = 180 degrees): the kernel route
     was "undecided up to 240 digits". Decided exactly, it gives the paper route's six cusps,
     one at (0, 0), each a triple root of the sextic by mpmath."""
@@ -212,7 +212,7 @@ def test_kernel_route_at_a_cusp_at_theta1_alpha_0():
 
 
 def test_backsub_raises_its_precision_by_itself(tmp_path, paper):
-    """Issue 27: at rho1 = 23.596634930375, two roots alpha of J over one root of Q lie too
+    """At rho1 = 23.596634930375, two roots alpha of J over one root of Q lie too
     close to separate at 90 digits and the first subresultant does not decide either; the
     backsub stage tries 300 digits by itself (the roots of Q computed again) and records it."""
     import json

@@ -145,10 +145,10 @@ def test_a_fourth_close_solution_is_undecided_not_a_rejection():
     assert len(res.cusps) == 6 and {c.multiplicity for c in res.checks} == {3}
 
 
-# --- issue 27, item 9: a valid slice gets its answer ---------------------------------------------
+# --- a valid slice gets its answer ---------------------------------------------
 
 def test_the_stage_raises_its_precision_by_itself(tmp_path, paper):
-    """Issue 27: at rho1 = 4.1990122982 a cusp lies within 1e-6 degrees of (alpha, theta1) =
+    """At rho1 = 4.1990122982 a cusp lies within 1e-6 degrees of (alpha, theta1) =
     (180, 0), near a node of the singular curve; at the default 90 digits its triple-solution
     check stays undecided and the cusps stage used to stop with a CertificationError. It now
     tries 300 digits by itself (roots and couples computed again from Q and J, K at 300

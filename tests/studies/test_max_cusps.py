@@ -56,7 +56,7 @@ def test_merge_proves_and_draws_the_maximum(paper, batch, tmp_path):
     assert (tmp_path / "figures" / "paper_rho1_28.1.png").stat().st_size > 10_000
 
 
-# --- issue 27: a study never loses its verdict for one design ------------------------------------
+# --- a study never loses its verdict for one design ------------------------------------
 
 def _merge(tmp_path, batches, include, digits=30):
     from rpr3alg.studies.max_cusps import run as merge
@@ -67,7 +67,7 @@ def _merge(tmp_path, batches, include, digits=30):
 
 
 def test_the_best_design_of_seed_7_is_proved_and_drawn(tmp_path):
-    """Issue 27: the study of seed 7 (geometries: 20) failed whole on the figure of its best
+    """The study of seed 7 (geometries: 20) failed whole on the figure of its best
     design m7_19 at rho1 = 7.4113, whose singular curve stopped at the tracer's step cap
     (144,376 steps). The merge now proves its 10 cusps, each a triple root of the sextic by
     mpmath, and draws it."""

@@ -127,7 +127,7 @@ def test_multimodular_discriminant_is_exact_and_within_its_bound():
 
 @pytest.mark.parametrize("case", ["paper", "flat", "rational h", 4, 11])
 def test_fourier_discriminant_equals_the_bivariate_route(paper, second, case):
-    """Issue 15: the discriminant by univariate resultants at roots of unity (and one inverse
+    """The discriminant by univariate resultants at roots of unity (and one inverse
     Fourier transform per prime) gives exactly the polynomials of the bivariate route, on the
     paper's Q(t, h, rho1), the flat second manipulator (h = 0), a rational altitude and random
     geometries."""

@@ -66,10 +66,10 @@ def test_an_undecided_slice_is_retried_at_more_digits():
         assert a.rho2.overlaps(b.rho2) and a.rho3.overlaps(b.rho3)
 
 
-# --- issue 27, item 9: a sweep never stops for one slice -----------------------------------------
+# --- a sweep never stops for one slice -----------------------------------------
 
 def test_a_sweep_goes_through_the_slice_of_a_cusp_at_theta1_alpha_0():
-    """Issue 27: a cusp at exactly (theta1, alpha) = (0, 0) at rho1 = 77 made the kernel route
+    """A cusp at exactly (theta1, alpha) = (0, 0) at rho1 = 77 made the kernel route
     "undecided up to 240 digits", and with it every sweep over 77 (m.sweep("70", "80", "1")
     aborted whole). The slice is decided (the root of Q decided exactly by the exact
     pipeline), the sweep goes on, and its cusps are triple roots of the sextic by mpmath."""

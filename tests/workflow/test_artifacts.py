@@ -78,7 +78,7 @@ def _resultant(inputs, out, **kw):
 
 def test_a_file_size_limit_stops_a_stage_in_one_line_and_the_rerun_is_identical(
         paper, paper_derived, tmp_path):
-    """Issue 27: under ``ulimit -f`` a stage ended in a raw ``OSError`` traceback in its log.
+    """Under ``ulimit -f`` a stage ended in a raw ``OSError`` traceback in its log.
     It is one line naming the file and the cause, no partial artifact is left, and the rerun
     without the limit writes the same bytes as a run that never met it."""
     inputs = _derived_files(paper, paper_derived, tmp_path / "derive")

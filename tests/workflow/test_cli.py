@@ -54,7 +54,7 @@ def _closed_pipe_run(argv, stream, cwd):
 @pytest.mark.parametrize("command, stream", [("inspect", "stdout"), ("verify", "stdout"),
                                              ("check-config", "stdout"), ("resultant", "stderr")])
 def test_a_closed_output_pipe_ends_every_command_quietly(tmp_path, command, stream):
-    """Issue 27: ``rpr3alg inspect curves.csv | head -1`` ended in a ``BrokenPipeError``
+    """``rpr3alg inspect curves.csv | head -1`` ended in a ``BrokenPipeError``
     traceback. Every command (the tools and the stages, whose log is standard error) stops
     quietly with the status of a command ended by SIGPIPE, as Unix tools do."""
     from rpr3alg.core.artifacts import write_atomic, write_sidecar

@@ -62,7 +62,7 @@ def test_many_digit_decimal_is_not_rounded(tmp_path):
      "sweeps[0].rho1.step", "positive"),
     (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "3", "to": "2", "step": "1"}}]),
      "sweeps[0].rho1.from", "must be below to (2)"),
-    # issue 27: a sweep of one value passed the checks, then failed 23 s later in its critical job
+    # a sweep of one value passed the checks, then failed 23 s later in its critical job
     (_cfg(sweeps=[{"geometry": "paper", "rho1": {"from": "2", "to": "2.0", "step": "1"}}]),
      "sweeps[0].rho1.from", "must be below to (2): from = to is a single slice"),
     (_cfg(completeness=[{"geometry": "paper", "from": "2", "to": "2"}]),
@@ -87,7 +87,7 @@ def test_sweep_values_are_exact():
     assert len(vals) == 1000 and vals[-1] == 50 and vals[1] == Fraction(1, 10)
 
 
-# --- issue 12: files named with their line, paths Snakemake accepts, messages that say what ---
+# --- files named with their line, paths Snakemake accepts, messages that say what ---
 
 from rpr3alg.core.checks import leg_length  # noqa: E402
 from rpr3alg.workflow.config import MAX_SLICES, check_config_files  # noqa: E402
@@ -107,7 +107,7 @@ def test_whole_numbers_say_what_they_count(value, rule):
                                          (".yaml", "precision_digits: 1e2\n"),
                                          (".yaml", "precision_digits: 100.0\n")])
 def test_a_float_literal_for_a_whole_number_says_what_to_write(tmp_path, suffix, text):
-    """Issue 27: ``precision_digits: 1e2`` was told "must be a whole number ... in [20, 2000]",
+    """``precision_digits: 1e2`` was told "must be a whole number ... in [20, 2000]",
     though 100 is one."""
     p = tmp_path / f"c{suffix}"
     p.write_text(text)
@@ -164,7 +164,7 @@ def test_many_slices_are_deduplicated_in_order_and_capped():
 
 
 def test_exact_numbers_of_every_python_type_are_one_value():
-    """Issue 27: ``Decimal("14.98")`` and ``np.int64(17)`` were "not a number"; the one parser
+    """``Decimal("14.98")`` and ``np.int64(17)`` were "not a number"; the one parser
     of exact numbers (``parse_decimal``) takes every exact type, for the config and the API."""
     from decimal import Decimal
     import numpy as np

@@ -149,7 +149,7 @@ def _connect_run(root):
 
 
 def test_inspect_follows_the_sidecar_to_the_motions_of_connect(capsys, tmp_path):
-    """Issue 27, item 7: a hand-edited connect/connect_1_1_5.csv was reported with exit 0 and
+    """A hand-edited connect/connect_1_1_5.csv was reported with exit 0 and
     "no sidecar lists it", and ``inspect connect.json`` said its motions were missing although
     they were in connect/. inspect follows the sidecar's paths."""
     import os
@@ -217,7 +217,7 @@ def _verify(capsys, path):
 
 
 def test_verify_vouches_for_a_folder_or_names_what_it_cannot(capsys, tmp_path):
-    """Issue 27, beyond the cases: ``verify results/`` checks every artifact under it against
+    """``verify results/`` checks every artifact under it against
     its sidecar (checksums, parameters, the geometry record), exit 0 with a one-line summary,
     or exit 2 naming the first it cannot vouch for."""
     import shutil

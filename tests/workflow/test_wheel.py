@@ -1,4 +1,4 @@
-"""``pip install .`` from a wheel (issue 17): the wheel holds every wing of the package, and its
+"""``pip install .`` from a wheel: the wheel holds every wing of the package, and its
 ``rpr3alg`` command works outside the repository (a config check and a stage)."""
 from __future__ import annotations
 

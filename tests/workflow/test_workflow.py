@@ -120,7 +120,7 @@ def test_byte_identical_across_hash_seeds_and_cores(tmp_path):
     for stage in ("resultant", "factors", "roots", "couples", "cusps"):
         doc = json.loads(runs[0][f"results/paper/rho1_17/{stage}.json"])
         assert doc["parameters"]["method"] == "kernel", stage
-    # issue 27: rho1_27's cusps.csv and cusps.json copied into rho1_17, then --forcerun figures:
+    # rho1_27's cusps.csv and cusps.json copied into rho1_17, then --forcerun figures:
     # the figures of 17 were redrawn with the cusps of 27. The job refuses them, naming the file
     # and the parameter
     import shutil
@@ -235,7 +235,7 @@ BAD_INPUTS = {
                               "must be below to"),
     "reserved geometry name": ("geometries:\n" + _geometry_line("studies") + "slices: []\n",
                                "geometries.studies", "reserved"),
-    # issue 12: what passed validation and then failed in Snakemake or the file system
+    # what passed validation and then failed in Snakemake or the file system
     "name Snakemake takes for periodic": ("geometries:\n" + _geometry_line("p" + "a" * 20) +
                                           "slices: []\n", "geometries.p" + "a" * 20,
                                           "repeated 20 times"),
@@ -248,7 +248,7 @@ BAD_INPUTS = {
     "resolution not whole": ("modes: {resolution: 20.5}\n", "modes.resolution",
                              "whole number of pixels per side"),
     "a key twice": ("method: kernel\nmethod: paper\n", "bad.yaml", "defines the key 'method' twice"),
-    # issue 14: joint points of the planner
+    # joint points of the planner
     "connect point outside strokes": ("connect:\n  - {geometry: paper, rho1: 14.98, rho2: 20, "
                                       "rho3: 35, limits: [10, 30]}\n", "connect[0].rho3",
                                       "strictly inside the strokes"),
@@ -365,7 +365,7 @@ def test_unusual_rho1_values_reach_their_jobs(tmp_path):
 
 def test_a_redefined_geometry_does_not_mix_with_its_old_results(tmp_path):
     """results/paper/ made with d1 = 17.04; a study that redefines paper with d1 = 17.05 is
-    refused before any job, naming the geometry and both values; nothing is touched. (Issue 27:
+    refused before any job, naming the geometry and both values; nothing is touched. (And
     first under a file-size limit, ``ulimit -f``, below E1.poly's size: the derive job's log
     says so in one line instead of an OSError traceback, and leaves no derive/ file.)"""
     w = _workdir(tmp_path)
@@ -465,7 +465,7 @@ def test_connect_entries_run_aspects_and_planner_byte_identically(tmp_path):
         assert verify_motion_table(g, tab, rho, limits, sign, row.motion == "joint") > 0
     assert (d / "connect.gif").stat().st_size > 1000
     assert (w / "results/second/benchmarks/rho1_5/connect.tsv").exists()
-    # issue 27: every file the stages wrote is listed by a sidecar, the motions of connect/ by
+    # every file the stages wrote is listed by a sidecar, the motions of connect/ by
     # connect.json; inspect and verify follow the sidecar's paths
     def rpr3alg(*args):
         return subprocess.run([sys.executable, "-m", "rpr3alg", *args], cwd=w, text=True,
@@ -489,7 +489,7 @@ def test_connect_entries_run_aspects_and_planner_byte_identically(tmp_path):
 
 
 def test_a_connect_entry_runs_without_its_slice_listed(tmp_path):
-    """Issue 27: a connect entry whose slice is not among the slices was dropped without a word
+    """A connect entry whose slice is not among the slices was dropped without a word
     (exit 0, "Nothing to be done"). It runs, with what it needs (the slice's curve and modes,
     not its cusps); the entries the workflow's own config gives run at a study's listed slices
     only, so that a study runs what it lists."""
@@ -509,7 +509,7 @@ def test_a_connect_entry_runs_without_its_slice_listed(tmp_path):
 
 
 def test_a_read_only_checkout_is_refused_in_one_message(tmp_path):
-    """Issue 27: in a read-only checkout Snakemake stopped with its own PermissionError
+    """In a read-only checkout Snakemake stopped with its own PermissionError
     traceback on .snakemake/. The workflow says what it needs to write before that."""
     from ..helpers import read_only_folder
     w = _workdir(tmp_path)

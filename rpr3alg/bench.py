@@ -21,7 +21,7 @@ from pathlib import Path
 import flint
 import pandas as pd
 
-from .algebra import cheapest_parameter
+from .algebra.resultants import cheapest_parameter
 from .core.checks import DEFAULT_DIGITS
 from .core.exact import canonical_decimal
 from .workflow.config import CONTRACT

@@ -30,7 +30,9 @@ from typing import Callable
 
 import flint
 
-from ..algebra import field_inverse, first_subresultant, number_field_gcd, rational_sqrt
+from ..algebra.norms import rational_sqrt
+from ..algebra.number_field import field_inverse, number_field_gcd
+from ..algebra.resultants import first_subresultant
 from ..core.artifacts import read_poly, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, ball_text, chart_angle, choose_chart, display,
                           escalated, h_ball, is_real_root, to_degrees, working_digits)

@@ -40,8 +40,8 @@ from fractions import Fraction
 
 import flint
 
-from ..algebra import (cheapest_parameter, first_subresultant, norm_at_h, rational_sqrt,
-                       resultant_interpolated, split_in_root)
+from ..algebra.norms import norm_at_h, rational_sqrt, split_in_root
+from ..algebra.resultants import cheapest_parameter, first_subresultant, resultant_interpolated
 from ..core.balls import (BivariateBalls, arb_q, chart_angle, choose_chart, h_ball, is_real_root,
                           reversed_poly, rotated_poly, to_degrees, working_digits)
 from ..core.errors import CertificationError
@@ -112,7 +112,8 @@ def vanishes_at_h(p: flint.fmpq_mpoly, h2: Fraction) -> bool:
 
 def has_real_root(G: flint.fmpq_mpoly, var: str, h2: Fraction) -> bool:
     """Whether ``G(var, h)`` (no other variable) may have a real root at ``h = sqrt(h2)``: False is
-    a proof (:func:`rpr3alg.algebra.norm_at_h`, whose roots include those of ``G``, has none)."""
+    a proof (:func:`rpr3alg.algebra.norms.norm_at_h`, whose roots include those of ``G``, has
+    none)."""
     N = norm_at_h(G, h2, var)
     if N is None:
         return True                  # G vanishes for every value of var

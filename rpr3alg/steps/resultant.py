@@ -10,7 +10,7 @@ from fractions import Fraction
 
 import flint
 
-from ..algebra import cheapest_parameter, resultant_interpolated
+from ..algebra.resultants import cheapest_parameter, resultant_interpolated
 from ..core.artifacts import read_poly, write_poly, write_sidecar
 from ..core.errors import DegenerateError
 from ..core.exact import canonical_decimal

@@ -17,7 +17,7 @@ from fractions import Fraction
 
 import flint
 
-from ..algebra import rational_sqrt
+from ..algebra.norms import rational_sqrt
 from ..core.artifacts import read_poly, read_table, write_sidecar, write_table
 from ..core.balls import (arb_q, ball_from_text, ball_text, display, escalated, h_ball,
                           half_angle_to_degrees, radius, refine_real_root, squarefree_part,

@@ -31,7 +31,8 @@ from fractions import Fraction
 import flint
 import pandas as pd
 
-from ..algebra import norm_at_h, rational_sqrt, resultant_interpolated
+from ..algebra.norms import norm_at_h, rational_sqrt
+from ..algebra.resultants import resultant_interpolated
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, ball_text, display, evaluate, h_ball,
                           refine_real_root, working_digits)

@@ -8,10 +8,11 @@ exactly: ``Q`` has coefficients in ``Q(h)`` with ``h^2 = h2`` rational, so ``D =
 substitution that keeps the discriminant, so they are polynomials in ``rho1^2``. Modulo a prime
 ``p`` in which ``h2`` is a square ``s^2``, ``D`` at ``h = s`` and ``h = -s`` is evaluated at
 roots of unity (univariate resultants ``Res_t(Q, dQ/dt)`` divided by the leading coefficient)
-and interpolated by an inverse Fourier transform (:func:`rpr3alg.algebra.discriminant_in_square`);
-the Chinese remainder theorem over enough primes (a Hadamard bound) gives ``A`` and ``B``
-exactly. The real roots of the norm ``A^2 - h2 B^2`` in ``rho1^2`` (the candidates, by their
-square roots) and of the norm of the leading coefficient are isolated with certified balls;
+and interpolated by an inverse Fourier transform
+(:func:`rpr3alg.algebra.discriminant.discriminant_in_square`); the Chinese remainder theorem
+over enough primes (a Hadamard bound) gives ``A`` and ``B`` exactly. The real roots of the norm
+``A^2 - h2 B^2`` in ``rho1^2`` (the candidates, by their square roots) and of the norm of the
+leading coefficient are isolated with certified balls;
 those where ``A + h B`` at the real ``h`` provably does not vanish (roots of the conjugate
 ``A - h B`` only) are left out.
 
@@ -25,13 +26,13 @@ direct-kinematic root) can only change its verdict where a root of ``Q`` becomes
 another factor of the resultant or the resultant vanishes identically (see
 :func:`filter_candidates`); those values are candidates too.
 
-The CRT stops at a proven bound (:func:`rpr3alg.algebra.discriminant_parts`): the candidate
-polynomials are exact. A quadruple direct-kinematic root inside a gap would need ``J`` and ``K``
-tangent there, a multiple root of ``Res_a(J, K)`` over a root of ``Q``: a root of the
+The CRT stops at a proven bound (:func:`rpr3alg.algebra.discriminant.discriminant_parts`): the
+candidate polynomials are exact. A quadruple direct-kinematic root inside a gap would need ``J``
+and ``K`` tangent there, a multiple root of ``Res_a(J, K)`` over a root of ``Q``: a root of the
 discriminant or of ``Res_t(Q, G)``, both candidates. That the counts are the cusps (no cusp
 outside ``Q``) is proved by the ``completeness`` stage (:mod:`rpr3alg.sweeps.completeness`),
 whose verdict the sidecar repeats. The stage gives up with a clear error past
-:data:`rpr3alg.algebra.MAX_PRIMES` primes.
+:data:`rpr3alg.algebra.discriminant.MAX_PRIMES` primes.
 """
 from __future__ import annotations
 
@@ -41,8 +42,8 @@ from fractions import Fraction
 import flint
 import pandas as pd
 
-from ..algebra import (discriminant_in_square, discriminant_parts, int_poly, leading_coefficient,
-                       norm_real_roots, split_in_root)
+from ..algebra.discriminant import discriminant_in_square, discriminant_parts
+from ..algebra.norms import int_poly, leading_coefficient, norm_real_roots, split_in_root
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import exact_point
 from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, rho1_interval
@@ -101,10 +102,10 @@ def discriminant_candidates(Q: flint.fmpq_mpoly, h2: Fraction, lo: Fraction, hi:
     number of primes its exact computation took.
 
     ``Q`` is symmetric under ``t -> -1/t, rho1 -> -rho1``, so its discriminant is a polynomial
-    in ``rho1^2`` (:func:`rpr3alg.algebra.discriminant_in_square`): its roots are taken in
-    ``y = rho1^2`` on ``[lo^2, hi^2]`` (half the degree), then ``rho1 = sqrt(y)``. Without the
-    symmetry, the resultant ``Res_t(Q, dQ/dt)`` in ``rho1`` (the discriminant times the leading
-    coefficient, whose roots are candidates anyway)."""
+    in ``rho1^2`` (:func:`rpr3alg.algebra.discriminant.discriminant_in_square`): its roots are
+    taken in ``y = rho1^2`` on ``[lo^2, hi^2]`` (half the degree), then ``rho1 = sqrt(y)``.
+    Without the symmetry, the resultant ``Res_t(Q, dQ/dt)`` in ``rho1`` (the discriminant times
+    the leading coefficient, whose roots are candidates anyway)."""
     parts = discriminant_in_square(Q, h2)
     if parts is None:
         A, B, primes = discriminant_parts(Q, h2)

@@ -27,7 +27,7 @@ import flint
 import numpy as np
 import pandas as pd
 
-from ..algebra import resultant_interpolated
+from ..algebra.resultants import resultant_interpolated
 from ..core.artifacts import read_poly, write_poly, write_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, display, h_ball, is_real_root, radius,
                           working_digits)

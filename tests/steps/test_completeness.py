@@ -180,7 +180,7 @@ def test_a_fold_close_to_a_cusp_is_not_taken_for_one(paper):
 def test_the_proofs_resultants_by_interpolation_are_flints(paper, case):
     """Step 1 takes ``Res_a(J, K)`` and ``Res_a(J, K2)`` at the slice by evaluation and
     interpolation (``resultant_interpolated``): the very polynomials of flint's own resultant."""
-    from rpr3alg.algebra import cheapest_parameter, resultant_interpolated
+    from rpr3alg.algebra.resultants import cheapest_parameter, resultant_interpolated
     g, rho1 = (paper, Fraction(1498, 100)) if case == "paper" else random_case(case)
     d = derived(g)
     J, K, K2 = (p.subs({"r": flint.fmpq(rho1.numerator, rho1.denominator)})

@@ -102,8 +102,9 @@ def escalated(attempt: Callable[[int], T], digits: int, what: str,
 
 
 def arb_q(x: Fraction | int | flint.fmpq | flint.arb) -> flint.arb:
-    """An exact rational as a ball (exact when it is dyadic, else a tight enclosure); a ball
-    (e.g. an algebraic ``rho1`` enclosed) is returned as it is."""
+    """An exact rational as a ball: exact when it is dyadic with a numerator of at most the
+    working precision's bits, else a tight enclosure; a ball (e.g. an algebraic ``rho1``
+    enclosed) is returned as it is."""
     if isinstance(x, flint.arb):
         return x
     if not isinstance(x, flint.fmpq):

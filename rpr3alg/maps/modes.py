@@ -24,6 +24,7 @@ from ..core.artifacts import read_poly, write_sidecar, write_table
 from ..core.errors import CertificationError, DegenerateError
 from ..core.exact import canonical_decimal, fraction_text
 from ..core.geometry import Geometry
+from ..core.graphs import union_root
 from ..core.polys import DK as DK_RING, fmpq
 from ..core.scale import (decimals_for, default_box, floor_log10, joint_origin, length_scale,
                           sqrt_bounds)
@@ -177,15 +178,6 @@ def count_modes_float(DKpoly: flint.fmpq_mpoly, g: Geometry, rho1: Fraction,
     return counts.reshape(shape), doubt.reshape(shape)
 
 
-def _find(parent: list[int], x: int) -> int:
-    root = x
-    while parent[root] != root:
-        root = parent[root]
-    while parent[x] != root:
-        parent[x], x = root, parent[x]
-    return root
-
-
 def label_regions(values: np.ndarray, boundary: np.ndarray | None = None,
                   min_pixels: int = 3) -> np.ndarray:
     """Connected components (4-neighbours) of equal value outside the ``boundary`` pixels (those
@@ -216,13 +208,13 @@ def label_regions(values: np.ndarray, boundary: np.ndarray | None = None,
     pairs = np.unique(a * nruns + b)
     parent = list(range(nruns))
     for a_, b_ in zip((pairs // nruns).tolist(), (pairs % nruns).tolist()):
-        ra, rb = _find(parent, a_), _find(parent, b_)
+        ra, rb = union_root(parent, a_), union_root(parent, b_)
         if ra != rb:                       # the smaller run index (earlier pixel) is the root
             if ra < rb:
                 parent[rb] = ra
             else:
                 parent[ra] = rb
-    root = np.array([_find(parent, r) for r in range(nruns)])
+    root = np.array([union_root(parent, r) for r in range(nruns)])
     uniq, comp = np.unique(root, return_inverse=True)      # numbered by first pixel
     current = len(uniq)
     labels = np.where(free, comp.reshape(-1)[np.maximum(run, 0)], -1)

@@ -59,6 +59,7 @@ import flint
 from ..core.balls import arb_q, working_digits
 from ..core.checks import Limits
 from ..core.geometry import Geometry
+from ..core.graphs import path_to, union_root
 from .cells import BOX_DIGITS, ConfigurationMap, exact
 
 # a leaf's status for one sign (small integers: the tables hold one per box and sign)
@@ -648,28 +649,20 @@ class Subdivision:
             col = [st[n] for st in sts]
             reg, piece = list(range(len(keys))), list(range(len(keys)))
 
-            def find(par, x):
-                root = x
-                while par[root] != root:
-                    root = par[root]
-                while par[x] != root:
-                    par[x], x = root, par[x]
-                return root
-
             for a, b in edges:
                 ca, cb = col[a], col[b]
                 if ca and cb:                             # neither blocked
-                    ra, rb = find(reg, a), find(reg, b)
+                    ra, rb = union_root(reg, a), union_root(reg, b)
                     if ra != rb:
                         reg[max(ra, rb)] = min(ra, rb)
                     if ca == FREE and cb == FREE:
-                        ra, rb = find(piece, a), find(piece, b)
+                        ra, rb = union_root(piece, a), union_root(piece, b)
                         if ra != rb:
                             piece[max(ra, rb)] = min(ra, rb)
             groups: dict = {}
             for i, c in enumerate(col):
                 if c:
-                    groups.setdefault(find(reg, i), []).append(i)
+                    groups.setdefault(union_root(reg, i), []).append(i)
             rs = []
             pof = {}
             for members in groups.values():
@@ -677,7 +670,7 @@ class Subdivision:
                 und = 0
                 for i in members:
                     if col[i] == FREE:
-                        root = keys[find(piece, i)]
+                        root = keys[union_root(piece, i)]
                         pieces.setdefault(root, []).append(keys[i])
                         pof[keys[i]] = root
                     elif col[i] == UNRESOLVED:
@@ -782,12 +775,7 @@ class Subdivision:
                 if nd < dist.get(nb, math.inf):
                     dist[nb], prev[nb] = nd, k
                     heapq.heappush(heap, (nd, nb))
-        if goal not in prev:
-            return None
-        chain = [goal]
-        while prev[chain[-1]] is not None:
-            chain.append(prev[chain[-1]])
-        return chain[::-1]
+        return path_to(prev, goal)
 
     def free_path(self, an: Analysis, sign: int, start, goal) -> list | None:
         """A shortest chain of face-adjacent free leaves from ``start`` to ``goal``."""
@@ -805,12 +793,7 @@ class Subdivision:
                         prev[nb] = k
                         nxt.append(nb)
             front = nxt
-        if goal not in prev:
-            return None
-        chain = [goal]
-        while prev[chain[-1]] is not None:
-            chain.append(prev[chain[-1]])
-        return chain[::-1]
+        return path_to(prev, goal)
 
     def face_point(self, a, b) -> tuple:
         """An exact point on the face shared by the adjacent leaves ``a`` and ``b``: the middle

@@ -181,6 +181,26 @@ def _derive(*names: str) -> dict[str, tuple]:
     return {n: ("derive", n) for n in names}
 
 
+#: the sweeps' symbolic factors (rho1 a variable): Q and the other factors of the resultant
+SWEEP_FACTORS = {"Q": ("sweep_Q", "Q"), "cofactors": ("sweep_Q", "cofactors")}
+
+
+def _rho1_range(source: str) -> Param:
+    """The ``from:to`` of a range of rho1, read from the config by the function ``source``."""
+    return Param(decimal_range, help="from:to", source=source)
+
+
+def _study_files(study: str, **names: str) -> dict[str, str]:
+    """Outputs of a study, by key, in its folder ``results/studies/STUDY/``."""
+    return {key: f"{STUDIES}/{study}/{name}" for key, name in names.items()}
+
+
+def _range_params(interval: str, digits: str) -> dict[str, Param]:
+    """The parameters of a stage over a range of rho1: the geometry, the range (the config
+    function ``interval``) and the precision (the setting ``digits``)."""
+    return {"geometry": GEO, "rho1_range": _rho1_range(interval), "digits": DIGITS.fed(digits)}
+
+
 STAGES: dict[str, Stage] = {
     # the paper's algorithm, Section 4.2, steps 1-7
     "derive": Stage(
@@ -341,25 +361,19 @@ STAGES: dict[str, Stage] = {
                   runtime=60)),
     "critical": Stage(
         "sweeps.critical", "exact critical values of rho1, where the cusp count changes",
-        inputs={"Q": ("sweep_Q", "Q"), "cofactors": ("sweep_Q", "cofactors"),
-                "completeness": ("completeness", "table")},
+        inputs={**SWEEP_FACTORS, "completeness": ("completeness", "table")},
         outputs={"table": f"{GEOMETRY}/critical_rho1.csv",
                  "sidecar": f"{GEOMETRY}/critical_rho1.json"},
-        params={"geometry": GEO,
-                "rho1_range": Param(decimal_range, help="from:to", source="sweep_interval"),
-                "digits": DIGITS.fed("sweep_digits")},
+        params=_range_params("sweep_interval", "sweep_digits"),
         rule=Rule("critical: exact critical values of rho1 from the discriminant of Q, "
                   "{wildcards.geometry}", 2000, 30,
                   reports={"table": _report("critical", "Sweeps", "{geometry}")})),
     "completeness": Stage(
         "sweeps.completeness", "no cusp outside Q for every rho1 of a range, by proof",
-        inputs={"Q": ("sweep_Q", "Q"), "cofactors": ("sweep_Q", "cofactors"),
-                **_derive("J", "K", "K2", "DK")},
+        inputs={**SWEEP_FACTORS, **_derive("J", "K", "K2", "DK")},
         outputs={"table": f"{GEOMETRY}/completeness_rho1.csv",
                  "sidecar": f"{GEOMETRY}/completeness.json"},
-        params={"geometry": GEO,
-                "rho1_range": Param(decimal_range, help="from:to", source="proof_interval"),
-                "digits": DIGITS.fed("proof_digits")},
+        params=_range_params("proof_interval", "proof_digits"),
         rule=Rule("completeness: no cusp outside Q for every rho1 of the range, "
                   "{wildcards.geometry}", 2000, 30)),
     "sweep": Stage(
@@ -392,8 +406,8 @@ STAGES: dict[str, Stage] = {
     # studies over many geometries
     "conjecture_batch": Stage(
         "studies.conjecture", "the paper's conjecture on every factor of the resultant, a batch",
-        outputs={"table": f"{STUDIES}/conjecture/batch_{{batch}}.csv",
-                 "sidecar": f"{STUDIES}/conjecture/batch_{{batch}}.json"},
+        outputs=_study_files("conjecture", table="batch_{batch}.csv",
+                             sidecar="batch_{batch}.json"),
         params={**{k: Param(int, source=f"settings.conjecture.{k}")
                    for k in ("seed", "geometries", "slices")},
                 "batch": BATCH, "batches": Param(int, source="settings.conjecture.batches"),
@@ -403,22 +417,20 @@ STAGES: dict[str, Stage] = {
     "conjecture": Stage(
         "studies.conjecture", "merge a conjecture study, print its verdict",
         inputs={"batches": ("conjecture_batch", "table", "batches")},
-        outputs={"table": f"{STUDIES}/conjecture/factors.csv",
-                 "exceptions": f"{STUDIES}/conjecture/exceptions.csv",
-                 "verdict": f"{STUDIES}/conjecture/verdict.txt",
-                 "sidecar": f"{STUDIES}/conjecture/factors.json"},
+        outputs=_study_files("conjecture", table="factors.csv", exceptions="exceptions.csv",
+                             verdict="verdict.txt", sidecar="factors.json"),
         params={"seed": Param(int, source="settings.conjecture.seed")},
         rule=Rule("conjecture: merge the study and print its verdict",
                   reports={"table": _report("conjecture", "Studies")})),
     "max_cusps_batch": Stage(
         "studies.max_cusps", "the maximum cusp count of geometries, a batch",
-        outputs={"table": f"{STUDIES}/max_cusps/batch_{{batch}}.csv",
-                 "sidecar": f"{STUDIES}/max_cusps/batch_{{batch}}.json"},
+        outputs=_study_files("max_cusps", table="batch_{batch}.csv",
+                             sidecar="batch_{batch}.json"),
         params={"seed": Param(int, source="settings.max_cusps.seed"),
                 "geometries": Param(int, source="settings.max_cusps.geometries"),
                 "include": Param(geometries, help="named geometries as a JSON list",
                                  source="included_geometries"),
-                "rho1_range": Param(decimal_range, help="from:to", source="max_cusps_range"),
+                "rho1_range": _rho1_range("max_cusps_range"),
                 "batch": BATCH, "batches": Param(int, source="settings.max_cusps.batches"),
                 "digits": DIGITS.fed("settings.max_cusps.digits")},
         rule=Rule("max-cusps: every count interval of rho1 for the geometries of batch "
@@ -426,11 +438,9 @@ STAGES: dict[str, Stage] = {
     "max_cusps": Stage(
         "studies.max_cusps", "merge a maximum-cusp study, prove and draw its maxima",
         inputs={"batches": ("max_cusps_batch", "table", "batches")},
-        outputs={"table": f"{STUDIES}/max_cusps/max_cusps.csv",
-                 "cusps": f"{STUDIES}/max_cusps/proving_cusps.csv",
-                 "verdict": f"{STUDIES}/max_cusps/verdict.txt",
-                 "sidecar": f"{STUDIES}/max_cusps/max_cusps.json",
-                 "figures": f"{STUDIES}/max_cusps/figures"},
+        outputs=_study_files("max_cusps", table="max_cusps.csv", cusps="proving_cusps.csv",
+                             verdict="verdict.txt", sidecar="max_cusps.json",
+                             figures="figures"),
         params={"include": Param(geometries, help="named geometries as a JSON list",
                                  source="included_geometries"),
                 "digits": DIGITS},

@@ -239,6 +239,8 @@ def all_targets():
         if own_connect or (geometry, rho1) in listed:
             out += [path("aspects", "table", geometry=geometry, rho1=rho1),
                     path("connect", "pairs", geometry=geometry, rho1=rho1)]
+    for geometry in JOINT_LIMITS:
+        out.append(path("joint_limits", "table", geometry=geometry))
     for geometry in SETTINGS.panels:
         out.append(path("panel", "png", geometry=geometry))
     for s in SETTINGS.sweeps:

@@ -1,7 +1,7 @@
 # One rule per stage of the registry (rpr3alg/workflow/stages.py): its paths, parameters,
 # message, log, benchmark and resources all come from the stage's entry (rules/common.smk),
 # the parameters' sources from the functions of its wing (rules/maps.smk, sweeps.smk,
-# studies.smk). Adding a stage: its entry and its module; a rule file only for a new source.
+# studies.smk, design.smk). Adding a stage: its entry and its module; a rule file only for a new source.
 #
 # The loop's variable is named `rule` on purpose: Snakemake evaluates a rule's shell command
 # again when the job runs, inside a function whose argument `rule` is the rule's name (the

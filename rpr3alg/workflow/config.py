@@ -22,8 +22,8 @@ from pathlib import Path
 from typing import Callable, Iterable, Mapping
 
 from ..core.checks import (DEFAULT_DIGITS, METHODS, MOTIONS, PRECISION_RANGE, SWEEP_DIGITS,
-                           Limits, geometry_name, joint_point, rho1_interval, slice_rho1,
-                           stroke_limits, whole_number)
+                           Limits, geometry_name, joint_point, leg_length, rho1_interval,
+                           slice_rho1, stroke_limits, whole_number)
 from ..core.errors import ConfigError
 from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
@@ -36,6 +36,7 @@ REQUIRED = object()         # a key without default
 MAX_SLICES = 5_000          # listed slices (each a chain of jobs); sweeps take more
 DIGITS = "decimal digits"
 JOBS = "jobs"
+JOINT_SHAPES = ("cube", "box")
 
 
 @dataclass(frozen=True)
@@ -112,6 +113,24 @@ CONTRACT: dict[str, Key] = {
     "connect[].motion": Key("any", MOTIONS[0], "slice (rho1 fixed: the slice's torus) or joint "
                             "(all three legs move; needs limits with rho_min > 0)",
                             choices=MOTIONS),
+    "joint_limits": Key("list", [], "singularity-free joint limits, proved (Section 5's design "
+                        "use): [{geometry, rho1, rho2, rho3, shape}] for a cube or a box about a "
+                        "point, [{geometry, stroke: common}] for one stroke of all three legs"),
+    "joint_limits[].geometry": Key("geometry", REQUIRED, "a geometry name"),
+    "joint_limits[].rho1": Key("any", None, "the point's rho1 (a cube or a box)"),
+    "joint_limits[].rho2": Key("any", None, "the point's rho2"),
+    "joint_limits[].rho3": Key("any", None, "the point's rho3"),
+    "joint_limits[].shape": Key("choice", JOINT_SHAPES[0], "cube (the largest centred at the "
+                                "point) or box (a largest box holding it, each face touching the "
+                                "singularity surface)", choices=JOINT_SHAPES),
+    "joint_limits[].stroke": Key("choice", None, "common: the widest [lo, hi] with [lo, hi]^3 "
+                                 "singularity-free and inside the workspace (no point then)",
+                                 choices=(None, "common")),
+    "joint_limits[].from": Key("any", None, "the common stroke's lowest lo (default: 0)"),
+    "joint_limits[].to": Key("any", None, "the common stroke's highest hi (default: the legs' "
+                             "longest reach)"),
+    "joint_limits[].tolerance": Key("positive", "1e-6", "the bounds' relative gap: r_hi at "
+                                    "most (1 + tolerance) r_lo"),
     "panels": Key("list", [], "small multiples of slices: [{geometry, rho1: [values]}]"),
     "panels[].geometry": Key("geometry", REQUIRED, "a geometry name (one panel per geometry)"),
     "panels[].rho1": Key("rho1s", REQUIRED, "the slices of the panel"),
@@ -331,6 +350,26 @@ class Connect(_AtSlice):
 
 
 @dataclass(frozen=True)
+class JointLimitsEntry:
+    """A design question of the ``joint_limits`` list: the largest singularity-free cube or box
+    about ``point``, or (``point`` None) the widest common stroke within ``[start, stop]``."""
+
+    geometry: str
+    shape: str                                   # cube, box or common
+    point: tuple[Fraction, Fraction, Fraction] | None
+    start: Fraction | None
+    stop: Fraction | None
+    tolerance: Fraction
+
+    def as_json(self) -> dict:
+        """The entry as the joint_limits stage reads it (exact text)."""
+        text = lambda x: None if x is None else canonical_decimal(x)      # noqa: E731
+        return {"shape": self.shape, "point": None if self.point is None else
+                [text(x) for x in self.point], "from": text(self.start),
+                "to": text(self.stop), "tolerance": text(self.tolerance)}
+
+
+@dataclass(frozen=True)
 class ConjectureStudy:
     """The conjecture study: every factor of the resultant on seeded random geometry-slice
     pairs (``geometries`` geometries with ``slices`` slices each)."""
@@ -382,6 +421,7 @@ class Settings:
     completeness: list[RangeProof] = field(default_factory=list)
     trajectories: list[Trajectory] = field(default_factory=list)
     connect: list[Connect] = field(default_factory=list)
+    joint_limits: list[JointLimitsEntry] = field(default_factory=list)
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
     conjecture: ConjectureStudy | None = None
     max_cusps: MaxCuspsStudy | None = None
@@ -505,7 +545,8 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
         completeness=_completeness(cfg, geometries),
         trajectories=[Trajectory(**t) for _, t in _entries(
             cfg, "trajectories", "trajectory", "{geometry, rho1, cusp, radius}", geometries)],
-        connect=_connect(cfg, geometries), panels=_panels(cfg, geometries),
+        connect=_connect(cfg, geometries), joint_limits=_joint_limits(cfg, geometries),
+        panels=_panels(cfg, geometries),
         conjecture=_conjecture(cfg, geometries), max_cusps=_max_cusps(cfg, geometries),
         job_server=read("job_server", cfg.get("job_server", ABSENT)))
 
@@ -564,6 +605,44 @@ def _connect(cfg: Mapping, geometries: Mapping) -> list[Connect]:
             raise ConfigError(key, dict(_raw_entry(cfg, "connect", key)),
                               f"repeats connect[{out.index(c)}]")
         out.append(c)
+    return out
+
+
+def _joint_limits(cfg: Mapping, geometries: Mapping) -> list[JointLimitsEntry]:
+    out: list[JointLimitsEntry] = []
+    for key, e in _entries(cfg, "joint_limits", "joint limits", "{geometry, rho1, rho2, rho3, "
+                           "shape} or {geometry, stroke: common}", geometries):
+        given = [k for k in ("rho1", "rho2", "rho3") if e.get(k) is not None]
+        if e.get("stroke") == "common":
+            if given or "shape" in _raw_entry(cfg, "joint_limits", key):
+                raise ConfigError(key, dict(_raw_entry(cfg, "joint_limits", key)),
+                                  "asks for the common stroke: it takes no point and no shape "
+                                  "(give either stroke: common or rho1, rho2, rho3)")
+            start = None if e.get("from") is None else leg_length(e["from"], f"{key}.from",
+                                                                    allow_zero=True)
+            stop = None if e.get("to") is None else leg_length(e["to"], f"{key}.to")
+            if start is not None and stop is not None and start >= stop:
+                raise ConfigError(f"{key}.to", e["to"], f"must be above from ({e['from']})")
+            entry = JointLimitsEntry(e["geometry"], "common", None, start, stop, e["tolerance"])
+        else:
+            if len(given) != 3:
+                raise ConfigError(key, dict(_raw_entry(cfg, "joint_limits", key)),
+                                  "needs rho1, rho2 and rho3 (the point of a cube or a box), "
+                                  "or stroke: common")
+            for k in ("from", "to"):
+                if e.get(k) is not None:
+                    raise ConfigError(f"{key}.{k}", e[k], "bounds a common stroke only (stroke: "
+                                      "common)")
+            point = tuple(leg_length(e[k], f"{key}.{k}") for k in ("rho1", "rho2", "rho3"))
+            entry = JointLimitsEntry(e["geometry"], e["shape"], point, None, None,
+                                     e["tolerance"])
+        if not Fraction(1, 10**12) <= entry.tolerance <= Fraction(1, 10):
+            raise ConfigError(f"{key}.tolerance", canonical_decimal(entry.tolerance),
+                              "must lie in [1e-12, 0.1] (the bounds' relative gap)")
+        if entry in out:
+            raise ConfigError(key, dict(_raw_entry(cfg, "joint_limits", key)),
+                              f"repeats joint_limits[{out.index(entry)}]")
+        out.append(entry)
     return out
 
 

@@ -447,6 +447,21 @@ STAGES: dict[str, Stage] = {
         rule=Rule("max-cusps: merge the study, prove and draw the slices of the maximum", 2000,
                   30, reports={"table": _report("max_cusps", "Studies")},
                   directories=("figures",))),
+    # design: joint limits free of singularity (the paper's Section 5, Fig. 6)
+    "joint_limits": Stage(
+        "design.joint_limits", "the largest singularity-free cube, box or common stroke of the "
+        "joint space, proved from both sides",
+        inputs=_derive("DK"),
+        outputs={"table": f"{GEOMETRY}/joint_limits.csv", "png": f"{GEOMETRY}/joint_limits.png",
+                 "svg": f"{GEOMETRY}/joint_limits.svg",
+                 "sidecar": f"{GEOMETRY}/joint_limits.json"},
+        params={"geometry": GEO,
+                "entries": Param(json_value, help="JSON list of the geometry's joint_limits "
+                                 "entries {shape, point, from, to, tolerance}",
+                                 source="joint_limits_entries")},
+        rule=Rule("joint limits: singularity-free boxes of the joint space of "
+                  "{wildcards.geometry}", 3000, 30,
+                  reports={"png": _report("joint_limits", "Design", "{geometry}")})),
 }
 
 

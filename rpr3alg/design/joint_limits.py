@@ -1,0 +1,952 @@
+"""Joint limits without singularity (issue 29): the largest singularity-free cube, box and common
+stroke of the joint space ``(rho1, rho2, rho3)``, proved from both sides.
+
+**The surface.** A configuration is ``x = (rho1, alpha, theta1)`` (:mod:`rpr3alg.maps.cells`),
+the inverse kinematics ``x -> rho(x) = (rho1, rho2, rho3)``, and ``Delta`` has the sign of
+``det d(rho2, rho3)/d(alpha, theta1) = Delta / (rho2 rho3)``. The singularity surface ``S`` is
+the image of the singular configurations: ``Delta = 0`` with every leg of positive length.
+``Delta`` also vanishes where a leg has length 0 (``B_i = A_i``; ``Delta`` has the factors
+``|B2 - A2|`` and ``|B3 - A3|`` in effect, and ``rho1`` exactly, the polar coordinates of
+``B1``), but there ``rho_i`` is not differentiable and the point maps to the plane
+``rho_i = 0``: such points are no singularities of the manipulator in this sense, and they
+never matter here because every box is kept inside ``rho_i > 0`` (its closure too). A box of
+the joint space is *free* when no point of ``S`` lies in the closed box.
+
+**Gauges.** Every question here is a minimum over the singular configurations: the cube
+centred at ``c`` is free exactly for half-widths below ``r* = min { max_k |rho_k(x) - c_k| :
+x singular }`` (the L-infinity distance from ``c`` to ``S``), and a box grown face by face is
+free until the smallest *excess* of a singular point over its moving faces. So one engine,
+:class:`_Search`, minimises ``m(x) = max_i p_i(rho(x))`` (``p_i`` affine: the pieces) over the
+singular ``x`` that satisfy affine constraints ``g_j(rho(x)) >= 0`` (the frozen faces):
+
+- **upper bound**: a *witness*, a certified singular point. ``Delta`` takes proved opposite
+  signs at the two exact ends of a short segment of configurations, so it vanishes between
+  (it is continuous); the segment's box encloses the point's joint values, every leg of
+  positive length there, and ``m`` is at most the box's upper bound of ``max_i p_i``;
+- **lower bound**: an adaptive subdivision of ``[rho1_lo, rho1_hi] x torus`` (the rest of the
+  configuration space has ``m`` above the upper bound already: ``|rho1 - c1|`` is one of the
+  pieces), every box of it, in balls, either has ``Delta`` of one sign (no singular point),
+  breaks a constraint everywhere, or has a proved lower bound ``lb`` of ``m`` over its singular
+  points; the smallest ``lb`` bounds ``r*`` below. The bound ``lb`` is the better of the plain
+  enclosure of ``max_i p_i`` and a *Lagrangian* one: on the box's singular points,
+  ``m >= sum_i w_i p_i + sum_j mu_j g_j + lambda Delta`` for any ``w >= 0`` with ``sum w = 1``,
+  ``mu >= 0`` and any ``lambda`` (there ``Delta = 0`` and ``g_j >= 0``), and with the multipliers
+  chosen at the box's centre to make this combination stationary (the KKT conditions of the
+  minimum) its mean-value enclosure is tight to second order in the box's width. Boxes near a
+  minimum then need widths of about ``sqrt(tol)`` only, not ``tol``;
+- boxes are split in two along the axis that contributes most to their enclosures' widths,
+  the box of smallest ``lb`` first (best-first branch and bound), until the bounds meet the
+  tolerance. The work is counted in box evaluations (a budget), never in seconds: the same
+  input gives the same boxes and the same bounds.
+
+The subdivision *is* the bisection on ``r`` of the brief, done on all boxes at once: its last
+state proves that the cube of half-width ``r_lo`` is free (every box has ``Delta`` of one sign
+or its singular points map outside that cube), and the witness that the cube of half-width
+``r_hi`` is not.
+
+**Scale.** The problem is homogeneous in lengths. Everything is computed on the geometry
+divided by its length scale (an exact power of ten, :func:`rpr3alg.core.scale.length_scale`),
+so a geometry scaled by ``10^k`` gives bit-identical work and the same answer times ``10^k``.
+
+**Modes.** The workspace ``W`` (the joint points with an assembly mode) is closed, and its
+boundary in ``rho > 0`` lies in ``S``: at a regular configuration the inverse kinematics is a
+local diffeomorphism, so its image covers a neighbourhood. Hence a free box (connected) that
+holds one point of ``W`` lies inside ``W``, and the number of assembly modes is constant over it
+(the inverse kinematics is a proper local diffeomorphism over it, a covering): it is counted
+once, at the box's centre, by the certified direct kinematics
+(:func:`rpr3alg.steps.direct_kinematics.count_assembly_modes`). A box without modes is free but
+useless (no configuration reaches it).
+"""
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from itertools import combinations
+
+import flint
+import numpy as np
+
+from ..core.balls import arb_q, working_digits
+from ..core.checks import geometry_argument, leg_length, whole_number
+from ..core.errors import ConfigError, LimitError
+from ..core.exact import canonical_decimal, parse_decimal
+from ..core.geometry import Geometry
+from ..core.scale import length_scale
+from ..maps.cells import BOX_DIGITS, ConfigurationMap
+from ..steps.direct_kinematics import count_assembly_modes
+
+WITNESS_DIGITS = 30               # precision of the witnesses' balls
+DEFAULT_TOLERANCE = "1e-6"        # r_hi / r_lo at most 1 + tolerance
+TOLERANCE_RANGE = (Fraction(1, 10 ** 12), Fraction(1, 10))
+MAX_BOXES = 200_000               # box evaluations allowed per search (the budget)
+BASE_CELLS = 4                    # cells per side of the torus at the start
+LATTICE_BITS = 96                 # the boxes' corners: multiples of 2^-96 (lengths, turns)
+# the probes of a box for witnesses: its corners (indices 0-7) and its centre (8); segments
+# along the 12 edges and from the centre to each corner
+_CORNERS = [(i, j, k) for i in (0, 1) for j in (0, 1) for k in (0, 1)]
+_SEGMENTS = ([(u, v) for u in range(8) for v in range(u + 1, 8)
+              if sum(x != y for x, y in zip(_CORNERS[u], _CORNERS[v])) == 1]
+             + [(8, u) for u in range(8)])
+RESULT_DIGITS = 15                # significant digits of the reported exact bounds
+NAMES = ("rho1", "rho2", "rho3")
+
+Point = tuple[Fraction, Fraction, Fraction]          # (rho1, alpha, theta1), exact
+
+
+# --- results ---------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Witness:
+    """Why a box cannot be larger. ``kind = "singular"``: a certified singular point, the zero
+    of ``Delta`` on the segment between the exact configurations ``ends`` (``(rho1, alpha,
+    theta1)``, angles in radians; ``Delta`` has the proved signs ``signs`` there), with joint
+    values in the balls ``rho``; ``kind = "boundary"``: the plane ``rho_k = 0`` (the box must
+    stay in ``rho > 0``). ``face`` names the face it limits (``rho2+``: the upper face of
+    ``rho2``), ``bound`` is a proved upper bound of its gauge (for a cube: its L-infinity
+    distance from the centre)."""
+
+    kind: str
+    face: str
+    bound: Fraction
+    ends: tuple[Point, Point] | None = None
+    rho: tuple[flint.arb, flint.arb, flint.arb] | None = None
+    signs: tuple[int, int] | None = None
+
+    def as_dict(self) -> dict:
+        """A JSON-ready form (exact rationals as ``p/q`` text, balls as arb's text)."""
+        out = {"kind": self.kind, "face": self.face, "bound": _text(self.bound),
+               "bound_float": float(self.bound)}
+        if self.ends is not None:
+            out["ends"] = [[_text(x) for x in e] for e in self.ends]
+            out["rho"] = [x.str(20, radius=True) for x in self.rho]
+            out["rho_float"] = [float(x.mid()) for x in self.rho]
+            out["delta_signs"] = list(self.signs)
+        return out
+
+
+@dataclass
+class JointLimits:
+    """A proved singularity-free box of the joint space: ``rho_k`` in ``[lower_k, upper_k]``
+    (exact rationals; the closed box holds no point of the singularity surface).
+
+    ``r_lo, r_hi``: the two-sided bound of the searched quantity (the cube's half-width, the
+    stroke's half-width; for a box, of the last face's push): the answer ``r_lo`` is proved,
+    and ``r_hi`` is reached by a witness. ``modes``: the number of assembly modes, the same at
+    every point of the box (certified at ``centre``), 0 when the box lies outside the
+    workspace. ``optimum``: ``"global"`` when no larger answer exists (within the tolerance),
+    ``"local"`` otherwise (the box: no face can be pushed out, but another box may be larger).
+    ``proof``: what the subdivisions did (boxes evaluated, the budget, their outcome)."""
+
+    shape: str
+    lower: tuple[Fraction, Fraction, Fraction]
+    upper: tuple[Fraction, Fraction, Fraction]
+    r_lo: Fraction
+    r_hi: Fraction
+    modes: int
+    centre: tuple[Fraction, Fraction, Fraction]
+    witnesses: list[Witness]
+    proof: dict
+    seconds: float
+    optimum: str
+    note: str = ""
+
+    @property
+    def volume(self) -> Fraction:
+        v = Fraction(1)
+        for lo, hi in zip(self.lower, self.upper):
+            v *= hi - lo
+        return v
+
+    def as_dict(self) -> dict:
+        return {"shape": self.shape, "optimum": self.optimum, "note": self.note,
+                "box": {n: [_text(lo), _text(hi)] for n, lo, hi in
+                        zip(NAMES, self.lower, self.upper)},
+                "box_float": {n: [float(lo), float(hi)] for n, lo, hi in
+                              zip(NAMES, self.lower, self.upper)},
+                "r_lo": _text(self.r_lo), "r_hi": _text(self.r_hi),
+                "modes": self.modes, "centre": [_text(x) for x in self.centre],
+                "witnesses": [w.as_dict() for w in self.witnesses],
+                "proof": self.proof, "seconds": self.seconds}
+
+
+def _text(x: Fraction) -> str:
+    try:
+        return canonical_decimal(x)
+    except ValueError:
+        return f"{x.numerator}/{x.denominator}"
+
+
+# --- small exact helpers -----------------------------------------------------------------------
+
+def _down(x: flint.arb) -> float:
+    """A float at most every point of the ball."""
+    return math.nextafter(float(x.lower()), -math.inf)
+
+
+def _up(x: flint.arb) -> float:
+    return math.nextafter(float(x.upper()), math.inf)
+
+
+def _round(x: Fraction, up: bool, digits: int = RESULT_DIGITS) -> Fraction:
+    """``x`` rounded outward to ``digits`` significant decimals (a short exact decimal)."""
+    if x == 0:
+        return x
+    k = digits - 1 - math.floor(math.log10(abs(float(x))))
+    q = x * Fraction(10) ** k
+    n = math.ceil(q) if up else math.floor(q)
+    return Fraction(n) / Fraction(10) ** k
+
+
+def _sqrt_ball(R: flint.arb) -> flint.arb:
+    """``sqrt`` of a ball around a square (a ball reaching below 0 gives ``[0, sqrt(hi)]``)."""
+    if R > 0:
+        return R.sqrt()
+    hi = R.upper()
+    return flint.arb(0).union(hi.sqrt()) if hi > 0 else flint.arb(0)
+
+
+def _normalised(g: Geometry) -> tuple[Geometry, Fraction]:
+    """``g`` divided by its length scale ``L`` (a power of ten), and ``L``."""
+    L = length_scale(g, Fraction(0))
+    return Geometry(name=g.name, **{k: v / L for k, v in g.values().items()}), L
+
+
+# --- the engine ------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class _Affine:
+    """``sigma * rho_k + offset`` (``k`` 0, 1, 2 for ``rho1, rho2, rho3``), in normalised units;
+    ``face`` names the face it measures."""
+
+    k: int
+    sigma: int
+    offset: Fraction
+    face: str
+
+
+@dataclass
+class _Outcome:
+    kind: str                   # "regular", "infeasible", "far", "live"
+    lb: float = math.inf
+    axis: int = 0
+    active: tuple | None = None         # the Lagrangian bound's active set and multipliers
+
+
+class _Search:
+    """Minimise ``max_i p_i(rho(x))`` over the singular configurations ``x`` with
+    ``g_j(rho(x)) >= 0`` and ``rho1`` in ``domain`` (module docstring). ``tol``: stop when
+    ``ub - lb <= tol * max(lb, base)``. Normalised units throughout."""
+
+    def __init__(self, gn: Geometry, pieces: list[_Affine], cons: list[_Affine],
+                 domain: tuple[Fraction, Fraction], tol: float, base: float, max_boxes: int):
+        self.g, self.cm = gn, ConfigurationMap(gn)
+        self.pieces, self.cons = pieces, cons
+        self.domain = domain
+        self.tol, self.base, self.max_boxes = tol, base, max_boxes
+        self.ub = math.inf
+        self.witness: Witness | None = None
+        self.witnesses: list[Witness] = []
+        self.evaluations = 0
+        self.outcomes = {"regular": 0, "infeasible": 0, "far": 0, "split": 0}
+        self.far_lb = math.inf                # the smallest lb among the boxes set aside
+        self._trig: dict = {}
+        self._balls: dict = {}
+        self._polished: list = []
+        self._heap: list = []
+        self._seq = 0
+
+    # the thresholds
+    def _enough(self, lb: float) -> bool:
+        """``lb`` is within the tolerance of the upper bound."""
+        return self.ub - lb <= self.tol * max(lb, self.base)
+
+    # balls of the lattice: a box is six integers, rho1 in units of 2^-K (normalised lengths)
+    # and the angles in turns of 2^-K (the angle pi (2u - 1)); a split point needs no exact
+    # middle (the mean-value forms hold about any point of the box)
+    def _unit(self) -> flint.arb:
+        key = ("unit", flint.ctx.prec)
+        got = self._trig.get(key)
+        if got is None:
+            got = self._trig[key] = flint.arb(2) ** -LATTICE_BITS
+        return got
+
+    def _angle(self, u0: int, u1: int | None = None):
+        """``(angle, cos, sin)`` of the turns ``[u0, u1]`` (``u1`` None: the point ``u0``),
+        cached (intervals repeat along rows of boxes)."""
+        key = (u0, u1, flint.ctx.prec)
+        got = self._trig.get(key)
+        if got is None:
+            pi, e = flint.arb.pi(), self._unit()
+            x = pi * (2 * e * u0 - 1)
+            if u1 is not None:
+                x = x.union(pi * (2 * e * u1 - 1))
+            got = self._trig[key] = (x, x.cos(), x.sin())
+        return got
+
+    def _phi(self, v0: int, v1: int | None = None):
+        """``(cos, sin)`` of ``phi = theta1 - alpha`` over ``2 pi [v0, v1]`` turns."""
+        key = ("phi", v0, v1, flint.ctx.prec)
+        got = self._trig.get(key)
+        if got is None:
+            pi, e = flint.arb.pi(), self._unit()
+            x = 2 * pi * e * v0
+            if v1 is not None:
+                x = x.union(2 * pi * e * v1)
+            got = self._trig[key] = (x.cos(), x.sin())
+        return got
+
+    def _rho1(self, n: int) -> flint.arb:
+        return flint.arb(n) * self._unit()
+
+    def _box_balls(self, box):
+        r0, r1, a0, a1, t0, t1 = box
+        r = self._rho1(r0).union(self._rho1(r1))
+        a, ca, sa = self._angle(a0, a1)
+        t, c1, s1 = self._angle(t0, t1)
+        cp, sp = self._phi(t0 - a1, t1 - a0)
+        return (r, a, t), (ca, sa, c1, s1, cp, sp)
+
+    def _centre_balls(self, box):
+        r0, r1, a0, a1, t0, t1 = box
+        rc, ac, tc = (r0 + r1) >> 1, (a0 + a1) >> 1, (t0 + t1) >> 1
+        a, ca, sa = self._angle(ac)
+        t, c1, s1 = self._angle(tc)
+        cp, sp = self._phi(tc - ac)
+        return (self._rho1(rc), a, t), (ca, sa, c1, s1, cp, sp)
+
+    def float_box(self, box) -> tuple[float, ...]:
+        """``(rho1_lo, rho1_hi, alpha_lo, alpha_hi, theta1_lo, theta1_hi)`` in floats."""
+        r0, r1, a0, a1, t0, t1 = box
+        e = 2.0 ** -LATTICE_BITS
+        return (r0 * e, r1 * e, math.pi * (2 * a0 * e - 1), math.pi * (2 * a1 * e - 1),
+                math.pi * (2 * t0 * e - 1), math.pi * (2 * t1 * e - 1))
+
+    # the classifier
+    def _values(self, affs: list[_Affine], rho) -> list[flint.arb]:
+        return [rho[f.k] * f.sigma + self._ball(f.offset) for f in affs]
+
+    def _ball(self, x: Fraction) -> flint.arb:
+        """``arb_q(x)`` at the working precision, cached (offsets, ``rho1`` ends)."""
+        key = (x, flint.ctx.prec)
+        got = self._balls.get(key)
+        if got is None:
+            got = self._balls[key] = arb_q(x)
+        return got
+
+    def evaluate(self, box) -> _Outcome:
+        """The box's outcome: ``regular`` (``Delta`` of one sign), ``infeasible`` (a constraint
+        broken on the whole box), ``far`` (``lb`` within the tolerance of the upper bound:
+        set aside, ``lb`` kept for the proof) or ``live`` (its ``lb`` and split axis)."""
+        self.evaluations += 1
+        (r, a, t), trig = self._box_balls(box)
+        D, R2, R3 = self.cm.balls(r, a, t, trig)
+        if D > 0 or D < 0:
+            return _Outcome("regular")
+        rho = (r, _sqrt_ball(R2), _sqrt_ball(R3))
+        out = self._decide(rho, None)
+        if out is not None:
+            return out
+        # the mean-value forms, with the gradients over the box
+        (_, R2g, R3g), (gD, gR2, gR3) = self.cm.gradients(r, a, t, True, trig)
+        (rc, ac, tc), ctrig = self._centre_balls(box)
+        Dc, R2c, R3c = self.cm.balls(rc, ac, tc, ctrig)
+        dev = (r - rc, a - ac, t - tc)
+        D = _meanvalue(D, Dc, gD, dev)
+        if D > 0 or D < 0:
+            return _Outcome("regular")
+        R2, R3 = _meanvalue(R2, R2c, gR2, dev), _meanvalue(R3, R3c, gR3, dev)
+        rho = (r, _sqrt_ball(R2), _sqrt_ball(R3))
+        centre = (rc, _sqrt_ball(R2c), _sqrt_ball(R3c))
+        one, zero = flint.arb(1), flint.arb(0)
+        grads = [(one, zero, zero)]
+        for R, gR in ((rho[1], gR2), (rho[2], gR3)):
+            grads.append(tuple(x / (2 * R) for x in gR) if R > 0 else None)
+        return self._decide(rho, (centre, grads, D, Dc, gD, dev, box))
+
+    def _decide(self, rho, extra) -> _Outcome | None:
+        gv = self._values(self.cons, rho)
+        if any(x < 0 for x in gv):
+            return _Outcome("infeasible")
+        pv = self._values(self.pieces, rho)
+        plain = max(_down(x) for x in pv)
+        if self._enough(plain):
+            return _Outcome("far", plain)
+        if extra is None:
+            return None
+        centre, grads, D, Dc, gD, dev, box = extra
+        lb, gpsi, active = self._lagrangian(plain, pv, gv, centre, grads, Dc, gD, dev)
+        if self._enough(lb):
+            return _Outcome("far", lb)
+        return _Outcome("live", lb, self._axis(box, D, Dc, gD, gpsi), active)
+
+    def _lagrangian(self, plain, pv, gv, centre, grads, Dc, gD, dev):
+        """The best Lagrangian lower bound (module docstring) over a few active sets: the top
+        piece alone, and the pieces that may be the maximum on the box (at most three) with
+        the constraints not proved on it (at most two), the set shrunk while a multiplier
+        comes out negative; multipliers by least squares at the box's centre, the gradients
+        weighted by the box's half-widths. Returns ``(lb, gradient of the bound, active set
+        and multipliers)``."""
+        h = [float(x.rad()) for x in dev]
+        cand = [i for i, x in enumerate(pv) if _up(x) >= plain
+                and grads[self.pieces[i].k] is not None]
+        cand.sort(key=lambda i: -float(pv[i].mid()))
+        cand = cand[:3]
+        open_cons = [j for j, x in enumerate(gv) if not x > 0
+                     and grads[self.cons[j].k] is not None]
+        open_cons.sort(key=lambda j: float(gv[j].mid()))
+        open_cons = open_cons[:2]
+        if not cand:
+            return plain, None, None
+        E = [float(x.mid()) * hh for x, hh in zip(gD, h)]
+        P = {i: [self.pieces[i].sigma * float(x.mid()) * hh
+                 for x, hh in zip(grads[self.pieces[i].k], h)] for i in cand}
+        G = {j: [self.cons[j].sigma * float(x.mid()) * hh
+                 for x, hh in zip(grads[self.cons[j].k], h)] for j in open_cons}
+        best, best_grad, best_set = plain, None, None
+        tried = set()
+        for S0, C0 in (([cand[0]], []), (cand, open_cons), ([cand[0]], open_cons)):
+            S, C = list(S0), list(C0)
+            while S and (tuple(S), tuple(C)) not in tried:
+                tried.add((tuple(S), tuple(C)))
+                mult, worst = _multipliers(P, G, E, S, C)
+                if mult is None:
+                    if worst is None:
+                        break
+                    kind, idx = worst           # drop the most negative multiplier, retry
+                    if kind == "w":
+                        del S[idx]
+                    else:
+                        del C[idx]
+                    continue
+                lb, gpsi = self._psi(mult, S, C, centre, grads, Dc, gD, dev)
+                if lb > best:
+                    best, best_grad, best_set = lb, gpsi, (tuple(S), tuple(C), mult)
+                break
+        return best, best_grad, best_set
+
+    def _psi(self, mult, S, C, centre, grads, Dc, gD, dev):
+        w, mu, lam = mult
+        lam = flint.arb(lam)
+        total = flint.arb(sum(w))              # exact: a few floats at 130 bits
+        value = lam * Dc
+        grad = [lam * x for x in gD]
+        for wi, i in zip(w, S):
+            f = self.pieces[i]
+            c = flint.arb(wi) * f.sigma / total
+            value += c * centre[f.k] + (flint.arb(wi) / total) * self._ball(f.offset)
+            grad = [x + c * y for x, y in zip(grad, grads[f.k])]
+        for mj, j in zip(mu, C):
+            f = self.cons[j]
+            c = flint.arb(mj) * f.sigma
+            value += c * centre[f.k] + flint.arb(mj) * self._ball(f.offset)
+            grad = [x + c * y for x, y in zip(grad, grads[f.k])]
+        psi = value
+        for gk, dk in zip(grad, dev):
+            psi += gk * dk
+        return _down(psi), grad
+
+    def _axis(self, box, D, Dc, gD, gpsi) -> int:
+        """The axis contributing most to the widths of ``Delta``'s and the bound's enclosures."""
+        r0, r1, a0, a1, t0, t1 = self.float_box(box)
+        h = [(r1 - r0) / 2, (a1 - a0) / 2, (t1 - t0) / 2]
+        cD = [float(abs(x).upper()) * hh for x, hh in zip(gD, h)]
+        sD = abs(float(Dc.mid())) + sum(cD) or 1.0
+        score = [x / sD for x in cD]
+        if gpsi is not None:
+            cP = [float(abs(x).upper()) * hh for x, hh in zip(gpsi, h)]
+            sP = sum(cP) or 1.0
+            score = [x + y / sP for x, y in zip(score, cP)]
+        return max(range(3), key=lambda ax: (score[ax], -ax))
+
+    # witnesses
+    def offer(self, w: Witness | None, value: float | None = None) -> None:
+        """Take a witness if it improves the upper bound (``value``: its bound as a float)."""
+        if w is None:
+            return
+        v = float(w.bound) if value is None else value
+        if v < self.ub:
+            self.ub, self.witness = v, w
+            self.witnesses.append(w)
+
+    def gauge_floats(self, r, a, t):
+        """``(m, feasible margin, Delta)`` in floats at configurations (arrays)."""
+        D, R2, R3 = self.cm.floats(r, a, t)
+        rho = (r, np.sqrt(np.maximum(R2, 0)), np.sqrt(np.maximum(R3, 0)))
+        m = None
+        for f in self.pieces:
+            v = f.sigma * rho[f.k] + float(f.offset)
+            m = v if m is None else np.maximum(m, v)
+        margin = np.full_like(m, np.inf)
+        for f in self.cons:
+            margin = np.minimum(margin, f.sigma * rho[f.k] + float(f.offset))
+        return m, margin, D, rho
+
+    def try_witness(self, box) -> None:
+        """A float search for a singular point in the box better than the upper bound: sign
+        changes of ``Delta`` along the box's edges and from its centre to its corners,
+        located and certified in balls."""
+        r0, r1, a0, a1, t0, t1 = self.float_box(box)
+        pts = np.array([[r0, r1][i] for i, _, _ in _CORNERS] + [(r0 + r1) / 2]), \
+            np.array([[a0, a1][j] for _, j, _ in _CORNERS] + [(a0 + a1) / 2]), \
+            np.array([[t0, t1][k] for _, _, k in _CORNERS] + [(t0 + t1) / 2])
+        m, margin, D, _ = self.gauge_floats(*pts)
+        limit = self.ub * (1 - self.tol / 4)
+        cands = []
+        for u, v in _SEGMENTS:
+            if D[u] * D[v] < 0 and margin[u] > 0 and margin[v] > 0:
+                mm = max(m[u], m[v])
+                if mm < limit:
+                    cands.append((mm, u, v))
+        if not cands:
+            return
+        cands.sort()
+        P = np.stack(pts, axis=1)
+        for _, u, v in cands[:2]:
+            self.offer(*self._certify_edge(P[u], P[v], float(D[u]), float(D[v])))
+
+    def _witness_from_grid(self, R, A, T, keep: int = 2) -> None:
+        m, margin, D, _ = self.gauge_floats(R, A, T)
+        pts = np.stack([R, A, T], axis=-1)
+        cands = []
+        for ax in range(R.ndim):
+            n = R.shape[ax]
+            if n < 2:
+                continue
+            lo = [slice(None)] * R.ndim
+            hi = [slice(None)] * R.ndim
+            lo[ax], hi[ax] = slice(0, n - 1), slice(1, n)
+            lo, hi = tuple(lo), tuple(hi)
+            ch = (np.sign(D[lo]) * np.sign(D[hi]) < 0)
+            if not ch.any():
+                continue
+            mm = np.maximum(m[lo], m[hi])[ch]
+            ok = np.minimum(margin[lo], margin[hi])[ch] > 0
+            p, q = pts[lo][ch], pts[hi][ch]
+            dp, dq = D[lo][ch], D[hi][ch]
+            for k in np.argsort(np.where(ok, mm, np.inf))[:keep]:
+                if not ok[k] or mm[k] >= self.ub * (1 - self.tol / 4):
+                    continue
+                cands.append((float(mm[k]), p[k], q[k], float(dp[k]), float(dq[k])))
+        cands.sort(key=lambda c: c[0])
+        for _, p, q, dp, dq in cands[:keep]:
+            self.offer(*self._certify_edge(p, q, dp, dq))
+
+    def _certify_edge(self, p, q, dp, dq):
+        """Locate the zero of ``Delta`` on the segment ``[p, q]`` (floats, by the Illinois
+        false position) and certify a short piece of the segment around it."""
+        cm = self.cm
+        lo, hi, flo, fhi = 0.0, 1.0, dp, dq
+        side = 0
+        d = q - p
+        for _ in range(40):
+            s = (lo * fhi - hi * flo) / (fhi - flo)
+            if not lo < s < hi:
+                s = (lo + hi) / 2
+            fs = float(cm.floats(*(p + s * d))[0])
+            if fs == 0 or hi - lo < 1e-15:
+                lo = hi = s
+                break
+            if (fs < 0) == (flo < 0):
+                lo, flo = s, fs
+                if side == -1:
+                    fhi /= 2
+                side = -1
+            else:
+                hi, fhi = s, fs
+                if side == 1:
+                    flo /= 2
+                side = 1
+        s = (lo + hi) / 2
+        scale = float(np.max(np.abs(d))) or 1.0
+        eps = max(1e-13, min(1e-9, 1e-4 * self.tol * max(min(self.ub, 1e3), 1e-6))) / scale
+        for _ in range(3):
+            w = self.certify_segment(p + max(s - eps, 0.0) * d, p + min(s + eps, 1.0) * d)
+            if w is not None:
+                return w, float(w.bound)
+            eps *= 30
+        return None, None
+
+    def certify_segment(self, p, q) -> Witness | None:
+        """A witness from two float configurations: exact ends (the floats' exact values),
+        ``Delta`` of proved opposite signs there, every leg positive and every constraint met
+        on the segment's box; its bound: the box's upper bound of ``max_i p_i``."""
+        ends = tuple(tuple(Fraction(float(x)) for x in e) for e in (p, q))
+        with working_digits(WITNESS_DIGITS):
+            signs = []
+            for e in ends:
+                D = self.cm.balls(*(arb_q(x) for x in e))[0]
+                if not (D > 0 or D < 0):
+                    return None
+                signs.append(1 if D > 0 else -1)
+            if signs[0] == signs[1]:
+                return None
+            box = tuple(arb_q(x).union(arb_q(y)) for x, y in zip(*ends))
+            _, R2, R3 = self.cm.balls(*box)
+            rho = (box[0], _sqrt_ball(R2), _sqrt_ball(R3))
+            if not all(x > 0 for x in rho):
+                return None
+            if any(not x >= 0 for x in self._values(self.cons, rho)):
+                return None
+            pv = self._values(self.pieces, rho)
+            top = max(range(len(pv)), key=lambda i: float(pv[i].upper()))
+            bound = max(_up(x) for x in pv)
+        return Witness("singular", self.pieces[top].face, Fraction(bound), ends, rho,
+                       tuple(signs))
+
+    def state(self, x) -> tuple:
+        """Floats at the configuration ``x``: ``Delta``, the legs ``rho`` and their gradients
+        in ``(rho1, alpha, theta1)`` (the balls' midpoints)."""
+        r, a, t = (flint.arb(v) for v in x)
+        (D, R2, R3), (gD, gR2, gR3) = self.cm.gradients(r, a, t, True)
+        f = lambda b: float(b.mid())  # noqa: E731
+        rho = [float(x[0]), math.sqrt(max(f(R2), 1e-300)), math.sqrt(max(f(R3), 1e-300))]
+        grho = [[1.0, 0.0, 0.0], [f(v) / (2 * rho[1]) for v in gR2],
+                [f(v) / (2 * rho[2]) for v in gR3]]
+        return f(D), rho, [f(v) for v in gD], grho
+
+    def _kkt(self, x, z, S, C, slack: float):
+        """The KKT residual of the minimum with the active pieces ``S`` and constraints ``C``
+        at ``x`` with the multipliers ``z = (lambda, w..., mu...)``: ``Delta = 0``, the active
+        pieces equal, the active constraints at ``slack`` (inside), stationarity, ``sum w = 1``."""
+        D, rho, gD, grho = self.state(x)
+        lam, w, mu = z[0], z[1:1 + len(S)], z[1 + len(S):]
+        pv = [self.pieces[i].sigma * rho[self.pieces[i].k] + float(self.pieces[i].offset)
+              for i in S]
+        res = [D] + [v - pv[0] for v in pv[1:]]
+        res += [self.cons[j].sigma * rho[self.cons[j].k] + float(self.cons[j].offset) - slack
+                for j in C]
+        grad = [lam * v for v in gD]
+        for wi, i in zip(w, S):
+            f = self.pieces[i]
+            grad = [g + wi * f.sigma * v for g, v in zip(grad, grho[f.k])]
+        for mj, j in zip(mu, C):
+            f = self.cons[j]
+            grad = [g + mj * f.sigma * v for g, v in zip(grad, grho[f.k])]
+        return np.array(res + grad + [sum(w) - 1])
+
+    def polish(self, box, active) -> None:
+        """Newton's method on the KKT system of the box's active set (from its centre and
+        its bound's multipliers, in floats), then a witness certified at the point found:
+        the upper bound then meets the lower one as soon as the active set is right."""
+        S, C, (w, mu, lam) = active
+        key = (S, C)
+        r0, r1, a0, a1, t0, t1 = self.float_box(box)
+        for x, k in self._polished:
+            if k == key and r0 <= x[0] <= r1 and a0 <= x[1] <= a1 and t0 <= x[2] <= t1:
+                return                  # this box's minimum was polished already
+        x = np.array([(r0 + r1) / 2, (a0 + a1) / 2, (t0 + t1) / 2])
+        z = np.array([lam] + list(w) + list(mu), float)
+        slack = 1e-9 if C else 0.0
+        F = self._kkt(x, z, S, C, slack)
+        for _ in range(12):
+            n = len(F)
+            J = np.zeros((n, 3 + len(z)))
+            for k in range(3):
+                hk = 1e-7 * max(1.0, abs(x[k]))
+                xe = x.copy()
+                xe[k] += hk
+                J[:, k] = (self._kkt(xe, z, S, C, slack) - F) / hk
+            for k in range(len(z)):
+                ze = z.copy()
+                ze[k] += 1.0
+                J[:, 3 + k] = self._kkt(x, ze, S, C, slack) - F   # linear in the multipliers
+            try:
+                step = np.linalg.lstsq(J, -F, rcond=None)[0]
+            except np.linalg.LinAlgError:
+                return
+            x, z = x + step[:3], z + step[3:]
+            F = self._kkt(x, z, S, C, slack)
+            if not np.all(np.isfinite(F)) or abs(x[0]) > 1e6:
+                return
+            if np.max(np.abs(F)) < 1e-13:
+                break
+        self._polished.append((tuple(x), key))
+        if abs(F[0]) > 1e-10:
+            return
+        D, rho, gD, _ = self.state(x)
+        nrm = math.sqrt(sum(v * v for v in gD))
+        if nrm == 0 or x[0] <= 0:
+            return
+        eps = max(1e-14, min(1e-10, 1e-4 * self.tol * max(self.ub, 1e-6))) / nrm
+        d = np.array(gD) * eps / nrm * nrm
+        for _ in range(3):
+            wt = self.certify_segment(x - d, x + d)
+            if wt is not None:
+                self.offer(wt)
+                return
+            d *= 30
+
+    # the search
+    def start(self) -> None:
+        """The first boxes: the domain of ``rho1`` times the torus in ``BASE_CELLS^2`` cells."""
+        M = 1 << LATTICE_BITS
+        r0 = math.floor(self.domain[0] * M)
+        r1 = math.ceil(self.domain[1] * M)
+        n = BASE_CELLS
+        with working_digits(BOX_DIGITS):
+            for i in range(n):
+                for j in range(n):
+                    self._push((r0, r1, i * M // n, (i + 1) * M // n, j * M // n,
+                                (j + 1) * M // n))
+
+    def _push(self, box) -> None:
+        out = self.evaluate(box)
+        if out.kind == "live":
+            heapq.heappush(self._heap, (out.lb, self._seq, box, out.axis, out.active))
+            self._seq += 1
+        else:
+            self.outcomes[out.kind] += 1
+            if out.kind == "far":
+                self.far_lb = min(self.far_lb, out.lb)
+
+    def lower_bound(self) -> float:
+        heap_lb = self._heap[0][0] if self._heap else math.inf
+        return min(heap_lb, self.far_lb)
+
+    def run(self, floor: float = 0.0) -> bool:
+        """Refine until the bounds meet the tolerance (True), or the upper bound falls to
+        ``floor`` (False). Raises :class:`LimitError` when the budget runs out."""
+        with working_digits(BOX_DIGITS):
+            while self._heap:
+                if self.ub <= floor:
+                    return False
+                lb, _, box, axis, active = self._heap[0]
+                if self._enough(lb):
+                    break
+                heapq.heappop(self._heap)
+                if self.evaluations + 2 > self.max_boxes:
+                    raise LimitError(
+                        f"the subdivision's budget of {self.max_boxes} box evaluations ran out "
+                        f"with the bounds {self.lower_bound():.9g} and {self.ub:.9g} apart by "
+                        "more than the tolerance: raise max_boxes or the tolerance")
+                self.try_witness(box)
+                if active is not None and not self._enough(lb):
+                    self.polish(box, active)
+                if self._enough(lb):
+                    self.far_lb = min(self.far_lb, lb)
+                    self.outcomes["far"] += 1
+                    continue
+                self.outcomes["split"] += 1
+                for child in _halves(box, axis):
+                    self._push(child)
+        # set aside what is left: every live box is within the tolerance now
+        for lb, *_ in self._heap:
+            self.far_lb = min(self.far_lb, lb)
+        self.outcomes["far"] += len(self._heap)
+        self._heap = []
+        return True
+
+    def summary(self) -> dict:
+        return {"boxes_evaluated": self.evaluations, "budget": self.max_boxes,
+                "boxes_split": self.outcomes["split"],
+                "regular": self.outcomes["regular"], "infeasible": self.outcomes["infeasible"],
+                "bounded": self.outcomes["far"], "rho1_domain": [_text(x) for x in self.domain],
+                "lower_bound": self.lower_bound(), "upper_bound": self.ub}
+
+
+def _halves(box, axis: int):
+    lo, hi = box[2 * axis], box[2 * axis + 1]
+    mid = (lo + hi) >> 1
+    a, b = list(box), list(box)
+    a[2 * axis + 1] = mid
+    b[2 * axis] = mid
+    return tuple(a), tuple(b)
+
+
+def _meanvalue(plain: flint.arb, centre: flint.arb, grad, dev) -> flint.arb:
+    """The mean-value enclosure ``f(c) + grad f(B) . (B - c)``, intersected with ``plain``."""
+    mv = centre
+    for gk, dk in zip(grad, dev):
+        mv += gk * dk
+    return plain.intersection(mv) if plain.overlaps(mv) else plain
+
+
+def _least_squares(b: list[float], cols: list[list[float]]) -> list[float] | None:
+    """``z`` minimising ``|b + sum_k z_k cols_k|`` (at most three columns in R^3), by the normal
+    equations (pure floats: these systems are tiny and many)."""
+    n = len(cols)
+    M = [[sum(x * y for x, y in zip(cols[i], cols[j])) for j in range(n)] for i in range(n)]
+    v = [-sum(x * y for x, y in zip(cols[i], b)) for i in range(n)]
+    scale = max((M[i][i] for i in range(n)), default=0.0)
+    if scale <= 0:
+        return None
+    for i in range(n):                       # a touch of regularisation: never singular
+        M[i][i] += 1e-14 * scale
+    for i in range(n):                       # Gaussian elimination with partial pivoting
+        p = max(range(i, n), key=lambda r: abs(M[r][i]))
+        M[i], M[p], v[i], v[p] = M[p], M[i], v[p], v[i]
+        if M[i][i] == 0:
+            return None
+        for r in range(i + 1, n):
+            f = M[r][i] / M[i][i]
+            for c in range(i, n):
+                M[r][c] -= f * M[i][c]
+            v[r] -= f * v[i]
+    z = [0.0] * n
+    for i in reversed(range(n)):
+        z[i] = (v[i] - sum(M[i][c] * z[c] for c in range(i + 1, n))) / M[i][i]
+    return z
+
+
+def _multipliers(P: dict, G: dict, E: list[float], S, C):
+    """Least-squares multipliers ``(w, mu, lambda)`` making ``sum w_i P_i + sum mu_j G_j +
+    lambda E`` small with ``sum w = 1``. Returns ``(multipliers, None)``, or ``(None, worst)``
+    when some ``w`` or ``mu`` is negative (``worst``: ``("w", index)`` or ``("mu", index)``
+    of the most negative), ``(None, None)`` when the system is degenerate."""
+    i0 = S[0]
+    p0 = P[i0]
+    cols = [[x - y for x, y in zip(P[i], p0)] for i in S[1:]] + [G[j] for j in C] + [E]
+    z = _least_squares(p0, cols)
+    if z is None:
+        return None, None
+    k = len(S) - 1
+    w_rest, mu, lam = z[:k], z[k:k + len(C)], z[-1]
+    w = [1 - sum(w_rest)] + w_rest
+    neg = [(x, "w", i) for i, x in enumerate(w) if x < -1e-12] + \
+        [(x, "mu", j) for j, x in enumerate(mu) if x < -1e-12]
+    if neg:
+        _, kind, idx = min(neg)
+        return None, (kind, idx)
+    w = [max(x, 0.0) for x in w]
+    if sum(w) <= 0:
+        return None, None
+    return (w, [max(x, 0.0) for x in mu], lam), None
+
+
+# --- arguments -------------------------------------------------------------------------------
+
+def tolerance_argument(value: object, key: str = "tolerance") -> Fraction:
+    """The relative tolerance ``r_hi / r_lo - 1``: decimal text (``"1e-6"``), a Fraction or a
+    Decimal, in :data:`TOLERANCE_RANGE`."""
+    x = parse_decimal(value, key)
+    lo, hi = TOLERANCE_RANGE
+    if not lo <= x <= hi:
+        raise ConfigError(key, value, f"must lie in [{_text(lo)}, {_text(hi)}] (the bounds' "
+                          "relative gap: 1e-6 by default)")
+    return x
+
+
+def joint_point_argument(point: object, key: str = "point") -> tuple[Fraction, Fraction, Fraction]:
+    """Three positive leg lengths ``(rho1, rho2, rho3)``, exact (as :func:`leg_length`)."""
+    if not isinstance(point, (list, tuple)) or len(point) != 3:
+        raise ConfigError(key, point, "must be three leg lengths (rho1, rho2, rho3)")
+    return tuple(leg_length(x, f"{key}.{k}") for x, k in zip(point, NAMES))
+
+
+def _budget(value: object) -> int:
+    return whole_number(value, "max_boxes", 100, 100_000_000)
+
+
+# --- the cube ----------------------------------------------------------------------------------
+
+def _cube_pieces(c) -> list[_Affine]:
+    return [_Affine(k, s, -s * c[k], f"{NAMES[k]}{'+' if s > 0 else '-'}")
+            for k in range(3) for s in (1, -1)]
+
+
+def _seed_witness(s: _Search, rho1s, n: int) -> None:
+    """Float grids of the slices ``rho1s`` (``n x n`` on the torus, the seam repeated so that
+    every edge is seen): the best sign changes of ``Delta``, certified (first upper bounds)."""
+    ang = -math.pi + np.arange(n + 1) * (2 * math.pi / n)
+    R, A, T = np.meshgrid(np.asarray(rho1s, float), ang, ang, indexing="ij")
+    s._witness_from_grid(R, A, T, keep=4)
+
+
+def _finish_bounds(lb: float, ub: float) -> tuple[Fraction, Fraction]:
+    """Short exact decimals ``r_lo < lb`` and ``r_hi >= ub``."""
+    r_lo = _round(Fraction(lb), up=False) if lb > 0 else Fraction(0)
+    if r_lo >= Fraction(lb) and r_lo > 0:
+        r_lo -= r_lo / 10 ** RESULT_DIGITS
+    return max(r_lo, Fraction(0)), _round(Fraction(ub), up=True)
+
+
+def _modes(g: Geometry, point, sextic) -> int:
+    from ..steps.direct_kinematics import assembly_modes
+    return len(assembly_modes(g, *point, sextic=sextic))
+
+
+def _cube_search(gn: Geometry, cn, tol: Fraction, max_boxes: int) -> tuple[_Search, float]:
+    """The search for the cube centred at ``cn`` (normalised) and its domain bound ``R0``."""
+    pieces = _cube_pieces(cn)
+    t = float(tol) * (1 - 1e-9) - 1e-15
+    cap = min(cn)
+    # the first upper bound: every slice has singular points (rho2^2 has a maximum on the
+    # torus), so the slice rho1 = c1 holds a witness; then a coarse grid about it
+    probe = _Search(gn, pieces, [], (cn[0], cn[0]), t, 0.0, max_boxes)
+    _seed_witness(probe, [float(cn[0])], 128)
+    R0 = min(probe.ub, float(cap))
+    for _ in range(2):
+        if not 0 < R0 < math.inf:
+            break
+        rs = np.linspace(max(float(cn[0]) - R0, 0.0), float(cn[0]) + R0, 17)
+        _seed_witness(probe, rs[rs > 0], 96)
+        R0 = min(probe.ub, float(cap))
+    R0q = Fraction(R0) if R0 < math.inf else cap
+    domain = (max(cn[0] - R0q, Fraction(0)), cn[0] + R0q)
+    s = _Search(gn, pieces, [], domain, t, 0.0, max_boxes)
+    s.evaluations = probe.evaluations
+    for w in probe.witnesses:
+        s.offer(w)
+    if cap <= s.ub:
+        k = min(range(3), key=lambda i: (cn[i], i))
+        s.offer(Witness("boundary", f"{NAMES[k]}-", cap), float(cap))
+    return s, float(R0q)
+
+
+def singularity_free_cube(g: Geometry, centre, tolerance: object = DEFAULT_TOLERANCE,
+                          max_boxes: object = MAX_BOXES, sextic=None) -> JointLimits:
+    """The largest cube ``[c - r, c + r]^3`` of the joint space centred at ``centre = (rho1,
+    rho2, rho3)`` that holds no point of the singularity surface, with ``r_lo <= r <= r_hi``,
+    ``r_hi <= (1 + tolerance) r_lo``: the closed cube of half-width ``r_lo`` is proved free, a
+    singular point (the witness) lies at L-infinity distance at most ``r_hi`` from the centre.
+    The cube stays in ``rho > 0`` (a witness ``boundary`` when that is what stops it).
+    ``sextic``: the direct-kinematics polynomial of ``g`` if at hand (else derived).
+
+    A centre on the singularity surface (nearer than ``1e-3 * tolerance`` times the length
+    scale) gets ``r_lo = 0`` and no modes; a centre outside the workspace gets its free cube
+    with ``modes = 0`` (no configuration reaches it)."""
+    started = time.perf_counter()
+    g = geometry_argument(g)
+    c = joint_point_argument(centre, "centre")
+    tol = tolerance_argument(tolerance)
+    budget = _budget(max_boxes)
+    gn, L = _normalised(g)
+    cn = tuple(x / L for x in c)
+    s, R0 = _cube_search(gn, cn, tol, budget)
+    floor = float(tol) * 1e-3
+    s.start()
+    converged = s.run(floor)
+    proof = s.summary()
+    proof["tolerance"] = _text(tol)
+    proof["rho1_domain"] = [_text(x * L) for x in s.domain]
+    proof["lower_bound"], proof["upper_bound"] = s.lower_bound() * float(L), s.ub * float(L)
+    w = [_scaled_witness(s.witness, L)]
+    if not converged:
+        return JointLimits("cube", c, c, Fraction(0), _round(Fraction(s.ub), True) * L, 0, c,
+                           w, proof, time.perf_counter() - started, "global",
+                           "the centre lies on the singularity surface (a singular point "
+                           "closer than 1e-3 tolerance x the length scale): half-width 0, "
+                           "no free cube and no assembly mode")
+    lb = min(s.lower_bound(), R0)
+    r_lo, r_hi = _finish_bounds(lb, s.ub)
+    r_lo, r_hi = r_lo * L, r_hi * L
+    modes = _modes(g, c, sextic)
+    note = "" if modes else ("the cube lies outside the workspace: free of singularities, "
+                             "but no configuration reaches it (no assembly mode)")
+    return JointLimits("cube", tuple(x - r_lo for x in c), tuple(x + r_lo for x in c), r_lo,
+                       r_hi, modes, c, w, proof, time.perf_counter() - started, "global", note)
+
+
+def _scaled_witness(w: Witness | None, L: Fraction) -> Witness | None:
+    """A witness of the normalised problem in the geometry's own units."""
+    if w is None:
+        return None
+    if w.ends is None:
+        return Witness(w.kind, w.face, w.bound * L)
+    ends = tuple((e[0] * L, e[1], e[2]) for e in w.ends)
+    with working_digits(WITNESS_DIGITS):
+        rho = tuple(x * arb_q(L) for x in w.rho)
+    return Witness(w.kind, w.face, w.bound * L, ends, rho, w.signs)

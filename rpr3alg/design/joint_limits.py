@@ -90,6 +90,8 @@ _CORNERS = [(i, j, k) for i in (0, 1) for j in (0, 1) for k in (0, 1)]
 _SEGMENTS = ([(u, v) for u in range(8) for v in range(u + 1, 8)
               if sum(x != y for x, y in zip(_CORNERS[u], _CORNERS[v])) == 1]
              + [(8, u) for u in range(8)])
+POLISH_WIDTH = 0.05                # boxes at most this wide (radians, normalised lengths)
+                                  # start Newton's method on their KKT system
 RESULT_DIGITS = 15                # significant digits of the reported exact bounds
 NAMES = ("rho1", "rho2", "rho3")
 
@@ -255,6 +257,7 @@ class _Search:
         self._trig: dict = {}
         self._balls: dict = {}
         self._polished: list = []
+        self.polishes = 0
         self._heap: list = []
         self._seq = 0
 
@@ -380,7 +383,12 @@ class _Search:
         lb, gpsi, active = self._lagrangian(plain, pv, gv, centre, grads, Dc, gD, dev)
         if self._enough(lb):
             return _Outcome("far", lb)
-        return _Outcome("live", lb, self._axis(box, D, Dc, gD, gpsi), active)
+        if gpsi is None:                # the plain bound: the gradient of its top piece
+            top = max(range(len(pv)), key=lambda i: float(pv[i].lower()))
+            f = self.pieces[top]
+            gr = grads[f.k]
+            gpsi = None if gr is None else [x * f.sigma for x in gr]
+        return _Outcome("live", lb, self._axis(box, D, Dc, gD, gpsi, lb), active)
 
     def _lagrangian(self, plain, pv, gv, centre, grads, Dc, gD, dev):
         """The best Lagrangian lower bound (module docstring) over a few active sets: the top
@@ -448,17 +456,18 @@ class _Search:
             psi += gk * dk
         return _down(psi), grad
 
-    def _axis(self, box, D, Dc, gD, gpsi) -> int:
-        """The axis contributing most to the widths of ``Delta``'s and the bound's enclosures."""
+    def _axis(self, box, D, Dc, gD, gpsi, lb: float) -> int:
+        """The axis along which the box's width most blurs what is to be decided: the sign of
+        ``Delta`` (its contributions relative to ``|Delta|`` at the centre) and the bound
+        (relative to its gap to the upper bound)."""
         r0, r1, a0, a1, t0, t1 = self.float_box(box)
         h = [(r1 - r0) / 2, (a1 - a0) / 2, (t1 - t0) / 2]
         cD = [float(abs(x).upper()) * hh for x, hh in zip(gD, h)]
-        sD = abs(float(Dc.mid())) + sum(cD) or 1.0
+        sD = abs(float(Dc.mid())) + 1e-300
         score = [x / sD for x in cD]
         if gpsi is not None:
-            cP = [float(abs(x).upper()) * hh for x, hh in zip(gpsi, h)]
-            sP = sum(cP) or 1.0
-            score = [x + y / sP for x, y in zip(score, cP)]
+            gap = max(self.ub - lb, 1e-300) if self.ub < math.inf else 1.0
+            score = [x + float(abs(y).upper()) * hh / gap for x, y, hh in zip(score, gpsi, h)]
         return max(range(3), key=lambda ax: (score[ax], -ax))
 
     # witnesses
@@ -596,88 +605,123 @@ class _Search:
         return Witness("singular", self.pieces[top].face, Fraction(bound), ends, rho,
                        tuple(signs))
 
-    def state(self, x) -> tuple:
-        """Floats at the configuration ``x``: ``Delta``, the legs ``rho`` and their gradients
-        in ``(rho1, alpha, theta1)`` (the balls' midpoints)."""
-        r, a, t = (flint.arb(v) for v in x)
-        (D, R2, R3), (gD, gR2, gR3) = self.cm.gradients(r, a, t, True)
-        f = lambda b: float(b.mid())  # noqa: E731
-        rho = [float(x[0]), math.sqrt(max(f(R2), 1e-300)), math.sqrt(max(f(R3), 1e-300))]
-        grho = [[1.0, 0.0, 0.0], [f(v) / (2 * rho[1]) for v in gR2],
-                [f(v) / (2 * rho[2]) for v in gR3]]
-        return f(D), rho, [f(v) for v in gD], grho
+    def _states(self, X: np.ndarray):
+        """Floats at the configurations ``X`` (rows ``(rho1, alpha, theta1)``): ``Delta``,
+        the legs ``rho`` and their gradients by central differences (one vectorised call)."""
+        h = 1e-5
+        off = np.zeros((7, 3))
+        for k in range(3):
+            off[1 + 2 * k, k], off[2 + 2 * k, k] = h, -h
+        P = X[:, None, :] + off[None, :, :]
+        D, R2, R3 = self.cm.floats(P[..., 0], P[..., 1], P[..., 2])
+        rho = np.stack([P[..., 0], np.sqrt(np.maximum(R2, 0)), np.sqrt(np.maximum(R3, 0))], -1)
+        gD = np.stack([(D[:, 1 + 2 * k] - D[:, 2 + 2 * k]) / (2 * h) for k in range(3)], -1)
+        grho = np.stack([(rho[:, 1 + 2 * k, :] - rho[:, 2 + 2 * k, :]) / (2 * h)
+                         for k in range(3)], -1)                      # (m, leg, axis)
+        return D[:, 0], rho[:, 0, :], gD, grho
 
-    def _kkt(self, x, z, S, C, slack: float):
+    def _kkt(self, D, rho, gD, grho, z, S, C, slack: float) -> np.ndarray:
         """The KKT residual of the minimum with the active pieces ``S`` and constraints ``C``
-        at ``x`` with the multipliers ``z = (lambda, w..., mu...)``: ``Delta = 0``, the active
-        pieces equal, the active constraints at ``slack`` (inside), stationarity, ``sum w = 1``."""
-        D, rho, gD, grho = self.state(x)
+        (multipliers ``z = (lambda, w..., mu...)``): ``Delta = 0``, the active pieces equal,
+        the active constraints at ``slack`` (just inside), stationarity, ``sum w = 1``."""
         lam, w, mu = z[0], z[1:1 + len(S)], z[1 + len(S):]
         pv = [self.pieces[i].sigma * rho[self.pieces[i].k] + float(self.pieces[i].offset)
               for i in S]
         res = [D] + [v - pv[0] for v in pv[1:]]
         res += [self.cons[j].sigma * rho[self.cons[j].k] + float(self.cons[j].offset) - slack
                 for j in C]
-        grad = [lam * v for v in gD]
+        grad = lam * gD
         for wi, i in zip(w, S):
-            f = self.pieces[i]
-            grad = [g + wi * f.sigma * v for g, v in zip(grad, grho[f.k])]
+            grad = grad + wi * self.pieces[i].sigma * grho[self.pieces[i].k]
         for mj, j in zip(mu, C):
-            f = self.cons[j]
-            grad = [g + mj * f.sigma * v for g, v in zip(grad, grho[f.k])]
-        return np.array(res + grad + [sum(w) - 1])
+            grad = grad + mj * self.cons[j].sigma * grho[self.cons[j].k]
+        return np.concatenate([res, grad, [sum(w) - 1]])
 
-    def polish(self, box, active) -> None:
-        """Newton's method on the KKT system of the box's active set (from its centre and
-        its bound's multipliers, in floats), then a witness certified at the point found:
-        the upper bound then meets the lower one as soon as the active set is right."""
-        S, C, (w, mu, lam) = active
-        key = (S, C)
-        r0, r1, a0, a1, t0, t1 = self.float_box(box)
-        for x, k in self._polished:
-            if k == key and r0 <= x[0] <= r1 and a0 <= x[1] <= a1 and t0 <= x[2] <= t1:
-                return                  # this box's minimum was polished already
-        x = np.array([(r0 + r1) / 2, (a0 + a1) / 2, (t0 + t1) / 2])
-        z = np.array([lam] + list(w) + list(mu), float)
+    def polish_point(self, x, S, C, z) -> bool:
+        """Newton's method on the KKT system of the active set ``(S, C)`` from ``x`` and the
+        multipliers ``z`` (floats), then a witness certified at the point found: the upper
+        bound meets the lower one as soon as the active set is right. True if it converged."""
+        self.polishes += 1
+        x, z = np.array(x, float), np.array(z, float)
         slack = 1e-9 if C else 0.0
-        F = self._kkt(x, z, S, C, slack)
-        for _ in range(12):
-            n = len(F)
-            J = np.zeros((n, 3 + len(z)))
+        h = 1e-6
+        base = np.vstack([x] + [x + h * e for e in np.eye(3)])
+        ok = False
+        history = []
+        for _ in range(10):
+            D, rho, gD, grho = self._states(base)
+            F = self._kkt(D[0], rho[0], gD[0], grho[0], z, S, C, slack)
+            if not np.all(np.isfinite(F)):
+                return False
+            size = float(np.max(np.abs(F)))
+            if size < 1e-12:
+                ok = True
+                break
+            history.append(size)
+            if len(history) > 3 and size > 0.5 * history[-4]:
+                break                   # not converging: the active set is wrong here
+            J = np.zeros((len(F), 3 + len(z)))
             for k in range(3):
-                hk = 1e-7 * max(1.0, abs(x[k]))
-                xe = x.copy()
-                xe[k] += hk
-                J[:, k] = (self._kkt(xe, z, S, C, slack) - F) / hk
-            for k in range(len(z)):
+                J[:, k] = (self._kkt(D[k + 1], rho[k + 1], gD[k + 1], grho[k + 1], z, S, C,
+                                     slack) - F) / h
+            for k in range(len(z)):                  # linear in the multipliers
                 ze = z.copy()
                 ze[k] += 1.0
-                J[:, 3 + k] = self._kkt(x, ze, S, C, slack) - F   # linear in the multipliers
-            try:
-                step = np.linalg.lstsq(J, -F, rcond=None)[0]
-            except np.linalg.LinAlgError:
-                return
+                J[:, 3 + k] = self._kkt(D[0], rho[0], gD[0], grho[0], ze, S, C, slack) - F
+            step = np.linalg.lstsq(J, -F, rcond=None)[0]
             x, z = x + step[:3], z + step[3:]
-            F = self._kkt(x, z, S, C, slack)
-            if not np.all(np.isfinite(F)) or abs(x[0]) > 1e6:
-                return
-            if np.max(np.abs(F)) < 1e-13:
-                break
-        self._polished.append((tuple(x), key))
-        if abs(F[0]) > 1e-10:
-            return
-        D, rho, gD, _ = self.state(x)
-        nrm = math.sqrt(sum(v * v for v in gD))
-        if nrm == 0 or x[0] <= 0:
-            return
-        eps = max(1e-14, min(1e-10, 1e-4 * self.tol * max(self.ub, 1e-6))) / nrm
-        d = np.array(gD) * eps / nrm * nrm
+            if not np.all(np.isfinite(x)) or x[0] <= 0 or abs(x[0]) > 1e6:
+                return False
+            base = np.vstack([x] + [x + h * e for e in np.eye(3)])
+        self._polished.append((tuple(x), (tuple(S), tuple(C))))
+        if not ok and abs(F[0]) > 1e-10:
+            return False
+        g = gD[0]
+        nrm = float(np.sqrt(g @ g))
+        if nrm == 0:
+            return False
+        eps = max(1e-14, min(1e-10, 1e-4 * self.tol * max(min(self.ub, 1e3), 1e-6)))
+        d = g / nrm * eps
         for _ in range(3):
             wt = self.certify_segment(x - d, x + d)
             if wt is not None:
                 self.offer(wt)
+                return True
+            d = d * 30
+        return False
+
+    def polish_witness(self, w: Witness | None) -> None:
+        """:meth:`polish_point` from a witness, with the active sets that its leading pieces
+        suggest (the top one, two and three, multipliers by least squares there)."""
+        if w is None or w.ends is None:
+            return
+        x = [float((u + v) / 2) for u, v in zip(*w.ends)]
+        D, rho, gD, grho = self._states(np.array([x]))
+        vals = [f.sigma * rho[0][f.k] + float(f.offset) for f in self.pieces]
+        order = sorted(range(len(vals)), key=lambda i: -vals[i])
+        E = list(gD[0])
+        P = {i: list(self.pieces[i].sigma * grho[0][self.pieces[i].k]) for i in order[:3]}
+        for n in (1, 2, 3):
+            S = order[:n]
+            mult, _ = _multipliers(P, {}, E, S, [])
+            if mult is not None:
+                wts, _, lam = mult
+                self.polish_point(x, S, [], [lam] + list(wts))
+
+    def polish(self, box, active) -> None:
+        """:meth:`polish_point` from the centre of a small box with its bound's active set
+        and multipliers; not again near a point polished with the same active set (within
+        twice the box's size: the boxes round one minimum share it)."""
+        r0, r1, a0, a1, t0, t1 = self.float_box(box)
+        if max(r1 - r0, a1 - a0, t1 - t0) > POLISH_WIDTH:
+            return
+        S, C, (w, mu, lam) = active
+        x = [(r0 + r1) / 2, (a0 + a1) / 2, (t0 + t1) / 2]
+        h = [r1 - r0, a1 - a0, t1 - t0]
+        for y, key in self._polished:
+            if key == (S, C) and all(abs(u - v) <= 2 * hh for u, v, hh in zip(x, y, h)):
                 return
-            d *= 30
+        self.polish_point(x, S, C, [lam] + list(w) + list(mu))
 
     # the search
     def start(self) -> None:
@@ -741,7 +785,7 @@ class _Search:
 
     def summary(self) -> dict:
         return {"boxes_evaluated": self.evaluations, "budget": self.max_boxes,
-                "boxes_split": self.outcomes["split"],
+                "boxes_split": self.outcomes["split"], "newton_starts": self.polishes,
                 "regular": self.outcomes["regular"], "infeasible": self.outcomes["infeasible"],
                 "bounded": self.outcomes["far"], "rho1_domain": [_text(x) for x in self.domain],
                 "lower_bound": self.lower_bound(), "upper_bound": self.ub}
@@ -855,12 +899,13 @@ def _seed_witness(s: _Search, rho1s, n: int) -> None:
     s._witness_from_grid(R, A, T, keep=4)
 
 
-def _finish_bounds(lb: float, ub: float) -> tuple[Fraction, Fraction]:
-    """Short exact decimals ``r_lo < lb`` and ``r_hi >= ub``."""
-    r_lo = _round(Fraction(lb), up=False) if lb > 0 else Fraction(0)
-    if r_lo >= Fraction(lb) and r_lo > 0:
+def _finish_bounds(lb: Fraction, ub: Fraction) -> tuple[Fraction, Fraction]:
+    """Short exact decimals ``r_lo < lb`` (strictly: the closed box is free) and
+    ``r_hi >= ub``."""
+    r_lo = _round(lb, up=False) if lb > 0 else Fraction(0)
+    if r_lo >= lb and r_lo > 0:
         r_lo -= r_lo / 10 ** RESULT_DIGITS
-    return max(r_lo, Fraction(0)), _round(Fraction(ub), up=True)
+    return max(r_lo, Fraction(0)), _round(ub, up=True)
 
 
 def _modes(g: Geometry, point, sextic) -> int:
@@ -868,7 +913,7 @@ def _modes(g: Geometry, point, sextic) -> int:
     return len(assembly_modes(g, *point, sextic=sextic))
 
 
-def _cube_search(gn: Geometry, cn, tol: Fraction, max_boxes: int) -> tuple[_Search, float]:
+def _cube_search(gn: Geometry, cn, tol: Fraction, max_boxes: int) -> tuple[_Search, Fraction]:
     """The search for the cube centred at ``cn`` (normalised) and its domain bound ``R0``."""
     pieces = _cube_pieces(cn)
     t = float(tol) * (1 - 1e-9) - 1e-15
@@ -884,6 +929,10 @@ def _cube_search(gn: Geometry, cn, tol: Fraction, max_boxes: int) -> tuple[_Sear
         rs = np.linspace(max(float(cn[0]) - R0, 0.0), float(cn[0]) + R0, 17)
         _seed_witness(probe, rs[rs > 0], 96)
         R0 = min(probe.ub, float(cap))
+    with working_digits(BOX_DIGITS):
+        for w in sorted(probe.witnesses, key=lambda w: w.bound)[:3]:
+            probe.polish_witness(w)
+    R0 = min(probe.ub, float(cap))
     R0q = Fraction(R0) if R0 < math.inf else cap
     domain = (max(cn[0] - R0q, Fraction(0)), cn[0] + R0q)
     s = _Search(gn, pieces, [], domain, t, 0.0, max_boxes)
@@ -893,7 +942,7 @@ def _cube_search(gn: Geometry, cn, tol: Fraction, max_boxes: int) -> tuple[_Sear
     if cap <= s.ub:
         k = min(range(3), key=lambda i: (cn[i], i))
         s.offer(Witness("boundary", f"{NAMES[k]}-", cap), float(cap))
-    return s, float(R0q)
+    return s, R0q
 
 
 def singularity_free_cube(g: Geometry, centre, tolerance: object = DEFAULT_TOLERANCE,
@@ -930,8 +979,8 @@ def singularity_free_cube(g: Geometry, centre, tolerance: object = DEFAULT_TOLER
                            "the centre lies on the singularity surface (a singular point "
                            "closer than 1e-3 tolerance x the length scale): half-width 0, "
                            "no free cube and no assembly mode")
-    lb = min(s.lower_bound(), R0)
-    r_lo, r_hi = _finish_bounds(lb, s.ub)
+    lb = min(Fraction(s.lower_bound()), R0)
+    r_lo, r_hi = _finish_bounds(lb, s.witness.bound)
     r_lo, r_hi = r_lo * L, r_hi * L
     modes = _modes(g, c, sextic)
     note = "" if modes else ("the cube lies outside the workspace: free of singularities, "

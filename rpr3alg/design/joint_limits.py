@@ -90,6 +90,8 @@ _CORNERS = [(i, j, k) for i in (0, 1) for j in (0, 1) for k in (0, 1)]
 _SEGMENTS = ([(u, v) for u in range(8) for v in range(u + 1, 8)
               if sum(x != y for x, y in zip(_CORNERS[u], _CORNERS[v])) == 1]
              + [(8, u) for u in range(8)])
+PROBES = False
+MV_CELLS = 32                     # boxes wider than 1/16 turn skip the mean-value forms
 POLISH_WIDTH = 0.05                # boxes at most this wide (radians, normalised lengths)
                                   # start Newton's method on their KKT system
 RESULT_DIGITS = 15                # significant digits of the reported exact bounds
@@ -258,6 +260,7 @@ class _Search:
         self._balls: dict = {}
         self._polished: list = []
         self.polishes = 0
+        self._mv_width = (1 << LATTICE_BITS) // MV_CELLS
         self._heap: list = []
         self._seq = 0
 
@@ -329,7 +332,11 @@ class _Search:
 
     # the classifier
     def _values(self, affs: list[_Affine], rho) -> list[flint.arb]:
-        return [rho[f.k] * f.sigma + self._ball(f.offset) for f in affs]
+        key = (id(affs), flint.ctx.prec)
+        offs = self._balls.get(key)
+        if offs is None:
+            offs = self._balls[key] = [(f.k, f.sigma, arb_q(f.offset)) for f in affs]
+        return [rho[k] * sg + off for k, sg, off in offs]
 
     def _ball(self, x: Fraction) -> flint.arb:
         """``arb_q(x)`` at the working precision, cached (offsets, ``rho1`` ends)."""
@@ -352,6 +359,11 @@ class _Search:
         out = self._decide(rho, None)
         if out is not None:
             return out
+        if max(box[3] - box[2], box[5] - box[4]) > self._mv_width:
+            # too wide for the mean-value forms to decide anything: split on (the widest
+            # angle; the other one when the angles are as wide)
+            return _Outcome("live", max(_down(x) for x in self._values(self.pieces, rho)),
+                            1 if box[3] - box[2] >= box[5] - box[4] else 2)
         # the mean-value forms, with the gradients over the box
         (_, R2g, R3g), (gD, gR2, gR3) = self.cm.gradients(r, a, t, True, trig)
         (rc, ac, tc), ctrig = self._centre_balls(box)
@@ -766,7 +778,8 @@ class _Search:
                         f"the subdivision's budget of {self.max_boxes} box evaluations ran out "
                         f"with the bounds {self.lower_bound():.9g} and {self.ub:.9g} apart by "
                         "more than the tolerance: raise max_boxes or the tolerance")
-                self.try_witness(box)
+                if PROBES:
+                    self.try_witness(box)
                 if active is not None and not self._enough(lb):
                     self.polish(box, active)
                 if self._enough(lb):

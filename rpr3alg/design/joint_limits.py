@@ -90,7 +90,7 @@ _CORNERS = [(i, j, k) for i in (0, 1) for j in (0, 1) for k in (0, 1)]
 _SEGMENTS = ([(u, v) for u in range(8) for v in range(u + 1, 8)
               if sum(x != y for x, y in zip(_CORNERS[u], _CORNERS[v])) == 1]
              + [(8, u) for u in range(8)])
-PROBES = False
+SEARCH_REACH = 1000.0             # normalised lengths: beyond, a face moves without end
 MV_CELLS = 32                     # boxes wider than 1/16 turn skip the mean-value forms
 POLISH_WIDTH = 0.05                # boxes at most this wide (radians, normalised lengths)
                                   # start Newton's method on their KKT system
@@ -720,6 +720,11 @@ class _Search:
                 wts, _, lam = mult
                 self.polish_point(x, S, [], [lam] + list(wts))
 
+    def _small(self, box) -> bool:
+        """At most :data:`POLISH_WIDTH` wide on every axis (radians, normalised lengths)."""
+        r0, r1, a0, a1, t0, t1 = self.float_box(box)
+        return max(r1 - r0, a1 - a0, t1 - t0) <= POLISH_WIDTH
+
     def polish(self, box, active) -> None:
         """:meth:`polish_point` from the centre of a small box with its bound's active set
         and multipliers; not again near a point polished with the same active set (within
@@ -778,7 +783,7 @@ class _Search:
                         f"the subdivision's budget of {self.max_boxes} box evaluations ran out "
                         f"with the bounds {self.lower_bound():.9g} and {self.ub:.9g} apart by "
                         "more than the tolerance: raise max_boxes or the tolerance")
-                if PROBES:
+                if self._small(box):
                     self.try_witness(box)
                 if active is not None and not self._enough(lb):
                     self.polish(box, active)
@@ -926,36 +931,95 @@ def _modes(g: Geometry, point, sextic) -> int:
     return len(assembly_modes(g, *point, sextic=sextic))
 
 
-def _cube_search(gn: Geometry, cn, tol: Fraction, max_boxes: int) -> tuple[_Search, Fraction]:
-    """The search for the cube centred at ``cn`` (normalised) and its domain bound ``R0``."""
-    pieces = _cube_pieces(cn)
+def _excess_pieces(lo, hi, frozen) -> tuple[list[_Affine], list[_Affine]]:
+    """The box ``[lo, hi]`` grown by ``s`` on its faces not ``frozen`` holds the singular
+    point ``x`` iff every piece ``excess_f(x) = rho_k - hi_k`` (upper face) or ``lo_k - rho_k``
+    (lower face) is at most ``s`` and every frozen face's constraint holds."""
+    pieces, cons = [], []
+    for k in range(3):
+        for sg in (1, -1):
+            face = f"{NAMES[k]}{'+' if sg > 0 else '-'}"
+            edge = hi[k] if sg > 0 else lo[k]
+            if face in frozen:
+                cons.append(_Affine(k, -sg, sg * edge, face))
+            else:
+                pieces.append(_Affine(k, sg, -sg * edge, face))
+    return pieces, cons
+
+
+def _grow(gn: Geometry, lo, hi, frozen, tol: Fraction, base: float, max_boxes: int,
+          floor: float) -> tuple[_Search, Fraction | None, bool]:
+    """The search for the largest ``s`` such that the box ``[lo, hi]`` (normalised) grown by
+    ``s`` on its faces not ``frozen`` stays free, and the domain bound ``R0`` (None: no
+    singular point was found at all: the faces may move without end). Returns the search
+    (run), ``R0`` and whether it met the tolerance (False: the upper bound fell to ``floor``)."""
+    pieces, cons = _excess_pieces(lo, hi, frozen)
     t = float(tol) * (1 - 1e-9) - 1e-15
-    cap = min(cn)
-    # the first upper bound: every slice has singular points (rho2^2 has a maximum on the
-    # torus), so the slice rho1 = c1 holds a witness; then a coarse grid about it
-    probe = _Search(gn, pieces, [], (cn[0], cn[0]), t, 0.0, max_boxes)
-    _seed_witness(probe, [float(cn[0])], 128)
-    R0 = min(probe.ub, float(cap))
+    lower = [lo[k] for k in range(3) if f"{NAMES[k]}-" not in frozen]
+    cap = min(lower) if lower else None        # the box stays in rho > 0
+    free_lo, free_hi = "rho1-" not in frozen, "rho1+" not in frozen
+    probe = _Search(gn, pieces, cons, (lo[0], hi[0]), t, base, max_boxes)
+
+    def seed(S: float, n_slices: int, n: int) -> None:
+        r0 = max(float(lo[0]) - S, 0.0) if free_lo else float(lo[0])
+        r1 = float(hi[0]) + S if free_hi else float(hi[0])
+        rs = np.linspace(r0, r1, n_slices) if r1 > r0 else np.array([r0])
+        _seed_witness(probe, rs[rs > 0], n)
+
+    # first upper bounds: float grids of slices about the box, wider until one is found (a
+    # slice rho1 = c1 always holds singular points: rho2^2 has a maximum on the torus)
+    seed(0.0, 1, 128)
+    S = max(float(h - l) for l, h in zip(lo, hi)) or 0.1
+    while probe.ub == math.inf and S < SEARCH_REACH:
+        seed(S, 17, 96)
+        S *= 4
+    R0 = min(probe.ub, float(cap)) if cap is not None else probe.ub
     for _ in range(2):
         if not 0 < R0 < math.inf:
             break
-        rs = np.linspace(max(float(cn[0]) - R0, 0.0), float(cn[0]) + R0, 17)
-        _seed_witness(probe, rs[rs > 0], 96)
-        R0 = min(probe.ub, float(cap))
+        seed(R0, 17, 96)
+        R0 = min(probe.ub, float(cap)) if cap is not None else probe.ub
     with working_digits(BOX_DIGITS):
         for w in sorted(probe.witnesses, key=lambda w: w.bound)[:3]:
             probe.polish_witness(w)
-    R0 = min(probe.ub, float(cap))
-    R0q = Fraction(R0) if R0 < math.inf else cap
-    domain = (max(cn[0] - R0q, Fraction(0)), cn[0] + R0q)
-    s = _Search(gn, pieces, [], domain, t, 0.0, max_boxes)
-    s.evaluations = probe.evaluations
+    R0 = min(probe.ub, float(cap)) if cap is not None else probe.ub
+    if R0 == math.inf:
+        return probe, None, True
+    R0q = Fraction(R0)
+    domain = (max(lo[0] - R0q, Fraction(0)) if free_lo else lo[0],
+              hi[0] + R0q if free_hi else hi[0])
+    s = _Search(gn, pieces, cons, domain, t, base, max_boxes)
+    s.evaluations, s.polishes = probe.evaluations, probe.polishes
     for w in probe.witnesses:
         s.offer(w)
-    if cap <= s.ub:
-        k = min(range(3), key=lambda i: (cn[i], i))
+    if cap is not None and cap <= s.ub:
+        k = min((k for k in range(3) if f"{NAMES[k]}-" not in frozen), key=lambda i: lo[i])
         s.offer(Witness("boundary", f"{NAMES[k]}-", cap), float(cap))
-    return s, R0q
+    s.start()
+    converged = s.run(floor)
+    return s, R0q, converged
+
+
+def _cube_search(gn: Geometry, cn, tol: Fraction, max_boxes: int
+                 ) -> tuple[_Search, Fraction | None, bool]:
+    """The search for the cube centred at ``cn`` (normalised): a box of size 0 grown."""
+    return _grow(gn, cn, cn, frozen=(), tol=tol, base=0.0, max_boxes=max_boxes,
+                 floor=float(tol) * 1e-3)
+
+
+def _proof(s: _Search, L: Fraction, tol: Fraction) -> dict:
+    out = s.summary()
+    out["tolerance"] = _text(tol)
+    out["rho1_domain"] = [_text(x * L) for x in s.domain]
+    out["lower_bound"], out["upper_bound"] = s.lower_bound() * float(L), s.ub * float(L)
+    return out
+
+
+ON_SURFACE = ("the centre lies on the singularity surface (a singular point closer than "
+              "1e-3 tolerance x the length scale): half-width 0, no free cube and no assembly "
+              "mode")
+OUTSIDE = ("the {shape} lies outside the workspace: free of singularities, but no "
+           "configuration reaches it (no assembly mode)")
 
 
 def singularity_free_cube(g: Geometry, centre, tolerance: object = DEFAULT_TOLERANCE,
@@ -965,7 +1029,8 @@ def singularity_free_cube(g: Geometry, centre, tolerance: object = DEFAULT_TOLER
     ``r_hi <= (1 + tolerance) r_lo``: the closed cube of half-width ``r_lo`` is proved free, a
     singular point (the witness) lies at L-infinity distance at most ``r_hi`` from the centre.
     The cube stays in ``rho > 0`` (a witness ``boundary`` when that is what stops it).
-    ``sextic``: the direct-kinematics polynomial of ``g`` if at hand (else derived).
+    ``max_boxes``: the budget of box evaluations; ``sextic``: the direct-kinematics polynomial
+    of ``g`` if at hand (else derived).
 
     A centre on the singularity surface (nearer than ``1e-3 * tolerance`` times the length
     scale) gets ``r_lo = 0`` and no modes; a centre outside the workspace gets its free cube
@@ -977,27 +1042,16 @@ def singularity_free_cube(g: Geometry, centre, tolerance: object = DEFAULT_TOLER
     budget = _budget(max_boxes)
     gn, L = _normalised(g)
     cn = tuple(x / L for x in c)
-    s, R0 = _cube_search(gn, cn, tol, budget)
-    floor = float(tol) * 1e-3
-    s.start()
-    converged = s.run(floor)
-    proof = s.summary()
-    proof["tolerance"] = _text(tol)
-    proof["rho1_domain"] = [_text(x * L) for x in s.domain]
-    proof["lower_bound"], proof["upper_bound"] = s.lower_bound() * float(L), s.ub * float(L)
+    s, R0, converged = _cube_search(gn, cn, tol, budget)
+    proof = _proof(s, L, tol)
     w = [_scaled_witness(s.witness, L)]
     if not converged:
-        return JointLimits("cube", c, c, Fraction(0), _round(Fraction(s.ub), True) * L, 0, c,
-                           w, proof, time.perf_counter() - started, "global",
-                           "the centre lies on the singularity surface (a singular point "
-                           "closer than 1e-3 tolerance x the length scale): half-width 0, "
-                           "no free cube and no assembly mode")
-    lb = min(Fraction(s.lower_bound()), R0)
-    r_lo, r_hi = _finish_bounds(lb, s.witness.bound)
+        return JointLimits("cube", c, c, Fraction(0), _round(s.witness.bound, True) * L, 0,
+                           c, w, proof, time.perf_counter() - started, "global", ON_SURFACE)
+    r_lo, r_hi = _finish_bounds(min(Fraction(s.lower_bound()), R0), s.witness.bound)
     r_lo, r_hi = r_lo * L, r_hi * L
     modes = _modes(g, c, sextic)
-    note = "" if modes else ("the cube lies outside the workspace: free of singularities, "
-                             "but no configuration reaches it (no assembly mode)")
+    note = "" if modes else OUTSIDE.format(shape="cube")
     return JointLimits("cube", tuple(x - r_lo for x in c), tuple(x + r_lo for x in c), r_lo,
                        r_hi, modes, c, w, proof, time.perf_counter() - started, "global", note)
 
@@ -1012,3 +1066,106 @@ def _scaled_witness(w: Witness | None, L: Fraction) -> Witness | None:
     with working_digits(WITNESS_DIGITS):
         rho = tuple(x * arb_q(L) for x in w.rho)
     return Witness(w.kind, w.face, w.bound * L, ends, rho, w.signs)
+
+
+# --- the box -----------------------------------------------------------------------------------
+
+def _touching(w: Witness, lo, hi, frozen, s_hi: Fraction, margin: float) -> list[str]:
+    """The faces not ``frozen`` that the witness lies on, within ``margin`` (its excess over
+    them at least ``s_hi - margin``; at least its own face)."""
+    out = [w.face]
+    if w.rho is None:
+        return out
+    for k in range(3):
+        for sg, edge in ((1, hi[k]), (-1, lo[k])):
+            face = f"{NAMES[k]}{'+' if sg > 0 else '-'}"
+            if face in frozen or face in out:
+                continue
+            excess = float((w.rho[k] - arb_q(edge)).mid()) * sg
+            if excess >= float(s_hi) - margin:
+                out.append(face)
+    return out
+
+
+def singularity_free_box(g: Geometry, point, tolerance: object = DEFAULT_TOLERANCE,
+                         max_boxes: object = MAX_BOXES, sextic=None) -> JointLimits:
+    """A singularity-free box ``prod [lower_k, upper_k]`` of the joint space holding ``point``,
+    as large as face pushing makes it: from the largest cube centred at the point
+    (:func:`singularity_free_cube`), every face not yet touching the surface is pushed out by
+    the same amount ``s``, as far as the box stays free (proved: ``s_lo``; a witness at
+    ``s_hi <= s_lo + tolerance * r`` with ``r`` the cube's half-width), and the faces the
+    witness touches stop there; again until every face touches the surface. Each face then has
+    a witness: a singular point within ``tolerance * r`` of it (``proof["faces"]``: the face,
+    its witness and that gap). The box is *maximal* (no face can be pushed out) but its volume
+    is a **local** optimum: another box holding the point may be larger (``optimum =
+    "local"``). ``r_lo, r_hi``: those of the cube it grew from.
+
+    A point on the singularity surface gets the empty box (half-width 0, no modes); a point
+    outside the workspace gets its cube, not grown (no assembly mode: useless for design)."""
+    started = time.perf_counter()
+    g = geometry_argument(g)
+    c = joint_point_argument(point, "point")
+    tol = tolerance_argument(tolerance)
+    budget = _budget(max_boxes)
+    gn, L = _normalised(g)
+    cn = tuple(x / L for x in c)
+    s, R0, converged = _cube_search(gn, cn, tol, budget)
+    cube_proof = _proof(s, L, tol)
+    if not converged:
+        return JointLimits("box", c, c, Fraction(0), _round(s.witness.bound, True) * L, 0, c,
+                           [_scaled_witness(s.witness, L)], {"cube": cube_proof},
+                           time.perf_counter() - started, "local", ON_SURFACE)
+    r_lo, r_hi = _finish_bounds(min(Fraction(s.lower_bound()), R0), s.witness.bound)
+    modes = _modes(g, c, sextic)
+    lo, hi = [x - r_lo for x in cn], [x + r_lo for x in cn]
+    faces: dict[str, dict] = {}
+    margin = 2 * float(tol) * float(r_lo)
+    for f in _touching(s.witness, lo, hi, (), r_hi - r_lo, margin):
+        faces[f] = {"witness": s.witness, "gap": r_hi - r_lo, "run": 0}
+    proofs = [cube_proof]
+    if not modes:
+        faces = {}
+    run = 0
+    while modes and len(faces) < 6:
+        run += 1
+        frozen = tuple(faces)
+        base = float(r_lo)
+        sr, R0r, conv = _grow(gn, lo, hi, frozen, tol, base, budget, floor=float(tol) * base)
+        proofs.append(_proof(sr, L, tol) | {"frozen": list(frozen)})
+        if R0r is None:                   # no singular point beyond the moving faces at all
+            for k in range(3):
+                for f in (f"{NAMES[k]}+", f"{NAMES[k]}-"):
+                    faces.setdefault(f, {"witness": None, "gap": None, "run": run})
+            break
+        s_hi = sr.witness.bound
+        s_lo = Fraction(0) if not conv else _finish_bounds(
+            min(Fraction(sr.lower_bound()), R0r), s_hi)[0]
+        for k in range(3):
+            if f"{NAMES[k]}+" not in frozen:
+                hi[k] += s_lo
+            if f"{NAMES[k]}-" not in frozen:
+                lo[k] -= s_lo
+        for f in _touching(sr.witness, lo, hi, frozen, s_hi - s_lo, margin):
+            faces[f] = {"witness": sr.witness, "gap": s_hi - s_lo, "run": run}
+    order = [f"{n}{sg}" for n in NAMES for sg in "-+"]
+    face_list = [{"face": f, "gap": None if faces[f]["gap"] is None else
+                  _text(faces[f]["gap"] * L), "run": faces[f]["run"],
+                  "witness": None if faces[f]["witness"] is None else
+                  _scaled_witness(faces[f]["witness"], L).as_dict()}
+                 for f in order if f in faces]
+    witnesses = []
+    for f in order:
+        w = faces.get(f, {}).get("witness")
+        if w is not None and all(w is not x for x in witnesses):
+            witnesses.append(w)
+    note = "" if modes else OUTSIDE.format(shape="box") + "; the cube is not grown"
+    unbounded = [f for f in order if f in faces and faces[f]["witness"] is None]
+    if unbounded:
+        note = (f"no singular point stops the faces {', '.join(unbounded)} (searched to "
+                f"{SEARCH_REACH:g} times the length scale)")
+    proof = {"runs": proofs, "faces": face_list,
+             "boxes_evaluated": sum(p["boxes_evaluated"] for p in proofs),
+             "budget_per_run": budget}
+    return JointLimits("box", tuple(x * L for x in lo), tuple(x * L for x in hi), r_lo * L,
+                       r_hi * L, modes, c, [_scaled_witness(w, L) for w in witnesses], proof,
+                       time.perf_counter() - started, "local", note)

@@ -69,12 +69,12 @@ from itertools import combinations
 import flint
 import numpy as np
 
-from ..core.balls import arb_q, working_digits
+from ..core.balls import arb_q, exact_point, working_digits
 from ..core.checks import geometry_argument, leg_length, whole_number
-from ..core.errors import ConfigError, LimitError
+from ..core.errors import CertificationError, ConfigError, LimitError
 from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
-from ..core.scale import length_scale
+from ..core.scale import length_scale, sqrt_bounds
 from ..maps.cells import BOX_DIGITS, ConfigurationMap
 from ..steps.direct_kinematics import count_assembly_modes
 
@@ -245,8 +245,9 @@ class _Search:
     ``ub - lb <= tol * max(lb, base)``. Normalised units throughout."""
 
     def __init__(self, gn: Geometry, pieces: list[_Affine], cons: list[_Affine],
-                 domain: tuple[Fraction, Fraction], tol: float, base: float, max_boxes: int):
-        self.g, self.cm = gn, ConfigurationMap(gn)
+                 domain: tuple[Fraction, Fraction], tol: float, base: float, max_boxes: int,
+                 cm: ConfigurationMap | None = None):
+        self.g, self.cm = gn, (cm if cm is not None else ConfigurationMap(gn))
         self.pieces, self.cons = pieces, cons
         self.domain = domain
         self.tol, self.base, self.max_boxes = tol, base, max_boxes
@@ -1169,3 +1170,316 @@ def singularity_free_box(g: Geometry, point, tolerance: object = DEFAULT_TOLERAN
     return JointLimits("box", tuple(x * L for x in lo), tuple(x * L for x in hi), r_lo * L,
                        r_hi * L, modes, c, [_scaled_witness(w, L) for w in witnesses], proof,
                        time.perf_counter() - started, "local", note)
+
+
+# --- the common stroke -------------------------------------------------------------------------
+
+@dataclass
+class _Cone:
+    """A witness seen from the diagonal: the cube centred at ``(t, t, t)`` holds it as soon as
+    its half-width reaches ``max(v - t, t - u)``, ``u`` and ``v`` the lower and upper bounds of
+    the smallest and largest of its joint values (exact)."""
+
+    u: Fraction
+    v: Fraction
+    w: Witness
+    x: tuple[float, float, float]           # its configuration (the segment's middle)
+    active: tuple | None                    # its active pieces (k, sign), when polished
+
+
+def _cone(w: Witness, active=None) -> _Cone:
+    u = min(exact_point(x.lower()) for x in w.rho)
+    v = max(exact_point(x.upper()) for x in w.rho)
+    x = tuple(float((p + q) / 2) for p, q in zip(*w.ends))
+    return _Cone(u, v, w, x, active)
+
+
+def default_stroke_range(g: Geometry) -> tuple[Fraction, Fraction]:
+    """``(0, rho_max)`` with ``rho_max`` twice the longest side of the base and the platform
+    (``|A1A2|, |A1A3|, |A2A3|, d1, d2, d3``), rounded up to two significant digits: the legs'
+    lengths where the joint space's structure lies (the paper's manipulator: 42)."""
+    sides = [abs(g.A2x), sqrt_bounds(g.A3x ** 2 + g.A3y ** 2)[1],
+             sqrt_bounds((g.A3x - g.A2x) ** 2 + g.A3y ** 2)[1], g.d1, g.d2, g.d3]
+    return Fraction(0), _round(2 * max(sides), up=True, digits=2)
+
+
+class _Envelope:
+    """The bounds over the centres ``t`` of ``[a, b]`` (floats, the loop's guide; the last
+    check is exact): the upper envelope ``U(t) = min(t - a, b - t, min over cones of
+    max(v - t, t - u))`` (no free stroke centred at ``t`` is wider than ``2 U(t)``), the
+    centres excluded (free diagonal segments without assembly mode), the best lower bound."""
+
+    def __init__(self, a: Fraction, b: Fraction):
+        self.a, self.b = a, b
+        self.cones: list[_Cone] = []
+        self.cubes: list[dict] = []
+
+    # the centres without modes: the union of the cubes' open diagonal intervals, component
+    # by component (a free connected set has one mode count)
+    def components(self) -> list[tuple[Fraction, Fraction, int]]:
+        iv = sorted((c["t"] - c["r_lo"], c["t"] + c["r_lo"], c["modes"])
+                    for c in self.cubes if c["r_lo"] > 0)
+        out: list[list] = []
+        for lo, hi, m in iv:
+            if out and lo < out[-1][1]:
+                if out[-1][2] != m:
+                    raise CertificationError(
+                        "two overlapping free cubes on the diagonal report different numbers of "
+                        f"assembly modes ({out[-1][2]} and {m}): the certified counts disagree")
+                out[-1][1] = max(out[-1][1], hi)
+            else:
+                out.append([lo, hi, m])
+        return [tuple(x) for x in out]
+
+    def _visible(self, exact: bool):
+        """The cones on the lower envelope ``min(h + |t - m|)``, sorted by ``m``: arrays of
+        ``m, h, u, v`` (floats) or lists of Fractions (``exact``)."""
+        if exact:
+            cs = sorted(((c.u + c.v) / 2, (c.v - c.u) / 2, c.u, c.v) for c in self.cones)
+            out, best = [], None
+            for m, h, u, v in cs:                   # dominated from the left
+                if best is not None and best + m <= h:
+                    continue
+                out.append((m, h, u, v))
+                best = h - m if best is None else min(best, h - m)
+            res, best = [], None
+            for m, h, u, v in reversed(out):        # ... and from the right
+                if best is not None and best - m <= h:
+                    continue
+                res.append((m, h, u, v))
+                best = h + m if best is None else min(best, h + m)
+            return res[::-1]
+        if not self.cones:
+            return np.zeros((0, 4))
+        arr = np.array([[float(c.u + c.v) / 2, float(c.v - c.u) / 2, float(c.u), float(c.v)]
+                        for c in self.cones])
+        arr = arr[np.argsort(arr[:, 0], kind="stable")]
+        m, h = arr[:, 0], arr[:, 1]
+        left = np.minimum.accumulate(h - m)
+        keep = np.ones(len(m), bool)
+        keep[1:] = left[:-1] + m[1:] > h[1:]
+        arr = arr[keep]
+        m, h = arr[:, 0], arr[:, 1]
+        right = np.minimum.accumulate((h + m)[::-1])[::-1]
+        keep = np.ones(len(m), bool)
+        keep[:-1] = right[1:] - m[:-1] > h[:-1]
+        return arr[keep]
+
+    def upper(self, exact: bool = False):
+        """``(max U over the centres not excluded, where)``."""
+        a, b = self.a, self.b
+        comps = [(lo, hi) for lo, hi, m in self.components() if m == 0]
+        cones = self._visible(exact)
+        num = (lambda x: x) if exact else float
+        A, B = num(a), num(b)
+        cand = [(A + B) / 2, A, B]
+        for lo, hi in comps:
+            cand += [num(lo), num(hi)]
+        if exact:
+            ms = [c[0] for c in cones]
+            for (m1, h1, u1, v1), (m2, h2, u2, v2) in zip(cones[:-1], cones[1:]):
+                cand.append((m1 + m2 + h2 - h1) / 2)
+            for m, h, u, v in cones:
+                cand += [(B + u) / 2, (A + v) / 2]
+        else:
+            if len(cones):
+                m, h, u, v = cones.T
+                cand += list((m[:-1] + m[1:] + h[1:] - h[:-1]) / 2)
+                cand += list((B + u) / 2) + list((A + v) / 2)
+        best, where = None, None
+        for t in cand:
+            if not A <= t <= B or any(num(lo) < t < num(hi) for lo, hi in comps):
+                continue
+            val = min(t - A, B - t)
+            if len(cones):
+                if exact:
+                    val = min([val] + [h + abs(t - m) for m, h, _, _ in cones])
+                else:
+                    val = min(val, float(np.min(cones[:, 1] + np.abs(t - cones[:, 0]))))
+            if best is None or val > best:
+                best, where = val, t
+        return (best if best is not None else num(0)), where
+
+    def value_at(self, t: float) -> float:
+        cones = self._visible(False)
+        val = min(t - float(self.a), float(self.b) - t)
+        if len(cones):
+            val = min(val, float(np.min(cones[:, 1] + np.abs(t - cones[:, 0]))))
+        return val
+
+    def lower(self):
+        """The widest proved stroke: ``(half-width, centre, cube)`` (exact), from a free cube
+        with modes: its sub-cubes on the diagonal within ``[a, b]``."""
+        a, b = self.a, self.b
+        best = (Fraction(0), None, None)
+        for c in self.cubes:
+            if c["modes"] < 2 or c["r_lo"] <= 0:
+                continue
+            r, t = c["r_lo"], c["t"]
+            half = min(r, (r + t - a) / 2, (r + b - t) / 2, (b - a) / 2)
+            # the centre: as near t as the stroke's ends allow
+            centre = min(max(t, a + half), b - half)
+            if half > best[0]:
+                best = (half, centre, c)
+        return best
+
+
+def _stroke_cube(env: _Envelope, gn, t: Fraction, tol: Fraction, budget: int, g, L, sextic,
+                 log) -> dict:
+    s, R0, converged = _cube_search(gn, (t, t, t), tol, budget)
+    if converged:
+        r_lo, _ = _finish_bounds(min(Fraction(s.lower_bound()), R0), s.witness.bound)
+        modes = _modes(g, (t * L,) * 3, sextic) if r_lo > 0 else 0
+    else:
+        r_lo, modes = Fraction(0), 0
+    cube = {"t": t, "r_lo": r_lo, "r_hi": s.witness.bound, "modes": modes, "tol": tol,
+            "boxes": s.evaluations, "proof": _proof(s, L, tol)}
+    env.cubes.append(cube)
+    for w in s.witnesses:
+        if w.ends is not None:
+            env.cones.append(_cone(w))
+    if log is not None:
+        log(f"common stroke: cube at rho = {float(t * L):.9g}: half-width >= "
+            f"{float(r_lo * L):.9g}, {modes} modes, {s.evaluations} boxes")
+    return cube
+
+
+def _continue(env: _Envelope, gn, cm, t: float, tol: float) -> bool:
+    """Witnesses for the cube centred at ``(t, t, t)`` by Newton's method from the cone that
+    bounds ``U(t)`` (a continuation along the diagonal of its family of minima), with its
+    active pieces or the top ones at its configuration. True if ``U(t)`` came down."""
+    if not env.cones:
+        return False
+    before = env.value_at(t)
+    near = min(env.cones, key=lambda c: float(max(c.v - Fraction(t), Fraction(t) - c.u)))
+    tq = Fraction(t)
+    ps = _Search(gn, _cube_pieces((tq, tq, tq)), [], (tq, tq), tol, 0.0, 1, cm=cm)
+    x = np.array(near.x)
+    D, rho, gD, grho = ps._states(np.array([near.x]))
+    vals = [f.sigma * rho[0][f.k] + float(f.offset) for f in ps.pieces]
+    order = sorted(range(6), key=lambda i: -vals[i])
+    sets = []
+    if near.active is not None:
+        sets.append([2 * k + (0 if sg > 0 else 1) for k, sg in near.active])
+    sets += [order[:n] for n in (1, 2, 3) if order[:n] not in sets]
+    E = list(gD[0])
+    P = {i: list(ps.pieces[i].sigma * grho[0][ps.pieces[i].k]) for i in range(6)}
+    with working_digits(BOX_DIGITS):
+        for S in sets:
+            mult, _ = _multipliers(P, {}, E, S, [])
+            if mult is None:
+                continue
+            wts, _, lam = mult
+            n0 = len(ps.witnesses)
+            ps.polish_point(x, S, [], [lam] + list(wts))
+            if len(ps.witnesses) > n0:
+                act = tuple((ps.pieces[i].k, ps.pieces[i].sigma) for i in S)
+                env.cones.append(_cone(ps.witnesses[-1], act))
+                if float(ps.witnesses[-1].bound) < before - tol * before / 4:
+                    return True
+    return env.value_at(t) < before - tol * before / 4
+
+
+def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
+                  tolerance: object = DEFAULT_TOLERANCE, max_boxes: object = MAX_BOXES,
+                  sextic=None, max_cubes: object = 200, log=None) -> JointLimits:
+    """The widest common stroke ``[lo, hi]`` of the three legs, ``rho_min <= lo < hi <=
+    rho_max``, with ``[lo, hi]^3`` free of the singularity surface and inside the workspace
+    (the same number of assembly modes, two or more, at every point of it), proved from both
+    sides: the stroke of half-width ``r_lo = (hi - lo)/2`` is a sub-cube of a proved free cube
+    with modes (:func:`singularity_free_cube`), and no stroke within the range is wider than
+    ``2 r_hi``, ``r_hi <= (1 + tolerance) r_lo``.
+
+    A stroke's cube is centred on the diagonal at ``t = (lo + hi)/2``, so the widest one is
+    ``2 max_t min(R(t), t - rho_min, rho_max - t)`` over the centres ``t`` inside the
+    workspace, ``R(t)`` the L-infinity distance from ``(t, t, t)`` to the surface. Upper
+    bounds: every certified singular point ``s`` bounds ``R(t) <= max(max(s) - t, t -
+    min(s))`` for *every* ``t`` (a cone), so the witnesses give an upper envelope ``U(t)``.
+    Centres without assembly mode are excluded when a free cube proves a whole diagonal segment
+    free and counts no mode there (one count per connected free set). The loop refines where
+    ``U`` is largest: first by Newton's method along the diagonal from the cone that bounds it
+    (cheap: a family of minima followed), else by a proved cube there (which also raises the
+    lower bound), until the bounds meet.
+
+    ``rho_min, rho_max`` (default :func:`default_stroke_range`): the leg lengths allowed.
+    They matter: ``R(t)`` need not have a maximum inside (for the paper's manipulator it keeps
+    growing with ``t`` beyond about 20, towards a limit, as the legs become near parallel), so
+    the widest stroke may end at ``rho_max`` (``note`` says so). No centre with modes in the
+    range: half-width 0 and no mode. ``max_cubes``: the proved cubes allowed (a budget, like
+    ``max_boxes`` for each of them)."""
+    started = time.perf_counter()
+    g = geometry_argument(g)
+    tol = tolerance_argument(tolerance)
+    budget = _budget(max_boxes)
+    cubes_allowed = whole_number(max_cubes, "max_cubes", 1, 100_000)
+    a0, b0 = default_stroke_range(g)
+    a = a0 if rho_min is None else leg_length(rho_min, "rho_min", allow_zero=True)
+    b = b0 if rho_max is None else leg_length(rho_max, "rho_max")
+    if not a < b:
+        raise ConfigError("rho_min", _text(a), f"must be below rho_max ({_text(b)})")
+    gn, L = _normalised(g)
+    env = _Envelope(a / L, b / L)
+    cm = ConfigurationMap(gn)
+    tf = float(tol)
+    polishes = 0
+    target = None
+    while True:
+        ub, t_u = env.upper()
+        lb, centre, cube = env.lower()
+        if ub <= 0:
+            break                                   # no centre left: no stroke with modes
+        if lb > 0 and ub <= (1 + tf) * float(lb) * (1 - 1e-12):
+            ubq, _ = env.upper(exact=True)
+            if ubq <= (1 + tol) * lb:
+                target = ubq
+                break
+        if _continue(env, gn, cm, t_u, tf):
+            polishes += 1
+            if polishes > 100 * cubes_allowed:
+                raise LimitError("common stroke: Newton's method ran too many times "
+                                 f"({polishes}) without the bounds meeting")
+            continue
+        if len(env.cubes) >= cubes_allowed:
+            raise LimitError(f"common stroke: the budget of {cubes_allowed} proved cubes ran "
+                             f"out with the bounds {float(lb * L):.9g} and {ub * float(L):.9g}"
+                             " apart by more than the tolerance: raise max_cubes or the "
+                             "tolerance")
+        tq = _round(Fraction(t_u), up=False, digits=12)
+        done = [c for c in env.cubes if c["t"] == tq]
+        gap = (ub / float(lb) - 1) if lb > 0 else 1.0
+        t_run = Fraction(max(tf, min(0.02, gap / 8)))
+        if done:
+            t_run = min(t_run, min(c["tol"] for c in done) / 10)
+        t_run = max(_round(t_run, up=False, digits=2), TOLERANCE_RANGE[0])
+        _stroke_cube(env, gn, tq, t_run, budget, g, L, sextic, log)
+    lb, centre, cube = env.lower()
+    comps = [(float(lo * L), float(hi * L)) for lo, hi, m in env.components() if m == 0]
+    proof = {"rho_range": [_text(a), _text(b)], "tolerance": _text(tol),
+             "cubes": len(env.cubes), "newton_continuations": polishes,
+             "witnesses": len(env.cones),
+             "boxes_evaluated": sum(c["boxes"] for c in env.cubes),
+             "budget_per_cube": budget,
+             "excluded_centres": comps,
+             "cube": None if cube is None else cube["proof"] | {"centre": _text(cube["t"] * L)}}
+    seconds = time.perf_counter() - started
+    if cube is None:
+        return JointLimits("stroke", (a,) * 3, (a,) * 3, Fraction(0), Fraction(0), 0, (a,) * 3,
+                           [], proof, seconds, "global",
+                           "no centre of the diagonal within the range has an assembly mode "
+                           "and a free cube: no common stroke")
+    lo, hi = (centre - lb) * L, (centre + lb) * L
+    r_lo, r_hi = lb * L, _round(target, up=True) * L
+    # the cones that pin the upper bound: those nearest the optimum
+    tt = float(centre)
+    pins = sorted(env.cones, key=lambda c: float(max(c.v - centre, centre - c.u)))[:2]
+    notes = []
+    if hi == b:
+        notes.append(f"the stroke ends at rho_max = {_text(b)}: the leg lengths allowed limit "
+                     "it, not a singularity (a longer rho_max may give a wider stroke)")
+    if lo == a and a > 0:
+        notes.append(f"the stroke starts at rho_min = {_text(a)}: the leg lengths allowed "
+                     "limit it")
+    del tt
+    return JointLimits("stroke", (lo,) * 3, (hi,) * 3, r_lo, r_hi, cube["modes"],
+                       (centre * L,) * 3, [_scaled_witness(c.w, L) for c in pins], proof,
+                       seconds, "global", "; ".join(notes))

@@ -90,6 +90,8 @@ _CORNERS = [(i, j, k) for i in (0, 1) for j in (0, 1) for k in (0, 1)]
 _SEGMENTS = ([(u, v) for u in range(8) for v in range(u + 1, 8)
               if sum(x != y for x, y in zip(_CORNERS[u], _CORNERS[v])) == 1]
              + [(8, u) for u in range(8)])
+STROKE_SLICES = 96                # float slices of the first cones of the common stroke
+STROKE_GRID = 128                 # ... n x n on the torus
 SEARCH_REACH = 1000.0             # normalised lengths: beyond, a face moves without end
 MV_CELLS = 32                     # boxes wider than 1/16 turn skip the mean-value forms
 POLISH_WIDTH = 0.05                # boxes at most this wide (radians, normalised lengths)
@@ -1344,40 +1346,107 @@ def _stroke_cube(env: _Envelope, gn, t: Fraction, tol: Fraction, budget: int, g,
     return cube
 
 
-def _continue(env: _Envelope, gn, cm, t: float, tol: float) -> bool:
-    """Witnesses for the cube centred at ``(t, t, t)`` by Newton's method from the cone that
-    bounds ``U(t)`` (a continuation along the diagonal of its family of minima), with its
-    active pieces or the top ones at its configuration. True if ``U(t)`` came down."""
+def _continue(env: _Envelope, gn, cm, t: float, tol: float, target: float,
+              tries: int = 3) -> bool:
+    """Witnesses for the cube centred at ``(t, t, t)`` by Newton's method from the cones that
+    bound ``U(t)`` (a continuation along the diagonal of their families of minima), with their
+    active pieces or the top ones at their configurations. True if ``U(t)`` came down by a
+    quarter of its excess over ``target`` at least."""
     if not env.cones:
         return False
     before = env.value_at(t)
-    near = min(env.cones, key=lambda c: float(max(c.v - Fraction(t), Fraction(t) - c.u)))
+    need = 0.25 * (before - target) if before > target else 0.25 * tol * before
     tq = Fraction(t)
     ps = _Search(gn, _cube_pieces((tq, tq, tq)), [], (tq, tq), tol, 0.0, 1, cm=cm)
-    x = np.array(near.x)
-    D, rho, gD, grho = ps._states(np.array([near.x]))
-    vals = [f.sigma * rho[0][f.k] + float(f.offset) for f in ps.pieces]
-    order = sorted(range(6), key=lambda i: -vals[i])
-    sets = []
-    if near.active is not None:
-        sets.append([2 * k + (0 if sg > 0 else 1) for k, sg in near.active])
-    sets += [order[:n] for n in (1, 2, 3) if order[:n] not in sets]
-    E = list(gD[0])
-    P = {i: list(ps.pieces[i].sigma * grho[0][ps.pieces[i].k]) for i in range(6)}
-    with working_digits(BOX_DIGITS):
-        for S in sets:
-            mult, _ = _multipliers(P, {}, E, S, [])
-            if mult is None:
+    nearest = sorted(env.cones, key=lambda c: float(max(c.v - tq, tq - c.u)))
+    seen: list = []
+    for near in nearest:
+        if len(seen) >= tries:
+            break
+        if any(max(abs(u - v) for u, v in zip(near.x, y)) < 1e-6 for y in seen):
+            continue
+        seen.append(near.x)
+        x = np.array(near.x)
+        D, rho, gD, grho = ps._states(np.array([near.x]))
+        vals = [f.sigma * rho[0][f.k] + float(f.offset) for f in ps.pieces]
+        order = sorted(range(6), key=lambda i: -vals[i])
+        sets = []
+        if near.active is not None:
+            sets.append([2 * k + (0 if sg > 0 else 1) for k, sg in near.active])
+        sets += [order[:n] for n in (1, 2, 3) if order[:n] not in sets]
+        E = list(gD[0])
+        P = {i: list(ps.pieces[i].sigma * grho[0][ps.pieces[i].k]) for i in range(6)}
+        with working_digits(BOX_DIGITS):
+            for S in sets:
+                mult, _ = _multipliers(P, {}, E, S, [])
+                if mult is None:
+                    continue
+                wts, _, lam = mult
+                n0 = len(ps.witnesses)
+                ps.polish_point(x, S, [], [lam] + list(wts))
+                if len(ps.witnesses) > n0:
+                    act = tuple((ps.pieces[i].k, ps.pieces[i].sigma) for i in S)
+                    env.cones.append(_cone(ps.witnesses[-1], act))
+                    if env.value_at(t) <= before - need:
+                        return True
+                    break
+    return env.value_at(t) <= before - need
+
+
+def _float_cones(env: _Envelope, gn: Geometry, cm: ConfigurationMap, tol: float,
+                 slices: int = STROKE_SLICES, n: int = STROKE_GRID) -> None:
+    """First cones from float grids: the sign changes of ``Delta`` on ``slices`` slices
+    ``rho1`` up to ``1.05 rho_max`` (``n x n`` on the torus); the crossings on the lower
+    envelope of their cones are located and certified (the witnesses the loop starts from)."""
+    b = float(env.b) * 1.05
+    ang = -math.pi + np.arange(n + 1) * (2 * math.pi / n)
+    A, T = np.meshgrid(ang, ang, indexing="ij")
+    found = []                                   # (m, h, rho1, alpha0, theta0, alpha1, theta1)
+    for r in np.linspace(b / slices, b, slices):
+        D, R2, R3 = cm.floats(np.full_like(A, r), A, T)
+        rho2, rho3 = np.sqrt(np.maximum(R2, 0)), np.sqrt(np.maximum(R3, 0))
+        for ax in (0, 1):
+            lo = (slice(0, n), slice(None)) if ax == 0 else (slice(None), slice(0, n))
+            hi = (slice(1, n + 1), slice(None)) if ax == 0 else (slice(None), slice(1, n + 1))
+            ch = np.sign(D[lo]) * np.sign(D[hi]) < 0
+            if not ch.any():
                 continue
-            wts, _, lam = mult
-            n0 = len(ps.witnesses)
-            ps.polish_point(x, S, [], [lam] + list(wts))
-            if len(ps.witnesses) > n0:
-                act = tuple((ps.pieces[i].k, ps.pieces[i].sigma) for i in S)
-                env.cones.append(_cone(ps.witnesses[-1], act))
-                if float(ps.witnesses[-1].bound) < before - tol * before / 4:
-                    return True
-    return env.value_at(t) < before - tol * before / 4
+            f = (D[lo] / (D[lo] - D[hi]))[ch]
+            r2 = rho2[lo][ch] * (1 - f) + rho2[hi][ch] * f
+            r3 = rho3[lo][ch] * (1 - f) + rho3[hi][ch] * f
+            u = np.minimum(np.minimum(r2, r3), r)
+            v = np.maximum(np.maximum(r2, r3), r)
+            keep = (u > 0)
+            m, h = ((u + v) / 2)[keep], ((v - u) / 2)[keep]
+            pa, pt = A[lo][ch][keep], T[lo][ch][keep]
+            qa, qt = A[hi][ch][keep], T[hi][ch][keep]
+            found.append(np.stack([m, h, np.full_like(m, r), pa, pt, qa, qt], axis=1))
+    if not found:
+        return
+    F = np.concatenate(found)
+    F = F[np.argsort(F[:, 0], kind="stable")]
+    m, h = F[:, 0], F[:, 1]
+    left = np.minimum.accumulate(h - m)
+    keep = np.ones(len(m), bool)
+    keep[1:] = left[:-1] + m[1:] > h[1:]
+    F = F[keep]
+    m, h = F[:, 0], F[:, 1]
+    right = np.minimum.accumulate((h + m)[::-1])[::-1]
+    keep = np.ones(len(m), bool)
+    keep[:-1] = right[1:] - m[:-1] > h[:-1]
+    F = F[keep]
+    tq = Fraction(0)
+    ps = _Search(gn, _cube_pieces((tq, tq, tq)), [], (tq, tq), tol, 0.0, 1, cm=cm)
+    with working_digits(BOX_DIGITS):
+        for row in F:
+            r, pa, pt, qa, qt = row[2:]
+            p, q = np.array([r, pa, pt]), np.array([r, qa, qt])
+            dp = float(cm.floats(*p)[0])
+            dq = float(cm.floats(*q)[0])
+            ps.ub = math.inf
+            w, _ = ps._certify_edge(p, q, dp, dq)
+            if w is not None:
+                env.cones.append(_cone(w))
 
 
 def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
@@ -1423,6 +1492,9 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     tf = float(tol)
     polishes = 0
     target = None
+    _float_cones(env, gn, cm, tf)
+    if log is not None:
+        log(f"common stroke: {len(env.cones)} witnesses from float grids of the slices")
     while True:
         ub, t_u = env.upper()
         lb, centre, cube = env.lower()
@@ -1433,7 +1505,8 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
             if ubq <= (1 + tol) * lb:
                 target = ubq
                 break
-        if _continue(env, gn, cm, t_u, tf):
+        goal = (1 + tf) * float(lb) if lb > 0 else 0.0
+        if _continue(env, gn, cm, t_u, tf, goal):
             polishes += 1
             if polishes > 100 * cubes_allowed:
                 raise LimitError("common stroke: Newton's method ran too many times "

@@ -59,6 +59,7 @@ useless (no configuration reaches it).
 """
 from __future__ import annotations
 
+import bisect
 import heapq
 import math
 import time
@@ -1215,6 +1216,8 @@ class _Envelope:
         self.a, self.b = a, b
         self.cones: list[_Cone] = []
         self.cubes: list[dict] = []
+        self._farr = np.zeros((0, 4))
+        self._vis = None
 
     # the centres without modes: the union of the cubes' open diagonal intervals, component
     # by component (a free connected set has one mode count)
@@ -1232,6 +1235,15 @@ class _Envelope:
             else:
                 out.append([lo, hi, m])
         return [tuple(x) for x in out]
+
+    def _floats(self) -> np.ndarray:
+        """``m, h, u, v`` of every cone in floats (rows; cached: cones are only appended)."""
+        n = len(self.cones)
+        if self._farr.shape[0] < n:
+            new = np.array([[float(c.u + c.v) / 2, float(c.v - c.u) / 2, float(c.u),
+                             float(c.v)] for c in self.cones[self._farr.shape[0]:]])
+            self._farr = np.vstack([self._farr, new])
+        return self._farr
 
     def _visible(self, exact: bool):
         """The cones on the lower envelope ``min(h + |t - m|)``, sorted by ``m``: arrays of
@@ -1251,11 +1263,12 @@ class _Envelope:
                 res.append((m, h, u, v))
                 best = h + m if best is None else min(best, h + m)
             return res[::-1]
+        if self._vis is not None and self._vis[0] == len(self.cones):
+            return self._vis[1]
         if not self.cones:
             return np.zeros((0, 4))
-        arr = np.array([[float(c.u + c.v) / 2, float(c.v - c.u) / 2, float(c.u), float(c.v)]
-                        for c in self.cones])
-        arr = arr[np.argsort(arr[:, 0], kind="stable")]
+        arr = self._floats()
+        arr = arr[np.lexsort((arr[:, 1], arr[:, 0]))]
         m, h = arr[:, 0], arr[:, 1]
         left = np.minimum.accumulate(h - m)
         keep = np.ones(len(m), bool)
@@ -1265,48 +1278,72 @@ class _Envelope:
         right = np.minimum.accumulate((h + m)[::-1])[::-1]
         keep = np.ones(len(m), bool)
         keep[:-1] = right[1:] - m[:-1] > h[:-1]
-        return arr[keep]
+        arr = arr[keep]
+        self._vis = (len(self.cones), arr)
+        return arr
 
     def upper(self, exact: bool = False):
-        """``(max U over the centres not excluded, where)``."""
+        """``(max U over the centres not excluded, where)``: a piecewise linear function,
+        its maximum at a break point or an end of the allowed centres."""
         a, b = self.a, self.b
         comps = [(lo, hi) for lo, hi, m in self.components() if m == 0]
         cones = self._visible(exact)
-        num = (lambda x: x) if exact else float
-        A, B = num(a), num(b)
-        cand = [(A + B) / 2, A, B]
-        for lo, hi in comps:
-            cand += [num(lo), num(hi)]
         if exact:
-            ms = [c[0] for c in cones]
+            cand = [(a + b) / 2, a, b]
+            for lo, hi in comps:
+                cand += [lo, hi]
             for (m1, h1, u1, v1), (m2, h2, u2, v2) in zip(cones[:-1], cones[1:]):
                 cand.append((m1 + m2 + h2 - h1) / 2)
             for m, h, u, v in cones:
-                cand += [(B + u) / 2, (A + v) / 2]
-        else:
-            if len(cones):
-                m, h, u, v = cones.T
-                cand += list((m[:-1] + m[1:] + h[1:] - h[:-1]) / 2)
-                cand += list((B + u) / 2) + list((A + v) / 2)
-        best, where = None, None
-        for t in cand:
-            if not A <= t <= B or any(num(lo) < t < num(hi) for lo, hi in comps):
-                continue
-            val = min(t - A, B - t)
-            if len(cones):
-                if exact:
-                    val = min([val] + [h + abs(t - m) for m, h, _, _ in cones])
-                else:
-                    val = min(val, float(np.min(cones[:, 1] + np.abs(t - cones[:, 0]))))
-            if best is None or val > best:
-                best, where = val, t
-        return (best if best is not None else num(0)), where
+                cand += [(b + u) / 2, (a + v) / 2]
+            ms = [c[0] for c in cones]
+            best, where = None, None
+            for t in cand:
+                if not a <= t <= b or any(lo < t < hi for lo, hi in comps):
+                    continue
+                # every visible cone is the lowest at its apex, so the lowest at t is one
+                # of the two whose apexes are about t
+                j = bisect.bisect_left(ms, t)
+                near = [cones[k] for k in (j - 1, j) if 0 <= k < len(cones)]
+                val = min([t - a, b - t] + [h + abs(t - m) for m, h, _, _ in near])
+                if best is None or val > best:
+                    best, where = val, t
+            return (best if best is not None else Fraction(0)), where
+        A, B = float(a), float(b)
+        cand = [np.array([(A + B) / 2, A, B] + [float(x) for c in comps for x in c])]
+        if len(cones):
+            m, h, u, v = cones.T
+            cand += [(m[:-1] + m[1:] + h[1:] - h[:-1]) / 2, (B + u) / 2, (A + v) / 2]
+        t = np.concatenate(cand)
+        ok = (t >= A) & (t <= B)
+        for lo, hi in comps:
+            ok &= ~((t > float(lo)) & (t < float(hi)))
+        t = t[ok]
+        if not len(t):
+            return 0.0, None
+        val = np.minimum(t - A, B - t)
+        if len(cones):
+            val = np.minimum(val, self._cone_min(t, cones))
+        i = int(np.argmax(val))
+        return float(val[i]), float(t[i])
+
+    @staticmethod
+    def _cone_min(t: np.ndarray, cones: np.ndarray) -> np.ndarray:
+        """``min over cones of h + |t - m|`` at the points ``t`` (the cones sorted by ``m``:
+        the minimum is at one of the two cones about ``t``)."""
+        m, h = cones[:, 0], cones[:, 1]
+        j = np.searchsorted(m, t)
+        out = np.full(t.shape, np.inf)
+        for k in (j - 1, j):
+            kk = np.clip(k, 0, len(m) - 1)
+            out = np.minimum(out, h[kk] + np.abs(t - m[kk]))
+        return out
 
     def value_at(self, t: float) -> float:
         cones = self._visible(False)
         val = min(t - float(self.a), float(self.b) - t)
         if len(cones):
-            val = min(val, float(np.min(cones[:, 1] + np.abs(t - cones[:, 0]))))
+            val = min(val, float(self._cone_min(np.array([t]), cones)[0]))
         return val
 
     def lower(self):
@@ -1355,10 +1392,14 @@ def _continue(env: _Envelope, gn, cm, t: float, tol: float, target: float,
     if not env.cones:
         return False
     before = env.value_at(t)
-    need = 0.25 * (before - target) if before > target else 0.25 * tol * before
+    # progress: a quarter of the tolerance (U(t) is refined as far as Newton's method takes
+    # it before a proved cube is paid for; ``target`` is kept for the callers)
+    need = 0.25 * tol * before
     tq = Fraction(t)
     ps = _Search(gn, _cube_pieces((tq, tq, tq)), [], (tq, tq), tol, 0.0, 1, cm=cm)
-    nearest = sorted(env.cones, key=lambda c: float(max(c.v - tq, tq - c.u)))
+    F = env._floats()
+    gauge = np.maximum(F[:, 3] - t, t - F[:, 2])
+    nearest = [env.cones[i] for i in np.argsort(gauge, kind="stable")[:8 * tries]]
     seen: list = []
     for near in nearest:
         if len(seen) >= tries:
@@ -1519,8 +1560,9 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
                              "tolerance")
         tq = _round(Fraction(t_u), up=False, digits=12)
         done = [c for c in env.cubes if c["t"] == tq]
-        gap = (ub / float(lb) - 1) if lb > 0 else 1.0
-        t_run = Fraction(max(tf, min(0.02, gap / 8)))
+        # a proved cube costs about the same at any tolerance (the Lagrangian bounds are
+        # tight to second order): at half the stroke's, so that one cube at the optimum ends
+        t_run = tol / 2
         if done:
             t_run = min(t_run, min(c["tol"] for c in done) / 10)
         t_run = max(_round(t_run, up=False, digits=2), TOLERANCE_RANGE[0])

@@ -1216,7 +1216,7 @@ class _Envelope:
         self.a, self.b = a, b
         self.cones: list[_Cone] = []
         self.cubes: list[dict] = []
-        self._farr = np.zeros((0, 4))
+        self._farr = np.zeros((0, 5))
         self._vis = None
 
     # the centres without modes: the union of the cubes' open diagonal intervals, component
@@ -1237,11 +1237,13 @@ class _Envelope:
         return [tuple(x) for x in out]
 
     def _floats(self) -> np.ndarray:
-        """``m, h, u, v`` of every cone in floats (rows; cached: cones are only appended)."""
+        """``m, h, u, v`` of every cone in floats and its index (rows; cached: cones are only
+        appended)."""
         n = len(self.cones)
         if self._farr.shape[0] < n:
+            k0 = self._farr.shape[0]
             new = np.array([[float(c.u + c.v) / 2, float(c.v - c.u) / 2, float(c.u),
-                             float(c.v)] for c in self.cones[self._farr.shape[0]:]])
+                             float(c.v), k0 + i] for i, c in enumerate(self.cones[k0:])])
             self._farr = np.vstack([self._farr, new])
         return self._farr
 
@@ -1249,7 +1251,10 @@ class _Envelope:
         """The cones on the lower envelope ``min(h + |t - m|)``, sorted by ``m``: arrays of
         ``m, h, u, v`` (floats) or lists of Fractions (``exact``)."""
         if exact:
-            cs = sorted(((c.u + c.v) / 2, (c.v - c.u) / 2, c.u, c.v) for c in self.cones)
+            # the cones visible in floats only: the envelope of a subset of the cones is
+            # still an upper bound (exact from here)
+            sub = [self.cones[int(k)] for k in self._visible(False)[:, 4]]
+            cs = sorted(((c.u + c.v) / 2, (c.v - c.u) / 2, c.u, c.v) for c in sub)
             out, best = [], None
             for m, h, u, v in cs:                   # dominated from the left
                 if best is not None and best + m <= h:
@@ -1266,7 +1271,7 @@ class _Envelope:
         if self._vis is not None and self._vis[0] == len(self.cones):
             return self._vis[1]
         if not self.cones:
-            return np.zeros((0, 4))
+            return np.zeros((0, 5))
         arr = self._floats()
         arr = arr[np.lexsort((arr[:, 1], arr[:, 0]))]
         m, h = arr[:, 0], arr[:, 1]
@@ -1312,7 +1317,7 @@ class _Envelope:
         A, B = float(a), float(b)
         cand = [np.array([(A + B) / 2, A, B] + [float(x) for c in comps for x in c])]
         if len(cones):
-            m, h, u, v = cones.T
+            m, h, u, v = cones[:, :4].T
             cand += [(m[:-1] + m[1:] + h[1:] - h[:-1]) / 2, (B + u) / 2, (A + v) / 2]
         t = np.concatenate(cand)
         ok = (t >= A) & (t <= B)
@@ -1338,6 +1343,27 @@ class _Envelope:
             kk = np.clip(k, 0, len(m) - 1)
             out = np.minimum(out, h[kk] + np.abs(t - m[kk]))
         return out
+
+    def best_apex(self):
+        """``(estimate, t)``: the apex ``t`` (a short exact decimal) of the polished visible
+        cones (their active pieces known) with the largest ``min(h, t - a, b - t)``, not in
+        an excluded component; None if there is none."""
+        F = self._visible(False)          # a cone above the envelope at its apex is no
+        if not len(F):                   # nearest point there
+            return None
+        act = np.array([self.cones[int(k)].active is not None for k in F[:, 4]], bool)
+        if not act.any():
+            return None
+        m, hh = F[:, 0], F[:, 1]
+        est = np.minimum(hh, np.minimum(m - float(self.a), float(self.b) - m))
+        est[~act] = -np.inf
+        for lo, hi, k in self.components():
+            if k == 0:
+                est[(m > float(lo)) & (m < float(hi))] = -np.inf
+        i = int(np.argmax(est))
+        if not np.isfinite(est[i]) or est[i] <= 0:
+            return None
+        return float(est[i]), _round(Fraction(float(m[i])), up=False, digits=12)
 
     def value_at(self, t: float) -> float:
         cones = self._visible(False)
@@ -1432,6 +1458,201 @@ def _continue(env: _Envelope, gn, cm, t: float, tol: float, target: float,
                         return True
                     break
     return env.value_at(t) <= before - need
+
+
+def _newton_batch(ps: "_Search", X: np.ndarray, T: np.ndarray, S, iters: int = 8):
+    """Newton's method on the KKT systems of the cubes centred at ``(T_i, T_i, T_i)`` from the
+    configurations ``X`` (rows), all with the active pieces ``S`` (pairs ``(k, sigma)``):
+    ``Delta = 0``, the active pieces equal, ``lambda grad Delta + sum w_j sigma_j grad rho_kj
+    = 0``, ``sum w = 1``. Vectorised over the rows (the continuation of many minima at once);
+    floats only, the points found are certified by the caller. Returns ``X`` and a mask of
+    the rows that converged."""
+    n = len(S)
+    ks = [k for k, _ in S]
+    sg = [float(x) for _, x in S]
+    h = 1e-6
+    K = len(X)
+
+    def parts(Y):
+        D, rho, gD, grho = ps._states(Y)
+        return D, rho, gD, grho
+
+    def resid(D, rho, gD, grho, z):
+        lam, w = z[:, 0], z[:, 1:]
+        pv = np.stack([sg[j] * (rho[:, ks[j]] - T) for j in range(n)], 1)
+        grad = lam[:, None] * gD
+        for j in range(n):
+            grad = grad + w[:, j:j + 1] * sg[j] * grho[:, ks[j], :]
+        return np.concatenate([D[:, None], pv[:, 1:] - pv[:, :1], grad,
+                               (w.sum(1) - 1)[:, None]], 1)
+
+    D, rho, gD, grho = parts(X)
+    # first multipliers: least squares on the stationarity with sum w = 1
+    A = np.zeros((K, 4, 1 + n))
+    A[:, :3, 0] = gD
+    for j in range(n):
+        A[:, :3, 1 + j] = sg[j] * grho[:, ks[j], :]
+        A[:, 3, 1 + j] = 1.0
+    rhs = np.zeros((K, 4, 1))
+    rhs[:, 3, 0] = 1.0
+    z = (np.linalg.pinv(A) @ rhs)[:, :, 0]
+    ok = np.zeros(K, bool)
+    with np.errstate(all="ignore"):
+        for _ in range(iters):
+            F = resid(D, rho, gD, grho, z)
+            size = np.max(np.abs(F), axis=1)
+            ok = np.isfinite(size) & (size < 1e-12)
+            if ok.all():
+                break
+            J = np.zeros((K, n + 4, n + 4))
+            shifted = np.concatenate([X + h * e for e in np.eye(3)])
+            Ds, rs, gDs, grs = parts(shifted)
+            for k in range(3):
+                sl = slice(k * K, (k + 1) * K)
+                J[:, :, k] = (resid(Ds[sl], rs[sl], gDs[sl], grs[sl], z) - F) / h
+            J[:, 1 + (n - 1):4 + (n - 1), 3] = gD                     # d/d lambda
+            for j in range(n):
+                J[:, 1 + (n - 1):4 + (n - 1), 4 + j] = sg[j] * grho[:, ks[j], :]
+                J[:, n + 3, 4 + j] = 1.0
+            step = -(np.linalg.pinv(J) @ F[:, :, None])[:, :, 0]
+            step[ok] = 0.0
+            X = X + step[:, :3]
+            z = z + step[:, 3:]
+            bad = ~np.all(np.isfinite(X), axis=1) | (X[:, 0] <= 0)
+            X[bad] = 1.0                              # parked; never reported
+            D, rho, gD, grho = parts(X)
+            ok &= ~bad
+        F = resid(D, rho, gD, grho, z)
+        size = np.max(np.abs(F), axis=1)
+        ok = np.isfinite(size) & (size < 1e-10) & (X[:, 0] > 0)
+    return X, ok, gD
+
+
+def _cover(env: _Envelope, gn, cm, F: float, tol: float, most: int = 2048) -> bool:
+    """One round of witnesses, found together, that push the envelope ``U`` below ``F``: at
+    each peak of ``U`` above ``F`` (a crossing of adjacent visible cones, within ``[a, b]``
+    and its end cones, not excluded) where a cone about it is below ``F`` (else the surface
+    may well be farther than ``F`` there: a better lower bound is needed first), the minimum
+    of the cube centred there from both cones' configurations (:func:`_newton_batch`, with
+    their active pieces or the top three, two or one pieces), certified. Each round halves
+    the gaps between the cones. True if a peak came down by a quarter of the tolerance."""
+    cones = env._visible(False)
+    if len(cones) < 2 or F <= 0:
+        return False
+    a, b = float(env.a), float(env.b)
+    m, hh = cones[:, 0], cones[:, 1]
+    tc = (m[:-1] + m[1:] + hh[1:] - hh[:-1]) / 2
+    val = np.minimum(hh[:-1] + tc - m[:-1], np.minimum(tc - a, b - tc))
+    keep = (val > F) & (np.minimum(hh[:-1], hh[1:]) < F) & (tc >= a) & (tc <= b)
+    for lo, hi, k in env.components():
+        if k == 0:
+            keep &= ~((tc > float(lo)) & (tc < float(hi)))
+    idx = np.nonzero(keep)[0]
+    if not len(idx):
+        return False
+    idx = idx[np.argsort(-val[idx], kind="stable")][:most]
+    starts: dict = {}
+    for i in idx:
+        t = float(tc[i])
+        for j in (i, i + 1):
+            c = env.cones[int(cones[j, 4])]
+            if c.active is not None:
+                sets = [tuple(c.active)]
+            else:
+                r1, a_, t_ = c.x
+                _, R2, R3 = cm.floats(r1, a_, t_)
+                rho = (r1, math.sqrt(max(R2, 0)), math.sqrt(max(R3, 0)))
+                pv = sorted(((sg * (rho[q] - t), (q, sg)) for q in range(3)
+                             for sg in (1, -1)), reverse=True)
+                sets = [tuple(q for _, q in pv[:n]) for n in (3, 2, 1)]
+            for S in sets:
+                starts.setdefault(S, []).append((c.x, t))
+    tq = Fraction(0)
+    ps = _Search(gn, _cube_pieces((tq, tq, tq)), [], (tq, tq), tol, 0.0, 1, cm=cm)
+    ps.ub = F
+    eps = max(1e-14, min(1e-10, 1e-4 * tol * max(min(F, 1e3), 1e-6)))
+    with working_digits(BOX_DIGITS):
+        for S, rows in starts.items():
+            X = np.array([r[0] for r in rows], float)
+            T = np.array([r[1] for r in rows], float)
+            Xn, ok, gD = _newton_batch(ps, X, T, list(S))
+            seen = set()
+            for x, good, g in zip(Xn, ok, gD):
+                nrm = float(np.sqrt(g @ g))
+                key = tuple(np.round(x, 12))
+                if not good or nrm == 0 or key in seen:
+                    continue
+                seen.add(key)
+                d = g / nrm * eps
+                for _ in range(3):
+                    w = ps.certify_segment(x - d, x + d)
+                    if w is not None:
+                        env.cones.append(_cone(w, S))
+                        break
+                    d = d * 30
+    after = np.minimum(env._cone_min(tc[idx], env._visible(False)), val[idx])
+    return bool(np.any(after <= val[idx] - tol / 4 * F))
+
+
+def _polish_at(env: _Envelope, gn, cm, ts: np.ndarray, tol: float) -> np.ndarray:
+    """The minima of the cubes centred at the points ``ts`` (floats), together: Newton's
+    method from the visible polished cones about each point (:func:`_newton_batch`), the
+    points found certified and added as cones. Returns the estimates ``h`` at the points
+    (``inf`` where Newton's method failed)."""
+    cones = env._visible(False)
+    act = [k for k in range(len(cones)) if env.cones[int(cones[k, 4])].active is not None]
+    out = np.full(len(ts), np.inf)
+    if not act:
+        return out
+    ms = cones[act, 0]
+    starts: dict = {}
+    for n, t in enumerate(ts):
+        j = int(np.searchsorted(ms, t))
+        for q in {max(j - 1, 0), min(j, len(act) - 1)}:
+            c = env.cones[int(cones[act[q], 4])]
+            starts.setdefault(tuple(c.active), []).append((c.x, t, n))
+    tq = Fraction(0)
+    ps = _Search(gn, _cube_pieces((tq, tq, tq)), [], (tq, tq), tol, 0.0, 1, cm=cm)
+    ps.ub = float(np.max(cones[:, 1]))
+    eps = max(1e-14, min(1e-10, 1e-4 * tol * max(min(ps.ub, 1e3), 1e-6)))
+    with working_digits(BOX_DIGITS):
+        for S, rows in starts.items():
+            X = np.array([r[0] for r in rows], float)
+            T = np.array([r[1] for r in rows], float)
+            Xn, ok, gD = _newton_batch(ps, X, T, list(S))
+            for (_, t, n), x, good, g in zip(rows, Xn, ok, gD):
+                nrm = float(np.sqrt(g @ g))
+                if not good or nrm == 0:
+                    continue
+                d = g / nrm * eps
+                for _ in range(3):
+                    w = ps.certify_segment(x - d, x + d)
+                    if w is not None:
+                        c = _cone(w, S)
+                        env.cones.append(c)
+                        out[n] = min(out[n], float(max(c.v - Fraction(t), Fraction(t) - c.u)))
+                        break
+                    d = d * 30
+    return out
+
+
+def _refine_apex(env: _Envelope, gn, cm, t0: float, width: float, tol: float,
+                 points: int = 17, rounds: int = 5) -> tuple[float, float]:
+    """The centre of ``[t0 - width, t0 + width]`` where ``min(R(t), t - a, b - t)`` seems
+    largest (``R`` by :func:`_polish_at` on a grid, the grid narrowed about the best point
+    each round): ``(estimate, t)``. The witnesses found stay (they also lower ``U``)."""
+    a, b = float(env.a), float(env.b)
+    best = (-math.inf, t0)
+    for _ in range(rounds):
+        ts = np.clip(np.linspace(best[1] - width, best[1] + width, points), a, b)
+        R = _polish_at(env, gn, cm, ts, tol)
+        f = np.minimum(R, np.minimum(ts - a, b - ts))
+        f[~np.isfinite(R)] = -math.inf
+        i = int(np.argmax(f))
+        if f[i] > best[0]:
+            best = (float(f[i]), float(ts[i]))
+        width *= 4 / (points - 1)
+    return best
 
 
 def _float_cones(env: _Envelope, gn: Geometry, cm: ConfigurationMap, tol: float,
@@ -1531,46 +1752,90 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     env = _Envelope(a / L, b / L)
     cm = ConfigurationMap(gn)
     tf = float(tol)
-    polishes = 0
+    polishes = covers = run = 0
     target = None
     _float_cones(env, gn, cm, tf)
     if log is not None:
         log(f"common stroke: {len(env.cones)} witnesses from float grids of the slices")
-    while True:
-        ub, t_u = env.upper()
-        lb, centre, cube = env.lower()
-        if ub <= 0:
-            break                                   # no centre left: no stroke with modes
-        if lb > 0 and ub <= (1 + tf) * float(lb) * (1 - 1e-12):
-            ubq, _ = env.upper(exact=True)
-            if ubq <= (1 + tol) * lb:
-                target = ubq
-                break
-        goal = (1 + tf) * float(lb) if lb > 0 else 0.0
-        if _continue(env, gn, cm, t_u, tf, goal):
-            polishes += 1
-            if polishes > 100 * cubes_allowed:
-                raise LimitError("common stroke: Newton's method ran too many times "
-                                 f"({polishes}) without the bounds meeting")
-            continue
+    # coarse to fine: each stage's lower bound is within its tolerance of the optimum, so the
+    # next stage covers (pushes U below the bound) where the surface is far, and refines the
+    # narrow zone near the optimum only
+    stages = [x for x in (Fraction(1, 100), Fraction(1, 10 ** 4)) if x > 10 * tol] + [tol]
+    slack, target = 1.0, None
+    cube_tol = max(_round(tol / 4, up=False, digits=2), TOLERANCE_RANGE[0])
+
+    def prove(t: Fraction, tol_run: Fraction) -> None:
         if len(env.cubes) >= cubes_allowed:
             raise LimitError(f"common stroke: the budget of {cubes_allowed} proved cubes ran "
                              f"out with the bounds {float(lb * L):.9g} and {ub * float(L):.9g}"
                              " apart by more than the tolerance: raise max_cubes or the "
                              "tolerance")
-        tq = _round(Fraction(t_u), up=False, digits=12)
-        done = [c for c in env.cubes if c["t"] == tq]
-        # a proved cube costs about the same at any tolerance (the Lagrangian bounds are
-        # tight to second order): at half the stroke's, so that one cube at the optimum ends
-        t_run = tol / 2
-        if done:
-            t_run = min(t_run, min(c["tol"] for c in done) / 10)
-        t_run = max(_round(t_run, up=False, digits=2), TOLERANCE_RANGE[0])
-        _stroke_cube(env, gn, tq, t_run, budget, g, L, sextic, log)
+        _stroke_cube(env, gn, t, tol_run, budget, g, L, sextic, log)
+
+    for st in stages:
+        sf = float(st)
+        fresh, apex_due, run = True, True, 0
+        while True:
+            ub, t_u = env.upper()
+            lb, centre, cube = env.lower()
+            if ub <= 0:
+                break                               # no centre left: no stroke with modes
+            if lb > 0 and ub <= (1 + sf) * float(lb) * (1 - 1e-12) * slack:
+                if st != tol:
+                    break
+                ubq, _ = env.upper(exact=True)
+                if ubq <= (1 + tol) * lb:
+                    target = ubq
+                    break
+                slack *= 1 - sf / 4             # floats too hopeful: ask for a bit more
+            goal = (1 + sf) * float(lb) if lb > 0 else 0.0
+            # 1. the best apex: a polished visible cone is the nearest singular point to its
+            # apex, so its height estimates R there; refined on grids about it, a proved
+            # cube at the best centre raises the lower bound most
+            if apex_due and lb > 0:
+                apex_due = False
+                t_b = env.best_apex()
+                if t_b is not None:
+                    est, tb = _refine_apex(env, gn, cm, float(t_b[1]),
+                                           2 * max(ub - t_b[0], sf * t_b[0]), sf)
+                    if est > t_b[0]:
+                        t_b = (est, _round(Fraction(tb), up=False, digits=12))
+                    near = any(abs(c["t"] - t_b[1]) <= Fraction(sf) * t_b[0] / 8
+                               for c in env.cubes)
+                    if not near and t_b[0] > float(lb) * (1 + sf / 4):
+                        prove(t_b[1], cube_tol)
+                        fresh, apex_due, run = True, True, 0
+                        continue
+            # 2. where the surface is farther than the lower bound allows, push U below it
+            if fresh and lb > 0:
+                rounds = 0
+                while rounds < 40 and _cover(env, gn, cm, (1 + sf / 2) * float(lb), sf):
+                    rounds += 1
+                covers += rounds
+                fresh, apex_due = False, rounds > 0
+                continue
+            # 3. the top of U by Newton's method from the cones about it
+            if run < 30 and _continue(env, gn, cm, t_u, sf, goal):
+                polishes += 1
+                run += 1
+                continue
+            # 4. a proved cube at the top (a cube costs about the same at any tolerance: the
+            # Lagrangian bounds are tight to second order)
+            tq = _round(Fraction(t_u), up=False, digits=12)
+            done = [c for c in env.cubes if c["t"] == tq]
+            t_run = cube_tol
+            if done:
+                t_run = max(_round(min(c["tol"] for c in done) / 10, up=False, digits=2),
+                            TOLERANCE_RANGE[0])
+            prove(tq, t_run)
+            fresh, apex_due, run = True, True, 0
+        if ub <= 0:
+            break
     lb, centre, cube = env.lower()
     comps = [(float(lo * L), float(hi * L)) for lo, hi, m in env.components() if m == 0]
     proof = {"rho_range": [_text(a), _text(b)], "tolerance": _text(tol),
              "cubes": len(env.cubes), "newton_continuations": polishes,
+             "cover_rounds": covers,
              "witnesses": len(env.cones),
              "boxes_evaluated": sum(c["boxes"] for c in env.cubes),
              "budget_per_cube": budget,
@@ -1585,8 +1850,10 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     lo, hi = (centre - lb) * L, (centre + lb) * L
     r_lo, r_hi = lb * L, _round(target, up=True) * L
     # the cones that pin the upper bound: those nearest the optimum
-    tt = float(centre)
-    pins = sorted(env.cones, key=lambda c: float(max(c.v - centre, centre - c.u)))[:2]
+    Fc = env._floats()
+    near = np.argsort(np.maximum(Fc[:, 3] - float(centre), float(centre) - Fc[:, 2]),
+                      kind="stable")[:2]
+    pins = [env.cones[int(k)] for k in near]
     notes = []
     if hi == b:
         notes.append(f"the stroke ends at rho_max = {_text(b)}: the leg lengths allowed limit "
@@ -1594,7 +1861,6 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     if lo == a and a > 0:
         notes.append(f"the stroke starts at rho_min = {_text(a)}: the leg lengths allowed "
                      "limit it")
-    del tt
     return JointLimits("stroke", (lo,) * 3, (hi,) * 3, r_lo, r_hi, cube["modes"],
                        (centre * L,) * 3, [_scaled_witness(c.w, L) for c in pins], proof,
                        seconds, "global", "; ".join(notes))

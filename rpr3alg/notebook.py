@@ -42,7 +42,7 @@ from .core.verdicts import RangeCompleteness, SliceCompleteness
 from .maps.aspects import located_modes
 from .maps.connect import connectivity, motion_table, pair_rows
 from .maps.figures import draw_cspace, draw_joint
-from .workflow.config import CONTRACT
+from .workflow.config import CONTRACT, read_joint_limits
 from .workflow.folders import check_results_folder
 from .workflow.stages import RESULTS, STAGES, check_stage_inputs, stage_runner
 
@@ -185,6 +185,34 @@ class Manipulator:
                                 "step)), then explorer()")
         self.sweep(*self._sweep)    # its files again (critical_values() may have replaced some)
         return self._run("explorer", {})["html"]
+
+    def joint_limits(self, rho1=None, rho2=None, rho3=None, shape: str = "cube",
+                     stroke: str | None = None, start=None, stop=None,
+                     tolerance="1e-6") -> pd.DataFrame:
+        """Joint limits free of singularity, proved: the largest cube (``shape="cube"``) or a
+        largest box (``"box"``) of the joint space about the point ``(rho1, rho2, rho3)``, or
+        with ``stroke="common"`` the widest stroke ``[lo, hi]`` of all three legs within
+        ``[start, stop]`` (a ``joint_limits:`` entry of the config). Returns the stage's row
+        (``joint_limits.csv``: exact endpoints as text, ``r_lo <= r <= r_hi``, the assembly
+        modes inside), with the answer in full (witnesses, proof) in ``attrs["answer"]`` and
+        the figure in ``attrs["png"]``."""
+        entry = {"geometry": self.geometry.name, "tolerance": tolerance}
+        given = {"rho1": rho1, "rho2": rho2, "rho3": rho3, "from": start, "to": stop,
+                 "stroke": stroke, "shape": None if stroke is not None else shape}
+        entry.update({k: v for k, v in given.items() if v is not None})
+        names = {"from": "start", "to": "stop"}     # the config's keys, the API's arguments
+        try:
+            (checked,) = read_joint_limits({"joint_limits": [entry]},
+                                           {self.geometry.name: self.geometry})
+        except ConfigError as exc:
+            key = exc.key.removeprefix("joint_limits[0]").lstrip(".") or "joint_limits"
+            raise ConfigError(names.get(key, key), exc.value, exc.rule) from None
+        self._run("derive", {})
+        out = self._run("joint_limits", {"entries": [checked.as_json()]})
+        frame = pd.read_csv(out["table"], dtype=str, keep_default_na=False)
+        frame.attrs.update(answer=read_sidecar(out["sidecar"])["summary"]["answers"][0],
+                           png=out["png"])
+        return frame
 
     def critical_values(self, start, stop, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
         """Every ``rho1`` in ``[start, stop]`` where the cusp count changes (the critical stage's

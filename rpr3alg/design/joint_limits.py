@@ -1864,3 +1864,173 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     return JointLimits("stroke", (lo,) * 3, (hi,) * 3, r_lo, r_hi, cube["modes"],
                        (centre * L,) * 3, [_scaled_witness(c.w, L) for c in pins], proof,
                        seconds, "global", "; ".join(notes))
+
+
+# --- the stage: the config's entries of a geometry, its table, sidecar and figure -------------
+
+#: the columns of ``joint_limits.csv``: exact decimal (or ``p/q``) text, then float display
+TABLE_COLUMNS = ["entry", "shape", "rho1_min", "rho1_max", "rho2_min", "rho2_max", "rho3_min",
+                 "rho3_max", "r_lo", "r_hi", "modes", "proof", "optimum", "tolerance",
+                 "witnesses", "rho1_min_float", "rho1_max_float", "rho2_min_float",
+                 "rho2_max_float", "rho3_min_float", "rho3_max_float", "r_lo_float",
+                 "r_hi_float"]
+
+
+def answer(g: Geometry, entry: dict, sextic=None, log=None) -> JointLimits:
+    """One ``joint_limits`` entry answered (``entry``: ``{shape, point, from, to, tolerance}``
+    as the config's :class:`rpr3alg.workflow.config.JointLimitsEntry` writes it): the cube or
+    the box about ``point``, or the common stroke within ``[from, to]``."""
+    shape, tol = entry.get("shape"), entry.get("tolerance", DEFAULT_TOLERANCE)
+    if shape == "common":
+        return common_stroke(g, entry.get("from"), entry.get("to"), tol, sextic=sextic, log=log)
+    if shape not in ("cube", "box"):
+        raise ConfigError("shape", shape, "must be cube, box or common")
+    point = joint_point_argument(entry.get("point"), "point")
+    search = singularity_free_box if shape == "box" else singularity_free_cube
+    return search(g, point, tol, sextic=sextic)
+
+
+def proof_text(res: JointLimits) -> str:
+    """What is proved of an answer, in a few words (the table's ``proof`` column)."""
+    if res.r_lo == 0:
+        return "on the singularity surface: half-width 0"
+    head = (f"free box proved, a certified singular point within r_hi "
+            f"({len(res.witnesses)} witness{'es' if len(res.witnesses) != 1 else ''})")
+    if res.modes == 0:
+        return head + "; outside the workspace (no assembly mode)"
+    return head + f"; {res.modes} assembly modes, certified at the centre"
+
+
+def table_row(k: int, res: JointLimits) -> dict:
+    """The row of ``joint_limits.csv`` of answer ``k`` (from 1)."""
+    row = {"entry": k, "shape": res.shape, "r_lo": _text(res.r_lo), "r_hi": _text(res.r_hi),
+           "modes": res.modes, "proof": proof_text(res), "optimum": res.optimum,
+           "tolerance": res.proof.get("tolerance", ""), "witnesses": len(res.witnesses),
+           "r_lo_float": repr(float(res.r_lo)), "r_hi_float": repr(float(res.r_hi))}
+    for name, lo, hi in zip(NAMES, res.lower, res.upper):
+        row.update({f"{name}_min": _text(lo), f"{name}_max": _text(hi),
+                    f"{name}_min_float": repr(float(lo)), f"{name}_max_float": repr(float(hi))})
+    return row
+
+
+def record(res: JointLimits) -> dict:
+    """An answer for the sidecar: all of :meth:`JointLimits.as_dict` but its time (the same
+    config gives the same bytes; the time is in the log)."""
+    out = res.as_dict()
+    out.pop("seconds", None)
+    return out
+
+
+def surface_points(g: Geometry, window, slices: int = 41, angles: int = 360,
+                   through: Fraction | None = None) -> np.ndarray:
+    """Points ``(rho1, rho2, rho3)`` of the singularity surface in the joint-space box
+    ``window`` (three ``(lo, hi)``), floats for the figure: ``Delta``'s sign changes along
+    ``theta1`` on a grid of ``(rho1, alpha, theta1)``, placed by linear interpolation (the
+    slice ``rho1 = through`` among the grid's)."""
+    cm = ConfigurationMap(g)
+    (l1, h1), (l2, h2), (l3, h3) = [(float(a), float(b)) for a, b in window]
+    rho1s = np.linspace(max(l1, 0.0), h1, slices)
+    if through is not None:
+        rho1s = np.unique(np.append(rho1s, float(through)))
+    a = np.linspace(-math.pi, math.pi, angles, endpoint=False)
+    A, T = np.meshgrid(a, a, indexing="ij")
+    out = []
+    for r in rho1s:
+        D, R2, R3 = cm.floats(r, A, T)
+        Dn = np.roll(D, -1, axis=1)
+        i, j = np.nonzero(np.sign(D) * np.sign(Dn) < 0)
+        if not len(i):
+            continue
+        w = D[i, j] / (D[i, j] - Dn[i, j])
+        r2 = np.sqrt(np.maximum(R2[i, j] + w * (np.roll(R2, -1, 1)[i, j] - R2[i, j]), 0))
+        r3 = np.sqrt(np.maximum(R3[i, j] + w * (np.roll(R3, -1, 1)[i, j] - R3[i, j]), 0))
+        keep = (r2 >= l2) & (r2 <= h2) & (r3 >= l3) & (r3 <= h3)
+        out.append(np.column_stack([np.full(keep.sum(), r), r2[keep], r3[keep]]))
+    return np.concatenate(out) if out else np.zeros((0, 3))
+
+
+def _window(res: JointLimits) -> list[tuple[float, float]]:
+    """The joint-space box the figure shows about an answer: the box and as much again."""
+    lo, hi = [float(x) for x in res.lower], [float(x) for x in res.upper]
+    pad = max(max(h - l for l, h in zip(lo, hi)), 1e-3 * max(1.0, *map(abs, hi)))
+    return [(max(l - pad, 0.0), h + pad) for l, h in zip(lo, hi)]
+
+
+def draw(g: Geometry, results: list[JointLimits], stem) -> list:
+    """The figure: for each answer, its box inside the singularity surface (the paper's Fig. 6
+    view) and the box's three mid-slices with the surface's sections."""
+    from ..plot import mpl, save
+    plt = mpl()
+    n = max(len(results), 1)
+    fig = plt.figure(figsize=(15, 3.9 * n))
+    for k, res in enumerate(results):
+        win = _window(res)
+        mid = [(float(lo) + float(hi)) / 2 for lo, hi in zip(res.lower, res.upper)]
+        pts = surface_points(g, win, through=Fraction(res.lower[0] + res.upper[0], 2))
+        ax = fig.add_subplot(n, 4, 4 * k + 1, projection="3d")
+        if len(pts):
+            step = max(1, len(pts) // 15000)
+            ax.scatter(*pts[::step].T, s=0.3, c="0.55", alpha=0.35, depthshade=False,
+                       rasterized=True)
+        lo, hi = [float(x) for x in res.lower], [float(x) for x in res.upper]
+        for c in range(8):
+            p = [hi[i] if c >> i & 1 else lo[i] for i in range(3)]
+            for i in range(3):
+                if not c >> i & 1:
+                    q = list(p)
+                    q[i] = hi[i]
+                    ax.plot(*zip(p, q), color="tab:blue", lw=1.4)
+        ax.set_xlabel(r"$\rho_1$"), ax.set_ylabel(r"$\rho_2$"), ax.set_zlabel(r"$\rho_3$")
+        ax.set_title(f"{k + 1}: {res.shape}, r = {float(res.r_lo):.6g}, {res.modes} modes",
+                     fontsize=9)
+        for j, (fixed, (u, v)) in enumerate(((0, (1, 2)), (1, (0, 2)), (2, (0, 1)))):
+            ax2 = fig.add_subplot(n, 4, 4 * k + 2 + j)
+            slab = (win[fixed][1] - win[fixed][0]) / 80
+            near = pts[np.abs(pts[:, fixed] - mid[fixed]) <= (0 if fixed == 0 else slab)] \
+                if len(pts) else pts
+            if len(near):
+                ax2.scatter(near[:, u], near[:, v], s=0.6, c="tab:red", rasterized=True)
+            ax2.add_patch(plt.Rectangle((lo[u], lo[v]), hi[u] - lo[u], hi[v] - lo[v],
+                                        fill=False, ec="tab:blue", lw=1.4))
+            ax2.plot([float(res.centre[u])], [float(res.centre[v])], "+", color="tab:blue")
+            ax2.set_xlim(*win[u]), ax2.set_ylim(*win[v])
+            ax2.set_xlabel(rf"$\rho_{u + 1}$"), ax2.set_ylabel(rf"$\rho_{v + 1}$")
+            ax2.set_title(rf"$\rho_{fixed + 1}$ = {mid[fixed]:.6g}"
+                          + ("" if fixed == 0 else " (a slab)"), fontsize=9)
+            ax2.set_aspect("equal", adjustable="box")
+    fig.suptitle(f"Singularity-free joint limits of {g.name}: the boxes (blue), the singularity "
+                 "surface (grey; its sections red)", fontsize=10)
+    fig.tight_layout()
+    return save(fig, stem)
+
+
+def run(DK: str, geometry: Geometry, entries: list, table: str, png: str, svg: str,
+        sidecar: str) -> list[str]:
+    """The stage ``joint_limits``: every ``joint_limits`` entry of a geometry answered with its
+    two-sided proof, ``joint_limits.csv`` (a row an entry), the answers in full in the sidecar
+    ``joint_limits.json`` (witnesses, proof summaries) and the figure; returns a line an
+    answer."""
+    from ..core.artifacts import read_poly, write_sidecar, write_table
+    from ..core.polys import DK as DK_RING
+    from ..plot import stem_of
+    g = geometry_argument(geometry)
+    if not isinstance(entries, list) or not entries:
+        raise ConfigError("joint_limits", entries, "must be a non-empty list of entries")
+    sextic = read_poly(DK, DK_RING)
+    results = []
+    for k, e in enumerate(entries, 1):
+        started = time.perf_counter()
+        res = answer(g, e, sextic, log=lambda line, k=k: print(
+            f"joint limits: entry {k}: {line}", flush=True))
+        print(f"joint limits: entry {k} ({res.shape}): half-width in [{float(res.r_lo):.9g}, "
+              f"{float(res.r_hi):.9g}], {res.modes} assembly modes, {res.optimum} optimum, "
+              f"{time.perf_counter() - started:.1f} s", flush=True)
+        results.append(res)
+    write_table(table, [table_row(k, r) for k, r in enumerate(results, 1)], TABLE_COLUMNS)
+    paths = draw(g, results, stem_of(png, svg))
+    write_sidecar(sidecar, "joint_limits", {"geometry": g.name, "entries": entries},
+                  inputs=[DK], outputs=[table, *paths],
+                  summary={"answers": [record(r) for r in results]})
+    return [f"{r.shape} [{float(lo):.9g}, {float(hi):.9g}]^3 ({r.modes} modes)" if r.shape ==
+            "stroke" else f"{r.shape}: half-width {float(r.r_lo):.9g} ({r.modes} modes)"
+            for r in results for lo, hi in [(r.lower[0], r.upper[0])]]

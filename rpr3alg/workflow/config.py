@@ -545,7 +545,7 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
         completeness=_completeness(cfg, geometries),
         trajectories=[Trajectory(**t) for _, t in _entries(
             cfg, "trajectories", "trajectory", "{geometry, rho1, cusp, radius}", geometries)],
-        connect=_connect(cfg, geometries), joint_limits=_joint_limits(cfg, geometries),
+        connect=_connect(cfg, geometries), joint_limits=read_joint_limits(cfg, geometries),
         panels=_panels(cfg, geometries),
         conjecture=_conjecture(cfg, geometries), max_cusps=_max_cusps(cfg, geometries),
         job_server=read("job_server", cfg.get("job_server", ABSENT)))
@@ -608,7 +608,10 @@ def _connect(cfg: Mapping, geometries: Mapping) -> list[Connect]:
     return out
 
 
-def _joint_limits(cfg: Mapping, geometries: Mapping) -> list[JointLimitsEntry]:
+def read_joint_limits(cfg: Mapping, geometries: Mapping) -> list[JointLimitsEntry]:
+    """The ``joint_limits`` entries of ``cfg`` (geometry names: those of ``geometries``),
+    checked: a point of positive leg lengths (a cube, a box) or ``stroke: common`` with an
+    optional ``[from, to]``, a tolerance in ``[1e-12, 0.1]``, no entry twice."""
     out: list[JointLimitsEntry] = []
     for key, e in _entries(cfg, "joint_limits", "joint limits", "{geometry, rho1, rho2, rho3, "
                            "shape} or {geometry, stroke: common}", geometries):

@@ -2,7 +2,10 @@
 import subprocess
 import sys
 
+import pytest
 
+
+@pytest.mark.slow            # three to four minutes: every figure of the bench, once
 def test_benchmark_prints_all_figures():
     p = subprocess.run([sys.executable, "-m", "rpr3alg.bench", "--repeat", "1", "--sweep", "20",
                         "--no-pari", "--no-critical", "--conjecture-pairs", "2",

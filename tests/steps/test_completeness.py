@@ -122,7 +122,9 @@ def _random_slices(n: int, seed: int):
     return [random_case(rng.randrange(10**9)) for _ in range(n)]
 
 
-@pytest.mark.parametrize("chunk", range(4))
+# one chunk of 50 by default, the other 150 geometries with -m slow
+@pytest.mark.parametrize("chunk", [c if c < 1 else pytest.param(c, marks=pytest.mark.slow)
+                                   for c in range(4)])
 def test_200_random_geometries_are_complete(chunk):
     """Every slice of 200 random geometries (50 per chunk): proved, no cusp outside Q."""
     for g, rho1 in _random_slices(200, 2026)[50 * chunk:50 * (chunk + 1)]:

@@ -16,7 +16,7 @@ import pytest
 
 from ..helpers import ROOT, workflow_artifacts
 
-pytestmark = pytest.mark.slurm
+pytestmark = [pytest.mark.slurm, pytest.mark.slow]
 
 SCRIPT = ROOT / "scripts" / "slurm_cluster.sh"
 BINARIES = ("slurmctld", "slurmd", "munged", "sinfo", "sbatch", "squeue")

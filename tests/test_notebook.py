@@ -231,3 +231,22 @@ def test_a_damaged_artifact_is_refused_as_the_stage_commands_refuse_it(tmp_path)
     Q.unlink()
     assert len(s.cusps) == len(analyse_slice(m.geometry, Fraction(5, 2), digits=30).cusps)
     assert check_input(Q) == Q
+
+
+def test_joint_limits_from_the_api_are_the_stages_and_the_librarys(tmp_path):
+    """``m.joint_limits(...)`` runs the joint_limits stage on one entry: its row is the
+    library's answer (a second call of :func:`singularity_free_cube`), the figure is written,
+    bad arguments are refused naming the API's argument before any work."""
+    from rpr3alg.design.joint_limits import singularity_free_cube
+    m = rpr3alg.Manipulator.from_text("second", tmp_path, **SECOND)
+    row = m.joint_limits(5, "1.5", "1.2")
+    direct = singularity_free_cube(m.geometry, ("5", "1.5", "1.2"))
+    assert list(row["entry"]) == ["1"] and row["shape"][0] == "cube"
+    assert Fraction(row["r_lo"][0]) == direct.r_lo and int(row["modes"][0]) == direct.modes
+    assert row.attrs["png"].is_file() and row.attrs["answer"]["witnesses"]
+    for kwargs, key in ((dict(stroke="common", start=3, stop=2), "stop"),
+                        (dict(rho1=5, rho2=1.5, rho3=1.2), "rho2"),
+                        (dict(rho1=5, rho2="1.5"), "joint_limits")):
+        with pytest.raises(ConfigError) as err:
+            m.joint_limits(**kwargs)
+        assert err.value.key == key, str(err.value)

@@ -1882,7 +1882,22 @@ def answer(g: Geometry, entry: dict, sextic=None, log=None) -> JointLimits:
     the box about ``point``, or the common stroke within ``[from, to]``."""
     shape, tol = entry.get("shape"), entry.get("tolerance", DEFAULT_TOLERANCE)
     if shape == "common":
-        return common_stroke(g, entry.get("from"), entry.get("to"), tol, sextic=sextic, log=log)
+        res = common_stroke(g, entry.get("from"), entry.get("to"), tol, sextic=sextic, log=log)
+        default_lo, default_hi = default_stroke_range(g)
+        ends = [(res.lower[0], default_lo if entry.get("from") is None else
+                 leg_length(entry["from"], "from", allow_zero=True), "lower", "from"),
+                (res.upper[0], default_hi if entry.get("to") is None else
+                 leg_length(entry["to"], "to"), "upper", "to")]
+        margin = 10 * tolerance_argument(tol) * res.r_lo
+        for value, end, which, key in ends:
+            if res.r_lo > 0 and abs(value - end) <= margin:
+                # the stroke met the searched range, not the surface: a wider one may lie past
+                res.note = (f"the stroke reaches the range's {which} end {key} = {_text(end)}"
+                            + (" (by default twice the longest side of base and platform)"
+                               if entry.get(key) is None else "")
+                            + f": a wider stroke may lie beyond it; give another {key} to "
+                            "search there")
+        return res
     if shape not in ("cube", "box"):
         raise ConfigError("shape", shape, "must be cube, box or common")
     point = joint_point_argument(entry.get("point"), "point")
@@ -1897,8 +1912,10 @@ def proof_text(res: JointLimits) -> str:
     head = (f"free box proved, a certified singular point within r_hi "
             f"({len(res.witnesses)} witness{'es' if len(res.witnesses) != 1 else ''})")
     if res.modes == 0:
-        return head + "; outside the workspace (no assembly mode)"
-    return head + f"; {res.modes} assembly modes, certified at the centre"
+        head += "; outside the workspace (no assembly mode)"
+    else:
+        head += f"; {res.modes} assembly modes, certified at the centre"
+    return head + (f"; {res.note}" if res.note else "")
 
 
 def table_row(k: int, res: JointLimits) -> dict:
@@ -1921,31 +1938,47 @@ def record(res: JointLimits) -> dict:
     return out
 
 
-def surface_points(g: Geometry, window, slices: int = 41, angles: int = 360,
+def surface_points(g: Geometry, window, slices: int = 81, coarse: int = 180, fine: int = 12,
                    through: Fraction | None = None) -> np.ndarray:
     """Points ``(rho1, rho2, rho3)`` of the singularity surface in the joint-space box
-    ``window`` (three ``(lo, hi)``), floats for the figure: ``Delta``'s sign changes along
-    ``theta1`` on a grid of ``(rho1, alpha, theta1)``, placed by linear interpolation (the
-    slice ``rho1 = through`` among the grid's)."""
+    ``window`` (three ``(lo, hi)``), floats for the figure: on each slice ``rho1`` of a grid
+    (with ``rho1 = through``), the cells of a coarse grid of ``(alpha, theta1)`` where
+    ``Delta`` changes sign and the legs reach the window are sampled ``fine`` times finer, and
+    each sign change there is placed by linear interpolation."""
     cm = ConfigurationMap(g)
     (l1, h1), (l2, h2), (l3, h3) = [(float(a), float(b)) for a, b in window]
     rho1s = np.linspace(max(l1, 0.0), h1, slices)
     if through is not None:
         rho1s = np.unique(np.append(rho1s, float(through)))
-    a = np.linspace(-math.pi, math.pi, angles, endpoint=False)
+    step = 2 * math.pi / coarse
+    a = -math.pi + step * np.arange(coarse + 1)
     A, T = np.meshgrid(a, a, indexing="ij")
+    sub = np.arange(fine + 1) / fine * step
     out = []
     for r in rho1s:
         D, R2, R3 = cm.floats(r, A, T)
-        Dn = np.roll(D, -1, axis=1)
-        i, j = np.nonzero(np.sign(D) * np.sign(Dn) < 0)
-        if not len(i):
+        corners = [(slice(None, -1), slice(None, -1)), (slice(1, None), slice(None, -1)),
+                   (slice(None, -1), slice(1, None)), (slice(1, None), slice(1, None))]
+        sD = np.stack([np.sign(D[c]) for c in corners])
+        r2 = np.sqrt(np.maximum(np.stack([R2[c] for c in corners]), 0))
+        r3 = np.sqrt(np.maximum(np.stack([R3[c] for c in corners]), 0))
+        pad2, pad3 = (h2 - l2) / 8, (h3 - l3) / 8
+        hit = ((sD.min(0) < 0) & (sD.max(0) > 0) & (r2.max(0) >= l2 - pad2)
+               & (r2.min(0) <= h2 + pad2) & (r3.max(0) >= l3 - pad3) & (r3.min(0) <= h3 + pad3))
+        ci, cj = np.nonzero(hit)
+        if not len(ci):
             continue
-        w = D[i, j] / (D[i, j] - Dn[i, j])
-        r2 = np.sqrt(np.maximum(R2[i, j] + w * (np.roll(R2, -1, 1)[i, j] - R2[i, j]), 0))
-        r3 = np.sqrt(np.maximum(R3[i, j] + w * (np.roll(R3, -1, 1)[i, j] - R3[i, j]), 0))
-        keep = (r2 >= l2) & (r2 <= h2) & (r3 >= l3) & (r3 <= h3)
-        out.append(np.column_stack([np.full(keep.sum(), r), r2[keep], r3[keep]]))
+        fa = a[ci][:, None, None] + sub[None, :, None]
+        ft = a[cj][:, None, None] + sub[None, None, :]
+        fa, ft = np.broadcast_arrays(fa, ft)
+        fD, fR2, fR3 = cm.floats(r, fa, ft)
+        d0, d1 = fD[:, :, :-1], fD[:, :, 1:]
+        k, u, v = np.nonzero(np.sign(d0) * np.sign(d1) < 0)
+        w = d0[k, u, v] / (d0[k, u, v] - d1[k, u, v])
+        q2 = np.sqrt(np.maximum(fR2[k, u, v] + w * (fR2[k, u, v + 1] - fR2[k, u, v]), 0))
+        q3 = np.sqrt(np.maximum(fR3[k, u, v] + w * (fR3[k, u, v + 1] - fR3[k, u, v]), 0))
+        keep = (q2 >= l2) & (q2 <= h2) & (q3 >= l3) & (q3 <= h3)
+        out.append(np.column_stack([np.full(keep.sum(), r), q2[keep], q3[keep]]))
     return np.concatenate(out) if out else np.zeros((0, 3))
 
 

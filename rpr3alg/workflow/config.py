@@ -125,7 +125,7 @@ CONTRACT: dict[str, Key] = {
                                 "singularity surface)", choices=JOINT_SHAPES),
     "joint_limits[].stroke": Key("choice", None, "common: the widest [lo, hi] with [lo, hi]^3 "
                                  "singularity-free and inside the workspace (no point then)",
-                                 choices=(None, "common")),
+                                 choices=("common",)),
     "joint_limits[].from": Key("any", None, "the common stroke's lowest lo (default: 0)"),
     "joint_limits[].to": Key("any", None, "the common stroke's highest hi (default: the legs' "
                              "longest reach)"),
@@ -183,7 +183,9 @@ def _boolean(value: object, key: str, spec: Key, ctx) -> bool:
     return value
 
 
-def _choice(value: object, key: str, spec: Key, ctx) -> str:
+def _choice(value: object, key: str, spec: Key, ctx) -> str | None:
+    if value is None and spec.default is None:       # an optional choice not made
+        return None
     if value not in spec.choices:
         raise ConfigError(key, value, f"must be one of {', '.join(spec.choices)}")
     return value
@@ -625,7 +627,8 @@ def read_joint_limits(cfg: Mapping, geometries: Mapping) -> list[JointLimitsEntr
                                                                     allow_zero=True)
             stop = None if e.get("to") is None else leg_length(e["to"], f"{key}.to")
             if start is not None and stop is not None and start >= stop:
-                raise ConfigError(f"{key}.to", e["to"], f"must be above from ({e['from']})")
+                raise ConfigError(f"{key}.to", e["to"], f"must be above the stroke's lower end "
+                                  f"({e['from']})")
             entry = JointLimitsEntry(e["geometry"], "common", None, start, stop, e["tolerance"])
         else:
             if len(given) != 3:

@@ -234,3 +234,44 @@ def test_job_server_is_a_boolean_also_as_command_line_text():
     for bad in ("yes", "1", 1, None):
         with pytest.raises(ConfigError, match="job_server.*must be true or false"):
             settings(_cfg(job_server=bad))
+
+
+def test_joint_limits_entries_are_exact_and_checked():
+    st = settings(_cfg(joint_limits=[
+        {"geometry": "paper", "rho1": "20", "rho2": 20, "rho3": "20.0"},
+        {"geometry": "paper", "rho1": 20, "rho2": 20, "rho3": 21, "shape": "box",
+         "tolerance": "1e-9"},
+        {"geometry": "paper", "stroke": "common", "from": 0, "to": "60"}]))
+    cube, box, stroke = st.joint_limits
+    assert cube.shape == "cube" and cube.point == (20, 20, 20)
+    assert cube.tolerance == Fraction(1, 10**6) and box.tolerance == Fraction(1, 10**9)
+    assert (stroke.shape, stroke.point, stroke.start, stroke.stop) == ("common", None, 0, 60)
+    assert stroke.as_json() == {"shape": "common", "point": None, "from": "0", "to": "60",
+                                "tolerance": "0.000001"}
+
+
+@pytest.mark.parametrize("entry, key, rule", [
+    ({"rho1": 20, "rho2": 20}, "joint_limits[0]", "needs rho1, rho2 and rho3"),
+    ({"rho1": 20, "rho2": 0, "rho3": 20}, "joint_limits[0].rho2", "positive leg length"),
+    ({"rho1": 20, "rho2": 20, "rho3": 20, "shape": "ball"}, "joint_limits[0].shape",
+     "one of cube, box"),
+    ({"stroke": "common", "rho1": 20}, "joint_limits[0]", "takes no point and no shape"),
+    ({"stroke": "common", "from": 30, "to": 20}, "joint_limits[0].to", "above the stroke's"),
+    ({"stroke": "all"}, "joint_limits[0].stroke", "must be one of"),
+    ({"rho1": 20, "rho2": 20, "rho3": 20, "to": 30}, "joint_limits[0].to", "common stroke only"),
+    ({"rho1": 20, "rho2": 20, "rho3": 20, "tolerance": "0.5"}, "joint_limits[0].tolerance",
+     "[1e-12, 0.1]"),
+    ({"rho1": 20, "rho2": 20, "rho3": 20, "tolerance": "-1"}, "joint_limits[0].tolerance",
+     "positive"),
+    ({"rho1": 20, "rho2": 20, "rho3": 20, "size": 3}, "joint_limits[0].size", "not a"),
+])
+def test_bad_joint_limits_entries_name_the_key(entry, key, rule):
+    with pytest.raises(ConfigError) as err:
+        settings(_cfg(joint_limits=[{"geometry": "paper", **entry}]))
+    assert err.value.key == key and rule in str(err.value), str(err.value)
+
+
+def test_a_repeated_joint_limits_entry_is_refused():
+    e = {"geometry": "paper", "rho1": 20, "rho2": 20, "rho3": 20}
+    with pytest.raises(ConfigError, match="repeats joint_limits\\[0\\]"):
+        settings(_cfg(joint_limits=[e, {**e, "rho1": "20.0"}]))

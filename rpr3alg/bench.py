@@ -50,6 +50,7 @@ PAPER = {"A2x": "15.91", "A3x": "0", "A3y": "10", "d1": "17.04", "d2": "16.54", 
 TARGETS = {"slice_kernel_s": 0.3, "slice_paper_s": 1.5, "sweep_slices_per_s": 200.0,
            "peak_memory_mb": 1024.0, "pari_ratio": 2.0, "pictures_s": 10.0,
            "connect_slice_s": 5.0, "connect_joint_s": 60.0, "thin_case_s": 10.0,
+           "joint_limits_s": 10.0,
            # what studies wait for
            "workflow_ratio": 1.2, "small_job_s": 0.25, "resultant_job_pari_ratio": 0.25,
            "trajectory_job_s": 3.0, "max_cusps_hours": 1.0}
@@ -275,6 +276,23 @@ def thin_rows(rep: int) -> None:
               f"{_verdict(t, TARGETS['thin_case_s'])})")
 
 
+def joint_limits_rows(g: Geometry, rep: int) -> None:
+    """The design of joint limits: the largest singularity-free cube about a point and the
+    widest common stroke of the three legs, each proved from both sides."""
+    from .design.joint_limits import common_stroke, singularity_free_cube
+    from .steps.derive import direct_kinematics
+    sextic = direct_kinematics(g)
+    for what, fn in (("singularity-free cube at (20, 20, 20)",
+                      lambda: singularity_free_cube(g, ("20", "20", "20"), sextic=sextic)),
+                     ("widest common stroke", lambda: common_stroke(g, sextic=sextic))):
+        t, res = _median_time(fn, rep)
+        got = (f"[{float(res.lower[0]):.6f}, {float(res.upper[0]):.6f}]^3"
+               if res.shape == "stroke" else f"half-width {float(res.r_lo):.6f}")
+        print(f"  {what:<40} {t:6.2f} s   {got}, r_hi/r_lo - 1 = "
+              f"{float(res.r_hi / res.r_lo - 1):.1e}, {res.modes} modes (target <= "
+              f"{TARGETS['joint_limits_s']:.0f} s: {_verdict(t, TARGETS['joint_limits_s'])})")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m rpr3alg.bench", description=__doc__)
     ap.add_argument("--rho1", default="14.98")
@@ -284,6 +302,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-pari", action="store_true")
     ap.add_argument("--no-critical", action="store_true", help="skip the critical-value stage")
     ap.add_argument("--no-connect", action="store_true", help="skip the aspects and the planner")
+    ap.add_argument("--no-joint-limits", action="store_true",
+                    help="skip the design of joint limits")
     ap.add_argument("--workflow-slices", type=int, default=20,
                     help="slices of the workflow rows (0: skip them)")
     ap.add_argument("--max-cusps-geometries", type=int, default=4,
@@ -406,6 +426,8 @@ def main(argv: list[str] | None = None) -> int:
                   f" {t:6.2f} s   {what}, strokes [{lim[0]}, {lim[1]}] (target <= "
                   f"{TARGETS[key]:.0f} s: {_verdict(t, TARGETS[key])})")
         thin_rows(rep)
+    if not args.no_joint_limits:
+        joint_limits_rows(g, rep)
     if args.workflow_slices:
         workflow_rows(g, rho1, args.workflow_slices, t_pari, args.digits, rep)
     if args.max_cusps_geometries:

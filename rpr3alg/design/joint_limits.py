@@ -1639,14 +1639,17 @@ def _polish_at(env: _Envelope, gn, cm, ts: np.ndarray, tol: float) -> np.ndarray
 def _refine_apex(env: _Envelope, gn, cm, t0: float, width: float, tol: float,
                  points: int = 17, rounds: int = 5) -> tuple[float, float]:
     """The centre of ``[t0 - width, t0 + width]`` where ``min(R(t), t - a, b - t)`` seems
-    largest (``R`` by :func:`_polish_at` on a grid, the grid narrowed about the best point
-    each round): ``(estimate, t)``. The witnesses found stay (they also lower ``U``)."""
+    largest: ``U(t)`` at the points of a grid where :func:`_polish_at` found the minimum of
+    the cube (so that ``U`` is tight there), the grid narrowed about the best point each
+    round: ``(estimate, t)``. The witnesses found stay (they also lower ``U``)."""
     a, b = float(env.a), float(env.b)
     best = (-math.inf, t0)
     for _ in range(rounds):
         ts = np.clip(np.linspace(best[1] - width, best[1] + width, points), a, b)
         R = _polish_at(env, gn, cm, ts, tol)
-        f = np.minimum(R, np.minimum(ts - a, b - ts))
+        # U itself where a minimum was found: the cone of the new witness makes it tight
+        # there, and the other cones see the other families of singular points
+        f = np.minimum(env._cone_min(ts, env._visible(False)), np.minimum(ts - a, b - ts))
         f[~np.isfinite(R)] = -math.inf
         i = int(np.argmax(f))
         if f[i] > best[0]:
@@ -1819,11 +1822,11 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
                 polishes += 1
                 run += 1
                 continue
-            # 4. a proved cube at the top (a cube costs about the same at any tolerance: the
-            # Lagrangian bounds are tight to second order)
+            # 4. a proved cube at the top, at the stage's tolerance (it excludes centres
+            # without modes and gives a first lower bound; the final ones come from step 1)
             tq = _round(Fraction(t_u), up=False, digits=12)
             done = [c for c in env.cubes if c["t"] == tq]
-            t_run = cube_tol
+            t_run = max(_round(st / 4, up=False, digits=2), TOLERANCE_RANGE[0])
             if done:
                 t_run = max(_round(min(c["tol"] for c in done) / 10, up=False, digits=2),
                             TOLERANCE_RANGE[0])

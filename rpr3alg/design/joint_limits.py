@@ -567,7 +567,7 @@ class _Search:
         side = 0
         d = q - p
         for _ in range(40):
-            s = (lo * fhi - hi * flo) / (fhi - flo)
+            s = (lo * fhi - hi * flo) / (fhi - flo) if fhi != flo else (lo + hi) / 2
             if not lo < s < hi:
                 s = (lo + hi) / 2
             fs = float(cm.floats(*(p + s * d))[0])
@@ -990,6 +990,8 @@ def _grow(gn: Geometry, lo, hi, frozen, tol: Fraction, base: float, max_boxes: i
     if R0 == math.inf:
         return probe, None, True
     R0q = Fraction(R0)
+    if cap is not None and R0q > cap:
+        R0q = cap                  # exact: float(cap) may round above it (rho > 0 kept)
     domain = (max(lo[0] - R0q, Fraction(0)) if free_lo else lo[0],
               hi[0] + R0q if free_hi else hi[0])
     s = _Search(gn, pieces, cons, domain, t, base, max_boxes)
@@ -1097,10 +1099,10 @@ def singularity_free_box(g: Geometry, point, tolerance: object = DEFAULT_TOLERAN
     as large as face pushing makes it: from the largest cube centred at the point
     (:func:`singularity_free_cube`), every face not yet touching the surface is pushed out by
     the same amount ``s``, as far as the box stays free (proved: ``s_lo``; a witness at
-    ``s_hi <= s_lo + tolerance * r`` with ``r`` the cube's half-width), and the faces the
+    ``s_hi <= s_lo + tolerance * max(r, s_hi)`` with ``r`` the cube's half-width), and the faces the
     witness touches stop there; again until every face touches the surface. Each face then has
-    a witness: a singular point within ``tolerance * r`` of it (``proof["faces"]``: the face,
-    its witness and that gap). The box is *maximal* (no face can be pushed out) but its volume
+    a witness: a singular point within that gap of it (``proof["faces"]``: the face, its
+    witness, the gap and the run that stopped it, ``proof["runs"]``). The box is *maximal* (no face can be pushed out) but its volume
     is a **local** optimum: another box holding the point may be larger (``optimum =
     "local"``). ``r_lo, r_hi``: those of the cube it grew from.
 
@@ -1730,17 +1732,30 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     bounds: every certified singular point ``s`` bounds ``R(t) <= max(max(s) - t, t -
     min(s))`` for *every* ``t`` (a cone), so the witnesses give an upper envelope ``U(t)``.
     Centres without assembly mode are excluded when a free cube proves a whole diagonal segment
-    free and counts no mode there (one count per connected free set). The loop refines where
-    ``U`` is largest: first by Newton's method along the diagonal from the cone that bounds it
-    (cheap: a family of minima followed), else by a proved cube there (which also raises the
-    lower bound), until the bounds meet.
+    free and counts no mode there (one count per connected free set). Lower bounds: the
+    sub-strokes of proved free cubes with modes.
+
+    ``R`` is Lipschitz-1 and a witness's cone has slopes +-1, so where ``R`` is flat the cones
+    must be dense (about ``1 / (slope of R)`` of them per ``tolerance * R`` of centres near the
+    optimum): they come by batches of Newton's method on the KKT systems of the cubes
+    (:func:`_newton_batch`, a family of minima followed along the diagonal), certified one by
+    one, which is cheap; proved cubes (the expensive part) are few. Coarse to fine (tolerances
+    1e-2, 1e-4, then ``tolerance``), each stage loops over: (1) a proved cube at the best
+    apex, the centre where ``U`` is tight and largest (found on grids of Newton minima), when
+    it promises a better lower bound; (2) after each new lower bound ``lb``, the cover: ``U``
+    pushed below ``(1 + tolerance/2) lb`` wherever the cones about a gap say the surface is
+    farther (the peaks of ``U`` halved by batches); (3) Newton's method at the top of ``U``;
+    (4) a proved cube at the top (which also excludes centres without modes). It ends when the
+    float bounds meet, confirmed by the exact envelope of the visible cones (a subset of the
+    cones: still an upper bound).
 
     ``rho_min, rho_max`` (default :func:`default_stroke_range`): the leg lengths allowed.
-    They matter: ``R(t)`` need not have a maximum inside (for the paper's manipulator it keeps
-    growing with ``t`` beyond about 20, towards a limit, as the legs become near parallel), so
-    the widest stroke may end at ``rho_max`` (``note`` says so). No centre with modes in the
-    range: half-width 0 and no mode. ``max_cubes``: the proved cubes allowed (a budget, like
-    ``max_boxes`` for each of them)."""
+    They matter: the widest stroke may end at ``rho_max`` (the paper's manipulator: ``R(t)``
+    grows slowly up to about 40, and the stroke ends within ``1e-5`` of 42; ``note`` says so
+    when a stroke ends within a thousandth of its width of an end of the range). No centre with
+    modes in the range (or no stroke wider than ``1e-3 * tolerance`` times the range): half-width
+    0, no mode, ``r_hi`` an upper bound. ``max_cubes``: the proved cubes allowed (a budget, like
+    ``max_boxes`` for each of them). ``log``: a function called with progress lines."""
     started = time.perf_counter()
     g = geometry_argument(g)
     tol = tolerance_argument(tolerance)
@@ -1765,6 +1780,8 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     # narrow zone near the optimum only
     stages = [x for x in (Fraction(1, 100), Fraction(1, 10 ** 4)) if x > 10 * tol] + [tol]
     slack, target = 1.0, None
+    # strokes narrower than this are no answer (as a centre on the surface for the cube)
+    tiny = 1e-3 * tf * float(env.b - env.a)
     cube_tol = max(_round(tol / 4, up=False, digits=2), TOLERANCE_RANGE[0])
 
     def prove(t: Fraction, tol_run: Fraction) -> None:
@@ -1781,8 +1798,8 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
         while True:
             ub, t_u = env.upper()
             lb, centre, cube = env.lower()
-            if ub <= 0:
-                break                               # no centre left: no stroke with modes
+            if ub <= tiny:
+                break                   # no centre left (or none worth it): no stroke
             if lb > 0 and ub <= (1 + sf) * float(lb) * (1 - 1e-12) * slack:
                 if st != tol:
                     break
@@ -1832,7 +1849,7 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
                             TOLERANCE_RANGE[0])
             prove(tq, t_run)
             fresh, apex_due, run = True, True, 0
-        if ub <= 0:
+        if ub <= tiny:
             break
     lb, centre, cube = env.lower()
     comps = [(float(lo * L), float(hi * L)) for lo, hi, m in env.components() if m == 0]
@@ -1845,11 +1862,12 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
              "excluded_centres": comps,
              "cube": None if cube is None else cube["proof"] | {"centre": _text(cube["t"] * L)}}
     seconds = time.perf_counter() - started
-    if cube is None:
-        return JointLimits("stroke", (a,) * 3, (a,) * 3, Fraction(0), Fraction(0), 0, (a,) * 3,
+    if cube is None or target is None:
+        cap = _round(Fraction(max(ub, 0.0)), up=True) * L
+        return JointLimits("stroke", (a,) * 3, (a,) * 3, Fraction(0), cap, 0, (a,) * 3,
                            [], proof, seconds, "global",
                            "no centre of the diagonal within the range has an assembly mode "
-                           "and a free cube: no common stroke")
+                           "and a free cube: no common stroke (none wider than 2 r_hi)")
     lo, hi = (centre - lb) * L, (centre + lb) * L
     r_lo, r_hi = lb * L, _round(target, up=True) * L
     # the cones that pin the upper bound: those nearest the optimum
@@ -1858,12 +1876,15 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
                       kind="stable")[:2]
     pins = [env.cones[int(k)] for k in near]
     notes = []
-    if hi == b:
-        notes.append(f"the stroke ends at rho_max = {_text(b)}: the leg lengths allowed limit "
-                     "it, not a singularity (a longer rho_max may give a wider stroke)")
-    if lo == a and a > 0:
-        notes.append(f"the stroke starts at rho_min = {_text(a)}: the leg lengths allowed "
-                     "limit it")
+    # a stroke that ends near an end of the range may be limited by the range rather than by
+    # a singularity (said plainly, not proved: a larger range is a new question)
+    if b - hi <= (hi - lo) / 1000:
+        notes.append(f"the stroke ends {float(b - hi):.3g} short of rho_max = {_text(b)}: the "
+                     "leg lengths allowed may limit it (a larger rho_max may give a wider "
+                     "stroke)")
+    if a > 0 and lo - a <= (hi - lo) / 1000:
+        notes.append(f"the stroke starts {float(lo - a):.3g} above rho_min = {_text(a)}: the "
+                     "leg lengths allowed may limit it")
     return JointLimits("stroke", (lo,) * 3, (hi,) * 3, r_lo, r_hi, cube["modes"],
                        (centre * L,) * 3, [_scaled_witness(c.w, L) for c in pins], proof,
                        seconds, "global", "; ".join(notes))

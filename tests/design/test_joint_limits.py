@@ -101,25 +101,46 @@ def mp_kinematics(g: Geometry, r: Fraction, a: Fraction, t: Fraction):
         return rho, d2a * d3t - d2t * d3a
 
 
-def singular_crossings(g: Geometry, rho1s, n: int = 512) -> tuple[np.ndarray, np.ndarray]:
+def singular_crossings(g: Geometry, rho1s, n: int = 512):
     """The grid edges of the torus (``n x n``, slices ``rho1s``) where the determinant changes
-    sign: the least and the largest joint values at their two ends (``(m, 3)`` arrays); a
-    singular point on the edge has its joint values between, up to the edge's curvature."""
+    sign: the least and the largest joint values at their two ends (``(m, 3)`` arrays; a
+    singular point on the edge has its joint values between, up to the edge's curvature) and
+    the ends themselves (``(m, 3)`` configurations ``(rho1, alpha, theta1)``)."""
     ang = np.linspace(-math.pi, math.pi, n, endpoint=False)
     A, T = np.meshgrid(ang, ang, indexing="ij")
-    lows, highs = [], []
+    lows, highs, ps, qs = [], [], [], []
     for r in rho1s:
         rho2, rho3, D = kinematics(g, np.full_like(A, r), A, T)
         for ax in (0, 1):
-            D1, r2, r3 = (np.roll(x, -1, axis=ax) for x in (D, rho2, rho3))
+            D1, r2, r3, A1, T1 = (np.roll(x, -1, axis=ax) for x in (D, rho2, rho3, A, T))
             ch = np.sign(D) * np.sign(D1) < 0
-            lo = np.stack([np.full(ch.sum(), r), np.minimum(rho2, r2)[ch],
-                           np.minimum(rho3, r3)[ch]], 1)
-            hi = np.stack([np.full(ch.sum(), r), np.maximum(rho2, r2)[ch],
-                           np.maximum(rho3, r3)[ch]], 1)
-            lows.append(lo)
-            highs.append(hi)
-    return np.concatenate(lows), np.concatenate(highs)
+            k = int(ch.sum())
+            lows.append(np.stack([np.full(k, r), np.minimum(rho2, r2)[ch],
+                                  np.minimum(rho3, r3)[ch]], 1))
+            highs.append(np.stack([np.full(k, r), np.maximum(rho2, r2)[ch],
+                                   np.maximum(rho3, r3)[ch]], 1))
+            ps.append(np.stack([np.full(k, r), A[ch], T[ch]], 1))
+            q = np.stack([np.full(k, r), A1[ch], T1[ch]], 1)
+            q[:, 1:] = np.where(q[:, 1:] < ps[-1][:, 1:] - math.pi, q[:, 1:] + 2 * math.pi,
+                                q[:, 1:])          # the seam: the short way round
+            qs.append(q)
+    return (np.concatenate(lows), np.concatenate(highs), np.concatenate(ps),
+            np.concatenate(qs))
+
+
+def singular_points(g: Geometry, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """The joint values of the zeros of the determinant on the segments ``[P_i, Q_i]``
+    (opposite signs at the ends), by bisection in floats (50 halvings)."""
+    lo, hi = np.zeros(len(P)), np.ones(len(P))
+    s0 = np.sign(kinematics(g, P[:, 0], P[:, 1], P[:, 2])[2])
+    for _ in range(50):
+        mid = (lo + hi) / 2
+        X = P + mid[:, None] * (Q - P)
+        same = np.sign(kinematics(g, X[:, 0], X[:, 1], X[:, 2])[2]) == s0
+        lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+    X = P + ((lo + hi) / 2)[:, None] * (Q - P)
+    rho2, rho3, _ = kinematics(g, X[:, 0], X[:, 1], X[:, 2])
+    return np.stack([X[:, 0], rho2, rho3], 1)
 
 
 def modes_by_sweep(g: Geometry, rho, n: int = 40000) -> int:
@@ -166,18 +187,51 @@ def modes_by_sweep(g: Geometry, rho, n: int = 40000) -> int:
 
 # --- the checks ----------------------------------------------------------------------------------
 
+def fine_crossings(g: Geometry, P: np.ndarray, step: float, k: int = 48):
+    """Sign changes of the determinant on fine grids (``k + 1`` points a side) of the torus
+    cells about the configurations ``P`` (``2 step`` wide, on their slices): the ends of the
+    fine edges where it changes sign."""
+    u = np.linspace(-step, step, k + 1)
+    A = P[:, 1][:, None, None] + u[None, :, None] + 0 * u[None, None, :]
+    T = P[:, 2][:, None, None] + 0 * u[None, :, None] + u[None, None, :]
+    R = np.broadcast_to(P[:, 0][:, None, None], A.shape)
+    D = kinematics(g, R, A, T)[2]
+    ps, qs = [], []
+    for ax in (1, 2):
+        sl0 = [slice(None)] * 3
+        sl1 = [slice(None)] * 3
+        sl0[ax], sl1[ax] = slice(0, k), slice(1, k + 1)
+        sl0, sl1 = tuple(sl0), tuple(sl1)
+        ch = np.sign(D[sl0]) * np.sign(D[sl1]) < 0
+        ps.append(np.stack([R[sl0][ch], A[sl0][ch], T[sl0][ch]], 1))
+        qs.append(np.stack([R[sl1][ch], A[sl1][ch], T[sl1][ch]], 1))
+    return np.concatenate(ps), np.concatenate(qs)
+
+
 def assert_free(g: Geometry, lower, upper, extra_rho1=(), slices: int = 16) -> None:
-    """No sign change of the determinant on slices through the box maps inside it (shrunk by a
-    thousandth of its smallest half-width), while some lie just outside (the box is tight)."""
+    """No singular point on slices through the box lies inside it (shrunk by a millionth of
+    its smallest half-width): the sign changes of the determinant on a grid of the torus, the
+    cells whose edges come near the box searched again on fine grids, the zeros located by
+    bisection; while some lie just outside (the box is tight, the sampling sees the
+    surface)."""
     lo, hi = np.array([float(x) for x in lower]), np.array([float(x) for x in upper])
     half = float(np.min(hi - lo)) / 2
-    rho1s = list(np.linspace(lo[0], hi[0], slices)) + [float(x) for x in extra_rho1]
-    cl, ch = singular_crossings(g, rho1s)
-    m = 1e-3 * half
-    inside = np.all((cl > lo + m) & (ch < hi - m), axis=1)
-    assert not inside.any(), f"singular points inside the box: {cl[inside][:3]}"
-    near = np.all((ch > lo - 0.05 * half) & (cl < hi + 0.05 * half), axis=1)
-    assert near.any(), "no singular point near the box: the sampling cannot see the surface"
+    # slices across the box, near its rho1 faces (a surface touching a face or a corner is
+    # met there first), and at ``extra_rho1``
+    nearf = half * np.array([1e-3, 1e-2, 3e-2, 1e-1])
+    rho1s = (list(np.linspace(lo[0], hi[0], slices)) + list(lo[0] + nearf)
+             + list(hi[0] - nearf) + [float(x) for x in extra_rho1])
+    n = 512
+    cl, ch, P, Q = singular_crossings(g, rho1s, n)
+    reach = np.all((ch > lo - 0.1 * half) & (cl < hi + 0.1 * half), axis=1)
+    assert reach.any(), "no singular point near the box: the sampling cannot see the surface"
+    fp, fq = fine_crossings(g, P[reach], 2 * math.pi / n)
+    pts = singular_points(g, np.concatenate([P[reach], fp]), np.concatenate([Q[reach], fq]))
+    m = 1e-6 * half
+    inside = np.all((pts > lo + m) & (pts < hi - m), axis=1)
+    assert not inside.any(), f"singular points inside the box: {pts[inside][:3]}"
+    dist = np.max(np.maximum(lo - pts, pts - hi), axis=1)       # > 0 outside
+    assert np.min(dist) < 0.02 * half, "the box is not tight: no singular point near a face"
 
 
 def assert_witness(g: Geometry, w, centre, r_lo, r_hi) -> None:

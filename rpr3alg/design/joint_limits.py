@@ -63,9 +63,8 @@ import bisect
 import heapq
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
-from itertools import combinations
 
 import flint
 import numpy as np
@@ -77,7 +76,6 @@ from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
 from ..core.scale import length_scale, sqrt_bounds
 from ..maps.cells import BOX_DIGITS, ConfigurationMap
-from ..steps.direct_kinematics import count_assembly_modes
 
 WITNESS_DIGITS = 30               # precision of the witnesses' balls
 DEFAULT_TOLERANCE = "1e-6"        # r_hi / r_lo at most 1 + tolerance
@@ -1099,11 +1097,12 @@ def singularity_free_box(g: Geometry, point, tolerance: object = DEFAULT_TOLERAN
     as large as face pushing makes it: from the largest cube centred at the point
     (:func:`singularity_free_cube`), every face not yet touching the surface is pushed out by
     the same amount ``s``, as far as the box stays free (proved: ``s_lo``; a witness at
-    ``s_hi <= s_lo + tolerance * max(r, s_hi)`` with ``r`` the cube's half-width), and the faces the
-    witness touches stop there; again until every face touches the surface. Each face then has
-    a witness: a singular point within that gap of it (``proof["faces"]``: the face, its
-    witness, the gap and the run that stopped it, ``proof["runs"]``). The box is *maximal* (no face can be pushed out) but its volume
-    is a **local** optimum: another box holding the point may be larger (``optimum =
+    ``s_hi <= s_lo + tolerance * max(r, s_hi)``, ``r`` the cube's half-width), and the faces
+    the witness touches stop there; again until every face touches the surface. Each face then
+    has a witness: a singular point within that gap of it (``proof["faces"]``: the face, its
+    witness, the gap and the run that stopped it, ``proof["runs"]``). The box is *maximal*
+    (no face can be pushed out) but its volume is a **local** optimum: another box holding the
+    point may be larger (``optimum =
     "local"``). ``r_lo, r_hi``: those of the cube it grew from.
 
     A point on the singularity surface gets the empty box (half-width 0, no modes); a point

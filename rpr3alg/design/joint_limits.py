@@ -81,6 +81,7 @@ WITNESS_DIGITS = 30               # precision of the witnesses' balls
 DEFAULT_TOLERANCE = "1e-6"        # r_hi / r_lo at most 1 + tolerance
 TOLERANCE_RANGE = (Fraction(1, 10 ** 12), Fraction(1, 10))
 MAX_BOXES = 200_000               # box evaluations allowed per search (the budget)
+MAX_WITNESSES = 40_000            # the common stroke's witnesses (cones), at most
 BASE_CELLS = 4                    # cells per side of the torus at the start
 LATTICE_BITS = 96                 # the boxes' corners: multiples of 2^-96 (lengths, turns)
 # the probes of a box for witnesses: its corners (indices 0-7) and its centre (8); segments
@@ -1783,6 +1784,15 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     tiny = 1e-3 * tf * float(env.b - env.a)
     cube_tol = max(_round(tol / 4, up=False, digits=2), TOLERANCE_RANGE[0])
 
+    def check_witnesses() -> None:
+        if len(env.cones) > MAX_WITNESSES:
+            raise LimitError(
+                f"common stroke: more than {MAX_WITNESSES} witnesses with the bounds "
+                f"{float(lb * L):.9g} and {ub * float(L):.9g} still apart by more than the "
+                "tolerance: most likely the distance to the surface is nearly constant along "
+                "the diagonal near the optimum (the surface runs along (1, 1, 1) there), so the "
+                "cones must be very dense; raise the tolerance (e.g. 1e-4)")
+
     def prove(t: Fraction, tol_run: Fraction) -> None:
         if len(env.cubes) >= cubes_allowed:
             raise LimitError(f"common stroke: the budget of {cubes_allowed} proved cubes ran "
@@ -1794,6 +1804,7 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     for st in stages:
         sf = float(st)
         fresh, apex_due, run = True, True, 0
+        distrust = None
         while True:
             ub, t_u = env.upper()
             lb, centre, cube = env.lower()
@@ -1821,15 +1832,19 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
                         t_b = (est, _round(Fraction(tb), up=False, digits=12))
                     near = any(abs(c["t"] - t_b[1]) <= Fraction(sf) * t_b[0] / 8
                                for c in env.cubes)
-                    if not near and t_b[0] > float(lb) * (1 + sf / 4):
+                    if not near and t_b[0] > float(lb) * (1 + sf / 4) and lb != distrust:
                         prove(t_b[1], cube_tol)
-                        fresh, apex_due, run = True, True, 0
+                        gained = env.lower()[0]
+                        if float(gained - lb) < (t_b[0] - float(lb)) / 2:
+                            distrust = gained      # the apex promised too much: until the
+                        fresh, apex_due, run = True, True, 0        # bound moves, steps 2-4
                         continue
             # 2. where the surface is farther than the lower bound allows, push U below it
             if fresh and lb > 0:
                 rounds = 0
                 while rounds < 40 and _cover(env, gn, cm, (1 + sf / 2) * float(lb), sf):
                     rounds += 1
+                    check_witnesses()
                 covers += rounds
                 fresh, apex_due = False, rounds > 0
                 continue
@@ -1837,6 +1852,7 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
             if run < 30 and _continue(env, gn, cm, t_u, sf, goal):
                 polishes += 1
                 run += 1
+                check_witnesses()
                 continue
             # 4. a proved cube at the top, at the stage's tolerance (it excludes centres
             # without modes and gives a first lower bound; the final ones come from step 1)

@@ -63,9 +63,8 @@ import bisect
 import heapq
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
-from itertools import combinations
 
 import flint
 import numpy as np
@@ -77,12 +76,12 @@ from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
 from ..core.scale import length_scale, sqrt_bounds
 from ..maps.cells import BOX_DIGITS, ConfigurationMap
-from ..steps.direct_kinematics import count_assembly_modes
 
 WITNESS_DIGITS = 30               # precision of the witnesses' balls
 DEFAULT_TOLERANCE = "1e-6"        # r_hi / r_lo at most 1 + tolerance
 TOLERANCE_RANGE = (Fraction(1, 10 ** 12), Fraction(1, 10))
 MAX_BOXES = 200_000               # box evaluations allowed per search (the budget)
+MAX_WITNESSES = 40_000            # the common stroke's witnesses (cones), at most
 BASE_CELLS = 4                    # cells per side of the torus at the start
 LATTICE_BITS = 96                 # the boxes' corners: multiples of 2^-96 (lengths, turns)
 # the probes of a box for witnesses: its corners (indices 0-7) and its centre (8); segments
@@ -567,7 +566,7 @@ class _Search:
         side = 0
         d = q - p
         for _ in range(40):
-            s = (lo * fhi - hi * flo) / (fhi - flo)
+            s = (lo * fhi - hi * flo) / (fhi - flo) if fhi != flo else (lo + hi) / 2
             if not lo < s < hi:
                 s = (lo + hi) / 2
             fs = float(cm.floats(*(p + s * d))[0])
@@ -990,6 +989,8 @@ def _grow(gn: Geometry, lo, hi, frozen, tol: Fraction, base: float, max_boxes: i
     if R0 == math.inf:
         return probe, None, True
     R0q = Fraction(R0)
+    if cap is not None and R0q > cap:
+        R0q = cap                  # exact: float(cap) may round above it (rho > 0 kept)
     domain = (max(lo[0] - R0q, Fraction(0)) if free_lo else lo[0],
               hi[0] + R0q if free_hi else hi[0])
     s = _Search(gn, pieces, cons, domain, t, base, max_boxes)
@@ -1097,11 +1098,12 @@ def singularity_free_box(g: Geometry, point, tolerance: object = DEFAULT_TOLERAN
     as large as face pushing makes it: from the largest cube centred at the point
     (:func:`singularity_free_cube`), every face not yet touching the surface is pushed out by
     the same amount ``s``, as far as the box stays free (proved: ``s_lo``; a witness at
-    ``s_hi <= s_lo + tolerance * r`` with ``r`` the cube's half-width), and the faces the
-    witness touches stop there; again until every face touches the surface. Each face then has
-    a witness: a singular point within ``tolerance * r`` of it (``proof["faces"]``: the face,
-    its witness and that gap). The box is *maximal* (no face can be pushed out) but its volume
-    is a **local** optimum: another box holding the point may be larger (``optimum =
+    ``s_hi <= s_lo + tolerance * max(r, s_hi)``, ``r`` the cube's half-width), and the faces
+    the witness touches stop there; again until every face touches the surface. Each face then
+    has a witness: a singular point within that gap of it (``proof["faces"]``: the face, its
+    witness, the gap and the run that stopped it, ``proof["runs"]``). The box is *maximal*
+    (no face can be pushed out) but its volume is a **local** optimum: another box holding the
+    point may be larger (``optimum =
     "local"``). ``r_lo, r_hi``: those of the cube it grew from.
 
     A point on the singularity surface gets the empty box (half-width 0, no modes); a point
@@ -1639,14 +1641,17 @@ def _polish_at(env: _Envelope, gn, cm, ts: np.ndarray, tol: float) -> np.ndarray
 def _refine_apex(env: _Envelope, gn, cm, t0: float, width: float, tol: float,
                  points: int = 17, rounds: int = 5) -> tuple[float, float]:
     """The centre of ``[t0 - width, t0 + width]`` where ``min(R(t), t - a, b - t)`` seems
-    largest (``R`` by :func:`_polish_at` on a grid, the grid narrowed about the best point
-    each round): ``(estimate, t)``. The witnesses found stay (they also lower ``U``)."""
+    largest: ``U(t)`` at the points of a grid where :func:`_polish_at` found the minimum of
+    the cube (so that ``U`` is tight there), the grid narrowed about the best point each
+    round: ``(estimate, t)``. The witnesses found stay (they also lower ``U``)."""
     a, b = float(env.a), float(env.b)
     best = (-math.inf, t0)
     for _ in range(rounds):
         ts = np.clip(np.linspace(best[1] - width, best[1] + width, points), a, b)
         R = _polish_at(env, gn, cm, ts, tol)
-        f = np.minimum(R, np.minimum(ts - a, b - ts))
+        # U itself where a minimum was found: the cone of the new witness makes it tight
+        # there, and the other cones see the other families of singular points
+        f = np.minimum(env._cone_min(ts, env._visible(False)), np.minimum(ts - a, b - ts))
         f[~np.isfinite(R)] = -math.inf
         i = int(np.argmax(f))
         if f[i] > best[0]:
@@ -1727,17 +1732,30 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     bounds: every certified singular point ``s`` bounds ``R(t) <= max(max(s) - t, t -
     min(s))`` for *every* ``t`` (a cone), so the witnesses give an upper envelope ``U(t)``.
     Centres without assembly mode are excluded when a free cube proves a whole diagonal segment
-    free and counts no mode there (one count per connected free set). The loop refines where
-    ``U`` is largest: first by Newton's method along the diagonal from the cone that bounds it
-    (cheap: a family of minima followed), else by a proved cube there (which also raises the
-    lower bound), until the bounds meet.
+    free and counts no mode there (one count per connected free set). Lower bounds: the
+    sub-strokes of proved free cubes with modes.
+
+    ``R`` is Lipschitz-1 and a witness's cone has slopes +-1, so where ``R`` is flat the cones
+    must be dense (about ``1 / (slope of R)`` of them per ``tolerance * R`` of centres near the
+    optimum): they come by batches of Newton's method on the KKT systems of the cubes
+    (:func:`_newton_batch`, a family of minima followed along the diagonal), certified one by
+    one, which is cheap; proved cubes (the expensive part) are few. Coarse to fine (tolerances
+    1e-2, 1e-4, then ``tolerance``), each stage loops over: (1) a proved cube at the best
+    apex, the centre where ``U`` is tight and largest (found on grids of Newton minima), when
+    it promises a better lower bound; (2) after each new lower bound ``lb``, the cover: ``U``
+    pushed below ``(1 + tolerance/2) lb`` wherever the cones about a gap say the surface is
+    farther (the peaks of ``U`` halved by batches); (3) Newton's method at the top of ``U``;
+    (4) a proved cube at the top (which also excludes centres without modes). It ends when the
+    float bounds meet, confirmed by the exact envelope of the visible cones (a subset of the
+    cones: still an upper bound).
 
     ``rho_min, rho_max`` (default :func:`default_stroke_range`): the leg lengths allowed.
-    They matter: ``R(t)`` need not have a maximum inside (for the paper's manipulator it keeps
-    growing with ``t`` beyond about 20, towards a limit, as the legs become near parallel), so
-    the widest stroke may end at ``rho_max`` (``note`` says so). No centre with modes in the
-    range: half-width 0 and no mode. ``max_cubes``: the proved cubes allowed (a budget, like
-    ``max_boxes`` for each of them)."""
+    They matter: the widest stroke may end at ``rho_max`` (the paper's manipulator: ``R(t)``
+    grows slowly up to about 40, and the stroke ends within ``1e-5`` of 42; ``note`` says so
+    when a stroke ends within a thousandth of its width of an end of the range). No centre with
+    modes in the range (or no stroke wider than ``1e-3 * tolerance`` times the range): half-width
+    0, no mode, ``r_hi`` an upper bound. ``max_cubes``: the proved cubes allowed (a budget, like
+    ``max_boxes`` for each of them). ``log``: a function called with progress lines."""
     started = time.perf_counter()
     g = geometry_argument(g)
     tol = tolerance_argument(tolerance)
@@ -1762,7 +1780,18 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     # narrow zone near the optimum only
     stages = [x for x in (Fraction(1, 100), Fraction(1, 10 ** 4)) if x > 10 * tol] + [tol]
     slack, target = 1.0, None
+    # strokes narrower than this are no answer (as a centre on the surface for the cube)
+    tiny = 1e-3 * tf * float(env.b - env.a)
     cube_tol = max(_round(tol / 4, up=False, digits=2), TOLERANCE_RANGE[0])
+
+    def check_witnesses() -> None:
+        if len(env.cones) > MAX_WITNESSES:
+            raise LimitError(
+                f"common stroke: more than {MAX_WITNESSES} witnesses with the bounds "
+                f"{float(lb * L):.9g} and {ub * float(L):.9g} still apart by more than the "
+                "tolerance: most likely the distance to the surface is nearly constant along "
+                "the diagonal near the optimum (the surface runs along (1, 1, 1) there), so the "
+                "cones must be very dense; raise the tolerance (e.g. 1e-4)")
 
     def prove(t: Fraction, tol_run: Fraction) -> None:
         if len(env.cubes) >= cubes_allowed:
@@ -1775,11 +1804,12 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
     for st in stages:
         sf = float(st)
         fresh, apex_due, run = True, True, 0
+        distrust = None
         while True:
             ub, t_u = env.upper()
             lb, centre, cube = env.lower()
-            if ub <= 0:
-                break                               # no centre left: no stroke with modes
+            if ub <= tiny:
+                break                   # no centre left (or none worth it): no stroke
             if lb > 0 and ub <= (1 + sf) * float(lb) * (1 - 1e-12) * slack:
                 if st != tol:
                     break
@@ -1802,15 +1832,19 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
                         t_b = (est, _round(Fraction(tb), up=False, digits=12))
                     near = any(abs(c["t"] - t_b[1]) <= Fraction(sf) * t_b[0] / 8
                                for c in env.cubes)
-                    if not near and t_b[0] > float(lb) * (1 + sf / 4):
+                    if not near and t_b[0] > float(lb) * (1 + sf / 4) and lb != distrust:
                         prove(t_b[1], cube_tol)
-                        fresh, apex_due, run = True, True, 0
+                        gained = env.lower()[0]
+                        if float(gained - lb) < (t_b[0] - float(lb)) / 2:
+                            distrust = gained      # the apex promised too much: until the
+                        fresh, apex_due, run = True, True, 0        # bound moves, steps 2-4
                         continue
             # 2. where the surface is farther than the lower bound allows, push U below it
             if fresh and lb > 0:
                 rounds = 0
                 while rounds < 40 and _cover(env, gn, cm, (1 + sf / 2) * float(lb), sf):
                     rounds += 1
+                    check_witnesses()
                 covers += rounds
                 fresh, apex_due = False, rounds > 0
                 continue
@@ -1818,18 +1852,19 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
             if run < 30 and _continue(env, gn, cm, t_u, sf, goal):
                 polishes += 1
                 run += 1
+                check_witnesses()
                 continue
-            # 4. a proved cube at the top (a cube costs about the same at any tolerance: the
-            # Lagrangian bounds are tight to second order)
+            # 4. a proved cube at the top, at the stage's tolerance (it excludes centres
+            # without modes and gives a first lower bound; the final ones come from step 1)
             tq = _round(Fraction(t_u), up=False, digits=12)
             done = [c for c in env.cubes if c["t"] == tq]
-            t_run = cube_tol
+            t_run = max(_round(st / 4, up=False, digits=2), TOLERANCE_RANGE[0])
             if done:
                 t_run = max(_round(min(c["tol"] for c in done) / 10, up=False, digits=2),
                             TOLERANCE_RANGE[0])
             prove(tq, t_run)
             fresh, apex_due, run = True, True, 0
-        if ub <= 0:
+        if ub <= tiny:
             break
     lb, centre, cube = env.lower()
     comps = [(float(lo * L), float(hi * L)) for lo, hi, m in env.components() if m == 0]
@@ -1842,11 +1877,12 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
              "excluded_centres": comps,
              "cube": None if cube is None else cube["proof"] | {"centre": _text(cube["t"] * L)}}
     seconds = time.perf_counter() - started
-    if cube is None:
-        return JointLimits("stroke", (a,) * 3, (a,) * 3, Fraction(0), Fraction(0), 0, (a,) * 3,
+    if cube is None or target is None:
+        cap = _round(Fraction(max(ub, 0.0)), up=True) * L
+        return JointLimits("stroke", (a,) * 3, (a,) * 3, Fraction(0), cap, 0, (a,) * 3,
                            [], proof, seconds, "global",
                            "no centre of the diagonal within the range has an assembly mode "
-                           "and a free cube: no common stroke")
+                           "and a free cube: no common stroke (none wider than 2 r_hi)")
     lo, hi = (centre - lb) * L, (centre + lb) * L
     r_lo, r_hi = lb * L, _round(target, up=True) * L
     # the cones that pin the upper bound: those nearest the optimum
@@ -1855,12 +1891,15 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
                       kind="stable")[:2]
     pins = [env.cones[int(k)] for k in near]
     notes = []
-    if hi == b:
-        notes.append(f"the stroke ends at rho_max = {_text(b)}: the leg lengths allowed limit "
-                     "it, not a singularity (a longer rho_max may give a wider stroke)")
-    if lo == a and a > 0:
-        notes.append(f"the stroke starts at rho_min = {_text(a)}: the leg lengths allowed "
-                     "limit it")
+    # a stroke that ends near an end of the range may be limited by the range rather than by
+    # a singularity (said plainly, not proved: a larger range is a new question)
+    if b - hi <= (hi - lo) / 1000:
+        notes.append(f"the stroke ends {float(b - hi):.3g} short of rho_max = {_text(b)}: the "
+                     "leg lengths allowed may limit it (a larger rho_max may give a wider "
+                     "stroke)")
+    if a > 0 and lo - a <= (hi - lo) / 1000:
+        notes.append(f"the stroke starts {float(lo - a):.3g} above rho_min = {_text(a)}: the "
+                     "leg lengths allowed may limit it")
     return JointLimits("stroke", (lo,) * 3, (hi,) * 3, r_lo, r_hi, cube["modes"],
                        (centre * L,) * 3, [_scaled_witness(c.w, L) for c in pins], proof,
                        seconds, "global", "; ".join(notes))

@@ -193,8 +193,8 @@ class Manipulator:
         largest box (``"box"``) of the joint space about the point ``(rho1, rho2, rho3)``, or
         with ``stroke="common"`` the widest stroke ``[lo, hi]`` of all three legs within
         ``[start, stop]`` (a ``joint_limits:`` entry of the config). Returns the stage's row
-        (``joint_limits.csv``: exact endpoints as text, ``r_lo <= r <= r_hi``, the assembly
-        modes inside), with the answer in full (witnesses, proof) in ``attrs["answer"]`` and
+        (``joint_limits.csv``: the endpoints as floats and exact text, ``r_lo <= r <= r_hi``,
+        the assembly modes inside), with the answer in full (witnesses, proof) in ``attrs["answer"]`` and
         the figure in ``attrs["png"]``."""
         entry = {"geometry": self.geometry.name, "tolerance": tolerance}
         given = {"rho1": rho1, "rho2": rho2, "rho3": rho3, "from": start, "to": stop,
@@ -210,7 +210,7 @@ class Manipulator:
         self._run("derive", {})
         out = self._run("joint_limits", {"entries": [checked.as_json()]})
         frame = pd.read_csv(out["table"], dtype=str, keep_default_na=False)
-        frame.attrs.update(answer=read_sidecar(out["sidecar"])["summary"]["answers"][0],
+        frame.attrs.update(answer=read_sidecar(out["sidecar"])["summary"]["entries"][0],
                            png=out["png"])
         return frame
 

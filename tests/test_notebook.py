@@ -242,7 +242,7 @@ def test_joint_limits_from_the_api_are_the_stages_and_the_librarys(tmp_path):
     row = m.joint_limits(5, "1.5", "1.2")
     direct = singularity_free_cube(m.geometry, ("5", "1.5", "1.2"))
     assert list(row["entry"]) == ["1"] and row["shape"][0] == "cube"
-    assert Fraction(row["r_lo"][0]) == direct.r_lo and int(row["modes"][0]) == direct.modes
+    assert Fraction(row["r_lo_exact"][0]) == direct.r_lo and int(row["modes"][0]) == direct.modes
     assert row.attrs["png"].is_file() and row.attrs["answer"]["witnesses"]
     for kwargs, key in ((dict(stroke="common", start=3, stop=2), "stop"),
                         (dict(rho1=5, rho2=1.5, rho3=1.2), "rho2"),

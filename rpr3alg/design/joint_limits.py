@@ -62,6 +62,7 @@ from __future__ import annotations
 import bisect
 import heapq
 import math
+import sys
 import time
 from dataclasses import dataclass
 from fractions import Fraction
@@ -1907,74 +1908,18 @@ def common_stroke(g: Geometry, rho_min: object = None, rho_max: object = None,
 
 # --- the stage: the config's entries of a geometry, its table, sidecar and figure -------------
 
-#: the columns of ``joint_limits.csv``: exact decimal (or ``p/q``) text, then float display
-TABLE_COLUMNS = ["entry", "shape", "rho1_min", "rho1_max", "rho2_min", "rho2_max", "rho3_min",
-                 "rho3_max", "r_lo", "r_hi", "modes", "proof", "optimum", "tolerance",
-                 "witnesses", "rho1_min_float", "rho1_max_float", "rho2_min_float",
-                 "rho2_max_float", "rho3_min_float", "rho3_max_float", "r_lo_float",
-                 "r_hi_float"]
-
-
 def answer(g: Geometry, entry: dict, sextic=None, log=None) -> JointLimits:
     """One ``joint_limits`` entry answered (``entry``: ``{shape, point, from, to, tolerance}``
     as the config's :class:`rpr3alg.workflow.config.JointLimitsEntry` writes it): the cube or
     the box about ``point``, or the common stroke within ``[from, to]``."""
     shape, tol = entry.get("shape"), entry.get("tolerance", DEFAULT_TOLERANCE)
     if shape == "common":
-        res = common_stroke(g, entry.get("from"), entry.get("to"), tol, sextic=sextic, log=log)
-        default_lo, default_hi = default_stroke_range(g)
-        ends = [(res.lower[0], default_lo if entry.get("from") is None else
-                 leg_length(entry["from"], "from", allow_zero=True), "lower", "from"),
-                (res.upper[0], default_hi if entry.get("to") is None else
-                 leg_length(entry["to"], "to"), "upper", "to")]
-        margin = 10 * tolerance_argument(tol) * res.r_lo
-        for value, end, which, key in ends:
-            if res.r_lo > 0 and abs(value - end) <= margin:
-                # the stroke met the searched range, not the surface: a wider one may lie past
-                res.note = (f"the stroke reaches the range's {which} end {key} = {_text(end)}"
-                            + (" (by default twice the longest side of base and platform)"
-                               if entry.get(key) is None else "")
-                            + f": a wider stroke may lie beyond it; give another {key} to "
-                            "search there")
-        return res
+        return common_stroke(g, entry.get("from"), entry.get("to"), tol, sextic=sextic, log=log)
     if shape not in ("cube", "box"):
         raise ConfigError("shape", shape, "must be cube, box or common")
     point = joint_point_argument(entry.get("point"), "point")
     search = singularity_free_box if shape == "box" else singularity_free_cube
     return search(g, point, tol, sextic=sextic)
-
-
-def proof_text(res: JointLimits) -> str:
-    """What is proved of an answer, in a few words (the table's ``proof`` column)."""
-    if res.r_lo == 0:
-        return "on the singularity surface: half-width 0"
-    head = (f"free box proved, a certified singular point within r_hi "
-            f"({len(res.witnesses)} witness{'es' if len(res.witnesses) != 1 else ''})")
-    if res.modes == 0:
-        head += "; outside the workspace (no assembly mode)"
-    else:
-        head += f"; {res.modes} assembly modes, certified at the centre"
-    return head + (f"; {res.note}" if res.note else "")
-
-
-def table_row(k: int, res: JointLimits) -> dict:
-    """The row of ``joint_limits.csv`` of answer ``k`` (from 1)."""
-    row = {"entry": k, "shape": res.shape, "r_lo": _text(res.r_lo), "r_hi": _text(res.r_hi),
-           "modes": res.modes, "proof": proof_text(res), "optimum": res.optimum,
-           "tolerance": res.proof.get("tolerance", ""), "witnesses": len(res.witnesses),
-           "r_lo_float": repr(float(res.r_lo)), "r_hi_float": repr(float(res.r_hi))}
-    for name, lo, hi in zip(NAMES, res.lower, res.upper):
-        row.update({f"{name}_min": _text(lo), f"{name}_max": _text(hi),
-                    f"{name}_min_float": repr(float(lo)), f"{name}_max_float": repr(float(hi))})
-    return row
-
-
-def record(res: JointLimits) -> dict:
-    """An answer for the sidecar: all of :meth:`JointLimits.as_dict` but its time (the same
-    config gives the same bytes; the time is in the log)."""
-    out = res.as_dict()
-    out.pop("seconds", None)
-    return out
 
 
 def surface_points(g: Geometry, window, slices: int = 81, coarse: int = 180, fine: int = 12,
@@ -2085,6 +2030,7 @@ def run(DK: str, geometry: Geometry, entries: list, table: str, png: str, svg: s
     from ..core.artifacts import read_poly, write_sidecar, write_table
     from ..core.polys import DK as DK_RING
     from ..plot import stem_of
+    from .report import CSV_COLUMNS, csv_rows, json_dict
     g = geometry_argument(geometry)
     if not isinstance(entries, list) or not entries:
         raise ConfigError("joint_limits", entries, "must be a non-empty list of entries")
@@ -2092,17 +2038,19 @@ def run(DK: str, geometry: Geometry, entries: list, table: str, png: str, svg: s
     results = []
     for k, e in enumerate(entries, 1):
         started = time.perf_counter()
+        # progress on standard error: the job's log
         res = answer(g, e, sextic, log=lambda line, k=k: print(
-            f"joint limits: entry {k}: {line}", flush=True))
+            f"joint limits: entry {k}: {line}", file=sys.stderr, flush=True))
         print(f"joint limits: entry {k} ({res.shape}): half-width in [{float(res.r_lo):.9g}, "
               f"{float(res.r_hi):.9g}], {res.modes} assembly modes, {res.optimum} optimum, "
-              f"{time.perf_counter() - started:.1f} s", flush=True)
+              f"{time.perf_counter() - started:.1f} s", file=sys.stderr, flush=True)
         results.append(res)
-    write_table(table, [table_row(k, r) for k, r in enumerate(results, 1)], TABLE_COLUMNS)
+    numbered = [(str(k), r) for k, r in enumerate(results, 1)]
+    write_table(table, csv_rows(numbered), CSV_COLUMNS)
     paths = draw(g, results, stem_of(png, svg))
     write_sidecar(sidecar, "joint_limits", {"geometry": g.name, "entries": entries},
                   inputs=[DK], outputs=[table, *paths],
-                  summary={"answers": [record(r) for r in results]})
+                  summary=json_dict(numbered, g.name))
     return [f"{r.shape} [{float(lo):.9g}, {float(hi):.9g}]^3 ({r.modes} modes)" if r.shape ==
             "stroke" else f"{r.shape}: half-width {float(r.r_lo):.9g} ({r.modes} modes)"
             for r in results for lo, hi in [(r.lower[0], r.upper[0])]]

@@ -457,3 +457,52 @@ def test_not_a_geometry_is_refused():
     with pytest.raises(ConfigError) as e:
         common_stroke({"A2x": "1"})
     assert "geometry" in str(e.value)
+
+
+# --- the stage: its files, their sidecar, the same bytes again ----------------------------------
+
+def test_the_stage_writes_the_answers_and_their_sidecar_byte_identically(tmp_path):
+    """``python -m rpr3alg joint_limits`` on a cube and a box of the Fig. 7 geometry: the table's
+    rows are the library's answers (exact text), every file is vouched for by the sidecar, and a
+    second run in another folder writes the same bytes."""
+    import json
+    import subprocess
+
+    import pandas as pd
+
+    from rpr3alg.core.artifacts import check_input, read_sidecar
+
+    from ..helpers import ROOT, stage_command
+
+    g = geometry("second")
+    entries = [{"shape": "cube", "point": ["5", "1.5", "1.2"], "from": None, "to": None,
+                "tolerance": "0.000001"},
+               {"shape": "cube", "point": ["1.8", "1.8", "1.8"], "from": None, "to": None,
+                "tolerance": "0.0001"}]
+    runs = []
+    for name in ("a", "b"):
+        folder = tmp_path / name
+        folder.mkdir()
+        geo = json.dumps({"name": "second", **SECOND})
+        p = subprocess.run(stage_command("derive", folder, geometry=geo), cwd=ROOT,
+                           capture_output=True, text=True, timeout=300)
+        assert p.returncode == 0, p.stderr[-2000:]
+        dk = folder / "DK.poly"
+        p = subprocess.run(stage_command("joint_limits", folder, DK=dk,
+                                         geometry=geo, entries=json.dumps(entries)),
+                           cwd=ROOT, capture_output=True, text=True, timeout=300)
+        assert p.returncode == 0, p.stderr[-2000:]
+        assert "joint limits: entry 2 (cube)" in p.stderr
+        runs.append(folder)
+    table = pd.read_csv(next(runs[0].glob("**/joint_limits.csv")), dtype=str,
+                        keep_default_na=False)
+    for row, e in zip(table.itertuples(), entries):
+        direct = singularity_free_cube(g, tuple(e["point"]), e["tolerance"])
+        assert Fraction(row.r_lo_exact) == direct.r_lo and int(row.modes) == direct.modes
+        assert Fraction(row.rho2_max_exact) == direct.upper[1]
+    side = next(runs[0].glob("**/joint_limits.json"))
+    for out in read_sidecar(side)["outputs"]:
+        check_input(out)
+    files = sorted(p.relative_to(runs[0]) for p in runs[0].rglob("*") if p.is_file()
+                   and p.suffix in (".csv", ".png", ".svg"))
+    assert files and all((runs[0] / f).read_bytes() == (runs[1] / f).read_bytes() for f in files)

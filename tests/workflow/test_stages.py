@@ -13,7 +13,9 @@ from rpr3alg.workflow.stages import (RESULTS, STAGES, Rule, input_path, log_path
 
 from ..helpers import ROOT
 
-WING_FILES = {"maps": "maps.smk", "sweeps": "sweeps.smk", "studies": "studies.smk"}
+def wing_rules(wing: str) -> str:
+    """The rule file of a wing, where its parameters' source functions live."""
+    return (ROOT / "rules" / f"{wing}.smk").read_text()
 
 
 def _wildcards(pattern: str) -> set[str]:
@@ -53,11 +55,11 @@ def test_every_parameter_has_a_source_the_workflow_defines(stage):
             first = src.split(".")[1]
             assert first in Settings.__dataclass_fields__, (stage, name, src)
         elif src != "geometry":
-            text = (ROOT / "rules" / WING_FILES[st.wing]).read_text()
+            text = wing_rules(st.wing)
             assert re.search(rf"^def {src}\(wc\):", text, re.M), (stage, name, src)
     for name, spec in st.inputs.items():
         if len(spec) == 3 and spec[2] != "batches":
-            text = (ROOT / "rules" / WING_FILES[st.wing]).read_text()
+            text = wing_rules(st.wing)
             assert re.search(rf"^def {spec[2]}\(wc\):", text, re.M), (stage, name)
         elif len(spec) == 3:
             assert "batches" in STAGES[spec[0]].params, (stage, name)

@@ -148,12 +148,14 @@ def unwrap_near(p: tuple, near) -> tuple:
     return tuple(out)
 
 
-def aspect_map(g: Geometry, rho1, limits: Limits | None, anchors=(), wanted=None, log=None,
+def aspect_map(g: Geometry, space, limits: Limits | None, anchors=(), wanted=None, log=None,
                max_boxes: int | None = None) -> AspectMap:
-    """The aspects on a subdivision refined until their count is a theorem (or the budget
-    ends), every point of ``anchors`` (``(point, sign)``: certified free points, e.g. assembly
-    modes) in a free leaf; ``wanted(analysis)`` adds leaves to split (the planner's pairs)."""
-    sub = Subdivision(g, rho1, limits, max_boxes=max_boxes)
+    """The aspects of ``space`` (a slice's ``rho1``, or ``(lo, hi)``: the joint space with
+    ``rho1`` in that stroke) on a subdivision refined until their count is a theorem (or the
+    budget ends), every point of ``anchors`` (``(point, sign)``: certified free points, e.g.
+    assembly modes) in a free leaf; ``wanted(analysis)`` adds leaves to split (the planner's
+    pairs)."""
+    sub = Subdivision(g, space, limits, max_boxes=max_boxes)
     anchors = list(anchors)
 
     def anchor_all():

@@ -128,21 +128,21 @@ class Analysis:
 
 
 class Subdivision:
-    """The subdivision of a slice's torus (``rho1`` a leg length) or of the joint space
-    (``rho1 = (lo, hi)``, with strokes) into boxes on a dyadic lattice, every leaf classified for
+    """The subdivision of ``space``: a slice's torus (``space`` its ``rho1``) or the joint
+    space (``space = (lo, hi)``, the stroke of ``rho1``) into boxes on a dyadic lattice, every leaf classified for
     both signs. A leaf is split in two along one axis: the one that contributes most to the
     width of its undecided enclosures (else the widest, angles in radians and ``rho1`` relative
     to its size). A leaf's key is ``(lo_0, .., lo_{d-1}, hi_0, .., hi_{d-1})`` on the finest
     lattice (``base`` cells per axis times ``2^max_level``); the axes are ``(alpha, theta1)``
     or ``(rho1, alpha, theta1)``."""
 
-    def __init__(self, g: Geometry, rho1, limits: Limits | None, base: int = BASE_CELLS,
+    def __init__(self, g: Geometry, space, limits: Limits | None, base: int = BASE_CELLS,
                  max_level: int = MAX_LEVEL, max_boxes: int | None = None):
         self.g, self.limits = g, limits
         self.cm = ConfigurationMap(g)
-        self.joint = isinstance(rho1, tuple)
+        self.joint = isinstance(space, tuple)
         if self.joint:
-            self.r_lo, self.r_hi = (Fraction(x) for x in rho1)
+            self.r_lo, self.r_hi = (Fraction(x) for x in space)
             mid = (self.r_lo + self.r_hi) / 2
             # rho1 cells about as fine, relative to rho1, as the angle cells are in radians
             layers = max(1, math.ceil(float((self.r_hi - self.r_lo) / mid) * base / (2 * math.pi)))
@@ -150,7 +150,7 @@ class Subdivision:
             self.periodic = (False, True, True)
             self._scale = (float(1 / mid), 1.0, 1.0)
         else:
-            self.r_lo = self.r_hi = Fraction(rho1)
+            self.r_lo = self.r_hi = Fraction(space)
             self.base = (base, base)
             self.periodic = (True, True)
             self._scale = (1.0, 1.0)

@@ -225,7 +225,7 @@ def test_a_damaged_artifact_is_refused_as_the_stage_commands_refuse_it(tmp_path)
     assert not (Q.parent / "roots.csv").exists()
     geometry = json.dumps({"name": "second", **SECOND})
     p = subprocess.run(stage_command("roots", tmp_path / "cmd", Q=Q, geometry=geometry,
-                                     digits=30, route="paper"),
+                                     digits=30, method="paper"),
                        cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and f"rpr3alg roots: error: {err.value}" in p.stderr, p.stderr
     Q.unlink()

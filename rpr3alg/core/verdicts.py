@@ -38,6 +38,9 @@ class Verdict(StrEnum):
             raise ValueError(f"{text!r} is not a verdict of {SUBJECTS[cls.__name__]} (one of: {known})"
                              ) from None
 
+    def __repr__(self) -> str:
+        return repr(self.value)         # shown as the words it stands for (a str)
+
     @property
     def proved(self) -> bool:
         """True for the verdict that proves the whole claim."""

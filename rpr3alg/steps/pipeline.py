@@ -3,7 +3,7 @@
 >>> from rpr3alg.core.geometry import Geometry
 >>> g = Geometry.from_text("paper", {"A2x": "15.91", "A3x": "0", "A3y": "10",
 ...                                  "d1": "17.04", "d2": "16.54", "d3": "20.84"})
->>> res = analyse_slice(g, Fraction("14.98"), method="kernel", digits=40)
+>>> res = analyse_slice(g, Fraction("14.98"), route="kernel", digits=40)
 >>> len(res.cusps)
 6
 >>> res.completeness().proved        # no cusp outside Q: proved, not conjectured
@@ -19,6 +19,7 @@ import flint
 from ..core.balls import arb_q, h_ball, working_digits
 from ..core.checks import (DEFAULT_DIGITS, digits_setting, geometry_argument, leg_length,
                            route_setting)
+from ..core.errors import ConfigError
 from ..core.geometry import Geometry
 from .backsub import Backsub, ExactSlice, backsubstitute, check_irreducible_curve, test_pair
 from .completeness import Completeness, prove_slice
@@ -54,16 +55,22 @@ class SliceResult:
                            [r.t for r in self.roots], self.digits)
 
 
-def analyse_slice(g: Geometry, rho1: Fraction | str | int, method: str = "paper",
-                  digits: int = DEFAULT_DIGITS) -> SliceResult:
-    """Steps 1-7 for the slice ``rho1`` of geometry ``g``.
+def analyse_slice(g: Geometry, rho1: Fraction | str | int, route: str = "paper",
+                  digits: int = DEFAULT_DIGITS, method: str | None = None) -> SliceResult:
+    """Steps 1-7 for the slice ``rho1`` of geometry ``g`` by the ``route`` (``paper`` or
+    ``kernel``; ``method`` is its older name, still accepted).
 
     ``rho1`` is exact: decimal text (``"14.98"``), an int, a Decimal or a Fraction; a binary
     float is refused, as in the config. Arguments are checked with the config's messages.
     """
     g = geometry_argument(g)
     rho1 = leg_length(rho1, "rho1")
-    route = route_setting(method)
+    if method is not None:
+        if route != "paper" and route != method:
+            raise ConfigError("route", route, f"and method = {method!r} are one argument "
+                              "(method is its older name): give route only")
+        route = method
+    route = route_setting(route)
     digits = digits_setting(digits)
     d = derived(g)
     f, e = (getattr(d, n) for n in ROUTES[route])

@@ -127,7 +127,7 @@ def prove_maximum(g: Geometry, rho1: Fraction, digits: int = 60):
     """The certified cusps of the slice ``rho1`` of ``g`` by the full exact pipeline, at
     ``digits`` or at more where that does not decide
     (:func:`rpr3alg.core.balls.precision_ladder`)."""
-    cusps, _, _ = escalated(lambda d: analyse_slice(g, rho1, method="paper", digits=d).cusps,
+    cusps, _, _ = escalated(lambda d: analyse_slice(g, rho1, route="paper", digits=d).cusps,
                             digits, f"max-cusps: {g.name} at rho1 = {canonical_decimal(rho1)}")
     return cusps
 

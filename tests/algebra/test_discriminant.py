@@ -35,9 +35,9 @@ def test_multimodular_discriminant_is_exact_and_within_its_bound():
     assert primes >= 1
 
 
-# the random designs of the larger degrees with -m slow (2-3 minutes each)
-@pytest.mark.parametrize("case", ["paper", "flat", "rational h",
-                                  pytest.param(4, marks=pytest.mark.slow),
+# the paper's (2 minutes) and the random designs of the larger degrees with -m slow
+@pytest.mark.parametrize("case", [pytest.param("paper", marks=pytest.mark.slow), "flat",
+                                  "rational h", pytest.param(4, marks=pytest.mark.slow),
                                   pytest.param(11, marks=pytest.mark.slow)])
 def test_fourier_discriminant_equals_the_bivariate_route(paper, second, case):
     """The discriminant by univariate resultants at roots of unity (and one inverse
@@ -83,8 +83,8 @@ def _in_square(F):
     return flint.fmpz_poly(out)
 
 
-@pytest.mark.parametrize("case", ["paper", "flat", "rational h",
-                                  pytest.param(4, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("case", ["paper", pytest.param("flat", marks=pytest.mark.slow),
+                                  "rational h", pytest.param(4, marks=pytest.mark.slow)])
 def test_discriminant_in_rho1_squared_times_the_leading_coefficient_is_the_resultant(
         paper, second, case):
     """The discriminant of Q in t is even in rho1 (Q is symmetric under t -> -1/t,

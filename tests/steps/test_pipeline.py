@@ -19,7 +19,7 @@ def test_decimal_text_and_fraction_give_the_same_slice(paper, analysed):
     ((14.98,), "rho1", "not as a binary float"),   # 4216495151125627/281474976710656, not 749/50
     (("-3",), "rho1", "positive leg length"),
     ((Fraction(0),), "rho1", "positive leg length"),
-    (("14.98", "kernal"), "method", "one of paper, kernel"),
+    (("14.98", "kernal"), "route", "one of paper, kernel"),
     (("14.98", "kernel", 5), "precision_digits", "out of range"),
     (("14.98", "kernel", True), "precision_digits", "boolean"),
 ])

@@ -33,8 +33,8 @@ def _mpmath_triple(g: Geometry, rho1: Fraction, c) -> bool:
     return a is not None and sum(1 for z in roots if abs(z - a) < mpmath.mpf(10) ** -6) == 3
 
 
-# two batches by default, the other eight with -m slow (about 15 CPU minutes)
-@pytest.mark.parametrize("batch", [b if b < 2 else pytest.param(b, marks=pytest.mark.slow)
+# one batch by default, the other nine with -m slow (about 15 CPU minutes)
+@pytest.mark.parametrize("batch", [b if b < 1 else pytest.param(b, marks=pytest.mark.slow)
                                    for b in range(10)])
 def test_random_geometries(batch):
     for seed in range(batch * N_CASES // 10, (batch + 1) * N_CASES // 10):

@@ -1,4 +1,4 @@
-"""Joint limits without singularity (issue 29): the largest singularity-free cube, box and common
+"""Joint limits without singularity: the largest singularity-free cube, box and common
 stroke of the joint space ``(rho1, rho2, rho3)``, proved from both sides.
 
 **The surface.** A configuration is ``x = (rho1, alpha, theta1)`` (:mod:`rpr3alg.maps.cells`),
@@ -77,6 +77,7 @@ from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
 from ..core.scale import length_scale, sqrt_bounds
 from ..maps.cells import BOX_DIGITS, ConfigurationMap
+from .report import CSV_COLUMNS, NAMES, csv_rows, json_dict
 
 WITNESS_DIGITS = 30               # precision of the witnesses' balls
 DEFAULT_TOLERANCE = "1e-6"        # r_hi / r_lo at most 1 + tolerance
@@ -98,7 +99,6 @@ MV_CELLS = 32                     # boxes wider than 1/16 turn skip the mean-val
 POLISH_WIDTH = 0.05                # boxes at most this wide (radians, normalised lengths)
                                   # start Newton's method on their KKT system
 RESULT_DIGITS = 15                # significant digits of the reported exact bounds
-NAMES = ("rho1", "rho2", "rho3")
 
 Point = tuple[Fraction, Fraction, Fraction]          # (rho1, alpha, theta1), exact
 
@@ -2030,7 +2030,6 @@ def run(DK: str, geometry: Geometry, entries: list, table: str, png: str, svg: s
     from ..core.artifacts import read_poly, write_sidecar, write_table
     from ..core.polys import DK as DK_RING
     from ..plot import stem_of
-    from .report import CSV_COLUMNS, csv_rows, json_dict
     g = geometry_argument(geometry)
     if not isinstance(entries, list) or not entries:
         raise ConfigError("joint_limits", entries, "must be a non-empty list of entries")

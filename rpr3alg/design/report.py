@@ -1,5 +1,6 @@
-"""Joint limits as tables (issue 29): pure functions that turn answers of
-:mod:`rpr3alg.design.joint_limits` into the rows of ``joint_limits.csv`` and the dict of
+"""Joint limits as tables: pure functions that turn answers of
+:mod:`rpr3alg.design.joint_limits` (its ``JointLimits``, read by their fields only: this module
+imports nothing of the engine) into the rows of ``joint_limits.csv`` and the dict of
 ``joint_limits.json``. Exact values are written as text (a decimal, or ``p/q``) next to their
 floats. Times are left out so that the same config gives byte-identical files (they belong in
 the log)."""
@@ -9,7 +10,8 @@ from collections.abc import Sequence
 from fractions import Fraction
 
 from ..core.exact import canonical_decimal
-from .joint_limits import NAMES, JointLimits
+
+NAMES = ("rho1", "rho2", "rho3")        # the joint coordinates, as the columns name them
 
 CSV_COLUMNS = ["entry", "shape",
                *[f"{n}_{e}" for n in NAMES for e in ("min", "max")],
@@ -26,7 +28,7 @@ def exact_text(x: Fraction) -> str:
         return f"{x.numerator}/{x.denominator}"
 
 
-def proof_summary(res: JointLimits) -> str:
+def proof_summary(res) -> str:
     """One line: what the answer's proof is (for the CSV's ``proof`` column)."""
     if res.r_lo == 0:
         return "none: " + (res.note or "no free box")
@@ -42,7 +44,7 @@ def proof_summary(res: JointLimits) -> str:
             f"r_hi/r_lo - 1 <= {p.get('tolerance') or p['runs'][0]['tolerance']}")
 
 
-def csv_rows(results: Sequence[tuple[str, JointLimits]]) -> list[dict]:
+def csv_rows(results: Sequence[tuple[str, object]]) -> list[dict]:
     """The rows of ``joint_limits.csv``, one per ``(entry, answer)``, keyed by
     :data:`CSV_COLUMNS`."""
     rows = []
@@ -59,7 +61,7 @@ def csv_rows(results: Sequence[tuple[str, JointLimits]]) -> list[dict]:
     return rows
 
 
-def json_dict(results: Sequence[tuple[str, JointLimits]], geometry: str) -> dict:
+def json_dict(results: Sequence[tuple[str, object]], geometry: str) -> dict:
     """The content of ``joint_limits.json``: per entry its box (exact and float), bounds,
     modes, witnesses and proof summary, without times."""
     entries = []

@@ -1,4 +1,4 @@
-"""Joint limits without singularity (issue 29), checked from outside the engine: the kinematics
+"""Joint limits without singularity, checked from outside the engine: the kinematics
 rewritten here in numpy and mpmath (not :mod:`rpr3alg.maps.cells`), the singular curves of
 many slices sampled densely, the witnesses' signs recomputed, the assembly modes counted by an
 independent sweep of the direct kinematics, and the answers compared across scales."""

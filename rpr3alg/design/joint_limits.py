@@ -1028,6 +1028,18 @@ OUTSIDE = ("the {shape} lies outside the workspace: free of singularities, but n
            "configuration reaches it (no assembly mode)")
 
 
+def _first_cube(g, point, key: str, tolerance, max_boxes):
+    """The arguments checked and the search of the largest cube centred at ``point``, on the
+    geometry divided by its length scale ``L``: ``(g, c, tol, budget, gn, L, (search, R0,
+    converged))``."""
+    g = geometry_argument(g)
+    c = joint_point_argument(point, key)
+    tol = tolerance_argument(tolerance)
+    budget = _budget(max_boxes)
+    gn, L = _normalised(g)
+    return g, c, tol, budget, gn, L, _cube_search(gn, tuple(x / L for x in c), tol, budget)
+
+
 def singularity_free_cube(g: Geometry, centre, tolerance: object = DEFAULT_TOLERANCE,
                           max_boxes: object = MAX_BOXES, sextic=None) -> JointLimits:
     """The largest cube ``[c - r, c + r]^3`` of the joint space centred at ``centre = (rho1,
@@ -1042,13 +1054,8 @@ def singularity_free_cube(g: Geometry, centre, tolerance: object = DEFAULT_TOLER
     scale) gets ``r_lo = 0`` and no modes; a centre outside the workspace gets its free cube
     with ``modes = 0`` (no configuration reaches it)."""
     started = time.perf_counter()
-    g = geometry_argument(g)
-    c = joint_point_argument(centre, "centre")
-    tol = tolerance_argument(tolerance)
-    budget = _budget(max_boxes)
-    gn, L = _normalised(g)
-    cn = tuple(x / L for x in c)
-    s, R0, converged = _cube_search(gn, cn, tol, budget)
+    g, c, tol, budget, gn, L, (s, R0, converged) = _first_cube(g, centre, "centre", tolerance,
+                                                              max_boxes)
     proof = _proof(s, L, tol)
     w = [_scaled_witness(s.witness, L)]
     if not converged:
@@ -1110,13 +1117,8 @@ def singularity_free_box(g: Geometry, point, tolerance: object = DEFAULT_TOLERAN
     A point on the singularity surface gets the empty box (half-width 0, no modes); a point
     outside the workspace gets its cube, not grown (no assembly mode: useless for design)."""
     started = time.perf_counter()
-    g = geometry_argument(g)
-    c = joint_point_argument(point, "point")
-    tol = tolerance_argument(tolerance)
-    budget = _budget(max_boxes)
-    gn, L = _normalised(g)
-    cn = tuple(x / L for x in c)
-    s, R0, converged = _cube_search(gn, cn, tol, budget)
+    g, c, tol, budget, gn, L, (s, R0, converged) = _first_cube(g, point, "point", tolerance,
+                                                              max_boxes)
     cube_proof = _proof(s, L, tol)
     if not converged:
         return JointLimits("box", c, c, Fraction(0), _round(s.witness.bound, True) * L, 0, c,
@@ -1124,6 +1126,7 @@ def singularity_free_box(g: Geometry, point, tolerance: object = DEFAULT_TOLERAN
                            time.perf_counter() - started, "local", ON_SURFACE)
     r_lo, r_hi = _finish_bounds(min(Fraction(s.lower_bound()), R0), s.witness.bound)
     modes = _modes(g, c, sextic)
+    cn = tuple(x / L for x in c)
     lo, hi = [x - r_lo for x in cn], [x + r_lo for x in cn]
     faces: dict[str, dict] = {}
     margin = 2 * float(tol) * float(r_lo)
@@ -1209,6 +1212,21 @@ def default_stroke_range(g: Geometry) -> tuple[Fraction, Fraction]:
     return Fraction(0), _round(2 * max(sides), up=True, digits=2)
 
 
+def _visible_cones(arr: np.ndarray) -> np.ndarray:
+    """The rows of ``arr`` (cones ``(apex m, height h, ...)`` sorted by ``m``) that show in the
+    lower envelope ``min_k h_k + |t - m_k|``: a cone hidden by one to its left or right goes."""
+    m, h = arr[:, 0], arr[:, 1]
+    left = np.minimum.accumulate(h - m)
+    keep = np.ones(len(m), bool)
+    keep[1:] = left[:-1] + m[1:] > h[1:]
+    arr = arr[keep]
+    m, h = arr[:, 0], arr[:, 1]
+    right = np.minimum.accumulate((h + m)[::-1])[::-1]
+    keep = np.ones(len(m), bool)
+    keep[:-1] = right[1:] - m[:-1] > h[:-1]
+    return arr[keep]
+
+
 class _Envelope:
     """The bounds over the centres ``t`` of ``[a, b]`` (floats, the loop's guide; the last
     check is exact): the upper envelope ``U(t) = min(t - a, b - t, min over cones of
@@ -1276,17 +1294,7 @@ class _Envelope:
         if not self.cones:
             return np.zeros((0, 5))
         arr = self._floats()
-        arr = arr[np.lexsort((arr[:, 1], arr[:, 0]))]
-        m, h = arr[:, 0], arr[:, 1]
-        left = np.minimum.accumulate(h - m)
-        keep = np.ones(len(m), bool)
-        keep[1:] = left[:-1] + m[1:] > h[1:]
-        arr = arr[keep]
-        m, h = arr[:, 0], arr[:, 1]
-        right = np.minimum.accumulate((h + m)[::-1])[::-1]
-        keep = np.ones(len(m), bool)
-        keep[:-1] = right[1:] - m[:-1] > h[:-1]
-        arr = arr[keep]
+        arr = _visible_cones(arr[np.lexsort((arr[:, 1], arr[:, 0]))])
         self._vis = (len(self.cones), arr)
         return arr
 
@@ -1692,17 +1700,7 @@ def _float_cones(env: _Envelope, gn: Geometry, cm: ConfigurationMap, tol: float,
     if not found:
         return
     F = np.concatenate(found)
-    F = F[np.argsort(F[:, 0], kind="stable")]
-    m, h = F[:, 0], F[:, 1]
-    left = np.minimum.accumulate(h - m)
-    keep = np.ones(len(m), bool)
-    keep[1:] = left[:-1] + m[1:] > h[1:]
-    F = F[keep]
-    m, h = F[:, 0], F[:, 1]
-    right = np.minimum.accumulate((h + m)[::-1])[::-1]
-    keep = np.ones(len(m), bool)
-    keep[:-1] = right[1:] - m[:-1] > h[:-1]
-    F = F[keep]
+    F = _visible_cones(F[np.argsort(F[:, 0], kind="stable")])
     tq = Fraction(0)
     ps = _Search(gn, _cube_pieces((tq, tq, tq)), [], (tq, tq), tol, 0.0, 1, cm=cm)
     with working_digits(BOX_DIGITS):

@@ -83,7 +83,10 @@ def _in_square(F):
     return flint.fmpz_poly(out)
 
 
-@pytest.mark.parametrize("case", ["paper", pytest.param("flat", marks=pytest.mark.slow),
+# the paper's (its critical values, tests/sweeps/test_critical.py, take this route by default)
+# and the larger designs with -m slow
+@pytest.mark.parametrize("case", [pytest.param("paper", marks=pytest.mark.slow),
+                                  pytest.param("flat", marks=pytest.mark.slow),
                                   "rational h", pytest.param(4, marks=pytest.mark.slow)])
 def test_discriminant_in_rho1_squared_times_the_leading_coefficient_is_the_resultant(
         paper, second, case):

@@ -122,12 +122,13 @@ def _random_slices(n: int, seed: int):
     return [random_case(rng.randrange(10**9)) for _ in range(n)]
 
 
-# one chunk of 50 by default, the other 150 geometries with -m slow
-@pytest.mark.parametrize("chunk", [c if c < 1 else pytest.param(c, marks=pytest.mark.slow)
-                                   for c in range(4)])
-def test_200_random_geometries_are_complete(chunk):
-    """Every slice of 200 random geometries (50 per chunk): proved, no cusp outside Q."""
-    for g, rho1 in _random_slices(200, 2026)[50 * chunk:50 * (chunk + 1)]:
+# the first 12 by default, the other 188 with -m slow (about 7 CPU minutes)
+@pytest.mark.parametrize("first, last", [(0, 12)] + [pytest.param(a, b, marks=pytest.mark.slow)
+                                                    for a, b in ((12, 50), (50, 100), (100, 150),
+                                                                 (150, 200))])
+def test_200_random_geometries_are_complete(first, last):
+    """Every slice of 200 random geometries: proved, no cusp outside Q."""
+    for g, rho1 in _random_slices(200, 2026)[first:last]:
         res = analyse_slice(g, rho1, "kernel", 30)
         comp = res.completeness()
         assert comp.proved, (g.as_text(), str(rho1), comp.undecided)

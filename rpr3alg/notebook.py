@@ -154,7 +154,8 @@ class Manipulator:
                 raise ConfigError("route", route, f"and method = {method!r} are one argument "
                                   "(method is its older name): give route only")
             route = method
-        return Slice(self, slice_rho1(rho1, "rho1"), route_setting(route),
+        return Slice(self, slice_rho1(rho1, "rho1"),
+                     route_setting(route, "route" if method is None else "method"),
                      digits_setting(digits, "digits"))
 
     def sweep(self, start, stop, step, digits: int = SWEEP_DIGITS) -> pd.DataFrame:

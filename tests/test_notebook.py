@@ -28,8 +28,10 @@ def test_repr_and_checks():
         m.slice(14.98)
     with pytest.raises(ConfigError, match="'route' = 'fastest' must be one of paper, kernel"):
         m.slice("5", route="fastest")
-    with pytest.raises(ConfigError, match="route"):     # its older name, still accepted
+    # its older name, still accepted; the error names the spelling used, as the config's do
+    with pytest.raises(ConfigError, match="'method' = 'fastest' must be one of paper, kernel"):
         m.slice("5", method="fastest")
+    assert m.slice("5", method="kernel").method == "kernel"
 
 
 @pytest.mark.workflow

@@ -57,7 +57,7 @@ numbers = st.one_of(spellings(RHO1), spellings(Fraction(3)), spellings(Fraction(
 DIGITS = [(30, 30), (np.int64(30), 30), ("30", 30), (Decimal(30), 30), (40, 40),    # valid
           ("1e2", None), (30.0, None), (5, None), (3000, None), (True, None), ("x", None),
           (None, None)]
-METHODS = st.sampled_from([("fast", None), (None, None), ("PAPER", None)])
+ROUTES = st.sampled_from([("fast", None), (None, None), ("PAPER", None)])
 A2X = {"A": spellings(Fraction(3)), "B": spellings(Fraction(31, 10))}
 BAD_A2X = st.sampled_from([3.0, True, "abc", None, np.float32(3)]).map(lambda v: (v, None))
 
@@ -88,11 +88,11 @@ def calls(draw):
     if action in ("cusps", "slice"):
         args = {"rho1": draw(st.one_of(spellings(RHO1), spellings(Fraction(3)),
                                        spellings(Fraction(17, 10)))),
-                "method": ("paper", "paper"), "digits": draw(st.sampled_from(DIGITS[:5]))}
+                "route": ("paper", "paper"), "digits": draw(st.sampled_from(DIGITS[:5]))}
         if fault == "number":
-            k = draw(st.sampled_from(["rho1", "rho1", "digits", "method"]))
+            k = draw(st.sampled_from(["rho1", "rho1", "digits", "route"]))
             args[k] = draw({"rho1": st.one_of(BAD_NUMBERS, NON_POSITIVE),
-                            "digits": st.sampled_from(DIGITS[5:]), "method": METHODS}[k])
+                            "digits": st.sampled_from(DIGITS[5:]), "route": ROUTES}[k])
         elif action == "cusps":
             args["rho1"] = draw(spellings(RHO1))
     elif action in ("critical", "sweep"):
@@ -177,7 +177,7 @@ def test_drawn_calls_answer_right_or_name_the_argument(base, call):
             with pytest.raises(ArtifactError, match=r"run sweep\(\) first"):
                 m.explorer()
         elif action in ("slice", "cusps"):
-            s = m.slice(args["rho1"][0], args["method"][0], args["digits"][0])
+            s = m.slice(args["rho1"][0], args["route"][0], args["digits"][0])
             assert (s.rho1, s.method, s.digits) == (args["rho1"][1], "paper", args["digits"][1])
             if action == "cusps":
                 assert len(s.cusps) == _reference_cusps(m.geometry)

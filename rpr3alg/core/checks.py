@@ -179,10 +179,11 @@ def rho1_interval(start: object, stop: object, step: object = None,
     return lo, hi, st
 
 
-def route_setting(value: object) -> str:
-    """A route (``paper`` or ``kernel``, the config key ``route``), checked."""
+def route_setting(value: object, key: str = "route") -> str:
+    """A route (``paper`` or ``kernel``, the config key ``route``), checked; ``key``: the name
+    the user gave it (``method``, its older name)."""
     if value not in METHODS:
-        raise ConfigError("route", value, f"must be one of {', '.join(METHODS)}")
+        raise ConfigError(key, value, f"must be one of {', '.join(METHODS)}")
     return value
 
 

@@ -70,7 +70,7 @@ def analyse_slice(g: Geometry, rho1: Fraction | str | int, route: str = "paper",
             raise ConfigError("route", route, f"and method = {method!r} are one argument "
                               "(method is its older name): give route only")
         route = method
-    route = route_setting(route)
+    route = route_setting(route, "route" if method is None else "method")
     digits = digits_setting(digits)
     d = derived(g)
     f, e = (getattr(d, n) for n in ROUTES[route])

@@ -149,13 +149,7 @@ class Manipulator:
               method: str | None = None) -> "Slice":
         """The slice ``rho1`` (exact: decimal text, an int, a Decimal or a Fraction), by the
         ``route`` (``paper`` or ``kernel``; ``method`` is its older name, still accepted)."""
-        if method is not None:
-            if route != "paper" and route != method:
-                raise ConfigError("route", route, f"and method = {method!r} are one argument "
-                                  "(method is its older name): give route only")
-            route = method
-        return Slice(self, slice_rho1(rho1, "rho1"),
-                     route_setting(route, "route" if method is None else "method"),
+        return Slice(self, slice_rho1(rho1, "rho1"), route_setting(route, method=method),
                      digits_setting(digits, "digits"))
 
     def sweep(self, start, stop, step, digits: int = SWEEP_DIGITS) -> pd.DataFrame:

@@ -179,9 +179,16 @@ def rho1_interval(start: object, stop: object, step: object = None,
     return lo, hi, st
 
 
-def route_setting(value: object, key: str = "route") -> str:
-    """A route (``paper`` or ``kernel``, the config key ``route``), checked; ``key``: the name
-    the user gave it (``method``, its older name)."""
+def route_setting(value: object, method: object = None) -> str:
+    """A route (``paper`` or ``kernel``, the config key ``route``), checked. A library call may
+    give ``method`` (the route's older name) instead of a route other than the default
+    ``paper``; the error then names ``method``, the spelling used."""
+    key = "route"
+    if method is not None:
+        if value != METHODS[0] and value != method:
+            raise ConfigError(key, value, f"and method = {method!r} are one argument (method is "
+                              "its older name): give route only")
+        value, key = method, "method"
     if value not in METHODS:
         raise ConfigError(key, value, f"must be one of {', '.join(METHODS)}")
     return value

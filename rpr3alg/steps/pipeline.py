@@ -19,7 +19,6 @@ import flint
 from ..core.balls import arb_q, h_ball, working_digits
 from ..core.checks import (DEFAULT_DIGITS, digits_setting, geometry_argument, leg_length,
                            route_setting)
-from ..core.errors import ConfigError
 from ..core.geometry import Geometry
 from .backsub import Backsub, ExactSlice, backsubstitute, check_irreducible_curve, test_pair
 from .completeness import Completeness, prove_slice
@@ -65,12 +64,7 @@ def analyse_slice(g: Geometry, rho1: Fraction | str | int, route: str = "paper",
     """
     g = geometry_argument(g)
     rho1 = leg_length(rho1, "rho1")
-    if method is not None:
-        if route != "paper" and route != method:
-            raise ConfigError("route", route, f"and method = {method!r} are one argument "
-                              "(method is its older name): give route only")
-        route = method
-    route = route_setting(route, "route" if method is None else "method")
+    route = route_setting(route, method=method)
     digits = digits_setting(digits)
     d = derived(g)
     f, e = (getattr(d, n) for n in ROUTES[route])

@@ -194,6 +194,25 @@ def route_setting(value: object, method: object = None) -> str:
     return value
 
 
+#: the relative gap ``r_hi / r_lo - 1`` allowed to the two-sided bounds of the joint limits
+TOLERANCE_RANGE = (Fraction(1, 10 ** 12), Fraction(1, 10))
+
+
+def tolerance_argument(value: object, key: str = "tolerance") -> Fraction:
+    """The relative tolerance ``r_hi / r_lo - 1`` of the joint limits: decimal text
+    (``"1e-6"``), a Fraction or a Decimal, in :data:`TOLERANCE_RANGE`.
+
+    >>> tolerance_argument("1e-6")
+    Fraction(1, 1000000)
+    """
+    x = parse_decimal(value, key)
+    lo, hi = TOLERANCE_RANGE
+    if not lo <= x <= hi:
+        raise ConfigError(key, value, f"must lie in [{float(lo):g}, {float(hi):g}] (the bounds' "
+                          "relative gap: 1e-6 by default)")
+    return x
+
+
 def digits_setting(value: object, key: str = "precision_digits") -> int:
     """Decimal digits of the certified balls, checked against :data:`PRECISION_RANGE`."""
     return whole_number(value, key, *PRECISION_RANGE, "decimal digits")

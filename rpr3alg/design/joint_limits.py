@@ -71,9 +71,10 @@ import flint
 import numpy as np
 
 from ..core.balls import arb_q, exact_point, working_digits
-from ..core.checks import geometry_argument, leg_length, whole_number
+from ..core.checks import (TOLERANCE_RANGE, geometry_argument, leg_length, tolerance_argument,
+                           whole_number)
 from ..core.errors import CertificationError, ConfigError, LimitError
-from ..core.exact import canonical_decimal, parse_decimal
+from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.scale import length_scale, sqrt_bounds
 from ..maps.cells import BOX_DIGITS, ConfigurationMap
@@ -81,7 +82,6 @@ from .report import CSV_COLUMNS, NAMES, csv_rows, json_dict
 
 WITNESS_DIGITS = 30               # precision of the witnesses' balls
 DEFAULT_TOLERANCE = "1e-6"        # r_hi / r_lo at most 1 + tolerance
-TOLERANCE_RANGE = (Fraction(1, 10 ** 12), Fraction(1, 10))
 MAX_BOXES = 200_000               # box evaluations allowed per search (the budget)
 MAX_WITNESSES = 40_000            # the common stroke's witnesses (cones), at most
 BASE_CELLS = 4                    # cells per side of the torus at the start
@@ -883,17 +883,6 @@ def _multipliers(P: dict, G: dict, E: list[float], S, C):
 
 
 # --- arguments -------------------------------------------------------------------------------
-
-def tolerance_argument(value: object, key: str = "tolerance") -> Fraction:
-    """The relative tolerance ``r_hi / r_lo - 1``: decimal text (``"1e-6"``), a Fraction or a
-    Decimal, in :data:`TOLERANCE_RANGE`."""
-    x = parse_decimal(value, key)
-    lo, hi = TOLERANCE_RANGE
-    if not lo <= x <= hi:
-        raise ConfigError(key, value, f"must lie in [{_text(lo)}, {_text(hi)}] (the bounds' "
-                          "relative gap: 1e-6 by default)")
-    return x
-
 
 def joint_point_argument(point: object, key: str = "point") -> tuple[Fraction, Fraction, Fraction]:
     """Three positive leg lengths ``(rho1, rho2, rho3)``, exact (as :func:`leg_length`)."""

@@ -23,7 +23,7 @@ from typing import Callable, Iterable, Mapping
 
 from ..core.checks import (DEFAULT_DIGITS, METHODS, MOTIONS, PRECISION_RANGE, SWEEP_DIGITS,
                            Limits, geometry_name, joint_point, leg_length, rho1_interval,
-                           slice_rho1, stroke_limits, whole_number)
+                           slice_rho1, stroke_limits, tolerance_argument, whole_number)
 from ..core.errors import ConfigError
 from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
@@ -642,9 +642,8 @@ def read_joint_limits(cfg: Mapping, geometries: Mapping) -> list[JointLimitsEntr
             point = tuple(leg_length(e[k], f"{key}.{k}") for k in ("rho1", "rho2", "rho3"))
             entry = JointLimitsEntry(e["geometry"], e["shape"], point, None, None,
                                      e["tolerance"])
-        if not Fraction(1, 10**12) <= entry.tolerance <= Fraction(1, 10):
-            raise ConfigError(f"{key}.tolerance", canonical_decimal(entry.tolerance),
-                              "must lie in [1e-12, 0.1] (the bounds' relative gap)")
+        # the library's range, checked on the entry's exact text
+        tolerance_argument(canonical_decimal(entry.tolerance), f"{key}.tolerance")
         if entry in out:
             raise ConfigError(key, dict(_raw_entry(cfg, "joint_limits", key)),
                               f"repeats joint_limits[{out.index(entry)}]")

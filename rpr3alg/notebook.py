@@ -189,8 +189,8 @@ class Manipulator:
         with ``stroke="common"`` the widest stroke ``[lo, hi]`` of all three legs within
         ``[start, stop]`` (a ``joint_limits:`` entry of the config). Returns the stage's row
         (``joint_limits.csv``: the endpoints as floats and exact text, ``r_lo <= r <= r_hi``,
-        the assembly modes inside), with the answer in full (witnesses, proof) in ``attrs["answer"]`` and
-        the figure in ``attrs["png"]``."""
+        the assembly modes inside), with the answer in full (witnesses, proof) in
+        ``attrs["answer"]`` and the figure in ``attrs["png"]``."""
         entry = {"geometry": self.geometry.name, "tolerance": tolerance}
         given = {"rho1": rho1, "rho2": rho2, "rho3": rho3, "from": start, "to": stop,
                  "stroke": stroke, "shape": None if stroke is not None else shape}

@@ -246,6 +246,10 @@ def test_joint_limits_from_the_api_are_the_stages_and_the_librarys(tmp_path):
     assert list(row["entry"]) == ["1"] and row["shape"][0] == "cube"
     assert Fraction(row["r_lo_exact"][0]) == direct.r_lo and int(row["modes"][0]) == direct.modes
     assert row.attrs["png"].is_file() and row.attrs["answer"]["witnesses"]
+    # its sidecar vouches for its files as every other stage's does (geometry record included)
+    p = subprocess.run([sys.executable, "-m", "rpr3alg", "verify", str(tmp_path / "results")],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
     for kwargs, key in ((dict(stroke="common", start=3, stop=2), "stop"),
                         (dict(rho1=5, rho2=1.5, rho3=1.2), "rho2"),
                         (dict(rho1=5, rho2="1.5"), "joint_limits")):

@@ -2034,7 +2034,7 @@ def run(DK: str, geometry: Geometry, entries: list, table: str, png: str, svg: s
     numbered = [(str(k), r) for k, r in enumerate(results, 1)]
     write_table(table, csv_rows(numbered), CSV_COLUMNS)
     paths = draw(g, results, stem_of(png, svg))
-    write_sidecar(sidecar, "joint_limits", {"geometry": g.name, "entries": entries},
+    write_sidecar(sidecar, "joint_limits", {"geometry": g.as_text(), "entries": entries},
                   inputs=[DK], outputs=[table, *paths],
                   summary=json_dict(numbered, g.name))
     return [f"{r.shape} [{float(lo):.9g}, {float(hi):.9g}]^3 ({r.modes} modes)" if r.shape ==

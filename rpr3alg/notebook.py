@@ -31,9 +31,9 @@ from pathlib import Path
 import pandas as pd
 
 from .core.artifacts import check_input, job_parameters, read_poly, read_sidecar, sha256
-from .core.checks import (DEFAULT_DIGITS, SWEEP_DIGITS, digits_setting, geometry_argument,
-                          geometry_name, leg_length, rho1_interval, route_setting, slice_rho1,
-                          stroke_limits)
+from .core.checks import (DEFAULT_DIGITS, SWEEP_DIGITS, design_map_argument, digits_setting,
+                          geometry_argument, geometry_name, leg_length, rho1_interval,
+                          route_setting, slice_rho1, stroke_limits)
 from .core.errors import ArtifactError, ConfigError
 from .core.exact import canonical_decimal
 from .core.geometry import PARAMETERS, Geometry
@@ -207,6 +207,32 @@ class Manipulator:
         frame = pd.read_csv(out["table"], dtype=str, keep_default_na=False)
         frame.attrs.update(answer=read_sidecar(out["sidecar"])["summary"]["entries"][0],
                            png=out["png"])
+        return frame
+
+    def design_map(self, vary: dict, rho1, name: str = "design_map", tolerance="1e-6",
+                   boundaries: bool = True, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
+        """A design map about this manipulator (a ``design_maps:`` entry of the config): one or
+        two design parameters varied, ``vary={"d2": ["10", "25", 31]}`` (from, to, count), the
+        others this geometry's; for each design the largest number of cusps of its slices
+        ``rho1`` in ``[from, to]`` (proved from its exact critical values), the interval where
+        it is reached, cuspidal or not, the range proof's verdict (``map.csv``). The boundaries
+        between neighbouring designs that differ (``boundaries.csv``, by bisection to the
+        relative ``tolerance``) are in ``attrs["boundaries"]``, the verdict in
+        ``attrs["verdict"]``, the figure in ``attrs["png"]``."""
+        m = design_map_argument(name, self.geometry, vary, rho1, tolerance, boundaries, digits)
+        entry, at = m.as_json(), {"design": m.name, "batch": 0}
+        grid = self._run("design_map_batch", {"design_map": entry, "batch": 0, "batches": 1},
+                         **at)
+        bounds = self._run("design_map_boundaries", {"design_map": entry, "batch": 0,
+                                                     "batches": 1},
+                           many={"grid": [str(grid["table"])]}, **at)
+        out = self._run("design_map", {"design_map": entry},
+                        many={"grid": [str(grid["table"])],
+                              "boundaries": [str(bounds["table"])]}, design=m.name)
+        frame = pd.read_csv(out["table"], dtype=str, keep_default_na=False)
+        frame.attrs.update(
+            boundaries=pd.read_csv(out["boundaries_table"], dtype=str, keep_default_na=False),
+            verdict=read_sidecar(out["sidecar"])["summary"], png=out["png"])
         return frame
 
     def critical_values(self, start, stop, digits: int = SWEEP_DIGITS) -> pd.DataFrame:

@@ -241,6 +241,8 @@ def all_targets():
                     path("connect", "pairs", geometry=geometry, rho1=rho1)]
     for geometry in JOINT_LIMITS:
         out.append(path("joint_limits", "table", geometry=geometry))
+    for design in DESIGN_MAPS:
+        out.append(path("design_map", "table", design=design))
     for geometry in SETTINGS.panels:
         out.append(path("panel", "png", geometry=geometry))
     for s in SETTINGS.sweeps:

@@ -11,7 +11,7 @@ from fractions import Fraction
 
 from .errors import ConfigError
 from .exact import PERIODIC_REPEATS, canonical_decimal, fraction_text, is_periodic_text, parse_decimal
-from .geometry import Geometry
+from .geometry import PARAMETERS, Geometry
 
 MOTIONS = ("slice", "joint")           # a planned motion: rho1 fixed, or all three legs move
 METHODS = ("paper", "kernel")          # the routes (config key ``method``): McAree's condition,
@@ -19,7 +19,8 @@ METHODS = ("paper", "kernel")          # the routes (config key ``method``): McA
 PRECISION_RANGE = (20, 2000)           # decimal digits of the certified balls
 DEFAULT_DIGITS = 90                    # ... of a slice (precision_digits)
 SWEEP_DIGITS = 30                      # ... of a sweep's or a study's slices
-RESERVED_GEOMETRY_NAMES = ("studies",)   # results/studies/ holds the studies
+# results/studies/ holds the studies, results/design/ the design maps
+RESERVED_GEOMETRY_NAMES = ("studies", "design")
 MAX_NAME_LENGTH = 64                   # a geometry name is a folder name
 MAX_RHO1_TEXT = 64                     # ... and so is a slice's rho1 (rho1_<text>)
 MAX_SWEEP_SLICES = 1_000_000
@@ -94,8 +95,9 @@ def geometry_name(name: object, key: str | None = None) -> str:
         raise ConfigError(key, shown, "must be a name of letters (ASCII), digits, '-' and '_' (it "
                           "is used in paths)")
     if name in RESERVED_GEOMETRY_NAMES:
-        raise ConfigError(key, shown, "is reserved (results/studies/ holds the studies): choose "
-                          "another name")
+        raise ConfigError(key, shown, f"is reserved (results/{name}/ holds the "
+                          f"{'studies' if name == 'studies' else 'design maps'}): choose another "
+                          "name")
     if name.startswith("-"):
         raise ConfigError(key, shown, "must not start with '-' (it would read as an option)")
     if len(name) > MAX_NAME_LENGTH:
@@ -290,3 +292,137 @@ def joint_point(rho1: object, rho2: object, rho3: object, limits: Limits | None,
                           "must be given, with rho_min > 0, for motion: joint (all three legs "
                           "move within them)")
     return rho
+
+
+#: the design parameters a design map may vary (those of :class:`Geometry`)
+DESIGN_PARAMETERS = PARAMETERS
+MAX_MAP_DESIGNS = 100_000              # designs of one map (each a few seconds of analysis)
+
+
+@dataclass(frozen=True)
+class DesignAxis:
+    """One varied design parameter of a design map: ``count`` designs from ``lo`` to ``hi``,
+    equally spaced (exact rationals)."""
+
+    name: str
+    lo: Fraction
+    hi: Fraction
+    count: int
+
+    def values(self) -> list[Fraction]:
+        """The parameter's values on the grid, exact.
+
+        >>> DesignAxis("d2", Fraction(10), Fraction(11), 3).values()
+        [Fraction(10, 1), Fraction(21, 2), Fraction(11, 1)]
+        """
+        if self.count == 1:
+            return [self.lo]
+        return [self.lo + (self.hi - self.lo) * k / (self.count - 1) for k in range(self.count)]
+
+    def as_json(self) -> list:
+        return [self.name, fraction_text(self.lo), fraction_text(self.hi), self.count]
+
+
+def design_axes(vary: object, key: str = "vary") -> tuple[DesignAxis, ...]:
+    """The varied parameters of a design map, checked: ``{PARAM: [from, to, count]}`` with one
+    or two of :data:`DESIGN_PARAMETERS`, ``from < to`` (decimals or exact rationals) and a
+    whole ``count`` of at least 2 designs along the axis.
+
+    >>> design_axes({"d2": ["10", "25", 31]})[0].values()[1]
+    Fraction(21, 2)
+    >>> design_axes({"d7": [1, 2, 3]})
+    Traceback (most recent call last):
+    ...
+    rpr3alg.core.errors.ConfigError: config key 'vary.d7' = [1, 2, 3] is not a design parameter (vary one or two of A2x, A3x, A3y, d1, d2, d3)
+    """
+    if not isinstance(vary, dict) or not 1 <= len(vary) <= 2:
+        raise ConfigError(key, vary, "must map one or two design parameters to [from, to, "
+                          "count] (e.g. {d2: [10, 25, 31], d3: [15, 30, 31]})")
+    axes = []
+    for name, spec in vary.items():
+        k = f"{key}.{name}"
+        if name not in DESIGN_PARAMETERS:
+            raise ConfigError(k, spec, "is not a design parameter (vary one or two of "
+                              f"{', '.join(DESIGN_PARAMETERS)})")
+        if not isinstance(spec, (list, tuple)) or len(spec) != 3:
+            raise ConfigError(k, spec, "must be [from, to, count]: the parameter's range and "
+                              "the number of designs along it")
+        lo, hi = (parse_decimal(v, f"{k}[{i}]") for i, v in enumerate(spec[:2]))
+        if lo >= hi:
+            raise ConfigError(f"{k}[0]", _shown(lo), f"must be below {_shown(hi)} (the range "
+                              f"of {name})")
+        axes.append(DesignAxis(name, lo, hi, whole_number(spec[2], f"{k}[2]", 2, 1001,
+                                                          "designs along the axis")))
+    total = 1
+    for a in axes:
+        total *= a.count
+    if total > MAX_MAP_DESIGNS:
+        raise ConfigError(key, vary, f"gives {total} designs; at most {MAX_MAP_DESIGNS} in one "
+                          "map (split it, or take fewer designs along an axis)")
+    return tuple(axes)
+
+
+DEFAULT_MAP_TOLERANCE = "1e-6"     # a design map's boundaries: their relative width
+
+
+@dataclass(frozen=True)
+class DesignMap:
+    """A design map: the ``base`` geometry, the varied ``axes`` (one or two), the range
+    ``[start, stop]`` of ``rho1`` of every design, the boundaries' relative ``tolerance``
+    (``boundaries``: located or not) and the balls' ``digits``."""
+
+    name: str
+    base: Geometry
+    axes: tuple[DesignAxis, ...]
+    start: Fraction
+    stop: Fraction
+    tolerance: Fraction = Fraction(1, 10**6)
+    boundaries: bool = True
+    digits: int = SWEEP_DIGITS
+
+    def cells(self) -> list[tuple[tuple[int, ...], dict[str, Fraction]]]:
+        """The grid's designs in order (the first axis slowest): ``(index, values)``."""
+        out: list[tuple[tuple[int, ...], dict[str, Fraction]]] = [((), {})]
+        for a in self.axes:
+            out = [(ix + (k,), {**vals, a.name: v}) for ix, vals in out
+                   for k, v in enumerate(a.values())]
+        return out
+
+    def as_json(self) -> dict:
+        """The map as its stages read it (exact text)."""
+        return {"name": self.name, "geometry": {"name": self.base.name, **self.base.as_text()},
+                "vary": [a.as_json() for a in self.axes],
+                "rho1": [fraction_text(self.start), fraction_text(self.stop)],
+                "tolerance": fraction_text(self.tolerance), "boundaries": self.boundaries,
+                "digits": self.digits}
+
+
+def design_map_argument(name: object, base: object, vary: object, rho1: object,
+                        tolerance: object = DEFAULT_MAP_TOLERANCE, boundaries: object = True,
+                        digits: object = SWEEP_DIGITS, key: str = "") -> DesignMap:
+    """A design map checked as the config checks a ``design_maps:`` entry (``key``: the
+    entry's key in the messages, ``design_maps[0]``; empty for a library call, whose messages
+    name the arguments).
+
+    >>> g = Geometry("paper", A2x="15.91", A3x=0, A3y=10, d1="17.04", d2="16.54", d3="20.84")
+    >>> m = design_map_argument("d2", g, {"d2": ["10", "25", 4]}, ["0.05", "50"])
+    >>> [canonical_decimal(v["d2"]) for _, v in m.cells()]
+    ['10', '15', '20', '25']
+    >>> design_map_argument("d2", g, {"d2": ["10", "25", 4]}, ["50", "0.05"])
+    Traceback (most recent call last):
+    ...
+    rpr3alg.core.errors.ConfigError: config key 'rho1[0]' = '50' must be below rho1[1] (0.05)
+    """
+    at = (key + ".") if key else ""
+    name = geometry_name(name, f"{at}name")
+    base = geometry_argument(base)
+    axes = design_axes(vary, f"{at}vary")
+    if not isinstance(rho1, (list, tuple)) or len(rho1) != 2:
+        raise ConfigError(f"{at}rho1", rho1, "must be [from, to]: the range of rho1 of every "
+                          "design")
+    start, stop = rho1_interval(rho1[0], rho1[1], keys=(f"{at}rho1[0]", f"{at}rho1[1]", ""))
+    if not isinstance(boundaries, bool):
+        raise ConfigError(f"{at}boundaries", boundaries, "must be true or false")
+    return DesignMap(name, base, axes, start, stop,
+                     tolerance_argument(tolerance, f"{at}tolerance"), boundaries,
+                     digits_setting(digits, f"{at}digits"))

@@ -22,7 +22,8 @@ from pathlib import Path
 from typing import Callable, Iterable, Mapping
 
 from ..core.checks import (DEFAULT_DIGITS, METHODS, MOTIONS, PRECISION_RANGE, SWEEP_DIGITS,
-                           Limits, geometry_name, joint_point, leg_length, rho1_interval,
+                           DEFAULT_MAP_TOLERANCE, DesignMap, Limits, design_map_argument,
+                           geometry_name, joint_point, leg_length, rho1_interval,
                            slice_rho1, stroke_limits, tolerance_argument, whole_number)
 from ..core.errors import ConfigError
 from ..core.exact import canonical_decimal, parse_decimal
@@ -143,6 +144,23 @@ CONTRACT: dict[str, Key] = {
     "conjecture.batches": Key("whole", "8", "jobs of the study", 1, 256, unit=JOBS),
     "conjecture.digits": Key("whole", str(SWEEP_DIGITS), "decimal digits of the balls",
                              *PRECISION_RANGE, unit=DIGITS),
+    "design_maps": Key("list", [], "maps of a family of designs: one or two design parameters "
+                       "varied over a grid, each design's maximum cusps over a range of rho1 "
+                       "(proved from its exact critical values), the boundaries between them"),
+    "design_maps[].name": Key("name", REQUIRED, "the map's name (its folder results/design/"
+                              "NAME/)"),
+    "design_maps[].geometry": Key("geometry", REQUIRED, "the base design (its other parameters)"),
+    "design_maps[].vary": Key("any", REQUIRED, "{PARAM: [from, to, count]}: one or two of A2x, "
+                              "A3x, A3y, d1, d2, d3, each with count designs from from to to"),
+    "design_maps[].rho1": Key("any", REQUIRED, "[from, to]: the range of rho1 of every design"),
+    "design_maps[].tolerance": Key("any", DEFAULT_MAP_TOLERANCE, "the boundaries' relative width (in "
+                                   "[1e-12, 0.1])"),
+    "design_maps[].boundaries": Key("boolean", True, "locate the boundaries between "
+                                    "neighbouring designs that differ, by bisection"),
+    "design_maps[].batches": Key("whole", "4", "jobs the designs (and the boundaries) are split "
+                                 "into", 1, 1024, unit=JOBS),
+    "design_maps[].digits": Key("whole", str(SWEEP_DIGITS), "decimal digits of the balls",
+                                *PRECISION_RANGE, unit=DIGITS),
     "max_cusps": Key("section", None, "the maximum-cusp study over random and named geometries"),
     "max_cusps.seed": Key("whole", "1", "seed of the random geometries", 0, 2**31),
     "max_cusps.geometries": Key("whole", "8", "random geometries", 0, 10_000, unit="geometries"),
@@ -257,7 +275,8 @@ KINDS: dict[str, Callable] = {
     "whole": lambda value, key, spec, ctx: whole_number(value, key, spec.lo, spec.hi, spec.unit),
     "boolean": _boolean, "choice": _choice, "geometry": _geometry,
     "geometries": _geometry_names, "rho1": lambda value, key, spec, ctx: slice_rho1(value, key),
-    "rho1s": _rho1s, "label": _label, "positive": _positive, "auto_gap": _auto_gap,
+    "rho1s": _rho1s, "name": lambda value, key, spec, ctx: geometry_name(value, key),
+    "label": _label, "positive": _positive, "auto_gap": _auto_gap,
     "auto_box": _auto_box, "range": _range,
     "limits": lambda value, key, spec, ctx: stroke_limits(value, key),
     "any": lambda value, key, spec, ctx: value,
@@ -372,6 +391,20 @@ class JointLimitsEntry:
 
 
 @dataclass(frozen=True)
+class DesignMapEntry:
+    """A ``design_maps`` entry: the map (:class:`DesignMap`, checked), the name of its base
+    geometry in the config, and the jobs its designs and boundaries are split into."""
+
+    map: DesignMap
+    geometry: str
+    batches: int
+
+    @property
+    def name(self) -> str:
+        return self.map.name
+
+
+@dataclass(frozen=True)
 class ConjectureStudy:
     """The conjecture study: every factor of the resultant on seeded random geometry-slice
     pairs (``geometries`` geometries with ``slices`` slices each)."""
@@ -424,6 +457,7 @@ class Settings:
     trajectories: list[Trajectory] = field(default_factory=list)
     connect: list[Connect] = field(default_factory=list)
     joint_limits: list[JointLimitsEntry] = field(default_factory=list)
+    design_maps: list[DesignMapEntry] = field(default_factory=list)
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
     conjecture: ConjectureStudy | None = None
     max_cusps: MaxCuspsStudy | None = None
@@ -548,6 +582,7 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
         trajectories=[Trajectory(**t) for _, t in _entries(
             cfg, "trajectories", "trajectory", "{geometry, rho1, cusp, radius}", geometries)],
         connect=_connect(cfg, geometries), joint_limits=read_joint_limits(cfg, geometries),
+        design_maps=read_design_maps(cfg, geometries),
         panels=_panels(cfg, geometries),
         conjecture=_conjecture(cfg, geometries), max_cusps=_max_cusps(cfg, geometries),
         job_server=read("job_server", cfg.get("job_server", ABSENT)))
@@ -648,6 +683,22 @@ def read_joint_limits(cfg: Mapping, geometries: Mapping) -> list[JointLimitsEntr
             raise ConfigError(key, dict(_raw_entry(cfg, "joint_limits", key)),
                               f"repeats joint_limits[{out.index(entry)}]")
         out.append(entry)
+    return out
+
+
+def read_design_maps(cfg: Mapping, geometries: Mapping) -> list[DesignMapEntry]:
+    """The ``design_maps`` entries of ``cfg``, checked: a name of its own, one or two varied
+    design parameters ``{PARAM: [from, to, count]}`` (:func:`design_axes`), a range
+    ``[from, to]`` of rho1, a tolerance in ``[1e-12, 0.1]``."""
+    out: list[DesignMapEntry] = []
+    for key, e in _entries(cfg, "design_maps", "design map", "{name, geometry, vary: {PARAM: "
+                           "[from, to, count]}, rho1: [from, to]}", geometries):
+        if any(o.name == e["name"] for o in out):
+            raise ConfigError(f"{key}.name", e["name"], "names another map already (each map "
+                              "is the folder results/design/NAME/)")
+        m = design_map_argument(e["name"], geometries[e["geometry"]], e["vary"], e["rho1"],
+                                e["tolerance"], e["boundaries"], e["digits"], key)
+        out.append(DesignMapEntry(m, e["geometry"], e["batches"]))
     return out
 
 

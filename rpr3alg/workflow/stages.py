@@ -42,6 +42,7 @@ SLICE = f"{GEOMETRY}/{SLICE_FOLDER_PREFIX}{{rho1}}"
 SWEEP_FOLDER = "sweep"
 SWEEP = f"{GEOMETRY}/{SWEEP_FOLDER}"
 STUDIES = f"{RESULTS}/studies"
+DESIGN_MAP = f"{RESULTS}/design/{{design}}"    # a design map's folder
 DERIVE_RECORD = "derive/derive.json"         # in a geometry's folder: the geometry that made it
 
 
@@ -167,6 +168,11 @@ DIGITS = Param(int, help="decimal digits of the certified balls",
 ROUTE = Param(route_setting, help="paper (McAree's condition) or kernel (the kernel's tangency)",
               source="settings.route")
 BATCH = Param(int, help="the batch's number", source="wildcard")
+DESIGN_MAP_ENTRY = Param(json_value, help="the design map as JSON (its base geometry, varied "
+                         "parameters, range of rho1, tolerance, digits; exact text)",
+                         source="design_map_entry")
+DESIGN_MAP_BATCHES = Param(int, help="the jobs the map's designs (and its boundaries) are "
+                           "split into", source="design_map_batches")
 AT_SLICE = "{wildcards.geometry} rho1={wildcards.rho1}"        # in the messages
 
 
@@ -462,6 +468,35 @@ STAGES: dict[str, Stage] = {
         rule=Rule("joint limits: singularity-free boxes of the joint space of "
                   "{wildcards.geometry}", 3000, 30,
                   reports={"png": _report("joint_limits", "Design", "{geometry}")})),
+    # design maps: the maximum cusps of a family of designs (one or two parameters varied)
+    "design_map_batch": Stage(
+        "design.design_map", "the maximum cusp count of the designs of a design map, a batch",
+        outputs={"table": f"{DESIGN_MAP}/batches/grid_{{batch}}.csv",
+                 "sidecar": f"{DESIGN_MAP}/batches/grid_{{batch}}.json"},
+        params={"design_map": DESIGN_MAP_ENTRY, "batch": BATCH, "batches": DESIGN_MAP_BATCHES},
+        rule=Rule("design map {wildcards.design}: the designs of batch {wildcards.batch}",
+                  3000, 240)),
+    "design_map_boundaries": Stage(
+        "design.design_map", "the boundaries between neighbouring designs of a design map "
+        "whose counts differ, by bisection, a batch",
+        inputs={"grid": ("design_map_batch", "table", "batches")},
+        outputs={"table": f"{DESIGN_MAP}/batches/boundaries_{{batch}}.csv",
+                 "sidecar": f"{DESIGN_MAP}/batches/boundaries_{{batch}}.json"},
+        params={"design_map": DESIGN_MAP_ENTRY, "batch": BATCH, "batches": DESIGN_MAP_BATCHES},
+        rule=Rule("design map {wildcards.design}: the boundaries of batch {wildcards.batch}",
+                  3000, 240)),
+    "design_map": Stage(
+        "design.design_map", "merge a design map: the table, its boundaries, the figure and the "
+        "verdict",
+        inputs={"grid": ("design_map_batch", "table", "batches"),
+                "boundaries": ("design_map_boundaries", "table", "batches")},
+        outputs={"table": f"{DESIGN_MAP}/map.csv", "boundaries_table":
+                 f"{DESIGN_MAP}/boundaries.csv", "png": f"{DESIGN_MAP}/map.png",
+                 "svg": f"{DESIGN_MAP}/map.svg", "sidecar": f"{DESIGN_MAP}/map.json"},
+        params={"design_map": DESIGN_MAP_ENTRY},
+        rule=Rule("design map {wildcards.design}: merge the designs and boundaries, draw the "
+                  "map", 2000, 30, reports={"png": _report("design_map", "Design",
+                                                           "{design}")})),
 }
 
 
@@ -474,7 +509,8 @@ def log_path(stage: str, kind: str = "logs") -> str:
     ('results/{geometry}/logs/rho1_{rho1}/trajectory_{cusp}.log', 'results/{geometry}/benchmarks/sweep_batch_{batch}.tsv')
     """
     outs = list(STAGES[stage].outputs.values())
-    base = STUDIES if all(p.startswith(STUDIES) for p in outs) else GEOMETRY
+    base = next((b for b in (STUDIES, DESIGN_MAP) if all(p.startswith(b) for p in outs)),
+                GEOMETRY)
     sub = "rho1_{rho1}/" if any("{rho1}" in p for p in outs) else ""
     suffix = "".join(f"_{{{w}}}" for w in ("cusp", "batch") if any(f"{{{w}}}" in p for p in outs))
     return f"{base}/{kind}/{sub}{stage}{suffix}.{'log' if kind == 'logs' else 'tsv'}"

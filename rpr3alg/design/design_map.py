@@ -172,36 +172,85 @@ def differing_edges(m: DesignMap, rows: list[dict]) -> list[tuple[int, tuple[int
 
 
 def locate_boundary(m: DesignMap, axis: int, values: dict[str, Fraction], lo: Fraction,
-                    hi: Fraction, class_lo: str, class_hi: str) -> dict:
+                    hi: Fraction, class_lo: str, class_hi: str,
+                    known: tuple[tuple[Fraction, Fraction], ...] = ()) -> dict:
     """The boundary between the designs at ``lo`` and ``hi`` of axis ``axis`` (the other
     varied parameters at ``values``), of classes ``class_lo`` and ``class_hi``, by bisection
-    to the map's relative tolerance; each midpoint is classified as a design of the grid."""
+    to the map's relative tolerance; each point is classified as a design of the grid.
+    ``known``: ``(value, width)`` of the ends already analysed (the width of the rho1 interval
+    where their maximum holds), to start the extrapolation."""
     name = m.axes[axis].name
     scale = max(abs(lo), abs(hi)) or (m.axes[axis].hi - m.axes[axis].lo)
     steps, note, status = 0, "", LOCATED
+    # the width of the rho1 interval of the larger count, on its side: where two critical
+    # values of rho1 meet it vanishes like a square root, so its square is extrapolated to
+    # zero (a guess, then a point just past it): every point evaluated narrows the bracket
+    # by its certified class, so a wrong guess costs one analysis and never the answer
+    larger = _larger(class_lo, class_hi)
+    widths = [w for w in known if w[0] == (lo if class_lo == larger else hi)]   # its grid end
+    pending: Fraction | None = None
+    halve = False               # after a guess that did not close the bracket: halve once
     while hi - lo > m.tolerance * scale:
         if steps == MAX_BISECTIONS:
             status, note = UNDECIDED, f"stopped after {MAX_BISECTIONS} halvings"
             break
-        mid = (lo + hi) / 2
-        r = classify(m, {**values, name: mid}, f"{m.name}_bisect")
+        guess = None if pending is not None or halve else \
+            _guess(widths, lo, hi, m.tolerance * scale / 4)
+        halve = pending is not None
+        x = pending if pending is not None else guess or (lo + hi) / 2
+        r = classify(m, {**values, name: x}, f"{m.name}_bisect")
         steps += 1
         c = map_class(r)
         if not c:
-            status, note = UNDECIDED, f"the design at {name} = {fraction_text(mid)} failed: " \
+            status, note = UNDECIDED, f"the design at {name} = {fraction_text(x)} failed: " \
                 + r["note"]
             break
-        if c == class_lo:
-            lo = mid
-        elif c == class_hi:
-            hi = mid
-        else:       # a third count between: this boundary is the one of class_lo's side
+        if c not in (class_lo, class_hi):   # a third count between: the boundary of lo's side
             note = f"a design of class {c} lies between (another boundary beyond)"
-            hi, class_hi = mid, c
+            hi, class_hi, widths = x, c, []
+            larger = _larger(class_lo, class_hi)
+        elif c == class_lo:
+            lo = x
+        else:
+            hi = x
+        if c == larger and r.get("rho1_lo") and pending is None:
+            widths.append((x, Fraction(r["rho1_hi"]) - Fraction(r["rho1_lo"])))
+        # after a guess, a point just past it toward the other side: the bracket closes if
+        # the guess was right
+        pending = None
+        if guess is not None:
+            nxt = x + m.tolerance * scale / 2 if c == class_lo else x - m.tolerance * scale / 2
+            pending = nxt if lo < nxt < hi else None
         scale = max(abs(lo), abs(hi)) or scale
     return {"parameter": name, "lo": fraction_text(lo), "hi": fraction_text(hi),
             "lo_float": float(lo), "hi_float": float(hi), "class_lo": class_lo,
             "class_hi": class_hi, "bisections": steps, "status": status, "note": note}
+
+
+def _larger(a: str, b: str) -> str:
+    """The class of the larger count (a hole counts as none)."""
+    key = lambda c: -1 if c == HOLE else int(c)          # noqa: E731
+    return max(a, b, key=key)
+
+
+def _guess(widths: list[tuple[Fraction, Fraction]], lo: Fraction, hi: Fraction,
+           within: Fraction) -> Fraction | None:
+    """Where the square of the width vanishes, extrapolated from its last two values, if that
+    falls strictly inside ``(lo, hi)`` (as a dyadic rational within ``within`` of it); None
+    otherwise (bisect)."""
+    if len(widths) < 2:
+        return None
+    (x1, w1), (x2, w2) = widths[-2:]
+    if x1 == x2 or w1 == w2:
+        return None
+    g = x2 + (x2 - x1) * w2 ** 2 / (w1 ** 2 - w2 ** 2)
+    if not lo < g < hi:
+        return None
+    k = 1
+    while abs(Fraction(round(g * 2 ** k), 2 ** k) - g) > within:
+        k += 1
+    y = Fraction(round(g * 2 ** k), 2 ** k)
+    return y if lo < y < hi else None
 
 
 BOUNDARY_COLUMNS = ["i", "j", "parameter", "lo", "hi", "lo_float", "hi_float", "class_lo",
@@ -222,8 +271,11 @@ def boundary_rows(m: DesignMap, rows: list[dict], batch: int = 0, batches: int =
         nb = index[:axis] + (index[axis] + 1,) + index[axis + 1:]
         name = m.axes[axis].name
         values = cells[index]
+        ends = (by_index[index], by_index[nb])
+        known = tuple((cells[ix][name], Fraction(r["rho1_hi"]) - Fraction(r["rho1_lo"]))
+                      for ix, r in zip((index, nb), ends) if r.get("rho1_lo"))
         row = locate_boundary(m, axis, values, values[name], cells[nb][name],
-                              map_class(by_index[index]), map_class(by_index[nb]))
+                              map_class(ends[0]), map_class(ends[1]), known)
         out.append({**dict(zip(("i", "j"), index)), **row})
         print(f"design map {m.name} boundaries batch {batch}: {n}/{len(edges)} {name} in "
               f"[{row['lo_float']:.9g}, {row['hi_float']:.9g}] ({row['class_lo']} | "

@@ -119,14 +119,20 @@ def test_designs_that_cannot_be_built_are_labelled_holes_and_the_map_goes_on(pap
 
 # --- bisection, against a threshold known exactly ---------------------------------------------
 
-def _fake_maximum(threshold: Fraction, third: tuple[Fraction, Fraction] | None = None):
+def _fake_maximum(threshold: Fraction, third: tuple[Fraction, Fraction] | None = None,
+                  calls: list | None = None):
     """A stand-in for the per-design analysis: 10 cusps below ``threshold`` in d2, 8 above (and
-    6 inside ``third``)."""
+    6 inside ``third``); the interval of the maximum 10 narrows like a square root toward the
+    threshold, as where two critical values meet."""
     def maximum(g, start, stop, digits):
         count = 10 if g.d2 < threshold else 8
         if third and third[0] <= g.d2 < third[1]:
             count = 6
-        return {"max_cusps": count, "best_rho1_lo": "1", "best_rho1_hi": "2", "best_rho1": "1.5",
+        width = Fraction(float(threshold - g.d2) ** 0.5) if count == 10 else Fraction(1)
+        if calls is not None:
+            calls.append(g.d2)
+        return {"max_cusps": count, "best_rho1_lo": "1", "best_rho1_hi": str(1 + width),
+                "best_rho1": "1",
                 "complete": "proved for every rho1 of the range", "counts_seen": str(count),
                 "intervals": 1, "critical_values": 0}
     return maximum
@@ -139,10 +145,15 @@ def test_bisection_brackets_the_change_to_the_tolerance(paper, monkeypatch):
                             tolerance="1e-6")
     rows = dm.design_map_rows(m)
     assert [r["max_cusps"] for r in rows] == [10, 8, 8, 8]
+    calls: list = []
+    monkeypatch.setattr(dm, "geometry_maximum", _fake_maximum(threshold, calls=calls))
     (b,) = dm.boundary_rows(m, rows)
     lo, hi = Fraction(b["lo"]), Fraction(b["hi"])
     assert lo < threshold <= hi and (hi - lo) <= Fraction(1, 10**6) * hi
     assert (b["class_lo"], b["class_hi"], b["status"]) == ("10", "8", "located")
+    # the extrapolated width closes the bracket in a few analyses, where halving 5 to 1e-6
+    # relative takes 22
+    assert b["bisections"] == len(calls) <= 8
     # a count met in between: the boundary found is the one beside the lower design
     monkeypatch.setattr(dm, "geometry_maximum", _fake_maximum(threshold, (Fraction(12),
                                                                           threshold)))

@@ -559,3 +559,25 @@ def test_connect_entries_settle_thin_walls_and_passages(tmp_path):
     assert verify_motion_table(g, tab, (Fraction(16), Fraction(18), Fraction(15)),
                                Limits(Fraction(8), Fraction(26)), sign, False) > 0
 
+
+
+def test_a_design_map_runs_in_batches_and_labels_its_holes(tmp_path):
+    """A design map through the workflow: its designs in two batch jobs, the boundaries' jobs,
+    the merge; designs that cannot be built are holes of the map, not a failed run; a second
+    run has nothing to do."""
+    w = _workdir(tmp_path)
+    cfg = _write(w, "map.yaml", "design_maps:\n  - {name: holes, geometry: paper, vary: {d3: "
+                 "[0, 50, 2], A3y: [0, 2, 3]}, rho1: [0.05, 50], batches: 2}\n"
+                 "slices: []\nsweeps: []\ntrajectories: []\nconnect: []\n")
+    p = _run(w, "--cores", "2", "--configfile", cfg)
+    assert p.returncode == 0, p.stderr[-3000:]
+    folder = w / "results/design/holes"
+    rows = pd.read_csv(folder / "map.csv", dtype=str, keep_default_na=False)
+    assert len(rows) == 6 and set(rows["status"]) == {"hole"}
+    assert sorted(p.name for p in (folder / "batches").glob("grid_*.csv")) == \
+        ["grid_0.csv", "grid_1.csv"]
+    summary = json.loads((folder / "map.json").read_text())["summary"]
+    assert summary["holes"] == 6 and summary["verdict"] in p.stdout + p.stderr
+    assert (folder / "logs/design_map.log").exists()
+    again = _run(w, "--cores", "2", "--configfile", cfg, "-n")
+    assert "Nothing to be done" in again.stdout + again.stderr

@@ -208,3 +208,28 @@ def test_a_boundary_between_counts_is_certified_on_both_sides(paper):
         again = dm.classify(m, {"d3": x}, "again")
         assert str(again["max_cusps"]) == cls and again["complete"] == \
             "proved for every rho1 of the range"
+
+
+def test_the_notebook_runs_the_same_stages(paper, tmp_path):
+    """``Manipulator.design_map`` runs the three stages in its workdir: the same files as the
+    stage functions give, the verdict and the boundaries in ``attrs``; bad arguments are
+    refused naming them."""
+    from rpr3alg.notebook import Manipulator
+    nb = Manipulator(paper, tmp_path / "nb")
+    frame = nb.design_map({"d3": ["0", "50", 2], "A3y": ["0", "2", 2]}, ["0.05", "50"],
+                          name="holes")
+    assert list(frame["status"]) == ["hole"] * 4
+    assert frame.attrs["verdict"]["holes"] == 4 and frame.attrs["boundaries"].empty
+    m = design_map_argument("holes", paper, {"d3": ["0", "50", 2], "A3y": ["0", "2", 2]},
+                            ["0.05", "50"])
+    out = stage_outputs("design_map", tmp_path / "lib", design="holes")
+    grid = stage_outputs("design_map_batch", tmp_path / "lib", design="holes", batch=0)
+    bnd = stage_outputs("design_map_boundaries", tmp_path / "lib", design="holes", batch=0)
+    dm.run_design_map_batch(m.as_json(), 0, 1, grid["table"], grid["sidecar"])
+    dm.run_design_map_boundaries(m.as_json(), [grid["table"]], 0, 1, bnd["table"],
+                                 bnd["sidecar"])
+    dm.run(m.as_json(), [grid["table"]], [bnd["table"]], **out)
+    assert (tmp_path / "nb/results/design/holes/map.csv").read_bytes() == \
+        open(out["table"], "rb").read()
+    with pytest.raises(ConfigError, match="vary"):
+        nb.design_map({"e": ["1", "2", 3]}, ["0.05", "50"])

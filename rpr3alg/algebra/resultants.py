@@ -131,6 +131,23 @@ def resultant_interpolated(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
     return lagrange_interpolation(points, values, ctx.gens()[ip])
 
 
+#: the last few resultants of :func:`cached_resultant`: (f, g, param, var, result)
+_RECENT: list[tuple] = []
+
+
+def cached_resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
+                     param: str | tuple[str, ...] = "h", var: str = "a") -> flint.fmpq_mpoly:
+    """:func:`resultant_interpolated`, remembered for the last few pairs (compared exactly):
+    the sweep's ``Q`` and the range-completeness proof both need ``Res_a(J, K)``."""
+    for rf, rg, rp, rv, R in _RECENT:
+        if rp == param and rv == var and rf == f and rg == g:
+            return R
+    R = resultant_interpolated(f, g, param, var)
+    _RECENT.insert(0, (f, g, param, var, R))
+    del _RECENT[8:]
+    return R
+
+
 def cheapest_parameter(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly, params: tuple[str, ...],
                        var: str = "a") -> str:
     """The parameter of ``params`` in which :func:`resultant_interpolated` is cheapest to run:

@@ -13,7 +13,6 @@ Every trigonometric quantity is made polynomial through the leg vectors:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import lru_cache
 
 import flint
@@ -251,17 +250,38 @@ def strip_rho1(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
 
 # --- the derived polynomials ------------------------------------------------------------------
 
-@dataclass
 class Derived:
-    """The polynomials of one geometry, ``h`` and ``rho1`` (``r``) symbolic."""
+    """The polynomials of one geometry, ``h`` and ``rho1`` (``r``) symbolic.
 
-    F1: flint.fmpq_mpoly   # (16): singularity equation (7) times rho1 rho2 rho3
-    E1: flint.fmpq_mpoly   # (17): McAree's condition (13)
-    J: flint.fmpq_mpoly    # kernel route: det of d(rho2^2, rho3^2)/d(theta1, alpha)
-    K: flint.fmpq_mpoly    # kernel route: the kernel vector tangent to the singular curve
-    K2: flint.fmpq_mpoly   # the same with the second row (rho3^2): completeness of Q
-    DK: flint.fmpq_mpoly   # direct kinematics sextic in tan(alpha/2)
-    stripped: dict[str, dict[str, int]]
+    ``E1`` (McAree's condition, the costliest expansion of the derivation: 2.5 s of the 3.3 s)
+    is made on first use: the sweeps, the critical values and the studies use the kernel route
+    (``J``, ``K``, ``K2``) and reach ``E1`` only where a slice falls back to the paper route."""
+
+    def __init__(self, g: Geometry, F1: flint.fmpq_mpoly, stripped_F1: dict[str, int],
+                 kernel: dict[str, tuple[flint.fmpq_mpoly, dict[str, int]]],
+                 DK: flint.fmpq_mpoly):
+        self.g = g
+        self.F1 = F1              # (16): singularity equation (7) times rho1 rho2 rho3
+        self.J = kernel["J"][0]   # kernel route: det of d(rho2^2, rho3^2)/d(theta1, alpha)
+        self.K = kernel["K"][0]   # kernel route: the kernel vector tangent to the singular curve
+        self.K2 = kernel["K2"][0]  # the same with the second row (rho3^2): completeness of Q
+        self.DK = DK              # direct kinematics sextic in tan(alpha/2)
+        self._stripped = {"F1": stripped_F1, **{n: s for n, (_p, s) in kernel.items()}}
+        self._E1: tuple[flint.fmpq_mpoly, dict[str, int]] | None = None
+
+    @property
+    def E1(self) -> flint.fmpq_mpoly:
+        """(17): McAree's condition (13), expanded on first use."""
+        if self._E1 is None:
+            self._E1 = cusp_condition(self.g)
+        return self._E1[0]
+
+    @property
+    def stripped(self) -> dict[str, dict[str, int]]:
+        """The factors stripped from each polynomial (``E1``'s made if not yet)."""
+        self.E1
+        s = self._stripped
+        return {"F1": s["F1"], "E1": self._E1[1], "J": s["J"], "K": s["K"], "K2": s["K2"]}
 
 
 def singular_curve(g: Geometry) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
@@ -414,13 +434,9 @@ def clear_caches() -> None:
 
 
 def derive(g: Geometry) -> Derived:
-    """All polynomials of geometry ``g`` (``h`` and ``rho1`` symbolic)."""
+    """All polynomials of geometry ``g`` (``h`` and ``rho1`` symbolic; ``E1`` on first use)."""
     F1, sF = singular_curve(g)
-    E1, sE = cusp_condition(g)
-    kernel = kernel_condition(g)
-    stripped = {"F1": sF, "E1": sE, **{n: s for n, (_p, s) in kernel.items()}}
-    return Derived(F1=F1, E1=E1, **{n: p for n, (p, _s) in kernel.items()},
-                   DK=direct_kinematics(g), stripped=stripped)
+    return Derived(g, F1, sF, kernel_condition(g), direct_kinematics(g))
 
 
 @lru_cache(maxsize=32)

@@ -32,7 +32,7 @@ import flint
 import pandas as pd
 
 from ..algebra.norms import norm_at_h, rational_sqrt
-from ..algebra.resultants import resultant_interpolated
+from ..algebra.resultants import cached_resultant, resultant_interpolated
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, ball_text, display, evaluate, h_ball,
                           refine_real_root, working_digits)
@@ -193,9 +193,66 @@ def rotated(p: flint.fmpq_mpoly, formal: dict[str, int]) -> flint.fmpq_mpoly:
     return out
 
 
-def _chart(rg: _Range, Q, cofactors, J, K, K2) -> None:
-    """The affine part of a chart: its cusp factor ``Q`` and the other factors."""
-    affine(rg, Q, cofactors, resultant_interpolated(J, K2, param=("r", "h")))
+def _chart(rg: _Range, Q, cofactors, J, K, K2, R2=None) -> flint.fmpq_mpoly:
+    """The affine part of a chart: its cusp factor ``Q`` and the other factors (``R2``:
+    ``Res_a(J, K2)`` if at hand); returns ``Res_a(J, K2)``."""
+    if R2 is None:
+        R2 = cached_resultant(J, K2, param=("r", "h"))
+    affine(rg, Q, cofactors, R2)
+    return R2
+
+
+def turned_resultant(R: flint.fmpq_mpoly, f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
+                     f_turned: flint.fmpq_mpoly, g_turned: flint.fmpq_mpoly, formal_f: int,
+                     formal_g: int) -> flint.fmpq_mpoly:
+    """``Res_a(f', g')`` of the polynomials turned by :func:`rotated` (both angles, at the
+    formal degrees ``formal_f``, ``formal_g``) from ``R = Res_a(f, g)``, without a second
+    elimination; by interpolation where the degrees in ``a`` do not allow it.
+
+    The turn is the linear substitution ``(a, 1) -> (1 + a', 1 - a')`` of determinant 2 on the
+    binary forms of ``f`` and ``g``: where ``f`` and ``f'`` have degree ``m = formal_f`` in
+    ``a`` (``g``, ``g'``: ``n = formal_g``), ``Res(f o T, g o T) = 2^(m n) Res(f, g)``; the
+    turn in ``t`` acts on the coefficients, and its denominators ``(1 - t')^formal`` come out
+    of the rows of the Sylvester matrix: ``Res_a(f', g') = 2^(m n) (1 - t')^(formal_f n +
+    formal_g m - D) R~`` with ``R~`` the turned ``R`` at its own degree ``D`` in ``t``."""
+    ctx = f.context()
+    ia = ctx.variable_to_index("a")
+    m, n = formal_f, formal_g
+    if (f.degrees()[ia] != m or f_turned.degrees()[ia] != m or g.degrees()[ia] != n
+            or g_turned.degrees()[ia] != n or degree(f, "t") > m or degree(g, "t") > n):
+        return resultant_interpolated(f_turned, g_turned, param=("r", "h"))
+    if R.is_zero():
+        return R
+    D = degree(R, "t")
+    t = ctx.gens()[ctx.variable_to_index("t")]
+    return 2 ** (m * n) * (1 - t) ** (m * n + n * m - D) * turned_in_t(R, D)
+
+
+def turned_in_t(p: flint.fmpq_mpoly, d: int) -> flint.fmpq_mpoly:
+    """``rotated(p, {"t": d})``, by univariate compositions in C: for each monomial of the other
+    variables, its polynomial ``P`` in ``t`` becomes ``(1 - t)^d P((1 + t)/(1 - t))`` through
+    ``(1 + t)/(1 - t) = -1 + 2/(1 - t)``: a shift by ``-1``, ``t -> 2 t``, the reversal at
+    degree ``d``, then ``t -> 1 - t`` (the products of :func:`rotated` on a large resultant
+    cost seconds)."""
+    ctx = p.context()
+    it = ctx.variable_to_index("t")
+    groups: dict[tuple[int, ...], dict[int, flint.fmpq]] = {}
+    for exps, c in p.terms():
+        key = tuple(0 if i == it else int(e) for i, e in enumerate(exps))
+        groups.setdefault(key, {})[int(exps[it])] = c
+    x = flint.fmpq_poly([0, 1])
+    out = {}
+    for key, coeffs in groups.items():
+        P = flint.fmpq_poly([coeffs.get(k, 0) for k in range(max(coeffs) + 1)])
+        S = P(x - 1).coeffs()
+        U = flint.fmpq_poly([S[d - k] * 2 ** (d - k) if d - k < len(S) else 0
+                             for k in range(d + 1)])
+        for k, c in enumerate(U(1 - x).coeffs()):
+            if c != 0:
+                e = list(key)
+                e[it] = k
+                out[tuple(e)] = c
+    return ctx.from_dict(out)
 
 
 def _point(rg: _Range, J, K, K2, top: str, var: str, value: int, where: str) -> None:
@@ -219,18 +276,21 @@ def prove_range(g: Geometry, lo, hi, Q: flint.fmpq_mpoly, cofactors: list[flint.
     g = geometry_argument(g)
     lo, hi = rho1_interval(lo, hi, keys=("from", "to", ""))     # none or one value: no proof
     rg = _Range(g, lo, hi)
-    _chart(rg, Q, cofactors, J, K, K2)
+    R2 = _chart(rg, Q, cofactors, J, K, K2)
     rg.chart = "turned chart"
-    # the second chart: its own Q (Q turned) among the factors of its resultant
-    turned = {n: rotated(p, {"a": KERNEL_FORMAL_DEGREES[n], "t": KERNEL_FORMAL_DEGREES[n]})
-              for n, p in (("J", J), ("K", K), ("K2", K2))}
+    # the second chart: its own Q (Q turned) among the factors of its resultant; its
+    # resultants are the first chart's turned (:func:`turned_resultant`)
+    fd = KERNEL_FORMAL_DEGREES
+    turned = {n: rotated(p, {"a": fd[n], "t": fd[n]}) for n, p in (("J", J), ("K", K), ("K2", K2))}
     Q1 = normalize(rotated(Q, {"t": degree(Q, "t")}))
-    R1 = resultant_interpolated(turned["J"], turned["K"], param=("r", "h"))
+    R1 = turned_resultant(cached_resultant(J, K, param=("r", "h")), J, K, turned["J"],
+                          turned["K"], fd["J"], fd["K"])
     others = [normalize(f) for f, _m in R1.factor()[1]]
     if Q1 not in others:
         rg.unproved.append("the turned chart: Q turned is not a factor of its Res_a(J, K)")
     else:
-        _chart(rg, Q1, [f for f in others if f != Q1], turned["J"], turned["K"], turned["K2"])
+        _chart(rg, Q1, [f for f in others if f != Q1], turned["J"], turned["K"], turned["K2"],
+               turned_resultant(R2, J, K2, turned["J"], turned["K2"], fd["J"], fd["K2"]))
     rg.chart = "both charts miss"
     _point(rg, J, K, K2, "a", "t", -1, "point alpha = 180, theta1 = -90")
     _point(rg, J, K, K2, "t", "a", -1, "point alpha = -90, theta1 = 180")

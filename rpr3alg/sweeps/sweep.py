@@ -27,7 +27,7 @@ import flint
 import numpy as np
 import pandas as pd
 
-from ..algebra.resultants import resultant_interpolated
+from ..algebra.resultants import cached_resultant
 from ..core.artifacts import read_poly, write_poly, write_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, display, h_ball, is_real_root, radius,
                           working_digits)
@@ -54,7 +54,7 @@ def symbolic_factors(g: Geometry) -> tuple[flint.fmpq_mpoly, tuple[flint.fmpq_mp
     ``rho1``, and the other irreducible factors of that resultant, with ``h`` and ``rho1``
     symbolic."""
     d = derived(g)
-    R = resultant_interpolated(d.J, d.K, param=("r", "h"))
+    R = cached_resultant(d.J, d.K, param=("r", "h"))
     _, factors = factorisation(R)
     cands = [f for f in factors if f.degree_t == 24 and degree(f.poly, "r") > 0]
     if len(cands) != 1 or cands[0].multiplicity != 1:

@@ -73,3 +73,16 @@ def test_first_subresultant_encloses_the_common_root(seed):
     root = -s10 / s11
     assert root.real.contains(flint.arb(flint.fmpq(r.numerator, r.denominator)))
     assert root.real.rad() < 1e-6 and root.imag.contains(0)
+
+
+def test_cached_resultant_is_the_resultant_and_remembers_exactly():
+    """A remembered resultant is the same polynomial as a fresh elimination, and is returned
+    only for the same pair (compared exactly), not for an equal-looking different one."""
+    from rpr3alg.algebra.resultants import cached_resultant, resultant_interpolated
+    a, t, h, r = SLICE.gens()
+    f, g = a**2 * r + t * h - 1, a * h + r * t + 2
+    R = cached_resultant(f, g, ("r", "h"))
+    assert R == resultant_interpolated(f, g, ("r", "h")) == f.resultant(g, "a")
+    assert cached_resultant(f, g, ("r", "h")) is R
+    g2 = g + a
+    assert cached_resultant(f, g2, ("r", "h")) == f.resultant(g2, "a")

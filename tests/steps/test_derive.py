@@ -160,3 +160,14 @@ def test_flat_platform_F1_survives(second):
     """For h = 0 (flat platform) F1 is not identically zero once h is kept symbolic."""
     F1, stripped = D.singular_curve(second)
     assert not F1.subs({"h": flint.fmpq(0)}).is_zero()
+
+
+def test_E1_made_on_first_use_is_the_cusp_condition(second):
+    """``E1`` of a derivation, made lazily, is McAree's condition computed apart, and the
+    stripped factors are listed in the same order as before."""
+    from rpr3alg.steps.derive import cusp_condition, derive
+    d = derive(second)
+    assert d._E1 is None                      # not made by the kernel route
+    E1, strip = cusp_condition(second)
+    assert d.E1 == E1
+    assert list(d.stripped) == ["F1", "E1", "J", "K", "K2"] and d.stripped["E1"] == strip

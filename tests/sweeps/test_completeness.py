@@ -10,12 +10,14 @@ import pandas as pd
 import pytest
 
 from rpr3alg.core.balls import working_digits
-from rpr3alg.core.polys import SLICE
+from rpr3alg.algebra.resultants import resultant_interpolated
+from rpr3alg.core.polys import SLICE, degree
 from rpr3alg.core.polys import KERNEL_FORMAL_DEGREES
 from rpr3alg.steps.derive import derived
 from rpr3alg.steps.pipeline import analyse_slice
 from rpr3alg.sweeps.completeness import (completeness_table, decide_all, prove_range,
-                                         range_verdict, rotated)
+                                         range_verdict, rotated, turned_in_t,
+                                         turned_resultant)
 from rpr3alg.sweeps.sweep import symbolic_factors
 
 a, t, h, r = SLICE.gens()
@@ -45,6 +47,40 @@ def test_the_turned_chart_is_the_same_function(paper):
     rhs = (J.subs({"a": (1 + u) / (1 - u), "t": (1 + v) / (1 - v)})
            * (1 - u) ** KERNEL_FORMAL_DEGREES["J"] * (1 - v) ** KERNEL_FORMAL_DEGREES["J"])
     assert lhs == rhs
+
+
+def _random_poly(rng: random.Random, da: int, dt: int) -> flint.fmpq_mpoly:
+    """A random polynomial of degree ``da`` in ``a`` (attained), ``dt`` in ``t``, 1 in h, r."""
+    terms = {(i, j, k, m): flint.fmpq(rng.randint(-9, 9), rng.randint(1, 4))
+             for i in range(da + 1) for j in range(dt + 1) for k in range(2) for m in range(2)
+             if rng.random() < 0.6}
+    terms[(da, rng.randint(0, dt), 0, 0)] = flint.fmpq(rng.randint(1, 9))
+    return SLICE.from_dict(terms)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_turned_resultant_is_the_resultant_of_the_turned_pair(seed):
+    """The resultant of the turned chart from the first chart's (the covariance of resultants
+    under the turn) equals the elimination done again on the turned polynomials, exactly."""
+    rng = random.Random(seed)
+    m, n = 2, 3
+    f, g = _random_poly(rng, m, rng.randint(0, m)), _random_poly(rng, n, rng.randint(0, n))
+    ft, gt = rotated(f, {"a": m, "t": m}), rotated(g, {"a": n, "t": n})
+    R = f.resultant(g, "a")
+    assert turned_resultant(R, f, g, ft, gt, m, n) == ft.resultant(gt, "a")
+    assert turned_in_t(R, degree(R, "t")) == rotated(R, {"t": degree(R, "t")})
+
+
+def test_turned_resultant_on_the_kernel_pair(second):
+    """The same on the kernel pair ``J, K2`` of a geometry, against the interpolated
+    resultant of the turned pair."""
+    d = derived(second)
+    fd = KERNEL_FORMAL_DEGREES
+    Jt = rotated(d.J, {"a": fd["J"], "t": fd["J"]})
+    K2t = rotated(d.K2, {"a": fd["K2"], "t": fd["K2"]})
+    R = resultant_interpolated(d.J, d.K2, param=("r", "h"))
+    assert (turned_resultant(R, d.J, d.K2, Jt, K2t, fd["J"], fd["K2"])
+            == resultant_interpolated(Jt, K2t, param=("r", "h")))
 
 
 def test_paper_is_complete_for_every_rho1_of_section_5(paper):

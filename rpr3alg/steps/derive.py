@@ -253,9 +253,10 @@ def strip_rho1(p: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
 class Derived:
     """The polynomials of one geometry, ``h`` and ``rho1`` (``r``) symbolic.
 
-    ``E1`` (McAree's condition, the costliest expansion of the derivation: 2.5 s of the 3.3 s)
-    is made on first use: the sweeps, the critical values and the studies use the kernel route
-    (``J``, ``K``, ``K2``) and reach ``E1`` only where a slice falls back to the paper route."""
+    ``E1`` (McAree's condition, the costliest expansion of the derivation, and in a fresh
+    process the sympy derivation of its Hessians too) is made on first use: the sweeps, the
+    critical values and the studies use the kernel route (``J``, ``K``, ``K2``) and reach
+    ``E1`` only where a slice falls back to the paper route."""
 
     def __init__(self, g: Geometry, F1: flint.fmpq_mpoly, stripped_F1: dict[str, int],
                  kernel: dict[str, tuple[flint.fmpq_mpoly, dict[str, int]]],

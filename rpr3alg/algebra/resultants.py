@@ -144,7 +144,7 @@ def cached_resultant(f: flint.fmpq_mpoly, g: flint.fmpq_mpoly,
             return R
     R = resultant_interpolated(f, g, param, var)
     _RECENT.insert(0, (f, g, param, var, R))
-    del _RECENT[8:]
+    del _RECENT[4:]            # two designs (J, K and J, K2 each): memory stays bounded
     return R
 
 

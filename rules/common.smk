@@ -253,4 +253,6 @@ def all_targets():
         out.append(path("conjecture", "verdict"))
     if SETTINGS.max_cusps:
         out.append(path("max_cusps", "verdict"))
+    if SETTINGS.record:
+        out.append(path("record", "verdict"))
     return out

@@ -152,6 +152,24 @@ CONTRACT: dict[str, Key] = {
     "max_cusps.batches": Key("whole", "2", "jobs of the study", 1, 256, unit=JOBS),
     "max_cusps.digits": Key("whole", str(SWEEP_DIGITS), "decimal digits of the balls",
                             *PRECISION_RANGE, unit=DIGITS),
+    "record": Key("section", None, "the record search: the design and slice with most cusps, "
+                  "by a climb from the best of seeded random starts"),
+    "record.seed": Key("whole", "1", "seed of the random starts and of the climb", 0, 2**31),
+    "record.starts": Key("whole", "4", "random start designs", 0, 10_000, unit="designs"),
+    "record.include": Key("geometries", [], "named geometries of the config, also starts"),
+    "record.from": Key("any", "0.05", "lower end of the rho1 range"),
+    "record.to": Key("any", "50", "upper end of the rho1 range"),
+    "record.designs": Key("whole", "12", "designs tried in all (starts included): the "
+                          "budget", 1, 100_000, unit="designs"),
+    "record.minutes": Key("whole", "10", "wall-time cap of a batch job (a guard: the designs "
+                          "budget is the deterministic one)", 1, 120, unit="minutes"),
+    "record.slices": Key("whole", "12", "slices a start is looked at on", 1, 1000,
+                         unit="slices per design"),
+    "record.step": Key("positive", "0.05", "first step of the climb, in units of d1"),
+    "record.batches": Key("whole", "1", "jobs of the search (each climbs from its own best "
+                          "start)", 1, 64, unit=JOBS),
+    "record.digits": Key("whole", str(SWEEP_DIGITS), "decimal digits of the balls",
+                         *PRECISION_RANGE, unit=DIGITS),
     "job_server": Key("boolean", True, "run the short per-slice stage jobs of a local run "
                       "(resultant, factor, roots, backsub, cusps) in forks of one warm process "
                       "(python-flint and the package imported once): the same artifacts, less "
@@ -398,6 +416,24 @@ class MaxCuspsStudy:
 
 
 @dataclass(frozen=True)
+class RecordStudy:
+    """The record search: seeded random starts plus named ones, a climb from the best of each
+    batch, within a budget of designs and a wall-time cap per batch."""
+
+    seed: int
+    starts: int
+    include: tuple[str, ...]
+    start: Fraction
+    stop: Fraction
+    designs: int
+    minutes: int
+    slices: int
+    step: Fraction
+    batches: int
+    digits: int
+
+
+@dataclass(frozen=True)
 class RangeProof:
     """The completeness proof over ``[start, stop]`` of ``rho1`` for one geometry."""
 
@@ -427,6 +463,7 @@ class Settings:
     panels: dict[str, list[Fraction]] = field(default_factory=dict)
     conjecture: ConjectureStudy | None = None
     max_cusps: MaxCuspsStudy | None = None
+    record: RecordStudy | None = None
     job_server: bool = True
 
     def modes_json(self) -> str:
@@ -550,6 +587,7 @@ def settings(cfg: Mapping, extra_keys: Iterable[str] = ()) -> Settings:
         connect=_connect(cfg, geometries), joint_limits=read_joint_limits(cfg, geometries),
         panels=_panels(cfg, geometries),
         conjecture=_conjecture(cfg, geometries), max_cusps=_max_cusps(cfg, geometries),
+        record=_record(cfg, geometries),
         job_server=read("job_server", cfg.get("job_server", ABSENT)))
 
 
@@ -584,6 +622,29 @@ def _max_cusps(cfg: Mapping, geometries: Mapping) -> MaxCuspsStudy | None:
         raise ConfigError("max_cusps.geometries", cfg["max_cusps"].get("geometries", "0"),
                           "is 0 and include is empty: the study would visit no geometry")
     return MaxCuspsStudy(start=start, stop=stop, **c)
+
+
+def _record(cfg: Mapping, geometries: Mapping) -> RecordStudy | None:
+    c = _subsection(cfg, "record", geometries)
+    if c is None:
+        return None
+    start, stop = rho1_interval(c.pop("from"), c.pop("to"),
+                                keys=("record.from", "record.to", ""))
+    pool = c["starts"] + len(c["include"])
+    if pool == 0:
+        raise ConfigError("record.starts", cfg["record"].get("starts", "0"),
+                          "is 0 and include is empty: the search would have no start")
+    if c["batches"] > pool:
+        raise ConfigError("record.batches", cfg["record"].get("batches"),
+                          f"is more than the {pool} start(s): each batch climbs from its own")
+    if c["designs"] < pool:
+        raise ConfigError("record.designs", cfg["record"].get("designs", c["designs"]),
+                          f"is below the {pool} start(s) (starts plus include): the budget "
+                          "counts every design tried, starts included")
+    if c["step"] > Fraction(1, 4):
+        raise ConfigError("record.step", cfg["record"].get("step"), "must be at most 0.25 "
+                          "(a step of d1/4 already leaves the start's neighbourhood)")
+    return RecordStudy(start=start, stop=stop, **c)
 
 
 def _panels(cfg: Mapping, geometries: Mapping) -> dict[str, list[Fraction]]:

@@ -447,6 +447,29 @@ STAGES: dict[str, Stage] = {
         rule=Rule("max-cusps: merge the study, prove and draw the slices of the maximum", 2000,
                   30, reports={"table": _report("max_cusps", "Studies")},
                   directories=("figures",))),
+    "record_batch": Stage(
+        "studies.record", "the record search's starts and climb, a batch",
+        outputs=_study_files("record", table="batch_{batch}.csv", sidecar="batch_{batch}.json"),
+        params={**{k: Param(int, source=f"settings.record.{k}")
+                   for k in ("seed", "starts", "designs", "minutes", "slices")},
+                "include": Param(geometries, help="named start geometries as a JSON list",
+                                 source="record_geometries"),
+                "rho1_range": _rho1_range("record_range"),
+                "step": Param(decimal, help="first step of the climb, in units of d1",
+                              source="settings.record.step"),
+                "batch": BATCH, "batches": Param(int, source="settings.record.batches"),
+                "digits": DIGITS.fed("settings.record.digits")},
+        rule=Rule("record: starts and climb of batch {wildcards.batch}", 3000, 125)),
+    "record": Stage(
+        "studies.record", "merge the record search, prove and draw its best slice",
+        inputs={"batches": ("record_batch", "table", "batches")},
+        outputs=_study_files("record", table="designs.csv", cusps="proving_cusps.csv",
+                             verdict="verdict.txt", png="best_slice.png", svg="best_slice.svg",
+                             sidecar="record.json"),
+        params={"rho1_range": _rho1_range("record_range"),
+                "digits": DIGITS.fed("settings.record.digits")},
+        rule=Rule("record: merge the search, prove and draw its best slice", 3000, 30,
+                  reports={"png": _report("record", "Studies")})),
     # design: joint limits free of singularity (the paper's Section 5, Fig. 6)
     "joint_limits": Stage(
         "design.joint_limits", "the largest singularity-free cube, box or common stroke of the "

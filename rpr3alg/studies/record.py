@@ -298,7 +298,7 @@ def run(batches: list[str], rho1_range: tuple[Fraction, ...], digits: int, table
     starts = int((frame["phase"] == "start").sum())
     agree = len(proving) == max(gm["max_cusps"], int(b["cusps"])) and \
         all(c.multiplicity == 3 for c in proving)
-    values = ", ".join(f"{k} = {v}" for k, v in g.as_text().items())
+    values = ", ".join(f"{k} = {canonical_decimal(v)}" for k, v in g.values().items())
     line = (f"record search: {tried} designs tried ({starts} starts, {tried - starts} by the "
             f"climb) in {len(batches)} batch(es); best design {g.name} ({values}) at rho1 = "
             f"{canonical_decimal(at)}: {len(proving)} certified cusps, proved by the exact "

@@ -45,12 +45,13 @@ def test_the_search_never_reports_more_than_the_exact_pipeline_proves(batch):
         assert int(r.cusps) <= float(r.surrogate) < int(r.cusps) + 1
 
 
-def test_the_search_is_deterministic_and_keeps_its_budget(paper):
-    a = search(5, 0, [paper], (LO, HI), 2, 30, 2, Fraction("0.01"), 0, 1, 30)
-    b = search(5, 0, [paper], (LO, HI), 2, 30, 2, Fraction("0.01"), 0, 1, 30)
+def test_the_search_is_deterministic_and_keeps_its_budget():
+    """A seeded random start on one slice, then one design of the climb, twice."""
+    a = search(3, 1, [], (Fraction(5), Fraction(10)), 2, 30, 1, Fraction("0.01"), 0, 1, 30)
+    b = search(3, 1, [], (Fraction(5), Fraction(10)), 2, 30, 1, Fraction("0.01"), 0, 1, 30)
     assert a == b and len(a[0]) == 2 and a[1] == "designs"
     # the climb keeps d1: the search is in the scale-free parameters
-    assert {r["d1"] for r in a[0]} == {PAPER["d1"]}
+    assert len({r["d1"] for r in a[0]}) == 1 and a[0][1]["parent"] == a[0][0]["design"]
 
 
 def test_complex_gap_is_the_distance_of_theta1_from_the_real_circle():

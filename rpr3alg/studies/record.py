@@ -305,7 +305,10 @@ def run(batches: list[str], rho1_range: tuple[Fraction, ...], digits: int, table
             f"pipeline (paper route, each a triple root of the direct kinematics); its maximum "
             f"over rho1 in [{canonical_decimal(start)}, {canonical_decimal(stop)}] from the "
             f"exact critical values: {gm['max_cusps']} (counts {gm['counts_seen']}; "
-            f"{gm['complete']}); upper bound: {UPPER_BOUND}; figure: {png}")
+            f"{gm['complete']})"
+            + ("" if at == rho1 else f", above the {b['cusps']} of the slice the search found "
+               f"(rho1 = {b['rho1']})")
+            + f"; upper bound: {UPPER_BOUND}; figure: {png}")
     if not agree:
         line += " (WARNING: the exact pipeline disagrees with the search's count)"
     write_atomic(verdict, line + "\n")

@@ -185,6 +185,9 @@ class LineVerdict:
                                                       # not proved: a cusp, or a fold near one
 
 
+MULTIPLE_ROOT = "J has a multiple root on the line: its points cannot be isolated"
+
+
 def decide_line(g: Geometry, rho1, t: flint.arb | None, fJ: flint.acb_poly, fK: flint.acb_poly,
                 fK2: flint.acb_poly, digits: int, DK) -> LineVerdict:
     """Every real point of ``J = 0`` on the line ``theta1 = 2 atan(t)`` (``t`` None: 180
@@ -208,7 +211,7 @@ def decide_line(g: Geometry, rho1, t: flint.arb | None, fJ: flint.acb_poly, fK: 
     try:
         zs = fj.roots(tol=flint.arb(10) ** (-digits), maxprec=flint.ctx.prec * 4)
     except ValueError:
-        out.undecided.append("J has a multiple root on the line: its points cannot be isolated")
+        out.undecided.append(MULTIPLE_ROOT)
         return out
     s11, s10 = first_subresultant(fj, fk)
     star = None if s11.contains(0) else -s10 / s11

@@ -31,19 +31,21 @@ from fractions import Fraction
 import flint
 import pandas as pd
 
-from ..algebra.norms import norm_at_h, rational_sqrt
+from ..algebra.norms import norm_at_h, rational_sqrt, split_in_root
+from ..algebra.number_field import field_inverse, field_value
 from ..algebra.resultants import resultant_interpolated
 from ..core.artifacts import read_poly, read_polys, write_sidecar, write_table
 from ..core.balls import (BivariateBalls, arb_q, ball_text, display, evaluate, h_ball,
                           refine_real_root, working_digits)
 from ..core.checks import SWEEP_DIGITS, digits_setting, geometry_argument, rho1_interval
+from ..core.errors import CertificationError
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
 from ..core.polys import DK as DK_RING
 from ..core.polys import KERNEL_FORMAL_DEGREES, SLICE, degree, normalize, strip_factor
 from ..core.verdicts import RangeCompleteness
-from ..steps.completeness import (decide_line, has_real_root, isolated_real_roots,
-                                  line_polys, line_tables, top_coefficient)
+from ..steps.completeness import (MULTIPLE_ROOT, LineVerdict, decide_line, has_real_root,
+                                  isolated_real_roots, line_polys, line_tables, top_coefficient)
 from ..steps.derive import derived
 
 COLUMNS = ["rho1", "rho1_ball", "where", "condition", "decided", "cusps_outside_Q", "verdict"]
@@ -96,6 +98,7 @@ class ExceptionalValue:
     decided: bool = False
     cusps: list = field(default_factory=list)
     witness: flint.fmpq_mpoly | None = None   # the polynomial in (h, rho1) behind the value
+    partner: flint.fmpq_mpoly | None = None   # the witness is Res_t(factor, partner)
 
 
 class _Range:
@@ -106,8 +109,8 @@ class _Range:
         self.chart = "first chart"
 
     def add(self, N: flint.fmpz_poly | None, where: str, condition: str,
-            line: flint.fmpq_mpoly | None = None, witness: flint.fmpq_mpoly | None = None
-            ) -> None:
+            line: flint.fmpq_mpoly | None = None, witness: flint.fmpq_mpoly | None = None,
+            partner: flint.fmpq_mpoly | None = None) -> None:
         """The roots of ``N`` in the range as candidates; ``N`` None: every rho1 is one.
         ``witness``: the polynomial in ``(h, rho1)`` whose norm ``N`` is (its value at the real
         ``h`` tells a root of it from one of its conjugate)."""
@@ -116,7 +119,8 @@ class _Range:
             self.unproved.append(f"{where}: {condition} for every rho1")
             return
         self.found += [ExceptionalValue(x, where, condition,
-                                  None if line is None else (self.chart, line), witness=witness)
+                                  None if line is None else (self.chart, line), witness=witness,
+                                  partner=partner)
                        for x in roots_in(N, self.lo, self.hi)]
 
 
@@ -145,13 +149,15 @@ def affine(rg: _Range, Q: flint.fmpq_mpoly, cofactors: list[flint.fmpq_mpoly],
         # a root of Q on the factor's line: the single point over that root of Q can fail
         R = G.resultant(normalize(Q), "t")
         rg.add(None if R.is_zero() else norm_at_h(R, h2, "r"), where,
-               "a common root with Q (a cusp of Q on the factor's line)", line=G, witness=R)
+               "a common root with Q (a cusp of Q on the factor's line)", line=G, witness=R,
+               partner=normalize(Q))
         for Fj in F:
             if degree(Fj, "t") < 1:
                 continue    # below
             R = G.resultant(Fj, "t")
             cond = f"a common root with the factor {_name(Fj)} of Res_a(J, K2) / Q"
-            rg.add(None if R.is_zero() else norm_at_h(R, h2, "r"), where, cond, line=G, witness=R)
+            rg.add(None if R.is_zero() else norm_at_h(R, h2, "r"), where, cond, line=G, witness=R,
+                   partner=Fj)
     for Fj in F:
         if degree(Fj, "t") < 1:
             rg.add(norm_at_h(Fj, h2, "r"), f"factor {_name(Fj)} of Res_a(J, K2) / Q",
@@ -284,9 +290,13 @@ def decide(g: Geometry, e: ExceptionalValue, J: flint.fmpq_mpoly, K: flint.fmpq_
     exact_q_line = (e.condition.startswith("a common root with Q") and sum(q_on) == 1
                     and len(us) == degree(G, "t")
                     and (exact_h or not _at(e.witness, -h, e.rho1).contains(0)))
-    points, outside, of_Q = 0, [], 0
-    for t, q_may_vanish in zip(ts, q_on):
+    points, outside, of_Q, exact = 0, [], 0, []
+    for u, t, q_may_vanish in zip(us, ts, q_on):
         v = decide_line(g, e.rho1, t, *line_polys(tabs, t, tops), digits, DK)
+        if v.undecided == [MULTIPLE_ROOT]:
+            # the balls of the line are too wide: its exact data in the field of rho1
+            v, note = exact_line(g, e, u, J, K, K2, DK, digits)
+            exact.append(note)
         if v.undecided:
             e.verdict = "undecided: " + v.undecided[0]
             return
@@ -307,8 +317,91 @@ def decide(g: Geometry, e: ExceptionalValue, J: flint.fmpq_mpoly, K: flint.fmpq_
     e.verdict = (f"{points} real point(s) of J = 0 on {len(us)} line(s), decided by the "
                  f"triple-solution test at this rho1 (a ball): "
                  + (f"{len(outside)} cusp(s) outside Q" if outside else "no cusp outside Q")
+                 + "".join(f" ({n})" for n in exact)
                  + (f" ({of_Q} point(s) with three solutions in the disk on the line where Q "
                     "and the factor share a root: over a root of Q)" if of_Q else ""))
+
+
+# --- a line whose balls cannot isolate J's points: its exact data in the field of rho1 ------
+
+EXACT_PRECISION_STEPS = 3        # the digits of the exact line's balls doubled at most this often
+
+
+def rho1_field(e: ExceptionalValue, h2: Fraction) -> tuple[flint.fmpq_poly, flint.fmpq_poly]:
+    """The number field ``Q[r]/(m)`` of the exceptional ``rho1`` and the real ``h`` in it:
+    ``(m, h)``. ``m`` is the irreducible factor of the witness's norm (the witness itself for a
+    rational ``h``) that vanishes on the ball (distinct irreducible factors share no root: one
+    does); for an irrational ``h``, ``h = -E/O`` from the witness ``E + h O``, the sign checked
+    at the ball."""
+    E, O = (flint.fmpq_poly([part.get((k,), 0) for k in range(max(part, default=(-1,))[0] + 1)])
+            for part in split_in_root(e.witness, Fraction(h2), keep=("r",)))
+    hq = rational_sqrt(Fraction(h2))
+    P = E + O * flint.fmpq(hq.numerator, hq.denominator) if hq is not None else (
+        E * E - O * O * flint.fmpq(Fraction(h2).numerator, Fraction(h2).denominator))
+    vanishing = [f for f, _k in P.factor()[1] if f.degree() > 0
+                 and field_value(flint.fmpq_poly(f), e.rho1).contains(0)]
+    if len(vanishing) != 1:
+        raise CertificationError(f"{len(vanishing)} factors of the witness's norm vanish on the "
+                                 "ball of rho1")
+    m = flint.fmpq_poly(vanishing[0])
+    if hq is not None:
+        return m, flint.fmpq_poly([flint.fmpq(hq.numerator, hq.denominator)])
+    if (O % m).is_zero():
+        raise CertificationError("the field of rho1 does not hold h (the witness vanishes there "
+                                 "at +h and -h)")
+    hK = (-E * field_inverse(O % m, m)) % m
+    if not field_value(hK, e.rho1).overlaps(flint.acb(h_ball(h2))):
+        raise CertificationError("the witness vanishes there at -h only")
+    return m, hK
+
+
+def exact_line(g: Geometry, e: ExceptionalValue, u: flint.arb, J: flint.fmpq_mpoly,
+               K: flint.fmpq_mpoly, K2: flint.fmpq_mpoly, DK: flint.fmpq_mpoly, digits: int
+               ) -> tuple[LineVerdict, str]:
+    """The line ``u`` (a root of the factor of ``e``, in its chart) where the balls of the
+    sweep's digits cannot isolate the points of ``J = 0``: ``rho1`` is the root of its exact
+    minimal polynomial (:func:`rho1_field`), refined to more digits, the line refined as a root
+    of the factor there, and :func:`rpr3alg.steps.completeness.decide_line` run on those balls
+    (the test's own digits unchanged); the digits doubled until the points are isolated
+    (isolated balls of the 4 roots of ``J`` prove that it has no multiple root there). Returns
+    the line's verdict and a note on how it was decided."""
+    chart, G = e.line
+    fail = LineVerdict(undecided=[MULTIPLE_ROOT])
+    if e.witness is None:
+        return fail, "no exact polynomial behind this rho1"
+    try:
+        m, _h = rho1_field(e, g.h2)
+    except CertificationError as exc:
+        fail.undecided[0] += f" (exact: {exc})"
+        return fail, str(exc)
+    # the digits the coefficients lose at rho1 (they cancel): their size in the factor
+    prec = 2 * digits + max(len(str(abs(c.p))) for c in m.coeffs())
+    for _ in range(EXACT_PRECISION_STEPS):
+        with working_digits(prec):
+            r0 = refine_real_root(m, e.rho1, prec)
+            h = h_ball(g.h2)
+            # the line to half the digits: its balls cannot be tighter than rho1's
+            ws = isolated_real_roots(BivariateBalls(G, "t", "a", {"h": h, "r": r0}).at(0),
+                                     prec // 2)
+            ws = [w for w in ws or [] if w.overlaps(u)]
+            if len(ws) != 1:
+                fail.undecided[0] += f" (the line is not isolated again at {prec} digits)"
+                return fail, "the line not isolated again"
+            t = ws[0] if chart == "first chart" else _turned_to_first(ws[0])
+            if t is None or t is False:
+                fail.undecided[0] += " (the line theta1 = 180 of the turned chart)"
+                return fail, "the line theta1 = 180"
+            tabs, tops = line_tables(J, K, K2, {"h": h, "r": r0})
+            v = decide_line(g, r0, t, *line_polys(tabs, t, tops), digits, DK)
+        if v.undecided != [MULTIPLE_ROOT]:
+            break
+        prec *= 2
+    note = (f"one line decided with rho1 the root of its minimal polynomial (degree "
+            f"{m.degree()}) at {prec} digits: " +
+            (f"its {v.points} real point(s) of J = 0 isolated, simple" if not v.undecided else
+             "its points of J = 0 still not isolated (a multiple root: an exact gcd over the "
+             "field of the line would decide it)"))
+    return v, note
 
 
 def decide_all(g: Geometry, found: list[ExceptionalValue], J: flint.fmpq_mpoly, K: flint.fmpq_mpoly,

@@ -96,3 +96,69 @@ def test_range_verdict_reads_the_table():
     assert range_verdict(frame(("6.1", "no", "0", "undecided"))).startswith("proved except")
     assert range_verdict(frame(("every", "no", "0", "x"))) == "not proved"
     assert "outside Q" in range_verdict(frame(("6.1", "yes", "1", "1 cusp(s) outside Q")))
+
+
+# --- an exceptional rho1 whose line the sweep's balls cannot resolve -------------------------
+
+def _exception(witness, h2, ball):
+    from rpr3alg.sweeps.completeness import ExceptionalValue
+    return ExceptionalValue(ball, "first chart: test", "a common root with Q", None,
+                            witness=witness, partner=None)
+
+
+def test_rho1_field_holds_the_real_h():
+    """The witness ``r^2 - h`` (``h^2 = 2``): its norm ``r^4 - 2``; at the real root
+    ``r = 2^(1/4)`` the field's ``h`` is ``r^2``, the positive root of 2."""
+    from rpr3alg.algebra.number_field import field_value
+    from rpr3alg.sweeps.completeness import rho1_field
+    with working_digits(40):
+        r0 = flint.arb(2) ** flint.arb(0.25)
+        m, hK = rho1_field(_exception(r**2 - h, Fraction(2), r0), Fraction(2))
+        assert m == flint.fmpq_poly([-2, 0, 0, 0, 1])
+        assert (hK * hK) % m == 2
+        assert field_value(hK, r0).real.overlaps(flint.arb(2).sqrt())
+
+
+def test_rho1_field_refuses_a_root_of_the_conjugate_only():
+    """``r + h`` (``h^2 = 2``) vanishes at ``r = -sqrt 2`` for the real ``h``: at ``r = sqrt 2``
+    only ``-h`` makes it vanish, and the field says so."""
+    from rpr3alg.core.errors import CertificationError
+    from rpr3alg.sweeps.completeness import rho1_field
+    with working_digits(40), pytest.raises(CertificationError, match="-h only"):
+        rho1_field(_exception(r + h, Fraction(2), flint.arb(2).sqrt()), Fraction(2))
+
+
+def _study_geometry(name):
+    from rpr3alg.studies.max_cusps import study_geometries
+    return {g.name: g for g in study_geometries(1, 1000, [])}[name]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["m1_50", "m1_110"])
+def test_a_line_the_sweep_digits_cannot_resolve_is_decided(name):
+    """Two designs of the 1000-geometry study whose range proof stopped at one rho1 ("J has a
+    multiple root on the line"): decided now from rho1's minimal polynomial. Checked apart:
+    the discriminant of ``J`` in ``a`` (an exact polynomial) does not vanish on that line at
+    rho1 refined to 300 digits (so ``J`` has no multiple root there: not a tangency), and
+    rational slices on both sides of the value are complete by the per-slice proof."""
+    from rpr3alg.core.balls import BivariateBalls, evaluate, h_ball, refine_real_root
+    from rpr3alg.sweeps.completeness import rho1_field
+    g = _study_geometry(name)
+    found, unproved = _range(g, "0.05", "50")
+    assert unproved == [] and verdict_of(found, unproved) == "proved for every rho1 of the range"
+    resolved = [e for e in found if "minimal polynomial" in e.verdict
+                and e.line[0] == "first chart"]
+    assert resolved
+    disc = derived(g).J.discriminant("a")
+    for e in resolved:
+        m, _hK = rho1_field(e, g.h2)
+        with working_digits(320):
+            r0 = refine_real_root(m, e.rho1, 300)
+            hb = h_ball(g.h2)
+            lines = BivariateBalls(e.line[1], "t", "a", {"h": hb, "r": r0}).at(0).roots(
+                tol=flint.arb(10) ** -300)
+            for w in (w for w in lines if w.imag.contains(0)):
+                assert not evaluate(disc, [0, w.real, hb, r0]).contains(0)
+        x = Fraction(str(round(float(e.rho1.mid()), 4)))
+        for s in (x - Fraction(1, 1000), x + Fraction(1, 1000)):
+            assert analyse_slice(g, s, "kernel", 30).completeness().proved

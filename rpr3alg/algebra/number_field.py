@@ -58,7 +58,8 @@ def number_field_gcd(A: list[flint.fmpq_poly], B: list[flint.fmpq_poly],
 def field_value(c: flint.fmpq_poly, x: flint.arb | flint.acb) -> flint.acb:
     """The element ``c`` of ``Q[t]/(m)`` at the root ``x`` (a ball) of ``m``.
 
-    >>> field_value(flint.fmpq_poly([1, 1]), flint.arb(2).sqrt()).real.contains(flint.arb(2).sqrt() + 1)
+    >>> root2 = flint.arb(2).sqrt()
+    >>> field_value(flint.fmpq_poly([1, 1]), root2).real.contains(root2 + 1)     # 1 + sqrt 2
     True
     """
     return flint.acb_poly([flint.acb(flint.fmpq(k)) for k in c.coeffs()])(flint.acb(x))

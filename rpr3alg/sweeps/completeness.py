@@ -98,7 +98,6 @@ class ExceptionalValue:
     decided: bool = False
     cusps: list = field(default_factory=list)
     witness: flint.fmpq_mpoly | None = None   # the polynomial in (h, rho1) behind the value
-    partner: flint.fmpq_mpoly | None = None   # the witness is Res_t(factor, partner)
 
 
 class _Range:
@@ -109,8 +108,8 @@ class _Range:
         self.chart = "first chart"
 
     def add(self, N: flint.fmpz_poly | None, where: str, condition: str,
-            line: flint.fmpq_mpoly | None = None, witness: flint.fmpq_mpoly | None = None,
-            partner: flint.fmpq_mpoly | None = None) -> None:
+            line: flint.fmpq_mpoly | None = None, witness: flint.fmpq_mpoly | None = None
+            ) -> None:
         """The roots of ``N`` in the range as candidates; ``N`` None: every rho1 is one.
         ``witness``: the polynomial in ``(h, rho1)`` whose norm ``N`` is (its value at the real
         ``h`` tells a root of it from one of its conjugate)."""
@@ -119,8 +118,7 @@ class _Range:
             self.unproved.append(f"{where}: {condition} for every rho1")
             return
         self.found += [ExceptionalValue(x, where, condition,
-                                  None if line is None else (self.chart, line), witness=witness,
-                                  partner=partner)
+                                  None if line is None else (self.chart, line), witness=witness)
                        for x in roots_in(N, self.lo, self.hi)]
 
 
@@ -149,15 +147,13 @@ def affine(rg: _Range, Q: flint.fmpq_mpoly, cofactors: list[flint.fmpq_mpoly],
         # a root of Q on the factor's line: the single point over that root of Q can fail
         R = G.resultant(normalize(Q), "t")
         rg.add(None if R.is_zero() else norm_at_h(R, h2, "r"), where,
-               "a common root with Q (a cusp of Q on the factor's line)", line=G, witness=R,
-               partner=normalize(Q))
+               "a common root with Q (a cusp of Q on the factor's line)", line=G, witness=R)
         for Fj in F:
             if degree(Fj, "t") < 1:
                 continue    # below
             R = G.resultant(Fj, "t")
             cond = f"a common root with the factor {_name(Fj)} of Res_a(J, K2) / Q"
-            rg.add(None if R.is_zero() else norm_at_h(R, h2, "r"), where, cond, line=G, witness=R,
-                   partner=Fj)
+            rg.add(None if R.is_zero() else norm_at_h(R, h2, "r"), where, cond, line=G, witness=R)
     for Fj in F:
         if degree(Fj, "t") < 1:
             rg.add(norm_at_h(Fj, h2, "r"), f"factor {_name(Fj)} of Res_a(J, K2) / Q",
@@ -350,9 +346,20 @@ def rho1_field(e: ExceptionalValue, h2: Fraction) -> tuple[flint.fmpq_poly, flin
         raise CertificationError("the field of rho1 does not hold h (the witness vanishes there "
                                  "at +h and -h)")
     hK = (-E * field_inverse(O % m, m)) % m
-    if not field_value(hK, e.rho1).overlaps(flint.acb(h_ball(h2))):
-        raise CertificationError("the witness vanishes there at -h only")
+    # its sign at rho1 refined to the digits its coefficients cancel by
+    prec = 30 + _size(hK) + _size(m) + m.degree() * len(str(int(abs(float(e.rho1.mid()))) + 1))
+    with working_digits(prec):
+        at = field_value(hK, refine_real_root(m, e.rho1, prec)).real
+        h = h_ball(h2)
+        if at.overlaps(-h) or not at.overlaps(h):
+            raise CertificationError("the witness vanishes there at -h only" if at.overlaps(-h)
+                                     else "the sign of h in the field is not told at the ball")
     return m, hK
+
+
+def _size(p: flint.fmpq_poly) -> int:
+    """The decimal digits of the largest numerator and denominator of ``p``."""
+    return max((len(str(abs(c.p))) + len(str(c.q)) for c in p.coeffs()), default=0)
 
 
 def exact_line(g: Geometry, e: ExceptionalValue, u: flint.arb, J: flint.fmpq_mpoly,
@@ -375,7 +382,7 @@ def exact_line(g: Geometry, e: ExceptionalValue, u: flint.arb, J: flint.fmpq_mpo
         fail.undecided[0] += f" (exact: {exc})"
         return fail, str(exc)
     # the digits the coefficients lose at rho1 (they cancel): their size in the factor
-    prec = 2 * digits + max(len(str(abs(c.p))) for c in m.coeffs())
+    prec = 2 * digits + _size(m)
     for _ in range(EXACT_PRECISION_STEPS):
         with working_digits(prec):
             r0 = refine_real_root(m, e.rho1, prec)

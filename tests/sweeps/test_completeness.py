@@ -103,7 +103,7 @@ def test_range_verdict_reads_the_table():
 def _exception(witness, h2, ball):
     from rpr3alg.sweeps.completeness import ExceptionalValue
     return ExceptionalValue(ball, "first chart: test", "a common root with Q", None,
-                            witness=witness, partner=None)
+                            witness=witness)
 
 
 def test_rho1_field_holds_the_real_h():

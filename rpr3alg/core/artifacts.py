@@ -412,7 +412,13 @@ def written_in(doc: Mapping) -> str | None:
     outs = doc.get("outputs")
     if not isinstance(outs, dict) or not outs:
         return None
-    return min((os.path.dirname(k) for k in outs), key=lambda d: (len(Path(d).parts), d))
+    return min((os.path.dirname(k) for k in outs), key=lambda d: (_depth(d), d))
+
+
+@functools.lru_cache(maxsize=4096)
+def _depth(folder: str) -> int:
+    """How many parts ``folder`` has (asked for every output of every sidecar a check reads)."""
+    return len(Path(folder).parts)
 
 
 def sidecar_files(sc: str | Path, doc: Mapping, field: str = "outputs") -> dict[Path, str]:
@@ -440,21 +446,46 @@ def listing_sidecars(path: str | Path) -> list[tuple[Path, dict, str]]:
     not a sidecar, or a damaged one, is passed over here (it is reported when it is read
     itself)."""
     p = Path(path)
+    want = os.path.abspath(p)
     seen: set[str] = set()
     for folder in (p.parent, Path(os.path.normpath(p.parent / ".."))):
-        if os.path.abspath(folder) in seen:
+        where = os.path.abspath(folder)
+        if where in seen:
             continue
-        seen.add(os.path.abspath(folder))
+        seen.add(where)
+        try:        # plain strings: this runs for every input of every job (and API call)
+            names = sorted(n for n in os.listdir(where) if n.endswith(".json"))
+        except OSError:
+            continue
         found = []
-        for sc in sorted(folder.glob("*.json")):
-            doc = None if _same(sc, p) else sidecar_doc(sc)
-            if doc is None:
+        for name in names:
+            sc = os.path.join(where, name)
+            if sc == want:
                 continue
-            found += [(sc, doc, digest) for f, digest in sidecar_files(sc, doc).items()
-                      if _same(f, p)]
+            try:
+                with open(sc, "rb") as f:
+                    doc, listed = _listed_outputs(sc, f.read())
+            except OSError:
+                continue
+            if want in listed:
+                found.append((folder / name, doc, listed[want]))
         if found:
             return found
     return []
+
+
+@functools.lru_cache(maxsize=256)
+def _listed_outputs(sc: str, data: bytes) -> tuple[dict | None, dict[str, str]]:
+    """A sidecar's document (None if it is not one) and its outputs by absolute path, parsed
+    once per content: keyed by the file's bytes, so that a changed sidecar is read again (the
+    checks of one call read the same sidecars many times)."""
+    try:
+        doc = json.loads(data.decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError):
+        return None, {}
+    if not isinstance(doc, dict) or "stage" not in doc or not isinstance(doc.get("outputs"), dict):
+        return None, {}
+    return doc, {os.path.abspath(f): d for f, d in sidecar_files(sc, doc).items()}
 
 
 def slice_of(folder: str | Path | None) -> str | None:

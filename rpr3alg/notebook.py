@@ -225,10 +225,12 @@ def _lines_to(log: Callable[[str], None] | None) -> Iterator[None]:
         yield
         return
     sink = _LineSink(log)
-    with contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):
-        yield
-    if sink.part.strip():
-        log(sink.part)
+    try:
+        with contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):
+            yield
+    finally:
+        if sink.part.strip():
+            log(sink.part)
 
 
 def _tqdm():
@@ -334,8 +336,8 @@ class Table(pd.DataFrame):
 
     def _note(self) -> str:
         hidden = self._hidden()
-        return (f"[{len(hidden)} more column(s): {', '.join(map(str, hidden))}; "
-                "t.full() or t[name] for them]")
+        return (f"[{len(hidden)} more column(s) not shown: {', '.join(map(str, hidden))}; "
+                ".full() shows every column]")
 
     def __repr__(self) -> str:
         if not self._hidden():

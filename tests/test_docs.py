@@ -43,3 +43,12 @@ def test_the_tutorial_notebook_runs(tmp_path):
     client.execute()                  # raises on the first cell that fails (its asserts too)
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
     assert any("image/png" in o.get("data", {}) for o in outputs)
+    # each figure shown once: the cells that draw one (plot(), plot_cspace()) have one image
+    for c in nb.cells:
+        if c.cell_type == "code":
+            images = sum("image/png" in o.get("data", {}) for o in c.get("outputs", []))
+            draws = c.source.count(".plot(") + c.source.count(".plot_cspace(")
+            assert images == min(draws, 1), (c.source, images)
+    # the stages' log lines are not printed in the cells
+    streams = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
+    assert "digits_used" not in streams and "rpr3alg" not in streams.lower(), streams[:500]

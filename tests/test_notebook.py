@@ -387,8 +387,10 @@ def test_joint_limits_from_the_api_are_the_stages_and_the_librarys(tmp_path):
     m = rpr3alg.Manipulator.from_text("second", tmp_path, **SECOND)
     row = m.joint_limits(5, "1.5", "1.2")
     direct = singularity_free_cube(m.geometry, ("5", "1.5", "1.2"))
-    assert list(row["entry"]) == ["1"] and row["shape"][0] == "cube"
-    assert Fraction(row["r_lo_exact"][0]) == direct.r_lo and int(row["modes"][0]) == direct.modes
+    assert list(row["entry"]) == [1] and row["shape"][0] == "cube"
+    assert Fraction(row["r_lo_exact"][0]) == direct.r_lo and row["modes"][0] == direct.modes
+    # numbers as numbers, the exact text beside
+    assert row["r_lo"][0] == pytest.approx(float(direct.r_lo), rel=1e-8)
     assert row.attrs["png"].is_file() and row.attrs["answer"]["witnesses"]
     # its sidecar vouches for its files as every other stage's does (geometry record included)
     p = subprocess.run([sys.executable, "-m", "rpr3alg", "verify", str(tmp_path / "results")],

@@ -87,11 +87,12 @@ def run_stage(stage: str, root: Path, values: dict, many: dict | None = None,
               on_run: Callable[[], None] | None = None, **wildcards) -> dict[str, Path]:
     """Run one stage of the registry in ``root`` (its inputs are the registry's paths of the
     stages before it, under ``root``; ``many``: the lists of files of inputs that take several):
-    ``values`` holds its parameters; returns its outputs. Every input is checked against its
-    sidecar first, as the stage commands check theirs (:func:`check_stage_inputs`), and every
-    output before it is returned (a file that does not match its sidecar: an
+    ``values`` holds its parameters; returns its outputs. Before it runs, every input is checked
+    against its sidecar, as the stage commands check theirs (:func:`check_stage_inputs`), and
+    every output is before it is returned (a file that does not match its sidecar: an
     :class:`ArtifactError`). With ``reuse``, the stage is not run when its sidecar vouches for
-    the files on disk (:func:`vouched`). ``log``: where the lines the stage prints go (instead
+    the files on disk (:func:`vouched`: its inputs are then the bytes it read when it ran,
+    checked then). ``log``: where the lines the stage prints go (instead
     of standard output and error); ``on_run``: called when the stage runs (not when reused)."""
     st = STAGES[stage]
     fmt = {k: str(v) for k, v in wildcards.items()}
@@ -100,8 +101,8 @@ def run_stage(stage: str, root: Path, values: dict, many: dict | None = None,
         **fmt)) for k, src in st.inputs.items()}
     params = {k: values[k] for k in st.params}
     job = job_parameters(params)
-    check_stage_inputs(stage, inputs, job)
     if not (reuse and vouched(stage, inputs, outputs, params)):
+        check_stage_inputs(stage, inputs, job)
         if on_run is not None:
             on_run()
         for p in outputs.values():

@@ -373,10 +373,15 @@ def in_api_words(exc: ConfigError, call: str) -> ConfigError:
     Manipulator.from_text(...)``)."""
     key = str(exc.key)
     parts = key.split(".")
+    text = None
     if parts[0] == "geometries" and len(parts) >= 3:
         name = ".".join(parts[2:])
     elif parts[0] == "geometries" and len(parts) == 2 and isinstance(exc.value, dict):
-        name = ", ".join(k for k in PARAMETERS if k not in exc.value)    # missing ones
+        missing = [k for k in PARAMETERS if k not in exc.value]
+        name = missing[0] if missing else key
+        text = (f"{call} lacks the argument(s) {', '.join(missing)} (given: "
+                f"{', '.join(map(str, exc.value)) or 'none'}; a manipulator takes "
+                f"{', '.join(PARAMETERS)})")
     elif key == "geometries":
         name = "name"
     else:
@@ -384,7 +389,7 @@ def in_api_words(exc: ConfigError, call: str) -> ConfigError:
     new = type(exc).__new__(type(exc))
     new.__dict__.update(exc.__dict__)
     new.key = name
-    Exception.__init__(new, f"argument {name} of {call} = {exc.value!r} {exc.rule}")
+    Exception.__init__(new, text or f"argument {name} of {call} = {exc.value!r} {exc.rule}")
     return new
 
 
@@ -585,7 +590,7 @@ class Manipulator:
                                            {self.geometry.name: self.geometry})
         except ConfigError as exc:
             key = exc.key.removeprefix("joint_limits[0]").lstrip(".") or "joint_limits"
-            raise in_api_words(type(exc)(names.get(key, key), exc.value, exc.rule),
+            raise in_api_words(ConfigError(names.get(key, key), exc.value, exc.rule),
                                "Manipulator.joint_limits(...)") from None
         with self._task("joint limits", 2):
             self._run("derive", {})

@@ -46,7 +46,7 @@ def test_errors_name_the_arguments_of_the_call_not_config_keys(tmp_path):
         (lambda: rpr3alg.Manipulator.from_text("bad", **{**SECOND, "d4": "1"}), GeometryError,
          "d4", "argument d4 of Manipulator.from_text(...) = '1' is not a geometry parameter"),
         (lambda: rpr3alg.Manipulator.from_text("bad", A2x="3"), GeometryError, "A3x",
-         "argument A3x, A3y, d1, d2, d3 of Manipulator.from_text(...) = {'A2x': '3'} lacks"),
+         "Manipulator.from_text(...) lacks the argument(s) A3x, A3y, d1, d2, d3 (given: A2x;"),
         (lambda: rpr3alg.Manipulator("paper"), ConfigError, "geometry",
          "argument geometry of Manipulator(...) = 'paper' must be a"),
         (lambda: m.slice(14.98), ConfigError, "rho1",

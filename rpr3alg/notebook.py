@@ -425,26 +425,15 @@ class Manipulator:
     """A 3-RPR geometry, checked as the config checks it, with its slices, sweeps and critical
     values as DataFrames.
 
-    Parameters
-    ----------
-    geometry : Geometry
-        The manipulator (:meth:`from_text` builds one from decimal text).
-    workdir : str or Path, optional
-        The folder of the artifacts (``workdir/results/NAME/...``, the workflow's layout; made
-        if missing). A temporary folder by default. An existing one is reused: what its
-        sidecars vouch for is read, not computed again.
-    root : str or Path, optional
-        The older name of ``workdir`` (deprecated: warns).
+    :param geometry: the manipulator (:meth:`from_text` builds one from decimal text).
+    :param workdir: the folder of the artifacts (``workdir/results/NAME/...``, the workflow's
+        layout; made if missing), a temporary one by default. An existing one is reused: what
+        its sidecars vouch for is read, not computed again.
+    :param root: the older name of ``workdir`` (deprecated: warns).
 
-    Attributes
-    ----------
-    workdir : Path
-        The folder of the artifacts.
-    log : list of str
-        The lines the stages run by this manipulator printed (``stage: line``).
-    progress : bool
-        Whether running stages show a progress bar (True; tqdm's ``TQDM_DISABLE=1`` also
-        hides it).
+    Attributes: ``workdir`` (a Path), ``log`` (the lines the stages it ran printed, as
+    ``stage: line``), ``progress`` (whether running stages show a progress bar; True, and
+    tqdm's ``TQDM_DISABLE=1`` hides it too).
     """
 
     def __init__(self, geometry: Geometry, workdir: str | Path | None = None,

@@ -435,10 +435,6 @@ def sidecar_files(sc: str | Path, doc: Mapping, field: str = "outputs") -> dict[
             for k, v in files.items()}
 
 
-def _same(a: str | Path, b: str | Path) -> bool:
-    return os.path.abspath(a) == os.path.abspath(b)
-
-
 def listing_sidecars(path: str | Path) -> list[tuple[Path, dict, str]]:
     """The sidecars that list ``path`` among their outputs: ``(sidecar path, its document, the
     recorded sha256)`` each. Sidecars live in their outputs' folder, or the one above for the

@@ -7,10 +7,16 @@ True
 """
 from __future__ import annotations
 
+import base64
+import os
+import re
+import shutil
+import sys
+import tempfile
 from pathlib import Path
 
 from .workflow.config import CONTRACT, REQUIRED
-from .workflow.stages import STAGES
+from .workflow.stages import STAGES, artifact
 
 
 def _cell(text: object) -> str:
@@ -27,25 +33,48 @@ def _default(key) -> str:
 
 
 def config_reference() -> str:
-    """Every config key: its default, range or choices, and what it means (reStructuredText)."""
-    lines = [".. list-table::", "   :header-rows: 1", "   :widths: 22 12 14 52", "",
-             "   * - key", "     - default", "     - range", "     - meaning"]
+    """Every config key: its kind, default, range or choices (with the unit), and what it means
+    (reStructuredText)."""
+    lines = [".. list-table::", "   :header-rows: 1", "   :widths: 22 10 12 14 42", "",
+             "   * - key", "     - kind", "     - default", "     - range", "     - meaning"]
     for key, k in CONTRACT.items():
         rng = (", ".join(k.choices) if k.choices else
                f"{k.lo} to {k.hi}" if k.lo is not None else "")
-        lines += [f"   * - ``{key}``", f"     - {_default(key)}", f"     - {_cell(rng)}",
-                  f"     - {_cell(k.help)}"]
+        if rng and k.unit:
+            rng += f" ({k.unit})"
+        lines += [f"   * - ``{key}``", f"     - {k.kind}", f"     - {_default(key)}",
+                  f"     - {_cell(rng)}", f"     - {_cell(k.help)}"]
     return "\n".join(lines) + "\n"
 
 
+def _literal(text: str) -> str:
+    return f"``{text}``"
+
+
 def artifact_reference() -> str:
-    """Every artifact a stage writes: its path pattern, the stage and what the stage does."""
-    lines = [".. list-table::", "   :header-rows: 1", "   :widths: 45 15 40", "",
-             "   * - path", "     - stage", "     - the stage"]
+    """Every artifact a stage writes, stage by stage: its path pattern, what it holds and, for
+    a table, every column with its meaning (:data:`rpr3alg.workflow.stages.ARTIFACTS`)."""
+    lines: list[str] = []
     for name, st in STAGES.items():
+        title = f"{name}: {st.help}"
+        lines += [title, "-" * len(title), "",
+                  f"Module :mod:`rpr3alg.{st.module}`, command ``rpr3alg {name}``.", "",
+                  ".. list-table::", "   :header-rows: 1", "   :widths: 40 60", "",
+                  "   * - path", "     - holds"]
+        tables = []
         for out, pattern in st.outputs.items():
-            lines += [f"   * - ``{pattern}``", f"     - ``{name}`` (``{out}``)",
-                      f"     - {_cell(st.help)}"]
+            art = artifact(name, out)
+            lines += [f"   * - {_literal(pattern)}", f"     - {_cell(art.meaning)}"]
+            if art.columns:
+                tables.append((pattern, art))
+        lines.append("")
+        for pattern, art in tables:
+            lines += [f"Columns of {_literal(pattern.split('/')[-1])}:", "",
+                      ".. list-table::", "   :header-rows: 1", "   :widths: 25 75", "",
+                      "   * - column", "     - meaning"]
+            for col, meaning in art.columns:
+                lines += [f"   * - {_literal(col)}", f"     - {_cell(meaning)}"]
+            lines.append("")
     return "\n".join(lines) + "\n"
 
 
@@ -58,3 +87,144 @@ def write_reference_pages(folder: str | Path) -> None:
         path = folder / name
         if not path.exists() or path.read_text() != text:
             path.write_text(text)
+
+
+# --- the tutorial: the notebook executed and rendered into a page -----------------------------
+
+def _inline_md(text: str) -> str:
+    """Markdown's inline code, bold, emphasis and links as reStructuredText.
+
+    >>> _inline_md("the `joint.png` of [the docs](https://x.org), **bold**")
+    'the ``joint.png`` of `the docs <https://x.org>`_, **bold**'
+    """
+    parts = re.split(r"(`[^`]+`)", text)
+    out = ""
+    for k, part in enumerate(parts):
+        if k % 2:
+            # reStructuredText wants a break between a literal and a word character
+            out += ("\\ " if re.search(r"\w$", out) else "") + f"``{part[1:-1]}``"
+            if k + 1 < len(parts) and re.match(r"\w", parts[k + 1]):
+                out += "\\ "
+        else:
+            out += re.sub(r"\[([^\]]+)\]\(([^)]+)\)", r"`\1 <\2>`_", part)
+    return out
+
+
+def markdown_to_rst(text: str, level: int = 0) -> str:
+    """The markdown of a notebook cell (headings, paragraphs, lists, fenced code, inline
+    markup) as reStructuredText; ``#`` is the page title when ``level`` is 0.
+
+    >>> print(markdown_to_rst("# T\\n\\nSee `x`.\\n\\n## Part"))
+    T
+    =
+    <BLANKLINE>
+    See ``x``.
+    <BLANKLINE>
+    Part
+    ----
+    <BLANKLINE>
+    """
+    out: list[str] = []
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        m = re.match(r"^(#+)\s+(.*)", line)
+        if m:
+            title = _inline_md(m.group(2).strip())
+            out += [title, "=-~^\""[min(len(m.group(1)) - 1 + level, 4)] * len(title), ""]
+            i += 1
+        elif line.startswith("```"):
+            lang = line[3:].strip() or "text"
+            body = []
+            i += 1
+            while i < len(lines) and not lines[i].startswith("```"):
+                body.append(lines[i])
+                i += 1
+            i += 1
+            out += [f".. code-block:: {lang}", ""] + [f"   {b}" if b else "" for b in body] + [""]
+        else:
+            para = []
+            while i < len(lines) and lines[i].strip() and not re.match(r"^(#+\s|```)", lines[i]):
+                para.append(lines[i])
+                i += 1
+            if para:
+                out += _inline_md("\n".join(para)).splitlines() + [""]
+            else:
+                i += 1
+    return "\n".join(out).rstrip("\n") + "\n"
+
+
+def _indented(text: str) -> list[str]:
+    return [f"   {line}" if line.strip() else "" for line in text.rstrip("\n").splitlines()]
+
+
+def _output_rst(output: dict, image: Path, image_ref: str) -> list[str]:
+    """One output of a code cell: a PNG (written to ``image``), an HTML table, or text."""
+    kind = output.get("output_type")
+    if kind == "stream":
+        return [".. code-block:: text", ""] + _indented(output.get("text", "")) + [""]
+    if kind == "error":
+        raise RuntimeError("the tutorial notebook failed: " + output.get("ename", "") + ": "
+                           + output.get("evalue", ""))
+    data = output.get("data", {})
+    if "image/png" in data:
+        image.parent.mkdir(parents=True, exist_ok=True)
+        image.write_bytes(base64.b64decode(data["image/png"]))
+        return [f".. image:: {image_ref}", "   :class: notebook-output", ""]
+    if "text/html" in data:
+        html = data["text/html"]
+        html = html if isinstance(html, str) else "".join(html)
+        return [".. raw:: html", ""] + _indented(f'<div class="notebook-output">{html}</div>') + [""]
+    if "text/plain" in data:
+        text = data["text/plain"]
+        text = text if isinstance(text, str) else "".join(text)
+        return [".. code-block:: text", ""] + _indented(text) + [""]
+    return []
+
+
+def execute_notebook(path: str | Path, workdir: str | Path, timeout: int = 900):
+    """The notebook at ``path`` executed in ``workdir`` by nbclient with this interpreter's
+    kernel (the first cell that fails raises, naming it)."""
+    import nbclient   # the docs extra: the package needs neither
+    import nbformat
+    nb = nbformat.read(str(path), as_version=4)
+    # ipykernel's kernel spec runs "python" from PATH: this interpreter's
+    os.environ["PATH"] = str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", "")
+    client = nbclient.NotebookClient(nb, timeout=timeout, kernel_name="python3",
+                                     resources={"metadata": {"path": str(workdir)}})
+    client.execute()
+    return nb
+
+
+def notebook_page(nb, folder: str | Path, stem: str, ref: str) -> str:
+    """An executed notebook ``nb`` as a reStructuredText page: its markdown as text, its code
+    as Python blocks, and each cell's outputs (PNGs written to ``folder/stem_N.png``, shown as
+    ``ref/stem_N.png``; HTML tables as raw HTML; text as literal blocks)."""
+    lines: list[str] = []
+    n = 0
+    for cell in nb.cells:
+        src = cell.source if isinstance(cell.source, str) else "".join(cell.source)
+        if cell.cell_type == "markdown":
+            lines += markdown_to_rst(src).splitlines() + [""]
+        elif cell.cell_type == "code":
+            lines += [".. code-block:: python", ""] + _indented(src) + [""]
+            for output in cell.get("outputs", []):
+                n += 1
+                lines += _output_rst(output, Path(folder) / f"{stem}_{n}.png",
+                                     f"{ref}/{stem}_{n}.png")
+    return "\n".join(lines) + "\n"
+
+
+def write_tutorial_page(notebook: str | Path, folder: str | Path) -> Path:
+    """Execute ``notebook`` (in a temporary folder) and write its page, ``tutorial.rst``, with
+    its images into ``folder`` (the docs' ``_generated``): the page the docs include."""
+    folder = Path(folder)
+    images = folder / "tutorial"
+    shutil.rmtree(images, ignore_errors=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        nb = execute_notebook(notebook, tmp)
+    text = notebook_page(nb, images, "output", f"/{folder.name}/tutorial")
+    page = folder / "tutorial.rst"
+    page.write_text(text)
+    return page

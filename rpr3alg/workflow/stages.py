@@ -514,3 +514,440 @@ def check_stage_inputs(stage: str, inputs: dict[str, str | list[str]],
         v = inputs[arg]
         for path in v if isinstance(v, list) else [v]:
             check_input(path, parameters)
+
+
+# --- what each output holds: the artifact reference of the docs is generated from this ------
+
+@dataclass(frozen=True)
+class Artifact:
+    """What an output holds (``meaning``) and, for a table, its columns in file order
+    (``columns``: ``(name, meaning)`` pairs). The docs' artifact reference is made of these
+    (:func:`rpr3alg.docs.artifact_reference`); a test checks the columns against the files."""
+
+    meaning: str
+    columns: tuple[tuple[str, str], ...] = ()
+
+
+def _cols(text: str) -> tuple[tuple[str, str], ...]:
+    """Columns written one a line, ``name: meaning``."""
+    return tuple((n.strip(), m.strip()) for n, _, m in
+                 (line.partition(":") for line in text.strip().splitlines() if line.strip()))
+
+
+_GEO_COLS = """
+A2x: the base joint A2 = (A2x, 0) (exact decimal text)
+A3x: the base joint A3 = (A3x, A3y), x
+A3y: A3, y
+d1: the platform side d1
+d2: the platform side d2
+d3: the platform side d3"""
+
+_ASPECT_COLS = """
+limits: the stroke set: none, or the strokes [rho_min, rho_max] of the moving legs
+aspect: the aspect's number within its stroke set
+det_sign: the sign of det d(rho2, rho3)/d(alpha, theta1) on the aspect
+boxes: boxes of the subdivision in the aspect
+free_boxes: of which proved free
+size_lower: proved lower bound of its area (degrees squared; cubic in joint space)
+size_upper: proved upper bound of its area
+pieces: pieces of its free boxes (1 when connected is proved)
+connected: proved when the aspect is proved connected
+separated: proved when a wall of blocked boxes separates it from every other aspect
+rho1: rho1 of the certified interior point (exact)
+alpha: alpha of the interior point (exact, radians)
+theta1: theta1 of the interior point (exact, radians)
+alpha_deg: alpha of the interior point (degrees, display)
+theta1_deg: theta1 of the interior point (degrees, display)
+rho2: rho2 of its image in the joint slice
+rho3: rho3 of its image
+det_bound: proved lower bound of abs(det) at the interior point
+finest_box_deg: the finest box side of the subdivision (degrees)
+count: the slice's number of aspects in this stroke set
+count_proved: true when that count is a theorem, false when it is a lower bound
+layers: the rho1 layers of the subdivision (joint motion), empty for a slice"""
+
+_MOTION_COLS = """
+rho1: leg length rho1 (display)
+rho2: leg length rho2
+rho3: leg length rho3
+alpha_deg: the platform's angle alpha (degrees)
+theta1_deg: the first leg's angle theta1 (degrees)
+B1x: platform vertex B1, x
+B1y: B1, y
+B2x: B2, x
+B2y: B2, y
+B3x: B3, x
+B3y: B3, y
+det: det d(rho2, rho3)/d(alpha, theta1) at the point (float)"""
+
+_SWEEP_CUSP_COLS = """
+rho1: the slice (exact decimal text)
+cusp: its label within the slice (A, B, ... by theta1)
+alpha_deg: alpha of the cusp (degrees, 17 digits)
+theta1_deg: theta1 (degrees)
+rho2: rho2 of the cusp in the joint slice
+rho3: rho3 of the cusp
+radius: largest ball radius of the row"""
+
+_SWEEP_COLS = """
+rho1: the slice (exact decimal text)
+cusps: its certified number of cusps (empty when no route decided it)
+route: the route that certified it, or why none did"""
+
+_CONJECTURE_COLS = """
+pair: the geometry-slice pair's number
+geometry: the geometry's name""" + _GEO_COLS + """
+rho1: the slice
+factor: the factor's number in the resultant's factorisation
+degree_t: its degree in t = tan(theta1/2)
+degree_h: its degree in the altitude h
+multiplicity: its exponent in (18)
+is_Q: true for the degree-24 factor Q
+real_roots: its real roots at the exact h
+candidates: roots of F1 over them whose E1 enclosure contains 0
+certified_common: of which certified common roots of F1 and E1
+zero_leg: candidates with a leg of length 0 (outside the joint space)
+cusps: candidates proved triple (Pellet's test)
+not_cusps: candidates proved not triple
+undecided: candidates left undecided
+shared_with_Q: roots shared with Q
+cusp_theta1_deg: theta1 of its cusps (degrees)
+complete: proved / not proved: the slice's completeness proof
+note: what else the batch says about the row"""
+
+_MAX_CUSPS_COLS = """
+geometry: the geometry's name""" + _GEO_COLS + """
+rho1_from: the range's lower end
+rho1_to: its upper end
+intervals: intervals of constant cusp count visited
+critical_values: the exact critical values in the range
+primes: primes of the multi-modular discriminant
+max_cusps: the largest cusp count over the range
+best_rho1_lo: lower end of the interval reaching it
+best_rho1_hi: its upper end
+best_rho1: the certified slice inside it
+counts_seen: every count met over the range
+complete: whether the counts are complete by proof over the range"""
+
+_SLICE_CSV = "the slice's folder"
+_FIGURE = "the figure"
+
+#: stage -> output -> Artifact; the sidecars share one entry (``SIDECAR``), and a figure's
+#: formats one entry of its stem (``joint`` for ``joint_png``, ``joint_svg``, ``joint_pdf``)
+SIDECAR = Artifact("the JSON sidecar: stage, parameters, package versions, checksums of the "
+                   "inputs and outputs and a summary (no time stamp); an artifact that does "
+                   "not match it is refused")
+FIGURE_FORMATS = ("png", "svg", "pdf")
+ARTIFACTS: dict[str, dict[str, Artifact]] = {
+    "derive": {
+        "F1": Artifact("the singularity condition (16) in a = tan(alpha/2), t = tan(theta1/2), h "
+                       "and rho1: exact rational coefficients, one term per line, after a header "
+                       "of variables, degrees and term count"),
+        "E1": Artifact("McAree's cusp condition (17), as F1.poly"),
+        "J": Artifact("the kernel route's pair: J, the Jacobian determinant of "
+                      "(rho2^2, rho3^2) on the torus"),
+        "K": Artifact("the kernel route's pair: K, the derivative of J along the vector "
+                      "orthogonal to the Jacobian's first row"),
+        "K2": Artifact("K2, the same with the second row (the completeness proof)"),
+        "DK": Artifact("the direct kinematics: degree 6 in tan(alpha/2) for squared leg "
+                       "lengths R1, R2, R3"),
+        "equations": Artifact("the symbolic derivation, equations (1) to (13), printed"),
+    },
+    "resultant": {"poly": Artifact("Res_a(F1, E1) (or Res_a(J, K), route kernel) in "
+                                   "t = tan(theta1/2) and h, exact")},
+    "factor": {
+        "table": Artifact("the factorisation (18) of the resultant", _cols("""
+            factor: the factor's number
+            degree_t: its degree in t
+            degree_h: its degree in h
+            multiplicity: its exponent
+            terms: its number of terms
+            is_Q: true for the degree-24 factor Q
+            polynomial: the factor, exact""")),
+        "Q": Artifact("the factor Q (degree 24 in t), exact"),
+    },
+    "roots": {"table": Artifact("the certified real roots of Q at the exact altitude h",
+                                _cols("""
+            root: the root's number, by theta1
+            theta1_deg: theta1 (degrees, display)
+            theta1_radius: radius of the ball of theta1
+            multiplicity: the root's multiplicity in Q
+            t: the ball of t = tan(theta1/2), radius below 10^-precision_digits"""))},
+    "backsub": {"table": Artifact("every root alpha of F1 over each root of Q and the E1 test "
+                                  "(steps 5'-6')", _cols("""
+            root: the root of Q (roots.csv)
+            candidate: the root of F1(., t_i), by number
+            real: whether it is real (proved)
+            alpha_deg: alpha (degrees, display)
+            E1_contains_0: whether the ball of E1 at the couple contains 0
+            verdict: couple (the common root of F1 and E1) or excluded
+            method: enclosure, or exact gcd for a root decided over the number field
+            chart: the chart of the torus (tan-half, 1/a, a+90)
+            a: the ball of a = tan(alpha/2) in that chart
+            E1: the ball of E1 at the candidate"""))},
+    "cusps": {
+        "cusps": Artifact("the certified cusps (the paper's Table 1)", _cols("""
+            cusp: label A, B, ... in the order of theta1
+            alpha_deg: alpha (degrees, 17 digits)
+            theta1_deg: theta1 (degrees)
+            rho2: rho2 of the cusp in the joint slice
+            rho3: rho3 of the cusp
+            radius: largest ball radius of the row
+            multiplicity: 3, a triple direct-kinematic solution (Pellet's test)
+            disk_radius: the radius of Pellet's disk
+            alpha_ball: the ball of alpha (radians)
+            theta1_ball: the ball of theta1
+            rho2_ball: the ball of rho2
+            rho3_ball: the ball of rho3
+            factor: the factor of the resultant it lies on (Q, or another found by the proof)""")),
+        "rejected": Artifact("the candidates rejected", _cols("""
+            root: the root of Q
+            candidate: the couple's candidate
+            alpha_deg: alpha (degrees)
+            theta1_deg: theta1 (degrees)
+            stage: the stage that rejected it
+            reason: why""")),
+        "completeness": Artifact("the slice's completeness proof: every place outside Q where "
+                                 "a cusp could lie, and how it was decided", _cols("""
+            candidate: the place (a factor of Res_a(J, K), a circle at 180 degrees, a root of Q)
+            where: where on the torus
+            decided: how it was decided
+            cusps: cusps found there
+            verdict: excluded, cusp, or undecided""")),
+    },
+    "curves": {"table": Artifact("the whole singular curve F1 = 0, traced by continuation, in "
+                                 "order along each branch", _cols("""
+            branch: the branch's number
+            point: the point's number along it
+            closed: whether the branch closes on the torus
+            alpha_deg: alpha (degrees)
+            theta1_deg: theta1 (degrees)
+            rho2: its image in the joint slice, rho2 (9)
+            rho3: rho3 (9)"""))},
+    "modes": {
+        "modes": Artifact("the raster of the joint slice: assembly modes per pixel (a slice far "
+                          "from 0 adds rho2_offset, rho3_offset from the box's origin)", _cols("""
+            rho2: the pixel's rho2
+            rho3: the pixel's rho3
+            modes: its number of assembly modes (0, 2, 4, 6)""")),
+        "regions": Artifact("each region of the joint slice with its certified count",
+                            _cols("""
+            region: the region's number
+            modes: its certified number of assembly modes, at the sample point
+            pixels: its pixels in the raster
+            sample_rho2: the exact interior sample point, rho2
+            sample_rho3: rho3
+            sample_rho2_display: the sample point as a float, rho2
+            sample_rho3_display: rho3
+            raster_count_agreed: whether the raster's float count agrees with the certified""")),
+        "config_modes": Artifact("the raster of the torus (alpha, theta1)", _cols("""
+            alpha_deg: the pixel's alpha (degrees)
+            theta1_deg: its theta1 (degrees)
+            modes: the number of assembly modes of its joint point""")),
+        "config_regions": Artifact("each region of the torus with its certified count", _cols("""
+            region: the region's number
+            modes: its certified number of assembly modes
+            pixels: its pixels
+            alpha_deg: its sample point, alpha (degrees)
+            theta1_deg: theta1 (degrees)
+            raster_count_agreed: whether the raster's count agrees with the certified""")),
+    },
+    "figures": {"joint": Artifact("the joint slice (rho2, rho3), the paper's Fig. 4: regions "
+                                  "shaded by mode count, singular curves, cusps labelled"),
+                "config": Artifact("the torus (alpha, theta1), the paper's Fig. 3, with the "
+                                   "mode counts")},
+    "table": {"tex": Artifact("the cusps as a LaTeX table in the layout of Table 1 (on request: "
+                              "snakemake --cores 1 results/paper/rho1_14.98/cusps.tex)")},
+    "trajectory": {
+        "table": Artifact("the loop around the cusp, point by point: a change of assembly mode "
+                          "without singularity", _cols("s: the loop's parameter, 0 to 1"
+                                                       + _MOTION_COLS)),
+        "contrast_table": Artifact("a loop of the same radius around no cusp (it crosses the "
+                                   "curve twice and gives the start back); empty without one",
+                                   _cols("s: the loop's parameter, 0 to 1" + _MOTION_COLS)),
+        "summary": Artifact("the loop's summary: start and end modes, the determinant's "
+                            "minimum, the contrast loop's"),
+        "gif": Artifact("the loop as an animation of the manipulator"),
+        "joint": Artifact("the loop in the joint slice"),
+        "config": Artifact("the loop on the torus (alpha, theta1)"),
+        "manipulator": Artifact("the manipulator at the loop's start and end"),
+    },
+    "aspects": {
+        "table": Artifact("the aspects of the slice, per stroke set (none first)",
+                          _cols(_ASPECT_COLS)),
+        "region_aspects": Artifact("each region of regions.csv and stroke set: the aspects of "
+                                   "its modes", _cols("""
+            limits: the stroke set
+            region: the region of regions.csv
+            rho2: its exact sample point, rho2
+            rho3: rho3
+            rho2_display: the sample point as a float, rho2
+            rho3_display: rho3
+            modes: its number of assembly modes
+            within_limits: whether the point is inside the strokes
+            aspects: the aspect of each mode (? for one not located)""")),
+        "figure": Artifact("each aspect in its colour on the torus, the refined boxes outlined"),
+    },
+    "connect": {
+        "modes": Artifact("the certified assembly modes of each joint point", _cols("""
+            point: the connect entry's number
+            motion: slice (rho1 fixed) or joint (all legs move)
+            limits: the strokes
+            rho1: the joint point, rho1
+            rho2: rho2
+            rho3: rho3
+            mode: the mode's number
+            alpha: the ball of alpha (radians)
+            theta1: the ball of theta1
+            alpha_deg: alpha (degrees)
+            theta1_deg: theta1 (degrees)
+            det_sign: the sign of the determinant at the mode
+            aspect: the aspect it belongs to""")),
+        "pairs": Artifact("for every pair of modes of a point: joined or not", _cols("""
+            point: the connect entry's number
+            motion: slice or joint
+            mode_i: the first mode
+            mode_j: the second mode
+            connected: yes (with a motion), no (a proof) or undecided (the budget ran out)
+            aspect_i: the aspect of mode i
+            aspect_j: the aspect of mode j
+            min_abs_det: proved lower bound of abs(det) along the motion
+            path: the motion's file under connect/
+            reason: why no (the wall's size, opposite signs), or what was not settled
+            boxes: boxes of the subdivision
+            evaluations: box evaluations spent""")),
+        "joint_aspects": Artifact("for motion: joint points, the aspects of the manipulator in "
+                                  "(rho1, alpha, theta1) within the strokes",
+                                  _cols("point: the connect entry's number\n" + _ASPECT_COLS)),
+        "motions": Artifact("a folder: connect_{k}_{i}_{j}.csv, the motion from mode i to mode j "
+                            "of point k, vertex by vertex, re-verifiable from the file alone",
+                            _cols("step: the vertex's number" + _MOTION_COLS + """
+            rho1_exact: the vertex, rho1 (exact)
+            alpha_exact: alpha (exact, radians)
+            theta1_exact: theta1 (exact, radians)
+            det_bound: proved lower bound of abs(det) on the segment to the next vertex""")),
+        "figure": Artifact("the first motion in the slice and on the torus"),
+        "gif": Artifact("the first motion as an animation"),
+    },
+    "panel": {"figure": Artifact("small multiples of slices (the paper's Fig. 5)")},
+    "sweep_Q": {
+        "Q": Artifact("Q(t, h, rho1) with rho1 symbolic, exact"),
+        "cofactors": Artifact("the other factors of the resultant, rho1 symbolic"),
+    },
+    "sweep_batch": {
+        "table": Artifact("one batch of the sweep's slices", _cols(_SWEEP_COLS)),
+        "cusps": Artifact("every cusp of the batch's slices", _cols(_SWEEP_CUSP_COLS)),
+    },
+    "critical": {"table": Artifact("every rho1 of the range where the cusp count changes, from "
+                                   "the exact discriminant of Q", _cols("""
+            rho1_lo: the enclosure's lower end (30 decimals, outward)
+            rho1_hi: its upper end
+            cusps_before: the cusp count just below
+            cusps_after: the cusp count just above
+            width: the enclosure's width
+            kind: discriminant, leading coefficient, or meeting of Q with another factor"""))},
+    "completeness": {"table": Artifact("the values of rho1 where the exact tests cannot exclude "
+                                       "a cusp outside Q, each decided at that rho1; the verdict "
+                                       "is in the sidecar", _cols("""
+            rho1: the value (exact decimal text of the ball's centre)
+            rho1_ball: its ball
+            where: where on the torus
+            condition: the polynomial whose root it is
+            decided: how it was decided
+            cusps_outside_Q: cusps found outside Q there
+            verdict: excluded, cusp of Q, or undecided"""))},
+    "sweep": {
+        "sweep": Artifact("a certified slice per step of the sweep", _cols(_SWEEP_COLS)),
+        "cusps": Artifact("every cusp of every slice of the sweep", _cols(_SWEEP_CUSP_COLS)),
+        "figure": Artifact("the cusp count over the sweep with the critical values"),
+    },
+    "explorer": {"html": Artifact("one self-contained page (no network) to explore the sweep: "
+                                  "slices, cusps, regions, counts, the manipulator at a click")},
+    "surface": {
+        "ply": Artifact("the joint-space singularity surface (the paper's Fig. 6), ASCII PLY, "
+                        "vertices (rho1, rho2, rho3) stitched from the traced curves"),
+        "cusp_curve": Artifact("the curve of the cusps over the sweep", _cols("""
+            chain: the chain's number
+            rho1: the cusp's rho1
+            rho2: its rho2
+            rho3: its rho3""")),
+        "figure": Artifact("rendered views of the surface"),
+    },
+    "conjecture_batch": {"table": Artifact("one row per factor of each geometry-slice pair of "
+                                           "the batch", _cols(_CONJECTURE_COLS))},
+    "conjecture": {
+        "table": Artifact("one row per factor of every pair of the study",
+                          _cols(_CONJECTURE_COLS)),
+        "exceptions": Artifact("the rows where a factor other than Q gives a genuine cusp or Q "
+                               "a false one", _cols(_CONJECTURE_COLS)),
+        "verdict": Artifact("the one-line verdict: the pairs proved"),
+    },
+    "max_cusps_batch": {"table": Artifact("one row per geometry of the batch",
+                                          _cols(_MAX_CUSPS_COLS))},
+    "max_cusps": {
+        "table": Artifact("one row per geometry: its largest cusp count, no slice stepped over",
+                          _cols(_MAX_CUSPS_COLS)),
+        "cusps": Artifact("the cusps of the best slices, re-proved by the exact pipeline",
+                          _cols("""
+            geometry: the geometry's name
+            rho1: its best slice
+            cusp: the cusp's label
+            alpha_deg: alpha (degrees)
+            theta1_deg: theta1 (degrees)
+            rho2: rho2
+            rho3: rho3
+            multiplicity: 3
+            rho2_ball: the ball of rho2
+            rho3_ball: the ball of rho3""")),
+        "verdict": Artifact("the one-line verdict: the maximum and where"),
+        "figures": Artifact("a folder: the figures of the geometries reaching the maximum"),
+    },
+    "joint_limits": {
+        "table": Artifact("one row per joint_limits entry: the proved singularity-free box",
+                          _cols("""
+            entry: the entry's number
+            shape: cube, box or stroke
+            rho1_min: the box, rho1 lower end
+            rho1_max: rho1 upper end
+            rho2_min: rho2 lower end
+            rho2_max: rho2 upper end
+            rho3_min: rho3 lower end
+            rho3_max: rho3 upper end
+            r_lo: proved half-width: no singular point within it
+            r_hi: half-width reached by a certified singular point (a witness)
+            modes: assembly modes inside the box (the same at every point)
+            proof: what stopped the box (the surface, or the searched range)
+            rho1_min_exact: rho1_min, exact decimal text
+            rho1_max_exact: rho1_max, exact
+            rho2_min_exact: rho2_min, exact
+            rho2_max_exact: rho2_max, exact
+            rho3_min_exact: rho3_min, exact
+            rho3_max_exact: rho3_max, exact
+            r_lo_exact: r_lo, exact
+            r_hi_exact: r_hi, exact
+            optimum: global, or local for a grown box
+            note: what else to know""")),
+        "figure": Artifact("each box inside the singularity surface, with its three mid-slices"),
+    },
+}
+
+
+def artifact(stage: str, output: str) -> Artifact:
+    """What output ``output`` of ``stage`` holds: its entry of :data:`ARTIFACTS`, a sidecar's
+    (:data:`SIDECAR`), or a figure format's (``joint_pdf``: the entry ``joint``; ``png``: the
+    entry ``figure``). A ``KeyError`` names an output nobody described.
+
+    >>> artifact("roots", "table").columns[0][0], artifact("figures", "joint_svg").meaning[:9]
+    ('root', 'the joint')
+    """
+    if output == "sidecar":
+        return SIDECAR
+    entries = ARTIFACTS.get(stage, {})
+    stem, _, fmt = output.rpartition("_")
+    if output in entries:
+        return entries[output]
+    if output in FIGURE_FORMATS and "figure" in entries:
+        return entries["figure"]
+    if fmt in FIGURE_FORMATS and stem in entries:
+        return entries[stem]
+    raise KeyError(f"output {output!r} of stage {stage!r} is not described in ARTIFACTS")

@@ -25,16 +25,9 @@ pytestmark = pytest.mark.readme
 
 README = ROOT / "README.md"
 
-SLURM = "needs a SLURM cluster (tests/workflow/test_slurm.py, marker slurm, runs it on a one-node cluster)"
 SKIPPED = {
     'python3 -m venv .venv && .venv/bin/pip install -q -e ".[test]" && .venv/bin/python -m pytest -n 2':
         "runs the whole test suite, of which this test is a part (it is what .ci/run runs)",
-    ".venv/bin/python -m rpr3alg.bench":
-        "the long benchmark (minutes of timings, PARI/GP; tests/workflow/test_bench.py checks its parts)",
-    '.venv/bin/pip install -e ".[slurm]"': SLURM,
-    ".venv/bin/snakemake --profile profiles/slurm --default-resources slurm_account=ACCOUNT "
-    "slurm_partition=PARTITION": SLURM,
-    "PYTHON=.venv/bin/python scripts/slurm_cluster.sh study": SLURM,
 }
 
 # what each command run must leave behind, beyond its exit status 0

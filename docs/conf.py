@@ -14,7 +14,7 @@ from rpr3alg.docs import write_reference_pages, write_tutorial_page  # noqa: E40
 
 project = "rpr3alg"
 author = "The rpr3alg developers"
-copyright = "the rpr3alg developers (MIT licence)"
+copyright = "2026, The rpr3alg developers (MIT licence)"
 version = release = __version__
 extensions = ["sphinx.ext.autodoc", "sphinx.ext.napoleon"]
 # MathJax from the package, so that the formulas render offline; the CDN where it is missing

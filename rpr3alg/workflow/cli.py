@@ -1,7 +1,7 @@
-"""Command line: ``python -m rpr3alg <stage> ...`` runs one stage (the Snakemake rules call
-these), ``python -m rpr3alg inspect PATH`` summarises any artifact, ``python -m rpr3alg verify
-FOLDER`` checks every artifact under a folder against its sidecar, ``python -m rpr3alg
-check-config FILE...`` checks config files as a run would.
+"""Command line: ``rpr3alg <stage> ...`` runs one stage (the Snakemake rules call these, as
+``python -m rpr3alg``), ``rpr3alg inspect PATH`` summarises any artifact, ``rpr3alg verify
+FOLDER`` checks every artifact under a folder against its sidecar, ``rpr3alg check-config
+FILE...`` checks config files as a run would, ``rpr3alg --version`` prints the version.
 
 The stage commands are generated from the stage registry (:mod:`rpr3alg.workflow.stages`): one
 option per input, parameter and output, named as the keyword of the stage's ``run()``
@@ -18,6 +18,7 @@ import sys
 import time
 from collections.abc import Iterable
 
+from .. import __version__
 from ..core.artifacts import job_parameters, use_version_reader, versions, write_error
 from ..core.errors import ConfigError, Rpr3algError
 from . import resources
@@ -63,7 +64,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The command line; ``only``: the one command to read (:func:`command_of`), the others'
     parsers left out (a parser for each of 25 stages is 7 ms of every job's start). Usage and
     messages read the same either way."""
-    ap = argparse.ArgumentParser(prog="python -m rpr3alg", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="rpr3alg", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--version", action="version", version=f"rpr3alg {__version__}")
     ap.add_argument("--mem-mb", type=int, help="memory the job declares (MB): a hard limit")
     ap.add_argument("--runtime", type=float, help="runtime the job declares (minutes): the "
                     "job is stopped after it")

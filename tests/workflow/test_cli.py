@@ -67,3 +67,30 @@ def test_a_closed_output_pipe_ends_every_command_quietly(tmp_path, command, stre
             "check-config": ["check-config"], "resultant": RESULTANT}[command]
     status, other = _closed_pipe_run(argv, stream, ROOT if command == "check-config" else tmp_path)
     assert status == 141 and other == "", other
+
+
+def test_version_and_usage_name_the_installed_command():
+    import subprocess
+    import sys
+    import tomllib
+
+    from ..helpers import ROOT
+    declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    p = subprocess.run([sys.executable, "-m", "rpr3alg", "--version"], capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 0 and p.stdout.strip() == f"rpr3alg {declared}", p.stdout + p.stderr
+    assert build_parser().format_usage().startswith("usage: rpr3alg ")
+
+
+def test_the_library_and_the_commands_need_no_snakemake():
+    """``pip install rpr3alg`` (no workflow extra) gives the notebook API and the stage
+    commands: nothing of them imports Snakemake (an import of it fails here)."""
+    import subprocess
+    import sys
+    code = ("import sys; sys.modules['snakemake'] = None\n"
+            "import rpr3alg, rpr3alg.notebook, rpr3alg.workflow.cli, rpr3alg.steps.pipeline\n"
+            "from rpr3alg.workflow.cli import build_parser\n"
+            "assert rpr3alg.Manipulator is rpr3alg.notebook.Manipulator\n"
+            "assert build_parser().parse_args(['inspect', 'x.csv']).stage == 'inspect'\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]

@@ -1,5 +1,6 @@
 """The README's commands, run as a user would: a copy of the repository, a fresh virtual
-environment with the package alone (the quick start's own ``pip install -e .``, no extras), then
+environment with the package and its workflow extra (the quick start's own
+``pip install -e ".[workflow]"``: Snakemake, no test extra), then
 every command of the README's code blocks that runs a ``.venv/bin/...`` program, in README order.
 
 A command is skipped only through ``SKIPPED`` below, with its reason printed; a command the README
@@ -108,8 +109,9 @@ def test_readme_commands_run_in_a_package_only_venv(tmp_path, capsys):
     commands = readme_commands(README.read_text(encoding="utf-8"))
     stale = [c for c in SKIPPED if c not in commands]
     assert not stale, f"SKIPPED lists commands the README no longer has: {stale}"
-    assert commands and commands[0].startswith("python3 -m venv .venv && .venv/bin/pip install -e . "), \
-        "the README's first command should make the venv with the package alone"
+    assert commands and commands[0].startswith(
+        'python3 -m venv .venv && .venv/bin/pip install -e ".[workflow]" '), \
+        "the README's first command should make the venv with the package and its workflow extra"
     assert any(c.endswith("--report report.html") for c in commands), "no report command"
     repo = tmp_path / "repo"
     repo.mkdir()
@@ -135,9 +137,10 @@ def test_readme_commands_run_in_a_package_only_venv(tmp_path, capsys):
         ran.append(f"{took:6.1f} s  {command}")
     with capsys.disabled():
         print("\n  README commands run:\n" + "\n".join("    " + r for r in ran))
-    # the venv holds the package and its dependencies alone: no test extra came in
+    # the venv holds the package and its workflow extra alone: no test extra came in
     freeze = subprocess.run([str(repo / ".venv/bin/python"), "-m", "pip", "list", "--format=freeze"],
                             capture_output=True, text=True, env=env).stdout
     installed = {line.split("==")[0].lower() for line in freeze.splitlines()}
-    assert "rpr3alg" in installed and not installed & {"pytest", "snakemake-executor-plugin-slurm"}
+    assert "rpr3alg" in installed and "snakemake" in installed
+    assert not installed & {"pytest", "snakemake-executor-plugin-slurm"}
     assert "<html" in (repo / "report.html").read_text(encoding="utf-8", errors="replace")[:2000].lower()

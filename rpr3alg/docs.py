@@ -78,12 +78,48 @@ def artifact_reference() -> str:
     return "\n".join(lines) + "\n"
 
 
+def stage_reference() -> str:
+    """Every stage's function (``run()`` of its module, or ``run_<stage>``), with its
+    arguments as the registry declares them: the inputs (outputs of earlier stages), the
+    parameters and the outputs it writes (reStructuredText, for the API page)."""
+    lines: list[str] = []
+    for name, st in STAGES.items():
+        target = f"rpr3alg.{st.module}.{st.function(name)}"
+        title = f"Stage ``{name}``"
+        lines += [title, "~" * len(title), "", f".. autofunction:: {target}", "",
+                  f"{_cell(st.help)[:1].upper()}{_cell(st.help)[1:]}. Its keyword arguments "
+                  "(as the command line's options, ``--name-with-dashes``):", "",
+                  ".. list-table::", "   :header-rows: 1", "   :widths: 20 15 65", "",
+                  "   * - argument", "     - kind", "     - what"]
+        for arg, src in st.inputs.items():
+            many = " (a list of files)" if len(src) == 3 else ""
+            lines += [f"   * - ``{arg}``", "     - input",
+                      f"     - {_literal(output_path_of(src[0], src[1]))}, of stage "
+                      f"``{src[0]}``{many}"]
+        for arg, prm in st.params.items():
+            lines += [f"   * - ``{arg}``", "     - parameter",
+                      f"     - {_cell(prm.help) or _cell(prm.convert.__name__)}"
+                      + (f" (from ``{prm.source}``)" if prm.source else "")]
+        for arg, pattern in st.outputs.items():
+            lines += [f"   * - ``{arg}``", "     - output",
+                      f"     - {_literal(pattern)}: {_cell(artifact(name, arg).meaning)}"]
+        lines.append("")
+    return "\n".join(lines) + "\n"
+
+
+def output_path_of(stage: str, output: str) -> str:
+    """The path pattern of ``output`` of ``stage``."""
+    return STAGES[stage].outputs[output]
+
+
 def write_reference_pages(folder: str | Path) -> None:
-    """``config_keys.rst`` and ``artifacts_table.rst`` in ``folder`` (included by the docs)."""
+    """``config_keys.rst``, ``artifacts_table.rst`` and ``api_stages.rst`` in ``folder``
+    (included by the docs)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     for name, text in (("config_keys.rst", config_reference()),
-                       ("artifacts_table.rst", artifact_reference())):
+                       ("artifacts_table.rst", artifact_reference()),
+                       ("api_stages.rst", stage_reference())):
         path = folder / name
         if not path.exists() or path.read_text() != text:
             path.write_text(text)

@@ -104,8 +104,23 @@ def _state(inputs: dict, outputs: dict[str, Path]) -> tuple:
 
 class Manipulator:
     """A 3-RPR geometry, checked as the config checks it, with its slices, sweeps and critical
-    values as DataFrames. ``workdir``: where the artifacts go (a temporary folder by
-    default)."""
+    values as DataFrames.
+
+    Parameters
+    ----------
+    geometry : Geometry
+        The manipulator (:class:`rpr3alg.core.geometry.Geometry`); :meth:`from_text` builds one
+        from decimal text.
+    workdir : str or Path, optional
+        Where the artifacts go, in the workflow's layout (``results/NAME/...``); a temporary
+        folder by default. It belongs to one geometry.
+
+    Raises
+    ------
+    ConfigError
+        A geometry that is no manipulator, a name that cannot be a folder, a ``workdir`` that
+        is a file or holds another geometry's results.
+    """
 
     def __init__(self, geometry: Geometry, workdir: str | Path | None = None):
         self.geometry = geometry_argument(geometry)
@@ -126,8 +141,21 @@ class Manipulator:
     @classmethod
     def from_text(cls, name: str = "manipulator", workdir: str | Path | None = None,
                   **values) -> "Manipulator":
-        """``Manipulator.from_text("paper", A2x="15.91", ...)``: decimal text (or exact
-        numbers) for ``A2x, A3x, A3y, d1, d2, d3``."""
+        """A manipulator from decimal text: ``Manipulator.from_text("paper", A2x="15.91", ...)``.
+
+        Parameters
+        ----------
+        name : str
+            The geometry's name (its folder ``results/NAME/``).
+        workdir : str or Path, optional
+            As for :class:`Manipulator`.
+        **values
+            ``A2x, A3x, A3y, d1, d2, d3``: decimal text or exact numbers (never binary floats).
+
+        Returns
+        -------
+        Manipulator
+        """
         return cls(Geometry.from_text(geometry_name(name, "name"), values), workdir)
 
     def __repr__(self) -> str:
@@ -147,16 +175,45 @@ class Manipulator:
 
     def slice(self, rho1, route: str = "paper", digits: int = DEFAULT_DIGITS,
               method: str | None = None) -> "Slice":
-        """The slice ``rho1`` (exact: decimal text, an int, a Decimal or a Fraction), by the
-        ``route`` (``paper`` or ``kernel``; ``method`` is its older name, still accepted)."""
+        """The slice at leg length ``rho1``, computed when its tables are first asked for.
+
+        Parameters
+        ----------
+        rho1 : str, int, Decimal or Fraction
+            The slice, exact (decimal text, an int, a Decimal or a Fraction).
+        route : {"paper", "kernel"}
+            McAree's condition (the paper's degree-96 resultant) or the kernel's tangency
+            (degree 46, the same ``Q``).
+        digits : int
+            Decimal digits of the certified balls (raised by the stages where undecided).
+        method : str, optional
+            The older name of ``route``, still accepted.
+
+        Returns
+        -------
+        Slice
+        """
         return Slice(self, slice_rho1(rho1, "rho1"), route_setting(route, method=method),
                      digits_setting(digits, "digits"))
 
     def sweep(self, start, stop, step, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
-        """The certified cusp count of every slice ``start, start + step, ..., <= stop`` (the
-        sweep stage's ``sweep.csv``; its cusps in ``attrs["cusps"]``), with the critical values
-        and the range's completeness (``attrs``), as a ``sweeps:`` entry of the config gives;
-        ``explorer()`` then writes its HTML page."""
+        """The certified cusp count of every slice ``start, start + step, ..., <= stop``, as a
+        ``sweeps:`` entry of the config gives; :meth:`explorer` then writes its HTML page.
+
+        Parameters
+        ----------
+        start, stop, step : str, int, Decimal or Fraction
+            The range of ``rho1`` and its step, exact.
+        digits : int
+            Decimal digits of the certified balls.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The sweep stage's ``sweep.csv`` (``rho1, cusps, route``), with in ``attrs``:
+            ``cusps`` (``sweep_cusps.csv``), ``critical`` (:meth:`critical_values` of the
+            range) and ``complete`` (the range's completeness verdict).
+        """
         lo, hi, st = rho1_interval(start, stop, step, ("start", "stop", "step"))
         values = {"rho1_range": (lo, hi, st), "digits": digits_setting(digits, "digits"),
                   "batch": 0, "batches": 1}
@@ -171,7 +228,19 @@ class Manipulator:
         return frame
 
     def explorer(self) -> Path:
-        """The HTML page of the last ``sweep()`` (``explorer.html``, self-contained)."""
+        """The explorer page of the last :meth:`sweep` (``explorer.html``, self-contained: open
+        it from the file system, no network).
+
+        Returns
+        -------
+        Path
+            The page.
+
+        Raises
+        ------
+        ArtifactError
+            When this manipulator has run no sweep.
+        """
         if self._sweep is None:
             table = self.root / STAGES["sweep"].outputs["sweep"].format(
                 geometry=self.geometry.name)
@@ -187,10 +256,28 @@ class Manipulator:
         """Joint limits free of singularity, proved: the largest cube (``shape="cube"``) or a
         largest box (``"box"``) of the joint space about the point ``(rho1, rho2, rho3)``, or
         with ``stroke="common"`` the widest stroke ``[lo, hi]`` of all three legs within
-        ``[start, stop]`` (a ``joint_limits:`` entry of the config). Returns the stage's row
-        (``joint_limits.csv``: the endpoints as floats and exact text, ``r_lo <= r <= r_hi``,
-        the assembly modes inside), with the answer in full (witnesses, proof) in
-        ``attrs["answer"]`` and the figure in ``attrs["png"]``."""
+        ``[start, stop]`` (a ``joint_limits:`` entry of the config).
+
+        Parameters
+        ----------
+        rho1, rho2, rho3 : str, int, Decimal or Fraction, optional
+            The joint point the cube or box is about (not with ``stroke``).
+        shape : {"cube", "box"}
+            The largest cube centred at the point, or a maximal box holding it.
+        stroke : {"common"}, optional
+            The widest common stroke of the three legs instead.
+        start, stop : optional
+            The range searched for the common stroke.
+        tolerance : str
+            The largest ``r_hi / r_lo - 1``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The stage's row (``joint_limits.csv``: the endpoints as floats and exact text,
+            ``r_lo <= r <= r_hi``, the assembly modes inside), with the answer in full
+            (witnesses, proof) in ``attrs["answer"]`` and the figure in ``attrs["png"]``.
+        """
         entry = {"geometry": self.geometry.name, "tolerance": tolerance}
         given = {"rho1": rho1, "rho2": rho2, "rho3": rho3, "from": start, "to": stop,
                  "stroke": stroke, "shape": None if stroke is not None else shape}
@@ -210,8 +297,22 @@ class Manipulator:
         return frame
 
     def critical_values(self, start, stop, digits: int = SWEEP_DIGITS) -> pd.DataFrame:
-        """Every ``rho1`` in ``[start, stop]`` where the cusp count changes (the critical stage's
-        ``critical_rho1.csv``), with the range's completeness verdict in ``attrs``."""
+        """Every ``rho1`` in ``[start, stop]`` where the cusp count changes.
+
+        Parameters
+        ----------
+        start, stop : str, int, Decimal or Fraction
+            The range of ``rho1``, exact.
+        digits : int
+            Decimal digits of the certified balls.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The critical stage's ``critical_rho1.csv`` (``rho1_lo, rho1_hi, cusps_before,
+            cusps_after, width, kind``), with the range's completeness verdict in
+            ``attrs["complete"]``.
+        """
         lo, hi = rho1_interval(start, stop, keys=("start", "stop", ""))
         values = {"rho1_range": (lo, hi), "digits": digits_setting(digits, "digits")}
         self._run("derive", {})
@@ -256,9 +357,19 @@ class Slice:
             ("complete by proof)" if c.proved else f"completeness {c})")
 
     def artifacts(self, stage: str) -> dict[str, Path]:
-        """The files of a stage of this slice (``derive`` ... ``figures``, ``table``: the
-        :data:`SLICE_STAGES`), made if needed:
-        ``s.artifacts("figures")["joint_png"]`` is the workflow's ``joint.png``."""
+        """The files of a stage of this slice, made if needed:
+        ``s.artifacts("figures")["joint_png"]`` is the workflow's ``joint.png``.
+
+        Parameters
+        ----------
+        stage : str
+            A stage of a slice (``derive`` ... ``figures``, ``table``: ``SLICE_STAGES``).
+
+        Returns
+        -------
+        dict of str to Path
+            The stage's outputs by name, as the registry names them.
+        """
         if stage not in SLICE_STAGES:
             raise ConfigError("stage", stage, "is not a stage of a slice (stages: "
                               f"{', '.join(SLICE_STAGES)})")
@@ -294,21 +405,45 @@ class Slice:
         return modes, read_poly(self._run("derive")["DK"], DK_RING)
 
     def plot(self):
-        """The joint slice (the paper's Fig. 4; the figures stage's ``joint.png``)."""
+        """The joint slice (the paper's Fig. 4).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure the figures stage saves as ``joint.png``.
+        """
         modes, DK = self._figure_inputs()
         return draw_joint(self.manipulator.geometry, self.rho1, pd.read_csv(modes["modes"]),
                           self.curves, self.cusps, DK)
 
     def plot_cspace(self):
-        """The configuration space (the paper's Fig. 3; the figures stage's ``config.png``)."""
+        """The configuration space (the paper's Fig. 3).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure the figures stage saves as ``config.png``.
+        """
         modes, _ = self._figure_inputs()
         return draw_cspace(self.rho1, self.curves, pd.read_csv(modes["config_modes"]),
                            pd.read_csv(modes["config_regions"]), self.cusps)
 
     # at a joint point
     def modes_at(self, rho2, rho3) -> pd.DataFrame:
-        """The certified assembly modes at ``(rho2, rho3)``: angles (degrees, and the balls as
-        text), ``B1`` and the sign of ``det d(rho2, rho3)/d(alpha, theta1)``."""
+        """The certified assembly modes at the joint point ``(rho1, rho2, rho3)``.
+
+        Parameters
+        ----------
+        rho2, rho3 : str, int, Decimal or Fraction
+            The joint point in the slice, exact.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row a mode: ``mode``, ``alpha_deg``, ``theta1_deg``, ``B1x``, ``B1y``,
+            ``det_sign`` (of ``det d(rho2, rho3)/d(alpha, theta1)``), and the balls of
+            ``alpha``, ``theta1`` as text.
+        """
         r2, r3 = leg_length(rho2, "rho2"), leg_length(rho3, "rho3")
         rows = []
         for m in located_modes(self.manipulator.geometry, self.rho1, r2, r3):
@@ -322,8 +457,24 @@ class Slice:
 
     def connectivity(self, rho2, rho3, limits=None, motion: str = "slice") -> pd.DataFrame:
         """Which modes of ``(rho1, rho2, rho3)`` are joined without a singularity within the
-        strokes ``limits = [lo, hi]``: the connect stage's ``connectivity.csv`` rows (the proved
-        motions in ``attrs["motions"]``, one DataFrame per joined pair)."""
+        leg strokes.
+
+        Parameters
+        ----------
+        rho2, rho3 : str, int, Decimal or Fraction
+            The joint point in the slice, exact.
+        limits : [lo, hi], optional
+            The stroke of every leg; none by default.
+        motion : {"slice", "joint"}
+            ``rho1`` fixed, or all three legs moving.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The connect stage's ``connectivity.csv`` rows (``mode_i, mode_j, connected``:
+            ``yes``, ``no`` (a proof) or ``undecided``, ...), the proved motions in
+            ``attrs["motions"]``, one DataFrame per joined pair.
+        """
         g = self.manipulator.geometry
         c = connectivity(g, self.rho1, rho2, rho3, stroke_limits(limits), motion)
         frame = pd.DataFrame(pair_rows(1, c, {}))

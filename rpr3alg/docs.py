@@ -245,7 +245,12 @@ def notebook_page(nb, folder: str | Path, stem: str, ref: str) -> str:
             lines += markdown_to_rst(src).splitlines() + [""]
         elif cell.cell_type == "code":
             lines += [".. code-block:: python", ""] + _indented(src) + [""]
+            shown = set()
             for output in cell.get("outputs", []):
+                png = output.get("data", {}).get("image/png")
+                if png is not None and png in shown:
+                    continue            # a figure both displayed and returned: shown once
+                shown.add(png)
                 n += 1
                 lines += _output_rst(output, Path(folder) / f"{stem}_{n}.png",
                                      f"{ref}/{stem}_{n}.png")

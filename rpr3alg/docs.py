@@ -138,7 +138,7 @@ def _inline_md(text: str) -> str:
     for k, part in enumerate(parts):
         if k % 2:
             # reStructuredText wants a break between a literal and a word character
-            out += ("\\ " if re.search(r"\w$", out) else "") + f"``{part[1:-1]}``"
+            out += ("\\ " if re.search(r"\w\Z", out) else "") + f"``{part[1:-1]}``"
             if k + 1 < len(parts) and re.match(r"\w", parts[k + 1]):
                 out += "\\ "
         else:

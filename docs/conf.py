@@ -24,7 +24,8 @@ napoleon_google_docstring = False
 napoleon_numpy_docstring = True
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
-exclude_patterns = ["_build"]
+# the generated pieces are included by the pages, not pages of their own
+exclude_patterns = ["_build", "_generated"]
 html_theme = "alabaster"
 html_static_path = []
 html_show_sphinx = False

@@ -211,7 +211,8 @@ def _output_rst(output: dict, image: Path, image_ref: str) -> list[str]:
     if "text/html" in data:
         html = data["text/html"]
         html = html if isinstance(html, str) else "".join(html)
-        return [".. raw:: html", ""] + _indented(f'<div class="notebook-output">{html}</div>') + [""]
+        block = f'<div class="notebook-output">{html}</div>'
+        return [".. raw:: html", ""] + _indented(block) + [""]
     if "text/plain" in data:
         text = data["text/plain"]
         text = text if isinstance(text, str) else "".join(text)

@@ -634,9 +634,7 @@ _FIGURE = "the figure"
 
 #: stage -> output -> Artifact; the sidecars share one entry (``SIDECAR``), and a figure's
 #: formats one entry of its stem (``joint`` for ``joint_png``, ``joint_svg``, ``joint_pdf``)
-SIDECAR = Artifact("the JSON sidecar: stage, parameters, package versions, checksums of the "
-                   "inputs and outputs and a summary (no time stamp); an artifact that does "
-                   "not match it is refused")
+SIDECAR = Artifact("the sidecar (JSON): stage, parameters, versions, checksums, summary")
 FIGURE_FORMATS = ("png", "svg", "pdf")
 ARTIFACTS: dict[str, dict[str, Artifact]] = {
     "derive": {

@@ -3,6 +3,7 @@ whose cells assert that its figure is the workflow's), it covers every config ke
 and its columns, and every public name."""
 from __future__ import annotations
 
+import html
 import subprocess
 import sys
 
@@ -65,7 +66,8 @@ def test_every_public_name_and_every_artifact_column_is_documented(built):
     assert not missing, f"not in the API page: {missing}"
     for n in ("rpr3alg.notebook.Manipulator.sweep", "rpr3alg.notebook.Manipulator.explorer"):
         assert f'id="{n}"' in api
-    artifacts = _text((built / "artifacts.html").read_text())
+    # the page's text as a reader sees it (entities and typographic quotes undone)
+    artifacts = html.unescape(_text((built / "artifacts.html").read_text())).replace("\u2019", "'")
     for name, st in STAGES.items():
         for out, pattern in st.outputs.items():
             assert pattern in artifacts, pattern
@@ -106,14 +108,17 @@ def test_declared_columns_are_those_the_stages_write(tmp_path):
                 assert header == [c for c, _ in artifact(stage, out).columns], (stage, out)
                 checked += 1
     assert checked == 11
+    by_module: dict[str, list[list[str]]] = {}     # a module may run several stages
     for name, st in STAGES.items():
-        declared = [[c for c, _ in artifact(name, o).columns] for o in st.outputs]
-        module = importlib.import_module(f"rpr3alg.{st.module}")
+        by_module.setdefault(st.module, []).extend(
+            [c for c, _ in artifact(name, o).columns] for o in st.outputs)
+    for module_name, declared in by_module.items():
+        if module_name == "maps.table":          # the LaTeX table's columns, not a CSV's
+            continue
+        module = importlib.import_module(f"rpr3alg.{module_name}")
         for const, cols in vars(module).items():
             if not const.endswith("COLUMNS") or not isinstance(cols, (list, tuple)):
                 continue
-            if name == "table":                 # the LaTeX table's columns, not a CSV's
-                continue
             cols = list(cols)
             assert any(cols == d[k:k + len(cols)] for d in declared
-                       for k in range(len(d))), (name, const)
+                       for k in range(len(d))), (module_name, const)

@@ -21,7 +21,7 @@ import sympy as sp
 
 from ..core.artifacts import write_atomic, write_poly, write_sidecar
 from ..core.geometry import Geometry
-from ..core.polys import (DK, KERNEL_TRIG_DEGREES, SLICE, degrees, fmpq, normalize,
+from ..core.polys import (DK, KERNEL_TRIG_DEGREES, SLICE, degree, degrees, fmpq, normalize,
                           strip_factor)
 
 # --- symbols of the paper -------------------------------------------------------------------
@@ -262,6 +262,7 @@ class Derived:
     K2: flint.fmpq_mpoly   # the same with the second row (rho3^2): completeness of Q
     DK: flint.fmpq_mpoly   # direct kinematics sextic in tan(alpha/2)
     stripped: dict[str, dict[str, int]]
+    degenerate: str = ""   # why the polynomials were reduced (:func:`degenerate_design`), or ""
 
 
 def singular_curve(g: Geometry) -> tuple[flint.fmpq_mpoly, dict[str, int]]:
@@ -380,6 +381,75 @@ def _sextic_piece() -> flint.fmpq_mpoly:
     return Dx * Dx + Dy * Dy - DK_PIECES.gens()[3] * D * D
 
 
+def congruent_turn(g: Geometry) -> int | None:
+    """The orientation ``alpha0`` (0 or 180 degrees) at which the platform is the base
+    translated (``B_k - B1 = A_k - A1`` for ``k = 2, 3``: base and platform directly congruent,
+    vertex for vertex), or None.
+
+    In the slice frame ``B2 - B1 = R(alpha) (d1, 0)``, ``B3 - B1 = R(alpha) (p, h)`` with
+    ``h > 0``: that is ``(A2x, A3x, A3y) = (d1, p, h)`` (``alpha0 = 0``) or ``(-d1, -p, -h)``
+    (``alpha0 = 180``). A mirror image (``A3y = -h`` with ``A2x = d1``) is no such design.
+
+    >>> congruent_turn(Geometry.from_text("c", {"A2x": "4", "A3x": "0", "A3y": "3",
+    ...                                         "d1": "4", "d2": "5", "d3": "3"}))
+    0
+    """
+    if g.A3y ** 2 != g.h2:
+        return None
+    if (g.A2x, g.A3x) == (g.d1, g.p) and g.A3y > 0:
+        return 0
+    if (g.A2x, g.A3x) == (-g.d1, -g.p) and g.A3y < 0:
+        return 180
+    return None
+
+
+def degenerate_design(g: Geometry) -> str:
+    """What makes ``g`` degenerate for the algorithm, and what :func:`derive` does about it
+    (``""`` for a generic geometry).
+
+    Directly congruent base and platform (:func:`congruent_turn`): at ``alpha = alpha0`` the
+    legs are all parallel to ``B1`` and as long, so the whole line ``alpha = alpha0`` of every
+    slice is singular and maps to the single joint point ``rho2 = rho3 = rho1``; the linear
+    system for ``B1`` is singular there whatever the legs, and the direct-kinematics sextic has
+    the spurious double root ``alpha0`` (``a^2``, or a drop of degree 2 at 180 degrees). The line
+    ``alpha = alpha0 + 180`` (the platform the base turned half a turn: the legs meet at
+    ``B1 / 2``) is singular all along too, but carries no cusp (tangency of the kernel to it
+    needs ``B1`` parallel to both ``A2`` and ``A3``). ``h = A3y`` is rational."""
+    turn = congruent_turn(g)
+    if turn is None:
+        return ""
+    return (f"degenerate design: base and platform are congruent (the platform is the base "
+            f"translated at alpha = {turn} deg). Whole lines of each slice are singular: alpha = "
+            f"{turn} deg (mapped to the single joint point rho2 = rho3 = rho1, where the linear "
+            f"system for B1 is singular whatever the legs) and alpha = {(turn + 180) % 360}"
+            " deg (legs concurrent at B1/2, no cusp on it); both are removed from F1, J, E1, K "
+            f"and K2 with h = {abs(g.A3y)} substituted, and the spurious double root alpha = "
+            f"{turn} deg of the direct kinematics sextic is replaced by 1 + a^2 (no real root): "
+            "the remaining quartic counts the other four assembly modes, and the cusps are its "
+            "triple roots")
+
+
+def _deflated_sextic(g: Geometry, sextic: flint.fmpq_mpoly, turn: int) -> flint.fmpq_mpoly:
+    """The sextic of a congruent design with ``h`` set and its spurious double root at
+    ``alpha0 = turn`` replaced by ``1 + a^2`` (degree 6 kept; the factor is exact)."""
+    a = DK.gens()[0]
+    P = sextic.subs({"h": fmpq(abs(g.A3y))})
+    if turn == 0:
+        P, k = strip_factor(P, a)
+        if k != 2:
+            raise ValueError(f"direct kinematics of a congruent design: expected a^2, found a^{k}")
+    elif degree(P, "a") != 4:
+        raise ValueError("direct kinematics of a congruent design: expected degree 4 at 180 deg")
+    return normalize(P * (1 + a**2))
+
+
+def _reduced_curve(g: Geometry, P: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, int]:
+    """``P`` of a congruent design with ``h`` set and the factor ``a`` removed (the line
+    ``alpha = 0``: ``alpha0`` or ``alpha0 + 180``, :func:`degenerate_design`)."""
+    P, k = strip_factor(P.subs({"h": fmpq(abs(g.A3y))}), SLICE.gens()[0])
+    return normalize(P), k
+
+
 def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
     """The direct kinematics polynomial of degree 6 in ``a = tan(alpha/2)``, in the ring
     ``Q[a, h, R1, R2, R3]``: ``Dx^2 + Dy^2 - R1 D^2`` after tan-half, ``(1+a^2)^3`` removed.
@@ -402,6 +472,9 @@ def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
         raise ValueError(f"direct kinematics: expected (1+a^2)^{n - 3}, found (1+a^2)^{k}")
     if k > n - 3:  # a factor 1+a^2 of the sextic itself (non-generic): keep degree 6
         out = out * (1 + a**2) ** (k - (n - 3))
+    turn = congruent_turn(g)
+    if turn is not None:
+        return _deflated_sextic(g, normalize(out), turn)
     return normalize(out)
 
 
@@ -419,8 +492,13 @@ def derive(g: Geometry) -> Derived:
     E1, sE = cusp_condition(g)
     kernel = kernel_condition(g)
     stripped = {"F1": sF, "E1": sE, **{n: s for n, (_p, s) in kernel.items()}}
-    return Derived(F1=F1, E1=E1, **{n: p for n, (p, _s) in kernel.items()},
-                   DK=direct_kinematics(g), stripped=stripped)
+    polys = {"F1": F1, "E1": E1, **{n: p for n, (p, _s) in kernel.items()}}
+    note = degenerate_design(g)
+    if note:
+        for n in polys:
+            polys[n], k = _reduced_curve(g, polys[n])
+            stripped[n] = {**stripped[n], "line alpha = 0": k}
+    return Derived(**polys, DK=direct_kinematics(g), stripped=stripped, degenerate=note)
 
 
 @lru_cache(maxsize=32)
@@ -498,6 +576,8 @@ def run(geometry: Geometry, F1: str, E1: str, J: str, K: str, K2: str, DK: str, 
     summary = {n: {"degrees": degrees(getattr(d, n)), "terms": len(getattr(d, n))}
                for n in ("F1", "E1", "J", "K", "K2", "DK")}
     summary["stripped_factors"] = d.stripped
+    if d.degenerate:
+        summary["degenerate"] = d.degenerate
     write_sidecar(sidecar, "derive", {"geometry": g.as_text(), "name": g.name,
                   "p": str(g.p), "h2": str(g.h2)}, outputs=paths, summary=summary)
     return summary

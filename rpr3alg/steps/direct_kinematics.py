@@ -229,10 +229,18 @@ def shared_factor(g: Geometry, rho1: Fraction) -> flint.fmpq_poly | None:
     Found exactly: the gcd of the sextic's norms ``e^2 - h^2 o^2`` at three rational pairs of
     leg lengths. A generic geometry gives None.
 
+    The sextic of a congruent design comes deflated from the derivation
+    (:func:`rpr3alg.steps.derive.degenerate_design`): none is left there. A base mirror-congruent
+    to the platform (``A3y = -h``) keeps one: its linear system is singular at every ``alpha``.
+
     >>> c = Geometry.from_text("c", {"A2x": "4", "A3x": "0", "A3y": "3", "d1": "4", "d2": "5",
     ...                              "d3": "3"})
-    >>> shared_factor(c, Fraction(2))
-    x^2
+    >>> shared_factor(c, Fraction(2)) is None
+    True
+    >>> m = Geometry.from_text("m", {"A2x": "4", "A3x": "0", "A3y": "-3", "d1": "4", "d2": "5",
+    ...                              "d3": "3"})
+    >>> shared_factor(m, Fraction(2)) is not None
+    True
     """
     h2 = flint.fmpq(g.h2.numerator, g.h2.denominator)
     R1 = Fraction(rho1) ** 2
@@ -263,9 +271,10 @@ def degenerate_sextic_reason(g: Geometry, rho1: Fraction) -> str | None:
     factor = str(f).replace("x", "a")
     return (f"the direct kinematics sextic has the factor {factor} (a = tan(alpha/2)) at every pair "
             "of leg lengths of the slice: its roots are no assembly modes but orientations where "
-            "the linear system for B1 is singular whatever the legs, as for congruent base and "
-            "platform (the paper's references 9-10, where whole curves of the slice are "
-            "singular). rpr3alg does not count the assembly modes of such a geometry")
+            "the linear system for B1 is singular whatever the legs, as for a base mirror-congruent "
+            "to the platform (singular at every alpha; a directly congruent one is deflated "
+            "exactly, rpr3alg.steps.derive.degenerate_design). rpr3alg does not count the "
+            "assembly modes of such a geometry")
 
 
 # --- the triple-solution check of step 7 ------------------------------------------------------

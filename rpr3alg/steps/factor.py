@@ -43,8 +43,21 @@ def factorisation(R: flint.fmpq_mpoly) -> tuple[flint.fmpq, list[Factor]]:
     return c, out
 
 
-def find_Q(factors: list[Factor]) -> int:
-    """Index of ``Q``: the single factor of degree 24 in ``t``, of multiplicity 1."""
+def find_Q(factors: list[Factor], degenerate: bool = False) -> int:
+    """Index of ``Q``: the single factor of degree 24 in ``t``, of multiplicity 1.
+
+    For a degenerate design (:func:`rpr3alg.steps.derive.degenerate_design`, its curves reduced)
+    ``Q`` has a lower degree: the single simple factor in ``t`` other than ``1 + t^2`` (the
+    others are squares: the points where the reduced curve meets the removed lines)."""
+    if degenerate:
+        cands = [i for i, f in enumerate(factors) if f.multiplicity == 1 and f.degree_t > 0
+                 and f.poly != 1 + SLICE.gens()[1] ** 2]
+        if len(cands) != 1:
+            raise DegenerateError(
+                "degenerate design: the reduced resultant has no single simple factor in "
+                "tan(theta1/2) besides 1 + t^2; factors found: " + ", ".join(
+                    f"(deg_t {f.degree_t}, mult {f.multiplicity})" for f in factors))
+        return cands[0]
     cands = [i for i, f in enumerate(factors) if f.degree_t == Q_DEGREE]
     if len(cands) != 1 or factors[cands[0]].multiplicity != 1:
         found = ", ".join(f"(deg_t {f.degree_t}, deg_h {f.degree_h}, mult {f.multiplicity})"
@@ -59,7 +72,8 @@ def run(resultant: str, method: str, table: str, Q: str, sidecar: str) -> dict:
     """The stage: the factors of the resultant (18) and ``Q``."""
     R = read_poly(resultant, SLICE)
     c, factors = factorisation(R)
-    iq = find_Q(factors)
+    # free of h: the resultant of a degenerate design, whose derivation set h
+    iq = find_Q(factors, degenerate=degree(R, "h") == 0)
     rows = [{"factor": i + 1, "degree_t": f.degree_t, "degree_h": f.degree_h,
              "multiplicity": f.multiplicity, "terms": len(f.poly), "is_Q": i == iq,
              "polynomial": str(f.poly)} for i, f in enumerate(factors)]

@@ -40,6 +40,7 @@ class SliceResult:
     geometry: Geometry
     rho1: Fraction
     digits: int
+    degenerate: str = ""        # a degenerate design: what was reduced (never silently)
 
     @property
     def cusps(self) -> list[CuspCheck]:
@@ -67,11 +68,12 @@ def analyse_slice(g: Geometry, rho1: Fraction | str | int, route: str = "paper",
     route = route_setting(route, method=method)
     digits = digits_setting(digits)
     d = derived(g)
-    f, e = (getattr(d, n) for n in ROUTES[route])
+    # a degenerate design: Q from the kernel pair (the paper's E1 gives it squared there)
+    f, e = (getattr(d, n) for n in ROUTES["kernel" if d.degenerate else route])
     R = resultant(f, e, rho1)
     f, e = (getattr(d, n) for n in test_pair(route, g.is_flat)[:2])
     _, factors = factorisation(R)
-    Q = factors[find_Q(factors)].poly
+    Q = factors[find_Q(factors, bool(d.degenerate))].poly
     check_irreducible_curve(d.F1, g.h2, rho1)
     roots = real_roots_of_Q(Q, g.h2, digits)
     with working_digits(digits):
@@ -79,4 +81,4 @@ def analyse_slice(g: Geometry, rho1: Fraction | str | int, route: str = "paper",
                             ExactSlice(Q, g.h2, rho1))
         checks = [triple_solution_check(g, rho1, c.a.real, roots[c.root].t, digits, d.DK,
                                         c.chart) for c in bs.couples]
-    return SliceResult(R, factors, Q, roots, bs, checks, g, rho1, digits)
+    return SliceResult(R, factors, Q, roots, bs, checks, g, rho1, digits, d.degenerate)

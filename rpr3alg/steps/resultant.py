@@ -14,7 +14,7 @@ from ..algebra.resultants import cheapest_parameter, resultant_interpolated
 from ..core.artifacts import read_poly, write_poly, write_sidecar
 from ..core.errors import DegenerateError
 from ..core.exact import canonical_decimal
-from ..core.polys import SLICE, degrees, fmpq, normalize
+from ..core.polys import SLICE, degree, degrees, fmpq, normalize
 
 ROUTES = {"paper": ("F1", "E1"), "kernel": ("J", "K")}
 
@@ -45,12 +45,21 @@ def run(F1: str, E1: str, J: str, K: str, rho1: Fraction, method: str, poly: str
         sidecar: str) -> dict:
     """The stage: the resultant of the route's pair (F1, E1 or J, K) at ``rho1``."""
     f_name, g_name = ROUTES[method]
-    ins = [{"F1": F1, "E1": E1, "J": J, "K": K}[n] for n in (f_name, g_name)]
+    paths = {"F1": F1, "E1": E1, "J": J, "K": K}
+    f = read_poly(paths[f_name], SLICE)
+    note = ""
+    if degree(f, "h") == 0:
+        # a degenerate design: the derivation set h and reduced the curves
+        # (rpr3alg.steps.derive.degenerate_design); the paper's E1 gives Q squared, so Q is
+        # taken from the kernel pair
+        f_name, g_name = ROUTES["kernel"]
+        note = "degenerate design (h set, curves reduced): Q from the kernel pair"
+    ins = [paths[n] for n in (f_name, g_name)]
     f, g = (read_poly(p, SLICE) for p in ins)
     R = normalize(resultant(f, g, rho1))
     write_poly(poly, "resultant", R, f"Res_a({f_name}, {g_name}) at rho1 = "
                f"{canonical_decimal(rho1)} (route {method})")
-    summary = {"degrees": degrees(R), "terms": len(R)}
+    summary = {"degrees": degrees(R), "terms": len(R), **({"degenerate": note} if note else {})}
     write_sidecar(sidecar, "resultant",
                   {"rho1": canonical_decimal(rho1), "method": method}, inputs=ins,
                   outputs=[poly], summary=summary)

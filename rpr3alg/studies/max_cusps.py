@@ -51,7 +51,8 @@ def study_geometries(seed: int, n: int, named: list[Geometry]) -> list[Geometry]
 def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction,
                      digits: int = SWEEP_DIGITS) -> dict:
     """The maximum cusp count over the slices ``rho1`` in ``[start, stop]`` of ``g``, from one
-    certified slice per interval between consecutive candidate critical values."""
+    certified slice per interval between consecutive candidate critical values. ``degenerate``:
+    what a degenerate design reduced (:func:`rpr3alg.steps.derive.degenerate_design`), or ""."""
     Q, cofactors = symbolic_factors(g)
     crit, gaps, _, primes = critical_values(g, start, stop, digits, Q)
     complete, _table = range_completeness(g, start, stop, Q, list(cofactors), digits)
@@ -72,7 +73,9 @@ def geometry_maximum(g: Geometry, start: Fraction, stop: Fraction,
             "best_rho1": canonical_decimal(shortest_decimal_between(widest[2], widest[3])),
             "counts_seen": " ".join(str(c) for c in sorted({gp[1] for gp in visited}))
             + (f" (and {len(undecided)} interval(s) undecided)" if undecided else ""),
-            "complete": complete}
+            "complete": complete,
+            # a degenerate design is analysed on its reduced polynomials: said, never silently
+            "degenerate": derived(g).degenerate}
 
 
 def shortest_decimal_between(a: Fraction, b: Fraction) -> Fraction:

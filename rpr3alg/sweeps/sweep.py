@@ -34,7 +34,7 @@ from ..core.balls import (BivariateBalls, arb_q, display, h_ball, is_real_root, 
 from ..core.checks import (PRECISION_RANGE, SWEEP_DIGITS, digits_setting, geometry_argument,
                            leg_length)
 from ..core.errors import CertificationError, DegenerateError
-from ..core.exact import canonical_decimal
+from ..core.exact import canonical_decimal, fraction_text
 from ..core.geometry import Geometry
 from ..core.polys import SLICE, degree, degrees
 from ..core.verdicts import RangeCompleteness
@@ -49,6 +49,15 @@ from .completeness import range_verdict
 
 
 @lru_cache(maxsize=16)
+def rho1_text(rho1: Fraction) -> str:
+    """``rho1`` as decimal text, or ``p/q`` when it has no finite decimal (a sample between two
+    critical values) — for the log."""
+    try:
+        return canonical_decimal(rho1)
+    except ValueError:
+        return fraction_text(Fraction(rho1))
+
+
 def symbolic_factors(g: Geometry) -> tuple[flint.fmpq_mpoly, tuple[flint.fmpq_mpoly, ...]]:
     """``Q(t, h, rho1)``, the factor of ``Res_a(J, K)`` of degree 24 in ``t`` that involves
     ``rho1``, and the other irreducible factors of that resultant, with ``h`` and ``rho1``
@@ -56,7 +65,8 @@ def symbolic_factors(g: Geometry) -> tuple[flint.fmpq_mpoly, tuple[flint.fmpq_mp
     d = derived(g)
     R = resultant_interpolated(d.J, d.K, param=("r", "h"))
     _, factors = factorisation(R)
-    cands = [f for f in factors if f.degree_t == 24 and degree(f.poly, "r") > 0]
+    cands = [f for f in factors if degree(f.poly, "r") > 0 and (
+        f.degree_t == 24 or (d.degenerate and f.degree_t > 0 and f.multiplicity == 1))]
     if len(cands) != 1 or cands[0].multiplicity != 1:
         raise DegenerateError(f"geometry {g.name}: the kernel resultant with rho1 symbolic has no "
                               "single simple factor of degree 24 in tan(theta1/2)")
@@ -131,7 +141,7 @@ class Sweeper:
                                   f"{name}, {digits} digits")
             reasons.append(f"{route} route up to {digits} digits: {undecided}")
         why = "; ".join(reasons)
-        print(f"sweep: geometry {self.g.name}, rho1 = {canonical_decimal(rho1)} undecided "
+        print(f"sweep: geometry {self.g.name}, rho1 = {rho1_text(rho1)} undecided "
               f"({why}); the sweep goes on", file=sys.stderr, flush=True)
         return SweepSlice(rho1, None, f"{UNDECIDED}: {why}")
 

@@ -302,7 +302,8 @@ def test_sweep_counts_agree_with_section_5(tmp_path):
 
 def test_degenerate_geometries_through_the_workflow(tmp_path):
     """The flat platform gives its cusps; a platform similar to the base stops its job with the
-    specific message in the log, no traceback, and no artifact of the failed stage."""
+    specific message in the log, no traceback, and no artifact of the failed stage; a platform
+    congruent to the base is analysed."""
     w = _workdir(tmp_path)
     cfg = _write(w, "deg.yaml", "geometries:\n"
                  "  similar: {A2x: 4, A3x: 0, A3y: 3, d1: 2, d2: 2.5, d3: 1.5}\n"
@@ -318,13 +319,12 @@ def test_degenerate_geometries_through_the_workflow(tmp_path):
     assert "singular curve splits" in log and "similar base and platform" in log
     assert "Traceback" not in log
     assert not (w / "results/similar/rho1_1/couples.csv").exists()
-    # congruent base and platform: alpha = 0 is a double root of the direct kinematics at every
-    # leg length; the modes stage says so (it used to stop at "no interior point could be
-    # certified"), the backsub stage explains the split curve
-    log = (w / "results/congruent/logs/rho1_2/modes.log").read_text()
-    assert "factor a^2" in log and "congruent base and platform" in log, log[-1500:]
-    assert "Traceback" not in log and not (w / "results/congruent/rho1_2/modes.csv").exists()
-    assert "singular curve splits" in (w / "results/congruent/logs/rho1_2/backsub.log").read_text()
+    # congruent base and platform: analysed, not refused (its spurious double root alpha = 0 of
+    # the direct kinematics deflated exactly, the singular lines taken out of the curves): the
+    # modes and the couples are written, and the derivation says it is degenerate
+    assert (w / "results/congruent/rho1_2/modes.csv").exists()
+    assert (w / "results/congruent/rho1_2/couples.csv").exists()
+    assert "degenerate design" in (w / "results/congruent/derive/derive.json").read_text()
 
 
 def test_studies_run_batched_and_print_their_verdicts(tmp_path):

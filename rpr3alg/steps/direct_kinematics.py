@@ -271,10 +271,10 @@ def degenerate_sextic_reason(g: Geometry, rho1: Fraction) -> str | None:
     factor = str(f).replace("x", "a")
     return (f"the direct kinematics sextic has the factor {factor} (a = tan(alpha/2)) at every pair "
             "of leg lengths of the slice: its roots are no assembly modes but orientations where "
-            "the linear system for B1 is singular whatever the legs, as for a base mirror-congruent "
-            "to the platform (singular at every alpha; a directly congruent one is deflated "
-            "exactly, rpr3alg.steps.derive.degenerate_design). rpr3alg does not count the "
-            "assembly modes of such a geometry")
+            "the linear system for B1 is singular whatever the legs, as for a base "
+            "mirror-congruent to the platform (singular at every alpha; a directly congruent "
+            "one is deflated exactly, rpr3alg.steps.derive.degenerate_design). rpr3alg does not "
+            "count the assembly modes of such a geometry")
 
 
 # --- the triple-solution check of step 7 ------------------------------------------------------

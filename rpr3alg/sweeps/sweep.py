@@ -51,7 +51,11 @@ from .completeness import range_verdict
 @lru_cache(maxsize=16)
 def rho1_text(rho1: Fraction) -> str:
     """``rho1`` as decimal text, or ``p/q`` when it has no finite decimal (a sample between two
-    critical values) — for the log."""
+    critical values) — for the log.
+
+    >>> rho1_text(Fraction("14.98")), rho1_text(Fraction(1, 3))
+    ('14.98', '1/3')
+    """
     try:
         return canonical_decimal(rho1)
     except ValueError:

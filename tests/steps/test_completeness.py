@@ -71,7 +71,7 @@ def test_flat_platform_is_complete(analysed, second, rho1):
 def _Q_of(g: Geometry, rho1: Fraction):
     R = resultant(derived(g).J, derived(g).K, rho1)
     _c, fs = factorisation(R)
-    Q = fs[find_Q(fs)].poly
+    Q = fs[find_Q(fs, bool(derived(g).degenerate))].poly
     return Q, [x.t for x in real_roots_of_Q(Q, g.h2, 40)]
 
 

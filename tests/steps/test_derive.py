@@ -6,7 +6,8 @@ import pytest
 import sympy as sp
 
 from rpr3alg.steps import derive as D
-from rpr3alg.core.polys import SLICE, degrees, fmpq, normalize, strip_factor
+from rpr3alg.core.geometry import Geometry
+from rpr3alg.core.polys import SLICE, degree, degrees, fmpq, normalize, strip_factor
 
 r1, r2, r3 = D.rho
 t1, t2, t3 = D.theta
@@ -160,3 +161,56 @@ def test_flat_platform_F1_survives(second):
     """For h = 0 (flat platform) F1 is not identically zero once h is kept symbolic."""
     F1, stripped = D.singular_curve(second)
     assert not F1.subs({"h": flint.fmpq(0)}).is_zero()
+
+
+def _configuration_lengths(g, rho1: Fraction, a: Fraction, t: Fraction):
+    """Exact squared leg lengths of the configuration ``(tan(alpha/2), tan(theta1/2)) = (a, t)``
+    of a design with rational ``h`` (inverse kinematics (9), in rationals)."""
+    h = Fraction(abs(g.A3y))
+    ca, sa = (1 - a * a) / (1 + a * a), 2 * a / (1 + a * a)
+    c1, s1 = (1 - t * t) / (1 + t * t), 2 * t / (1 + t * t)
+    x, y = rho1 * c1, rho1 * s1
+    R2 = (x + g.d1 * ca - g.A2x) ** 2 + (y + g.d1 * sa) ** 2
+    R3 = (x + g.p * ca - h * sa - g.A3x) ** 2 + (y + g.p * sa + h * ca - g.A3y) ** 2
+    return rho1 ** 2, R2, R3
+
+
+@pytest.mark.parametrize("vals", [
+    {"A2x": "10.5", "A3x": "3", "A3y": "4", "d1": "10.5", "d2": "8.5", "d3": "5"},
+    {"A2x": "-10.5", "A3x": "-3", "A3y": "-4", "d1": "10.5", "d2": "8.5", "d3": "5"},
+    {"A2x": "4", "A3x": "0", "A3y": "3", "d1": "4", "d2": "5", "d3": "3"},
+], ids=["alpha0=0", "alpha0=180", "right-angled"])
+def test_congruent_design_is_reduced_exactly(vals):
+    """A congruent design: the deflated sextic vanishes exactly at every configuration (rational
+    points, inverse kinematics in rationals) but not at alpha0 unless rho1 = rho2 = rho3; it keeps
+    degree 6 with the two roots +-i in place of the spurious double root; the reduced curve is
+    irreducible and free of h, and the design says it is degenerate."""
+    import random
+
+    from rpr3alg.core.polys import DK
+    from rpr3alg.steps.derive import congruent_turn, degenerate_design, derived
+    g = Geometry.from_text("congruent", vals)
+    d = derived(g)
+    turn = congruent_turn(g)
+    assert turn in (0, 180) and "congruent" in d.degenerate and d.degenerate == \
+        degenerate_design(g)
+    assert degree(d.DK, "a") == 6 and degree(d.DK, "h") <= 0
+    rng = random.Random(1)
+    q = lambda x: fmpq(Fraction(x))                                     # noqa: E731
+    for _ in range(10):
+        a, t = Fraction(rng.randint(-50, 50), 7), Fraction(rng.randint(-50, 50), 9)
+        R = _configuration_lengths(g, Fraction(rng.randint(1, 300), 10), a, t)
+        at = {"R1": q(R[0]), "R2": q(R[1]), "R3": q(R[2])}
+        assert d.DK.subs({"a": q(a), **at}) == 0
+        # alpha0 (a = 0, or a drop of degree at 180 deg) is no root of the deflated sextic
+        P = d.DK.subs(at)
+        lead = sum((c for e, c in P.terms() if e[0] == (0 if turn == 0 else 6)), flint.fmpq(0))
+        assert (lead == 0) == (R[0] == R[1] == R[2])
+    F1 = d.F1.subs({"r": fmpq(Fraction(7))})
+    assert len([f for f, _m in F1.factor()[1] if degree(f, "a") > 0]) == 1
+    assert degree(d.F1, "h") <= 0 and DK.gens()[0] not in [f for f, _ in d.F1.factor()[1]]
+
+
+def test_generic_design_is_not_degenerate(paper, paper_derived):
+    from rpr3alg.steps.derive import congruent_turn
+    assert congruent_turn(paper) is None and paper_derived.degenerate == ""

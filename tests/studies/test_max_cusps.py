@@ -139,3 +139,30 @@ def test_a_design_the_batch_cannot_study_is_recorded_and_the_others_go_on(paper,
     line = _merge(tmp_path, [out], [paper])
     assert "maximum 10 cusps" in line and "1 geometries" in line
     assert "FAILED for m2_0 (study: CertificationError: simulated" in line
+
+
+@pytest.mark.parametrize("vals", [
+    {"A2x": "10.5", "A3x": "3", "A3y": "4", "d1": "10.5", "d2": "8.5", "d3": "5"},
+    {"A2x": "4", "A3x": "0", "A3y": "3", "d1": "4", "d2": "5", "d3": "3"},
+], ids=["scalene", "right-angled"])
+def test_a_congruent_design_is_analysed_and_said_degenerate(vals):
+    """Base and platform congruent: the maximum over [0.05, 50] comes from the reduced
+    polynomials, says so, and agrees with the full pipeline on a slice of each count interval
+    (the couples found there are double roots of the remaining quartic, no cusp)."""
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.steps.pipeline import analyse_slice
+    from rpr3alg.studies.max_cusps import geometry_maximum
+    g = Geometry.from_text("congruent", vals)
+    row = geometry_maximum(g, Fraction("0.05"), Fraction(50), 30)
+    assert "congruent" in row["degenerate"]
+    res = analyse_slice(g, Fraction(row["best_rho1"]), "kernel", 30)
+    assert row["max_cusps"] == len(res.cusps)
+    # below 2 d1 the reduced Q has real roots (couples, checked and rejected as double)
+    low = analyse_slice(g, g.d1, "paper", 30)
+    assert low.backsub.couples and all(c.multiplicity == 2 for c in low.checks)
+    assert row["max_cusps"] >= len(low.cusps)
+
+
+def test_a_generic_design_is_not_said_degenerate(paper):
+    from rpr3alg.studies.max_cusps import geometry_maximum
+    assert geometry_maximum(paper, Fraction(28), Fraction("28.05"), 30)["degenerate"] == ""

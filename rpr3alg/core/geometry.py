@@ -116,3 +116,27 @@ class Geometry:
 
     def values(self) -> dict[str, Fraction]:
         return {k: getattr(self, k) for k in PARAMETERS}
+
+
+def congruent_turn(g: Geometry) -> int | None:
+    """The orientation ``alpha0`` (0 or 180 degrees) at which the platform is the base
+    translated (``B_k - B1 = A_k - A1`` for ``k = 2, 3``: base and platform directly congruent,
+    vertex for vertex), or None.
+
+    In the slice frame ``B2 - B1 = R(alpha) (d1, 0)``, ``B3 - B1 = R(alpha) (p, h)`` with
+    ``h > 0``: that is ``(A2x, A3x, A3y) = (d1, p, h)`` (``alpha0 = 0``) or ``(-d1, -p, -h)``
+    (``alpha0 = 180``). A mirror image (``A3y = -h`` with ``A2x = d1``) is no such design.
+
+    >>> congruent_turn(Geometry.from_text("c", {"A2x": "4", "A3x": "0", "A3y": "3",
+    ...                                         "d1": "4", "d2": "5", "d3": "3"}))
+    0
+
+    (:func:`rpr3alg.steps.derive.degenerate_design` says what the algorithm does about it.)
+    """
+    if g.A3y ** 2 != g.h2:
+        return None
+    if (g.A2x, g.A3x) == (g.d1, g.p) and g.A3y > 0:
+        return 0
+    if (g.A2x, g.A3x) == (-g.d1, -g.p) and g.A3y < 0:
+        return 180
+    return None

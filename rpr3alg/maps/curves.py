@@ -34,7 +34,7 @@ import pandas as pd
 from ..core.artifacts import read_poly, write_sidecar, write_table
 from ..core.errors import LimitError
 from ..core.exact import canonical_decimal
-from ..core.geometry import Geometry
+from ..core.geometry import Geometry, congruent_turn
 from ..core.polys import SLICE, fmpq
 from ..core.scale import decimals_for, default_box, length_scale, one_significant, slice_reach, sqrt_bounds
 
@@ -405,6 +405,15 @@ def trace_singular_curve(F1: flint.fmpq_mpoly, g: Geometry, rho1: Fraction, tol=
                 for dj in (-1, 0, 1):
                     covered.add((ci + di, cj + dj))
         branches.append(Branch(pts[:, 0], pts[:, 1], closed))
+    turn = congruent_turn(g)
+    if turn is not None:
+        # a congruent design: the line alpha0 + 180 deg is singular all along but is not in its
+        # reduced F1 (rpr3alg.steps.derive.degenerate_design); drawn as one closed branch, its
+        # points no farther apart in the joint plane than tol (|d rho_k / d theta1| <= rho1)
+        n = min(int(2 * math.pi * math.sqrt(2) * float(rho1 / Fraction(tol))) + 2,
+                max_steps or step_cap(g, rho1, tol))
+        th = np.linspace(-math.pi, math.pi, n, endpoint=False)
+        branches.append(Branch(np.full(n, math.pi if turn == 0 else 0.0), th, True))
     return branches
 
 

@@ -20,7 +20,7 @@ import flint
 import sympy as sp
 
 from ..core.artifacts import write_atomic, write_poly, write_sidecar
-from ..core.geometry import Geometry
+from ..core.geometry import Geometry, congruent_turn
 from ..core.polys import (DK, KERNEL_TRIG_DEGREES, SLICE, degree, degrees, fmpq, normalize,
                           strip_factor)
 
@@ -381,28 +381,6 @@ def _sextic_piece() -> flint.fmpq_mpoly:
     return Dx * Dx + Dy * Dy - DK_PIECES.gens()[3] * D * D
 
 
-def congruent_turn(g: Geometry) -> int | None:
-    """The orientation ``alpha0`` (0 or 180 degrees) at which the platform is the base
-    translated (``B_k - B1 = A_k - A1`` for ``k = 2, 3``: base and platform directly congruent,
-    vertex for vertex), or None.
-
-    In the slice frame ``B2 - B1 = R(alpha) (d1, 0)``, ``B3 - B1 = R(alpha) (p, h)`` with
-    ``h > 0``: that is ``(A2x, A3x, A3y) = (d1, p, h)`` (``alpha0 = 0``) or ``(-d1, -p, -h)``
-    (``alpha0 = 180``). A mirror image (``A3y = -h`` with ``A2x = d1``) is no such design.
-
-    >>> congruent_turn(Geometry.from_text("c", {"A2x": "4", "A3x": "0", "A3y": "3",
-    ...                                         "d1": "4", "d2": "5", "d3": "3"}))
-    0
-    """
-    if g.A3y ** 2 != g.h2:
-        return None
-    if (g.A2x, g.A3x) == (g.d1, g.p) and g.A3y > 0:
-        return 0
-    if (g.A2x, g.A3x) == (-g.d1, -g.p) and g.A3y < 0:
-        return 180
-    return None
-
-
 def degenerate_design(g: Geometry) -> str:
     """What makes ``g`` degenerate for the algorithm, and what :func:`derive` does about it
     (``""`` for a generic geometry).
@@ -414,7 +392,15 @@ def degenerate_design(g: Geometry) -> str:
     the spurious double root ``alpha0`` (``a^2``, or a drop of degree 2 at 180 degrees). The line
     ``alpha = alpha0 + 180`` (the platform the base turned half a turn: the legs meet at
     ``B1 / 2``) is singular all along too, but carries no cusp (tangency of the kernel to it
-    needs ``B1`` parallel to both ``A2`` and ``A3``). ``h = A3y`` is rational."""
+    needs ``B1`` parallel to both ``A2`` and ``A3``). ``h = |A3y|`` is rational.
+
+    Such a design has no cusp: in complex notation ``B_k - A_k = B1 + w a_k`` with
+    ``w = e^(i alpha) - 1`` (``a_k = A_k - A1``; ``-e^(i alpha) - 1`` for ``alpha0 = 180``), the two
+    differences of the circle equations fix ``Z = conj(w) B1`` from ``rho_k^2 - rho1^2 -
+    |w|^2 |a_k|^2``, and ``|B1|^2 = rho1^2`` reads ``|Z|^2 = rho1^2 |w|^2``: a quadratic in
+    ``cos alpha``. The remaining quartic is even in ``a`` (modes in pairs ``+-alpha``, folds
+    doubled: crossing the reduced curve changes the count by 4), and a triple root off
+    ``alpha0`` would be a triple root of that quadratic."""
     turn = congruent_turn(g)
     if turn is None:
         return ""

@@ -199,3 +199,27 @@ def test_the_step_cap_message_states_the_tolerance_used(paper, paper_derived):
     with pytest.raises(LimitError) as err:
         trace_singular_curve(paper_derived.F1, paper, Fraction(17), "0.2", max_steps=50)
     assert "0.2 length units, set by curves.tolerance in the config" in str(err.value)
+
+
+def test_congruent_design_draws_its_singular_line():
+    """A congruent design: the line alpha0 + 180 deg, singular all along but not in the reduced
+    F1, is one closed branch; at its points the Jacobian of (rho2^2, rho3^2) with respect to
+    (theta1, alpha), by central differences, is singular."""
+    import math
+
+    from rpr3alg.core.geometry import Geometry
+    from rpr3alg.maps.curves import joint_coordinates
+    from rpr3alg.steps.derive import derived
+    g = Geometry.from_text("c", {"A2x": "4", "A3x": "0", "A3y": "3", "d1": "4", "d2": "5",
+                                 "d3": "3"})
+    rho1 = Fraction(2)
+    line = trace_singular_curve(derived(g).F1, g, rho1)[-1]
+    assert line.closed and np.allclose(line.alpha, math.pi) and len(line.theta) > 100
+    for th in line.theta[::97]:
+        def f(alpha, theta):
+            r2, r3 = joint_coordinates(g, rho1, np.array([alpha]), np.array([theta]))
+            return np.array([r2[0] ** 2, r3[0] ** 2])
+        e = 1e-6
+        jac = np.column_stack([(f(math.pi, th + e) - f(math.pi, th - e)) / (2 * e),
+                               (f(math.pi + e, th) - f(math.pi - e, th)) / (2 * e)])
+        assert abs(np.linalg.det(jac)) < 1e-5 * np.abs(jac).max() ** 2

@@ -140,3 +140,19 @@ def congruent_turn(g: Geometry) -> int | None:
     if (g.A2x, g.A3x) == (-g.d1, -g.p) and g.A3y < 0:
         return 180
     return None
+
+
+def mirror_congruent(g: Geometry) -> bool:
+    """Whether the base is the platform's mirror image, vertex for vertex (``(A2x, A3x, A3y) =
+    (d1, p, -h)`` or ``(-d1, -p, h)``): then ``R(alpha) b_k - a_k`` are images of ``a_k`` by
+    ``R S - I`` (``S`` a reflection), singular at every ``alpha``, and the linear system for
+    ``B1`` that the direct kinematics solves is singular whatever the orientation.
+
+    >>> mirror_congruent(Geometry.from_text("m", {"A2x": "4", "A3x": "0", "A3y": "-3",
+    ...                                           "d1": "4", "d2": "5", "d3": "3"}))
+    True
+    """
+    if g.A3y ** 2 != g.h2:
+        return False
+    return ((g.A2x, g.A3x) == (g.d1, g.p) and g.A3y < 0) or \
+        ((g.A2x, g.A3x) == (-g.d1, -g.p) and g.A3y > 0)

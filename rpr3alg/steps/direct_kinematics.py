@@ -19,8 +19,8 @@ import flint
 from ..core.balls import (arb_q, chart_angle, evaluate, h_ball, is_real_root, reversed_poly,
                           rotated_poly, specialize, to_degrees, working_digits)
 from ..core.checks import leg_length
-from ..core.errors import CertificationError
-from ..core.geometry import Geometry
+from ..core.errors import CertificationError, DegenerateError
+from ..core.geometry import Geometry, mirror_congruent
 from ..core.polys import fmpq
 
 LINEAR = flint.fmpq_mpoly_ctx.get(("ca", "sa", "h", "R1", "R2", "R3"), "lex")
@@ -154,13 +154,20 @@ def assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
                    digits: int = 30, sextic: flint.fmpq_mpoly | None = None) -> list[Pose]:
     """All real direct-kinematic solutions for exact leg lengths, certified.
 
-    Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide.
+    Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide, and
+    :class:`DegenerateError` for a base mirror-congruent to the platform (a congruent one is
+    deflated exactly: :func:`rpr3alg.steps.derive.degenerate_design`).
     Leg lengths are exact (Fraction, int or decimal text), checked as in the config.
     ``sextic``: the direct-kinematics polynomial of ``g`` if already at hand (the derive
     artifact ``DK``), else derived (with sympy: a quarter of a second to import).
     """
     rho1, rho2, rho3 = (leg_length(x, k, allow_zero=True)
                         for x, k in ((rho1, "rho1"), (rho2, "rho2"), (rho3, "rho3")))
+    if mirror_congruent(g):
+        raise DegenerateError(f"geometry {g.name}: the base is the mirror image of the platform, "
+                              "so the linear system for B1 is singular at every alpha and the "
+                              "sextic does not give the assembly modes; rpr3alg does not count "
+                              "them for such a geometry")
     with working_digits(digits):
         R1, R2, R3 = (x ** 2 for x in (rho1, rho2, rho3))
         h = h_ball(g.h2)

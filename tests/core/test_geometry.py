@@ -59,3 +59,15 @@ def test_direct_construction_is_checked_like_the_config():
         with pytest.raises(ConfigError) as err:
             Geometry("paper", **vals)
         assert err.value.key == f"geometries.paper.{key}" and rule in str(err.value)
+
+
+def test_congruent_and_mirror_congruent_designs_are_told_apart():
+    """Directly congruent at 0 or 180 degrees, mirror-congruent, similar, generic: each once."""
+    from rpr3alg.core.geometry import congruent_turn, mirror_congruent
+    tri = {"d1": "10.5", "d2": "8.5", "d3": "5"}
+    cases = {("10.5", "3", "4"): (0, False), ("-10.5", "-3", "-4"): (180, False),
+             ("10.5", "3", "-4"): (None, True), ("-10.5", "-3", "4"): (None, True),
+             ("21", "6", "8"): (None, False), ("10.5", "3", "4.5"): (None, False)}
+    for (x2, x3, y3), (turn, mirror) in cases.items():
+        g = Geometry.from_text("g", {"A2x": x2, "A3x": x3, "A3y": y3, **tri})
+        assert (congruent_turn(g), mirror_congruent(g)) == (turn, mirror), (x2, x3, y3)

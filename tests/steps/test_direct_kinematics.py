@@ -204,3 +204,12 @@ def test_congruent_design_modes_come_in_pairs_and_change_by_two_or_four(vals):
         assert abs(counts[0] - counts[1]) == 2, counts
         line += 1
     assert line == 3
+
+
+def test_mirror_congruent_design_is_refused_with_its_reason():
+    from rpr3alg.core.errors import DegenerateError
+    from rpr3alg.core.geometry import Geometry
+    g = Geometry.from_text("m", {"A2x": "4", "A3x": "0", "A3y": "-3", "d1": "4", "d2": "5",
+                                 "d3": "3"})
+    with pytest.raises(DegenerateError, match="mirror image of the platform"):
+        count_assembly_modes(g, Fraction(2), Fraction(3), Fraction("2.5"))

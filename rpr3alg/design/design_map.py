@@ -98,7 +98,10 @@ def classify(m: DesignMap, values: dict[str, Fraction], label: str) -> dict:
             "rho1_hi": r["best_rho1_hi"], "best_rho1": r["best_rho1"],
             "cuspidal": str(r["max_cusps"] > 0).lower(), "complete": r["complete"],
             "counts_seen": r["counts_seen"], "intervals": r["intervals"],
-            "critical_values": r["critical_values"], "note": r.get("note", "")}
+            "critical_values": r["critical_values"],
+            # a degenerate design (congruent base and platform) is analysed on its reduced
+            # polynomials: the map says so
+            "note": f"degenerate: {r['degenerate']}" if r.get("degenerate") else ""}
 
 
 def map_class(row: dict) -> str:

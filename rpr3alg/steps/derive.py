@@ -19,8 +19,8 @@ import flint
 import sympy as sp
 
 from ..core.artifacts import write_atomic, write_poly, write_sidecar
-from ..core.geometry import Geometry
-from ..core.polys import (DK, KERNEL_TRIG_DEGREES, SLICE, degrees, fmpq, normalize,
+from ..core.geometry import Geometry, congruent_turn
+from ..core.polys import (DK, KERNEL_TRIG_DEGREES, SLICE, degree, degrees, fmpq, normalize,
                           strip_factor)
 
 # --- symbols of the paper -------------------------------------------------------------------
@@ -260,7 +260,7 @@ class Derived:
 
     def __init__(self, g: Geometry, F1: flint.fmpq_mpoly, stripped_F1: dict[str, int],
                  kernel: dict[str, tuple[flint.fmpq_mpoly, dict[str, int]]],
-                 DK: flint.fmpq_mpoly):
+                 DK: flint.fmpq_mpoly, degenerate: str = ""):
         self.g = g
         self.F1 = F1              # (16): singularity equation (7) times rho1 rho2 rho3
         self.J = kernel["J"][0]   # kernel route: det of d(rho2^2, rho3^2)/d(theta1, alpha)
@@ -269,12 +269,18 @@ class Derived:
         self.DK = DK              # direct kinematics sextic in tan(alpha/2)
         self._stripped = {"F1": stripped_F1, **{n: s for n, (_p, s) in kernel.items()}}
         self._E1: tuple[flint.fmpq_mpoly, dict[str, int]] | None = None
+        # why the polynomials were reduced (:func:`degenerate_design`), or ""
+        self.degenerate = degenerate
 
     @property
     def E1(self) -> flint.fmpq_mpoly:
         """(17): McAree's condition (13), expanded on first use."""
         if self._E1 is None:
-            self._E1 = cusp_condition(self.g)
+            E1, sE = cusp_condition(self.g)
+            if self.degenerate:         # the singular lines removed, as from the others
+                E1, k = _reduced_curve(self.g, E1)
+                sE = {**sE, "line alpha = 0": k}
+            self._E1 = (E1, sE)
         return self._E1[0]
 
     @property
@@ -401,6 +407,61 @@ def _sextic_piece() -> flint.fmpq_mpoly:
     return Dx * Dx + Dy * Dy - DK_PIECES.gens()[3] * D * D
 
 
+def degenerate_design(g: Geometry) -> str:
+    """What makes ``g`` degenerate for the algorithm, and what :func:`derive` does about it
+    (``""`` for a generic geometry).
+
+    Directly congruent base and platform (:func:`congruent_turn`): at ``alpha = alpha0`` the
+    legs are all parallel to ``B1`` and as long, so the whole line ``alpha = alpha0`` of every
+    slice is singular and maps to the single joint point ``rho2 = rho3 = rho1``; the linear
+    system for ``B1`` is singular there whatever the legs, and the direct-kinematics sextic has
+    the spurious double root ``alpha0`` (``a^2``, or a drop of degree 2 at 180 degrees). The line
+    ``alpha = alpha0 + 180`` (the platform the base turned half a turn: the legs meet at
+    ``B1 / 2``) is singular all along too, but carries no cusp (tangency of the kernel to it
+    needs ``B1`` parallel to both ``A2`` and ``A3``). ``h = |A3y|`` is rational.
+
+    Such a design has no cusp: in complex notation ``B_k - A_k = B1 + w a_k`` with
+    ``w = e^(i alpha) - 1`` (``a_k = A_k - A1``; ``-e^(i alpha) - 1`` for ``alpha0 = 180``), the two
+    differences of the circle equations fix ``Z = conj(w) B1`` from ``rho_k^2 - rho1^2 -
+    |w|^2 |a_k|^2``, and ``|B1|^2 = rho1^2`` reads ``|Z|^2 = rho1^2 |w|^2``: a quadratic in
+    ``cos alpha``. The remaining quartic is even in ``a`` (modes in pairs ``+-alpha``, folds
+    doubled: crossing the reduced curve changes the count by 4), and a triple root off
+    ``alpha0`` would be a triple root of that quadratic."""
+    turn = congruent_turn(g)
+    if turn is None:
+        return ""
+    return (f"degenerate design: base and platform are congruent (the platform is the base "
+            f"translated at alpha = {turn} deg). Whole lines of each slice are singular: alpha = "
+            f"{turn} deg (mapped to the single joint point rho2 = rho3 = rho1, where the linear "
+            f"system for B1 is singular whatever the legs) and alpha = {(turn + 180) % 360}"
+            " deg (legs concurrent at B1/2, no cusp on it); both are removed from F1, J, E1, K "
+            f"and K2 with h = {abs(g.A3y)} substituted, and the spurious double root alpha = "
+            f"{turn} deg of the direct kinematics sextic is replaced by 1 + a^2 (no real root): "
+            "the remaining quartic counts the other four assembly modes, and the cusps are its "
+            "triple roots")
+
+
+def _deflated_sextic(g: Geometry, sextic: flint.fmpq_mpoly, turn: int) -> flint.fmpq_mpoly:
+    """The sextic of a congruent design with ``h`` set and its spurious double root at
+    ``alpha0 = turn`` replaced by ``1 + a^2`` (degree 6 kept; the factor is exact)."""
+    a = DK.gens()[0]
+    P = sextic.subs({"h": fmpq(abs(g.A3y))})
+    if turn == 0:
+        P, k = strip_factor(P, a)
+        if k != 2:
+            raise ValueError(f"direct kinematics of a congruent design: expected a^2, found a^{k}")
+    elif degree(P, "a") != 4:
+        raise ValueError("direct kinematics of a congruent design: expected degree 4 at 180 deg")
+    return normalize(P * (1 + a**2))
+
+
+def _reduced_curve(g: Geometry, P: flint.fmpq_mpoly) -> tuple[flint.fmpq_mpoly, int]:
+    """``P`` of a congruent design with ``h`` set and the factor ``a`` removed (the line
+    ``alpha = 0``: ``alpha0`` or ``alpha0 + 180``, :func:`degenerate_design`)."""
+    P, k = strip_factor(P.subs({"h": fmpq(abs(g.A3y))}), SLICE.gens()[0])
+    return normalize(P), k
+
+
 def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
     """The direct kinematics polynomial of degree 6 in ``a = tan(alpha/2)``, in the ring
     ``Q[a, h, R1, R2, R3]``: ``Dx^2 + Dy^2 - R1 D^2`` after tan-half, ``(1+a^2)^3`` removed.
@@ -423,6 +484,9 @@ def direct_kinematics(g: Geometry) -> flint.fmpq_mpoly:
         raise ValueError(f"direct kinematics: expected (1+a^2)^{n - 3}, found (1+a^2)^{k}")
     if k > n - 3:  # a factor 1+a^2 of the sextic itself (non-generic): keep degree 6
         out = out * (1 + a**2) ** (k - (n - 3))
+    turn = congruent_turn(g)
+    if turn is not None:
+        return _deflated_sextic(g, normalize(out), turn)
     return normalize(out)
 
 
@@ -437,7 +501,14 @@ def clear_caches() -> None:
 def derive(g: Geometry) -> Derived:
     """All polynomials of geometry ``g`` (``h`` and ``rho1`` symbolic; ``E1`` on first use)."""
     F1, sF = singular_curve(g)
-    return Derived(g, F1, sF, kernel_condition(g), direct_kinematics(g))
+    kernel = kernel_condition(g)
+    note = degenerate_design(g)
+    if note:
+        F1, k = _reduced_curve(g, F1)
+        sF = {**sF, "line alpha = 0": k}
+        kernel = {n: (lambda rk: (rk[0], {**sk, "line alpha = 0": rk[1]}))(_reduced_curve(g, p))
+                  for n, (p, sk) in kernel.items()}
+    return Derived(g, F1, sF, kernel, direct_kinematics(g), note)
 
 
 @lru_cache(maxsize=32)
@@ -515,6 +586,8 @@ def run(geometry: Geometry, F1: str, E1: str, J: str, K: str, K2: str, DK: str, 
     summary = {n: {"degrees": degrees(getattr(d, n)), "terms": len(getattr(d, n))}
                for n in ("F1", "E1", "J", "K", "K2", "DK")}
     summary["stripped_factors"] = d.stripped
+    if d.degenerate:
+        summary["degenerate"] = d.degenerate
     write_sidecar(sidecar, "derive", {"geometry": g.as_text(), "name": g.name,
                   "p": str(g.p), "h2": str(g.h2)}, outputs=paths, summary=summary)
     return summary

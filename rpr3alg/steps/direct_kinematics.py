@@ -19,8 +19,8 @@ import flint
 from ..core.balls import (arb_q, chart_angle, evaluate, h_ball, is_real_root, reversed_poly,
                           rotated_poly, specialize, to_degrees, working_digits)
 from ..core.checks import leg_length
-from ..core.errors import CertificationError
-from ..core.geometry import Geometry
+from ..core.errors import CertificationError, DegenerateError
+from ..core.geometry import Geometry, mirror_congruent
 from ..core.polys import fmpq
 
 LINEAR = flint.fmpq_mpoly_ctx.get(("ca", "sa", "h", "R1", "R2", "R3"), "lex")
@@ -154,13 +154,20 @@ def assembly_modes(g: Geometry, rho1: Fraction, rho2: Fraction, rho3: Fraction,
                    digits: int = 30, sextic: flint.fmpq_mpoly | None = None) -> list[Pose]:
     """All real direct-kinematic solutions for exact leg lengths, certified.
 
-    Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide.
+    Raises :class:`CertificationError` at (or too near) a singularity, where roots coincide, and
+    :class:`DegenerateError` for a base mirror-congruent to the platform (a congruent one is
+    deflated exactly: :func:`rpr3alg.steps.derive.degenerate_design`).
     Leg lengths are exact (Fraction, int or decimal text), checked as in the config.
     ``sextic``: the direct-kinematics polynomial of ``g`` if already at hand (the derive
     artifact ``DK``), else derived (with sympy: a quarter of a second to import).
     """
     rho1, rho2, rho3 = (leg_length(x, k, allow_zero=True)
                         for x, k in ((rho1, "rho1"), (rho2, "rho2"), (rho3, "rho3")))
+    if mirror_congruent(g):
+        raise DegenerateError(f"geometry {g.name}: the base is the mirror image of the platform, "
+                              "so the linear system for B1 is singular at every alpha and the "
+                              "sextic does not give the assembly modes; rpr3alg does not count "
+                              "them for such a geometry")
     with working_digits(digits):
         R1, R2, R3 = (x ** 2 for x in (rho1, rho2, rho3))
         h = h_ball(g.h2)
@@ -229,10 +236,18 @@ def shared_factor(g: Geometry, rho1: Fraction) -> flint.fmpq_poly | None:
     Found exactly: the gcd of the sextic's norms ``e^2 - h^2 o^2`` at three rational pairs of
     leg lengths. A generic geometry gives None.
 
+    The sextic of a congruent design comes deflated from the derivation
+    (:func:`rpr3alg.steps.derive.degenerate_design`): none is left there. A base mirror-congruent
+    to the platform (``A3y = -h``) keeps one: its linear system is singular at every ``alpha``.
+
     >>> c = Geometry.from_text("c", {"A2x": "4", "A3x": "0", "A3y": "3", "d1": "4", "d2": "5",
     ...                              "d3": "3"})
-    >>> shared_factor(c, Fraction(2))
-    x^2
+    >>> shared_factor(c, Fraction(2)) is None
+    True
+    >>> m = Geometry.from_text("m", {"A2x": "4", "A3x": "0", "A3y": "-3", "d1": "4", "d2": "5",
+    ...                              "d3": "3"})
+    >>> shared_factor(m, Fraction(2)) is not None
+    True
     """
     h2 = flint.fmpq(g.h2.numerator, g.h2.denominator)
     R1 = Fraction(rho1) ** 2
@@ -263,9 +278,10 @@ def degenerate_sextic_reason(g: Geometry, rho1: Fraction) -> str | None:
     factor = str(f).replace("x", "a")
     return (f"the direct kinematics sextic has the factor {factor} (a = tan(alpha/2)) at every pair "
             "of leg lengths of the slice: its roots are no assembly modes but orientations where "
-            "the linear system for B1 is singular whatever the legs, as for congruent base and "
-            "platform (the paper's references 9-10, where whole curves of the slice are "
-            "singular). rpr3alg does not count the assembly modes of such a geometry")
+            "the linear system for B1 is singular whatever the legs, as for a base "
+            "mirror-congruent to the platform (singular at every alpha; a directly congruent "
+            "one is deflated exactly, rpr3alg.steps.derive.degenerate_design). rpr3alg does not "
+            "count the assembly modes of such a geometry")
 
 
 # --- the triple-solution check of step 7 ------------------------------------------------------

@@ -15,8 +15,9 @@ import pandas as pd
 import pytest
 from matplotlib.colors import to_hex, to_rgba
 
-from rpr3alg.plot import (CURVE_COLOUR, CUSP_COLOUR, GREYS, circle_cusps, mode_image, mpl,
-                          plot_cspace_curves, plot_joint_curves, save, show_modes, stem_of)
+from rpr3alg.plot import (CURVE_COLOUR, CUSP_COLOUR, GREYS, circle_cusps, despeckle, mode_image,
+                          mpl, place_labels, plot_cspace_curves, plot_joint_curves, refine_modes,
+                          save, show_modes, stem_of, text_collisions)
 
 # the same figure in this process and in another one (with another hash seed)
 FIGURE = """
@@ -58,6 +59,9 @@ def test_stem_of_a_figure_declared_as_two_files():
     assert stem_of("results/g/rho1_28.1/joint.png", "results/g/rho1_28.1/joint.svg") == \
         Path("results/g/rho1_28.1/joint")
     assert stem_of(Path("out/rho1_28.1.png"), "out/rho1_28.1.svg") == Path("out/rho1_28.1")
+    assert stem_of("a/joint.png", "a/joint.svg", "a/joint.pdf") == Path("a/joint")
+    with pytest.raises(ValueError, match="is not the .pdf of the figure"):
+        stem_of("a/joint.png", "a/joint.svg", "a/config.pdf")
 
 
 @pytest.mark.parametrize("png,svg", [("a/joint.png", "a/config.svg"),    # two figures
@@ -83,10 +87,10 @@ def saved(tmp_path_factory):
 
 def test_save_writes_the_declared_files(saved):
     folder, paths, _ = saved
-    assert paths == [folder / "rho1_28.1.png", folder / "rho1_28.1.svg"]
+    assert paths == [folder / "rho1_28.1.png", folder / "rho1_28.1.svg", folder / "rho1_28.1.pdf"]
     # written atomically: nothing else left in the folder
-    assert sorted(p.name for p in folder.iterdir()) == ["again.png", "again.svg", "rho1_28.1.png",
-                                                        "rho1_28.1.svg"]
+    assert sorted(p.name for p in folder.iterdir()) == sorted(
+        f"{stem}.{ext}" for stem in ("again", "rho1_28.1") for ext in ("png", "svg", "pdf"))
 
 
 def test_save_closes_the_figure_and_writes_only_the_extensions_asked(tmp_path):
@@ -127,6 +131,19 @@ def test_svg_holds_no_date(saved):
     assert not re.search(r"\b(19|20)\d\d-\d\d-\d\d", text)
 
 
+def test_svg_keeps_text_as_text_and_regions_as_vectors(saved):
+    text = saved[1][1].read_text()
+    assert re.search(r"<text[^>]*>[^<]*rho1 = 14\.98", text)     # the title, as text
+    assert "<image" not in text                                   # no raster embedded
+
+
+def test_pdf_holds_no_date_and_no_software_version(saved):
+    import matplotlib
+    data = saved[1][2].read_bytes()
+    assert data.startswith(b"%PDF") and b"/CreationDate" not in data
+    assert matplotlib.__version__.encode() not in data and b"/Creator (rpr3alg)" in data
+
+
 # --- shading the modes ------------------------------------------------------------------------------
 
 def test_mode_image_maps_counts_to_the_greys():
@@ -162,6 +179,78 @@ def test_show_modes_shades_each_region_with_its_grey_rows_upwards():
         assert to_hex(cmap(3)) == GREYS[6]
     finally:
         plt.close(fig)
+
+
+def test_despeckle_fills_small_regions_and_keeps_large_ones():
+    grid = np.full((20, 20), 2)
+    grid[:, 10:] = 4                 # two large regions
+    grid[5, 3] = 0                   # a one-pixel speck in the first
+    grid[12:14, 14] = 6              # a two-pixel speck in the second
+    out = despeckle(grid, 4)
+    assert out[5, 3] == 2 and (out[12:14, 14] == 4).all()
+    expected = np.full((20, 20), 2)
+    expected[:, 10:] = 4
+    assert (out == expected).all()
+    assert (despeckle(grid, 1) == grid).all()      # nothing is smaller than one pixel
+
+
+def test_refined_modes_agree_with_a_whole_fine_raster():
+    """Counts of a disc (4 inside, 2 outside): refining the coarse raster where the count
+    changes gives the raster computed at every fine node."""
+    def count(x, y):
+        return np.where(np.hypot(np.asarray(x) - 0.3, np.asarray(y) + 0.1) < 0.55, 4, 2)
+    x = np.linspace(-1, 1, 21)
+    y = np.linspace(-1, 1, 17)
+    X, Y = np.meshgrid(x, y)
+    fine, fx, fy = refine_modes(count(X, Y), x, y, count, 3)
+    assert fine.shape == (3 * 16 + 1, 3 * 20 + 1) and fx.size == 61 and fy.size == 49
+    FX, FY = np.meshgrid(fx, fy)
+    assert (fine == count(FX, FY)).all()
+
+
+def test_show_modes_draws_polygons_not_an_image():
+    plt = mpl()
+    fig, ax = plt.subplots()
+    show_modes(ax, np.array([[0, 2, 2], [4, 6, 4], [2, 2, 0]]), (10, 30, 10, 30), nodes=True)
+    assert not ax.images and ax.collections
+    plt.close(fig)
+
+
+# --- labels -------------------------------------------------------------------------------------------
+
+def test_labels_of_crowded_points_are_placed_clear_of_each_other():
+    """Five points closer than a label's size: written at the same offset the labels collide
+    (the check says so), placed they do not, and each stays inside the axes."""
+    plt = mpl()
+    pts = [(0.50 + 0.004 * k, 0.50 + 0.003 * k) for k in range(5)]
+    names = ["A", "A2", "B", "C", "F"]
+    fig, ax = plt.subplots(figsize=(3, 3))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    for (x, y), s in zip(pts, names):
+        ax.annotate(s, (x, y), xytext=(5, 5), textcoords="offset points")
+    assert any("overlaps" in p for p in text_collisions(fig))
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(3, 3))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_title("a title")
+    placed = place_labels(ax, pts + [(0.99, 0.99), (2.0, 0.5)], names + ["top", "out"], [])
+    assert text_collisions(fig) == []
+    assert placed[-1] is None                            # outside the view: no label
+    frame = ax.get_window_extent(fig.canvas.get_renderer())
+    for t in placed[:-1]:
+        b = t.get_window_extent(fig.canvas.get_renderer())
+        assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1
+    plt.close(fig)
+
+
+def test_text_collisions_reports_text_leaving_the_figure():
+    plt = mpl()
+    fig = plt.figure(figsize=(2, 2))
+    fig.text(0.95, 0.5, "far too long a text")
+    assert any("leaves the figure" in p for p in text_collisions(fig))
+    plt.close(fig)
 
 
 # --- curves and cusps --------------------------------------------------------------------------------
@@ -218,6 +307,7 @@ def test_mpl_sets_the_deterministic_settings():
     import matplotlib
     mpl()
     assert matplotlib.rcParams["svg.hashsalt"] == "rpr3alg"
+    assert matplotlib.rcParams["svg.fonttype"] == "none"
     if not os.environ.get("MPLBACKEND", "").endswith("backend_inline"):
         assert matplotlib.get_backend().lower() == "agg"
 

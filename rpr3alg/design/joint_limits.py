@@ -2008,7 +2008,7 @@ def draw(g: Geometry, results: list[JointLimits], stem) -> list:
     return save(fig, stem)
 
 
-def run(DK: str, geometry: Geometry, entries: list, table: str, png: str, svg: str,
+def run(DK: str, geometry: Geometry, entries: list, table: str, png: str, svg: str, pdf: str,
         sidecar: str) -> list[str]:
     """The stage ``joint_limits``: every ``joint_limits`` entry of a geometry answered with its
     two-sided proof, ``joint_limits.csv`` (a row an entry), the answers in full in the sidecar
@@ -2033,7 +2033,7 @@ def run(DK: str, geometry: Geometry, entries: list, table: str, png: str, svg: s
         results.append(res)
     numbered = [(str(k), r) for k, r in enumerate(results, 1)]
     write_table(table, csv_rows(numbered), CSV_COLUMNS)
-    paths = draw(g, results, stem_of(png, svg))
+    paths = draw(g, results, stem_of(png, svg, pdf))
     write_sidecar(sidecar, "joint_limits", {"geometry": g.as_text(), "entries": entries},
                   inputs=[DK], outputs=[table, *paths],
                   summary=json_dict(numbered, g.name))

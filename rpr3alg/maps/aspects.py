@@ -31,7 +31,7 @@ from ..core.errors import CertificationError, ConfigError
 from ..core.checks import Limits, leg_length, stroke_limits
 from ..core.exact import canonical_decimal
 from ..core.geometry import Geometry
-from ..plot import mpl, plot_cspace_curves, plot_joint_curves, save, stem_of
+from ..plot import despeckle, mpl, plot_cspace_curves, plot_joint_curves, save, stem_of
 from ..steps.direct_kinematics import Pose, assembly_modes
 from .cells import BOX_DIGITS, ConfigurationMap, box_free, certify_path
 from .subdivision import FREE, Analysis, Subdivision, refine, unsettled
@@ -404,10 +404,19 @@ def figure(g: Geometry, rho1: Fraction, maps: list, curves: pd.DataFrame,
                       fontsize=10)
         ax0.set_xlabel(r"$\alpha$ (degrees)")
         ax0.set_ylabel(r"$\theta_1$ (degrees)")
-        for number, pts in sorted(aspect_samples(amap, rho1).items()):
+        samples = sorted(aspect_samples(amap, rho1).items())
+        if samples:
+            allxy = np.concatenate([np.array(pts) for _, pts in samples])
+            lo, hi = allxy.min(axis=0), allxy.max(axis=0)
+            bins = 90   # each aspect's image as the polygons of its occupied cells (vectors)
+            xe, ye = (np.linspace(lo[k], hi[k] + 1e-9 * (1 + abs(hi[k])), bins + 1)
+                      for k in (0, 1))
+            xc, yc = (xe[:-1] + xe[1:]) / 2, (ye[:-1] + ye[1:]) / 2
+        for number, pts in samples:
             xy = np.array(pts)
-            ax1.scatter(xy[:, 0], xy[:, 1], s=1, color=cmap((number - 1) % 20), alpha=0.25,
-                        linewidths=0, rasterized=True)
+            H, _, _ = np.histogram2d(xy[:, 0], xy[:, 1], bins=(xe, ye))
+            ax1.contourf(xc, yc, despeckle((H.T > 0).astype(int)), levels=[0.5, 1.5],
+                         colors=[cmap((number - 1) % 20)], alpha=0.35)
         plot_joint_curves(ax1, curves, lw=0.8)
         for _, r in reg.iterrows():
             if r.within_limits and r.aspects:
@@ -427,7 +436,8 @@ def figure(g: Geometry, rho1: Fraction, maps: list, curves: pd.DataFrame,
 
 
 def run(curves: str, regions: str, geometry: Geometry, rho1: Fraction, limits: list,
-        table: str, region_aspects: str, png: str, svg: str, sidecar: str) -> dict:
+        table: str, region_aspects: str, png: str, svg: str, pdf: str,
+        sidecar: str) -> dict:
     """The stage: the aspects of the slice without limits and within each limit set of
     ``limits`` (the slice's ``connect`` entries)."""
     g = geometry
@@ -458,7 +468,7 @@ def run(curves: str, regions: str, geometry: Geometry, rho1: Fraction, limits: l
               + (f"; {amap.note}" if amap.note else ""), flush=True)
     write_table(table, pd.concat(tables, ignore_index=True))
     write_table(region_aspects, pd.concat(regs, ignore_index=True))
-    outs = figure(g, rho1, maps, cv, regs, stem_of(png, svg))
+    outs = figure(g, rho1, maps, cv, regs, stem_of(png, svg, pdf))
     write_sidecar(sidecar, "aspects", {"rho1": canonical_decimal(rho1),
                                        "limits": [s.text() if s else "none" for s in sets]},
                   inputs=[curves, regions], outputs=[table, region_aspects, *outs],

@@ -516,7 +516,7 @@ def figure(g: Geometry, rho1: Fraction, results: list, curves: pd.DataFrame, ste
 # --- the stage -----------------------------------------------------------------------------------
 
 def run(curves: str, geometry: Geometry, rho1: Fraction, points: list, modes: str,
-        pairs: str, joint_aspects: str, motions: str, png: str, svg: str, gif: str,
+        pairs: str, joint_aspects: str, motions: str, png: str, svg: str, pdf: str, gif: str,
         sidecar: str) -> dict:
     """The stage: ``points`` are the slice's ``connect`` entries (``{rho2, rho3, limits,
     motion}``); the motions go to the folder ``motions`` as ``connect_{k}_{i}_{j}.csv``."""
@@ -563,7 +563,7 @@ def run(curves: str, geometry: Geometry, rho1: Fraction, points: list, modes: st
     write_table(pairs, pd.DataFrame(all_pairs, columns=PAIRS_COLUMNS))
     write_table(joint_aspects, pd.concat(joint_tables, ignore_index=True) if joint_tables
                 else pd.DataFrame(columns=["point", *TABLE_COLUMNS]))
-    outs = figure(g, rho1, results, cv, stem_of(png, svg))
+    outs = figure(g, rho1, results, cv, stem_of(png, svg, pdf))
     first = next(((c, t) for _, c, tabs in results for t in tabs.values()), None)
     if first is None:
         write_atomic(gif, b"")

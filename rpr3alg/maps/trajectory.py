@@ -409,14 +409,16 @@ def animation(g: Geometry, table, path, frames: int = 48):
 
 def run(curves: str, cusps: str, DK: str, geometry: Geometry, rho1: Fraction, cusp: str,
         radius: Fraction, contrast: bool, table: str, contrast_table: str, summary: str, gif: str,
-        joint_png: str, joint_svg: str, config_png: str, config_svg: str, manipulator_png: str,
-        manipulator_svg: str, sidecar: str) -> dict:
+        joint_png: str, joint_svg: str, joint_pdf: str, config_png: str, config_svg: str,
+        config_pdf: str, manipulator_png: str, manipulator_svg: str, manipulator_pdf: str,
+        sidecar: str) -> dict:
     """The stage: the loop around ``cusp`` (``table``), its summary, the contrast loop around no
     cusp (``contrast_table``, empty when ``contrast`` is false), the figures and the GIF."""
     g, curves_path, cusps_path, dk_path, out, spath = geometry, curves, cusps, DK, table, summary
     radius = float(radius)             # display geometry: the loop is traced in floats
-    stems = {"joint": stem_of(joint_png, joint_svg), "config": stem_of(config_png, config_svg),
-             "manipulator": stem_of(manipulator_png, manipulator_svg)}
+    stems = {"joint": stem_of(joint_png, joint_svg, joint_pdf),
+             "config": stem_of(config_png, config_svg, config_pdf),
+             "manipulator": stem_of(manipulator_png, manipulator_svg, manipulator_pdf)}
     curves = pd.read_csv(curves_path)
     cusps = pd.read_csv(cusps_path)
     DKpoly = read_poly(dk_path, DK_RING)

@@ -28,7 +28,7 @@ from ..core.geometry import Geometry
 from ..core.scale import round_outward
 from ..core.verdicts import RangeCompleteness
 from ..maps.curves import curves_table, trace_singular_curve
-from ..plot import CUSP_COLOUR, circle_cusps, mpl, plot_joint_curves, save
+from ..plot import FIGURE_EXTS, CUSP_COLOUR, circle_cusps, mpl, plot_joint_curves, save
 from ..steps.derive import derived
 from ..steps.pipeline import analyse_slice
 from ..sweeps.critical import critical_values
@@ -182,7 +182,7 @@ def run(batches: list[str], include: list[Geometry], digits: int, table: str, cu
         try:
             drawn += [str(p) for p in maximum_figure(g, rho1, proving, stem)]
         except Exception as exc:        # a picture: its failure costs the picture only
-            for p in (stem.with_suffix(".png"), stem.with_suffix(".svg")):
+            for p in (stem.parent / f"{stem.name}.{ext}" for ext in FIGURE_EXTS):
                 p.unlink(missing_ok=True)
             failed[g.name] = f"figure: {failure_text(exc)}"
             print(f"max-cusps: {g.name} at rho1 = {r.best_rho1}: figure not drawn "

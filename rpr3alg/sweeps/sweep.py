@@ -245,7 +245,7 @@ def undecided_rho1(rows) -> list[str]:
 
 
 def run(batches: list[str], batch_cusps: list[str], critical: str, completeness: str,
-        sweep: str, cusps: str, png: str, svg: str, sidecar: str) -> dict:
+        sweep: str, cusps: str, png: str, svg: str, pdf: str, sidecar: str) -> dict:
     """The stage ``sweep``: the batches concatenated in the order of ``rho1``, the counts drawn
     with the critical values marked; whether the counts are complete by proof (the
     ``completeness`` stage over the same range)."""
@@ -263,7 +263,7 @@ def run(batches: list[str], batch_cusps: list[str], critical: str, completeness:
     proof = (pd.read_csv(completeness, dtype=str, keep_default_na=False) if completeness
              else None)
     complete = range_verdict(proof) if proof is not None else RangeCompleteness.NOT_CHECKED
-    figure = sweep_figure(sweep, stem_of(png, svg), critical, proof)
+    figure = sweep_figure(sweep, stem_of(png, svg, pdf), critical, proof)
     write_sidecar(sidecar, "sweep", {},
                   inputs=batch_paths + cusp_paths + [p for p in (critical_path, completeness) if p],
                   outputs=[out, out_cusps] + figure,

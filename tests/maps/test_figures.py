@@ -37,14 +37,39 @@ def test_figures_written_and_deterministic(tmp_path, paper, paper_derived, analy
                 config_modes=str(d / "config_modes.csv"), curves=str(d / "curves.csv"),
                 cusps=str(d / "cusps.csv"), DK=str(d / "DK.poly"), **stage_outputs("figures", d))
     run(**args)
-    first = {p.name: p.read_bytes() for p in d.glob("*.png")} | \
-            {p.name: p.read_bytes() for p in d.glob("*.svg")}
-    assert set(first) == {"joint.png", "joint.svg", "config.png", "config.svg"}
+    files = lambda: {p.name: p.read_bytes() for ext in ("png", "svg", "pdf")  # noqa: E731
+                     for p in d.glob(f"*.{ext}")}
+    first = files()
+    assert set(first) == {f"{k}.{ext}" for k in ("joint", "config") for ext in ("png", "svg", "pdf")}
     assert mpimg.imread(d / "joint.png").shape[0] > 500
+    # text as text (the zoom's title is searchable), regions as vectors: no embedded raster
     assert b"<svg" in first["config.svg"] and "cusp A (zoom)" in first["joint.svg"].decode()
+    assert all(b"<image" not in first[f"{k}.svg"] for k in ("joint", "config"))
+    assert all(first[f"{k}.pdf"].startswith(b"%PDF") for k in ("joint", "config"))
     run(**args)
-    again = {p.name: p.read_bytes() for p in list(d.glob("*.png")) + list(d.glob("*.svg"))}
-    assert again == first
+    assert files() == first
+
+
+def test_labels_of_the_figures_do_not_collide(paper, paper_derived, analysed, traced, tmp_path):
+    """Every text of the joint figure (with its zoom on A) and of the configuration figure of
+    rho1 = 14.98 and 17, as the Agg canvas draws it: no two boxes overlap, none leaves the
+    figure, and each cusp is labelled once."""
+    from rpr3alg.maps.figures import draw_cspace, draw_joint
+    from rpr3alg.plot import mpl, text_boxes, text_collisions
+    plt = mpl()
+    for rho1 in ("14.98", "17"):
+        d = _slice_files(tmp_path, paper, paper_derived, analysed, traced, rho1)
+        modes, curves, cusps, regions, cmodes = (pd.read_csv(d / f) for f in (
+            "modes.csv", "curves.csv", "cusps.csv", "config_regions.csv", "config_modes.csv"))
+        figs = [draw_joint(paper, Fraction(rho1), modes, curves, cusps, paper_derived.DK),
+                draw_cspace(Fraction(rho1), curves, cmodes, regions, cusps, paper,
+                            paper_derived.DK)]
+        for fig in figs:
+            assert text_collisions(fig) == [], rho1
+            texts = [t for t, _ in text_boxes(fig)]
+            for c in cusps["cusp"]:
+                assert texts.count(c) == 1, (rho1, c)
+            plt.close(fig)
 
 
 def test_zoom_only_where_the_cusp_is_crowded(paper, analysed, traced):
@@ -66,9 +91,10 @@ def test_panel_of_slices(tmp_path, paper, paper_derived, analysed, traced):
                     cusps=[str(d / "cusps.csv") for d in dirs],
                     rho1=[Fraction("14.98"), Fraction(27)], title="test panel",
                     png=str(tmp_path / "panel.png"), svg=str(tmp_path / "panel.svg"),
-                    sidecar=str(tmp_path / "panel.json"))
+                    pdf=str(tmp_path / "panel.pdf"), sidecar=str(tmp_path / "panel.json"))
     svg = (tmp_path / "panel.svg").read_text()
-    assert len(out["files"]) == 2 and "6 cusps" in svg and "8 cusps" in svg
+    assert len(out["files"]) == 3 and "6 cusps" in svg and "8 cusps" in svg
+    assert "<image" not in svg
 
 
 def _constant_modes(box, n, value):
@@ -141,6 +167,7 @@ def test_figures_of_a_slice_far_from_0(tmp_path, paper):
     from rpr3alg.core.scale import joint_origin
     o2, o3 = joint_origin(paper, Fraction("1e20"))
     assert canonical_decimal(o2) in ax.get_xlabel() and canonical_decimal(o3) in ax.get_ylabel()
-    assert ax.images[0].get_array().shape == (51, 51)
+    assert not ax.images and ax.collections             # regions as polygons, the raster whole
+    assert len(modes) == 51 * 51
     lo, hi = ax.get_xlim()
     assert 0 <= lo < hi < 1000           # offsets, not 1e20

@@ -154,6 +154,38 @@ def cusp_polylines(sweep_cusps) -> list[np.ndarray]:
     return [np.array(c) for c in chains if len(c) > 1]
 
 
+def smooth_chain(chain: np.ndarray, per_segment: int = 8) -> np.ndarray:
+    """A centripetal Catmull-Rom curve through the points of ``chain`` (rows ``rho1, rho2,
+    rho3``), ``per_segment`` points between consecutive ones: it passes through every certified
+    cusp, with no corner at them (for display; ``cusp_curve.csv`` keeps the cusps themselves).
+
+    >>> c = np.array([[0.0, 0, 0], [1, 1, 0], [2, 0, 0]])
+    >>> s = smooth_chain(c, 4)
+    >>> len(s), bool(np.allclose(s[[0, 4, 8]], c))
+    (9, True)
+    """
+    c = np.asarray(chain, dtype=float)
+    if len(c) < 3:
+        return c
+    ext = np.vstack([2 * c[0] - c[1], c, 2 * c[-1] - c[-2]])
+    out = []
+    for i in range(1, len(ext) - 2):
+        p0, p1, p2, p3 = ext[i - 1:i + 3]
+        t0 = 0.0
+        t1 = t0 + max(np.linalg.norm(p1 - p0), 1e-12) ** 0.5
+        t2 = t1 + max(np.linalg.norm(p2 - p1), 1e-12) ** 0.5
+        t3 = t2 + max(np.linalg.norm(p3 - p2), 1e-12) ** 0.5
+        for t in np.linspace(t1, t2, per_segment, endpoint=False):
+            a1 = (t1 - t) / (t1 - t0) * p0 + (t - t0) / (t1 - t0) * p1
+            a2 = (t2 - t) / (t2 - t1) * p1 + (t - t1) / (t2 - t1) * p2
+            a3 = (t3 - t) / (t3 - t2) * p2 + (t - t2) / (t3 - t2) * p3
+            b1 = (t2 - t) / (t2 - t0) * a1 + (t - t0) / (t2 - t0) * a2
+            b2 = (t3 - t) / (t3 - t1) * a2 + (t - t1) / (t3 - t1) * a3
+            out.append((t2 - t) / (t2 - t1) * b1 + (t - t1) / (t2 - t1) * b2)
+    out.append(c[-1])
+    return np.array(out)
+
+
 def render(verts, faces, chains, stem) -> list:
     # matplotlib's 3-d projection, registered on first use (the module mostly computes)
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: F401
@@ -164,8 +196,10 @@ def render(verts, faces, chains, stem) -> list:
         if len(faces):
             ax.plot_trisurf(verts[:, 1], verts[:, 2], verts[:, 0], triangles=np.array(faces),
                             color="#9fb7d6", alpha=0.25, linewidth=0, antialiased=False)
-        for c in chains:
-            ax.plot(c[:, 1], c[:, 2], c[:, 0], color=CURVE_COLOUR, lw=2.0, zorder=10)
+        for c in chains:       # a smooth curve through the certified cusps of the sweep
+            sm = smooth_chain(c)
+            ax.plot(sm[:, 1], sm[:, 2], sm[:, 0], color=CURVE_COLOUR, lw=1.6, zorder=10,
+                    solid_capstyle="round", solid_joinstyle="round")
         ax.set_xlabel(r"$\rho_2$")
         ax.set_ylabel(r"$\rho_3$")
         ax.set_zlabel(r"$\rho_1$")

@@ -504,5 +504,5 @@ def test_the_stage_writes_the_answers_and_their_sidecar_byte_identically(tmp_pat
     for out in read_sidecar(side)["outputs"]:
         check_input(out)
     files = sorted(p.relative_to(runs[0]) for p in runs[0].rglob("*") if p.is_file()
-                   and p.suffix in (".csv", ".png", ".svg"))
+                   and p.suffix in (".csv", ".png", ".svg", ".pdf"))
     assert files and all((runs[0] / f).read_bytes() == (runs[1] / f).read_bytes() for f in files)

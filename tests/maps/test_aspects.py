@@ -187,7 +187,8 @@ def test_the_stage_writes_tables_figure_and_the_proved_count(paper, traced, tmp_
                  ).to_csv(regions, index=False)
     out = {k: str(tmp_path / f) for k, f in
            (("table", "aspects.csv"), ("region_aspects", "aspects_regions.csv"),
-            ("png", "aspects.png"), ("svg", "aspects.svg"), ("sidecar", "aspects.json"))}
+            ("png", "aspects.png"), ("svg", "aspects.svg"), ("pdf", "aspects.pdf"),
+            ("sidecar", "aspects.json"))}
     summary = aspects_stage.run(str(curves), str(regions), paper, Fraction("14.98"),
                                 [["10", "30"]], **out)
     tab = pd.read_csv(out["table"])

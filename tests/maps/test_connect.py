@@ -175,7 +175,7 @@ def test_a_point_outside_the_workspace_is_an_answer(paper, traced, tmp_path):
     out = {k: str(tmp_path / f) for k, f in
            (("modes", "connect_modes.csv"), ("pairs", "connectivity.csv"),
             ("joint_aspects", "aspects_joint.csv"), ("motions", "connect"),
-            ("png", "connect.png"), ("svg", "connect.svg"), ("gif", "connect.gif"),
+            ("png", "connect.png"), ("svg", "connect.svg"), ("pdf", "connect.pdf"), ("gif", "connect.gif"),
             ("sidecar", "connect.json"))}
     summary = connect_stage.run(str(curves), paper, Fraction("14.98"),
                                 [{"rho2": "200", "rho3": "200"}], **out)
@@ -204,7 +204,7 @@ def test_the_stage_writes_what_it_declares(paper, traced, tmp_path):
     out = {k: str(tmp_path / f) for k, f in
            (("modes", "connect_modes.csv"), ("pairs", "connectivity.csv"),
             ("joint_aspects", "aspects_joint.csv"), ("motions", "connect"),
-            ("png", "connect.png"), ("svg", "connect.svg"), ("gif", "connect.gif"),
+            ("png", "connect.png"), ("svg", "connect.svg"), ("pdf", "connect.pdf"), ("gif", "connect.gif"),
             ("sidecar", "connect.json"))}
     points = [{"rho2": "20", "rho3": "20", "limits": ["10", "30"], "motion": "slice"}]
     connect_stage.run(str(curves), paper, Fraction("14.98"), points, **out)

@@ -1,49 +1,66 @@
-"""The explorer page: built by the workflow after a sweep, self-contained, and
-checked in a real headless browser (Debian's chromium; the test is skipped, saying so, where it
-is missing): the page loads without errors, the slider's slice draws the sweep's cusp count, a
-click draws as many assembly modes as the certified direct kinematics finds there."""
+"""The explorer page: built by the workflow after a sweep, self-contained (plotly.js inlined,
+nothing loaded from outside), and checked in a real headless browser (Debian's chromium; the
+test is skipped, saying so, where it is missing): the page loads without errors, holds every
+slice of the sweep, each slice draws the sweep's cusp count, a click draws as many assembly
+modes as the certified direct kinematics finds there, the hover readout gives the mode count
+of the certified direct kinematics and the nearest certified cusp, play visits every slice,
+and a screenshot shows the page drawn."""
 from __future__ import annotations
 
+import json
+import math
 import re
-import shutil
 import subprocess
 import sys
 from fractions import Fraction
 
+import numpy as np
 import pandas as pd
 import pytest
 
 from rpr3alg.core.errors import CertificationError
 from rpr3alg.core.geometry import Geometry
-from rpr3alg.maps.explorer import page, slider_values
+from rpr3alg.core.scale import default_box
+from rpr3alg.maps.explorer import (PIXEL_BUDGET, POINT_BUDGET, browse, chromium, page,
+                                   plotly_js, slider_values, thinning)
 from rpr3alg.steps.direct_kinematics import count_assembly_modes
 from rpr3alg.workflow.provenance import copy_workflow
 
 from ..helpers import SECOND
 
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
-
-def test_the_page_embeds_its_data_and_loads_nothing_from_outside():
+def test_the_page_embeds_plotly_and_its_data_and_loads_nothing_from_outside():
     html = page({"geometry": {}, "counts": [], "critical": [], "slices": [], "sweep_slices": 0})
-    assert '"sweep_slices":0' in html
-    assert not re.search(r"(src|href)=\"(https?:)?//", html)
-    assert "http://" not in html and "https://" not in html
-    assert len(slider_values([Fraction(k) for k in range(1000)])) == 40
+    assert '"sweep_slices":0' in html and "Plotly" in html and len(html) > 1_000_000
+    js = plotly_js().replace("</script", "<\\/script")
+    assert html.count(js) == 1                       # plotly.js inlined once, as shipped
+    ours = html.replace(js, "")                      # (its code holds links, never loaded)
+    assert not re.search(r"<script[^>]*\bsrc=", ours) and "<link" not in ours
+    assert not re.search(r"(src|href)=\"(https?:)?//", ours) and "http" not in ours
+    assert page({"slices": []}) == page({"slices": []})          # the same bytes each time
 
 
-def _browse(path, query: str) -> tuple[str, str]:
-    p = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
-                        "--enable-logging=stderr", "--v=0", "--virtual-time-budget=5000",
-                        "--dump-dom", f"file://{path}?{query}"], capture_output=True, text=True,
-                       timeout=120)
-    m = re.search(r'<pre id="status">([^<]*)</pre>', p.stdout)
-    return (m.group(1) if m else ""), p.stderr
+def test_every_slice_of_a_sweep_is_kept_and_long_sweeps_are_thinned():
+    rho1s = [Fraction(k, 7) for k in range(1000, 0, -1)]
+    assert slider_values(rho1s) == sorted(rho1s)                  # all 1000, in order
+    last = None
+    for n in (1, 10, 40, 41, 200, 1000, 10_000):
+        side, points = thinning(n)
+        assert 16 <= side <= 64 and 60 <= points <= 600
+        assert side * side * n <= PIXEL_BUDGET or side == 16
+        assert points * 4 * n <= POINT_BUDGET or points == 60
+        if last is not None:
+            assert side <= last[0] and points <= last[1]            # never finer for more
+        last = (side, points)
+
+
+def _status_fields(status: str) -> dict:
+    return dict(re.findall(r"(rho2|rho3|modes|nearest cusp) = ([^,;()]+)", status))
 
 
 @pytest.mark.workflow
 def test_explorer_in_a_headless_browser(tmp_path):
-    if CHROMIUM is None:
+    if chromium() is None:
         pytest.skip("chromium is not installed (.ci/run installs Debian's chromium when it can)")
     w = copy_workflow(tmp_path / "wf")
     (w / "sw.yaml").write_text(
@@ -54,12 +71,15 @@ def test_explorer_in_a_headless_browser(tmp_path):
                         "sw.yaml"], cwd=w, capture_output=True, text=True, timeout=900)
     assert p.returncode == 0, p.stderr[-2000:]
     html = w / "results/second/explorer.html"
+    side = json.loads((w / "results/second/explorer.json").read_text())["summary"]["raster"]
     sweep = pd.read_csv(w / "results/second/sweep.csv", dtype={"rho1": str})
+    cusps = pd.read_csv(w / "results/second/sweep_cusps.csv", dtype={"rho1": str})
     rho1s = slider_values([Fraction(x) for x in sweep["rho1"]])
+    assert len(rho1s) == len(sweep)                               # every slice
     counts = dict(zip((Fraction(x) for x in sweep["rho1"]), sweep["cusps"]))
     g = Geometry.from_text("second", SECOND)
     for k in (0, len(rho1s) // 2, len(rho1s) - 1):
-        status, log = _browse(html, f"slice={k}")
+        status, log = browse(html, f"slice={k}")
         assert status.startswith(f"slice {k}:"), (status, log[-1500:])
         assert f"cusps drawn = {counts[rho1s[k]]}" in status, status
         assert "Uncaught" not in log and "error" not in status, log[-1500:]
@@ -69,5 +89,38 @@ def test_explorer_in_a_headless_browser(tmp_path):
                 n = count_assembly_modes(g, rho1s[k], Fraction(r2), Fraction(r3))
             except CertificationError:
                 continue                                  # on a singular curve: no verdict
-            status, _ = _browse(html, f"slice={k}&click={r2},{r3}")
+            status, _ = browse(html, f"slice={k}&click={r2},{r3}")
             assert status.endswith(f"modes = {n}"), (rho1s[k], r2, r3, status)
+    # hover: the raster's count at the nearest node, against the certified count there; the
+    # nearest cusp, against the sweep's certified cusps of the slice
+    k = len(rho1s) // 2
+    lo2, hi2, lo3, hi3 = (float(x) for x in default_box(g, rho1s[k]))
+    mine = cusps[[Fraction(x) == rho1s[k] for x in cusps["rho1"]]]
+    checked = 0
+    for i, j in ((side // 3, side // 2), (side // 2, side // 4), (2 * side // 3, side // 3)):
+        x2 = lo2 + (hi2 - lo2) * j / (side - 1)
+        x3 = lo3 + (hi3 - lo3) * i / (side - 1)
+        status, _ = browse(html, f"slice={k}&hover={x2!r},{x3!r}")
+        got = _status_fields(status.split("hover: ")[1])
+        try:
+            n = count_assembly_modes(g, rho1s[k], Fraction(x2), Fraction(x3))
+        except CertificationError:
+            continue
+        assert int(got["modes"]) == n, (x2, x3, status)
+        d = np.hypot(mine["rho2"].astype(float) - x2, mine["rho3"].astype(float) - x3)
+        if len(mine):
+            assert got["nearest cusp"].strip() == str(mine["cusp"].iloc[int(np.argmin(d))])
+        checked += 1
+    assert checked
+    # play: every slice visited, ending on the last
+    status, log = browse(html, "slice=0&play=1", budget_ms=60_000)
+    assert f"played {len(rho1s)} slices" in status and status.startswith(
+        f"slice {len(rho1s) - 1}:"), (status, log[-1500:])
+    # the screenshot (docs/explorer.png is one, taken the same way): drawn, not blank
+    import matplotlib.image as mpimg
+    shot = tmp_path / "explorer.png"
+    browse(html, f"slice={k}&click=2.5,3", screenshot_png=shot)
+    img = mpimg.imread(shot)
+    assert img.shape[0] > 800 and img.shape[1] > 1000
+    assert len(np.unique(img.reshape(-1, img.shape[2]), axis=0)) > 50 and math.isfinite(
+        float(img.std())) and float(img.std()) > 0.05

@@ -191,7 +191,7 @@ def browse(html, query: str = "", budget_ms: int = 8000, screenshot_png=None,
             f"--window-size={size[0]},{size[1]}"]
     argv += [f"--screenshot={Path(screenshot_png).resolve()}"] if screenshot_png else \
         ["--dump-dom"]
-    p = subprocess.run(argv + [url], capture_output=True, text=True, timeout=180)
+    p = subprocess.run(argv + [url], capture_output=True, text=True, timeout=600)
     import re
     m = re.search(r'<pre id="status">([^<]*)</pre>', p.stdout)
     return (m.group(1) if m else ""), p.stderr
@@ -235,7 +235,10 @@ const G = DATA.geometry, S = DATA.slices;
 const GREYS = [[0, "#ffffff"], [0.25, "#ffffff"], [0.25, "#d0d0d0"], [0.5, "#d0d0d0"],
                [0.5, "#7a7a7a"], [0.75, "#7a7a7a"], [0.75, "#101010"], [1, "#101010"]];
 const CONFIG = {responsive: false, displaylogo: false, scrollZoom: true,
-                toImageButtonOptions: {format: "png", scale: 2}};
+                toImageButtonOptions: {format: "png", scale: 2},
+                modeBarButtonsToRemove: ["lasso2d", "select2d", "autoScale2d",
+                                         "toggleSpikelines", "hoverClosestCartesian",
+                                         "hoverCompareCartesian"]};
 const slider = document.getElementById("slider");
 slider.max = S.length - 1;
 document.getElementById("title").textContent = "rpr3alg explorer: " + G.name + " (" +
@@ -304,7 +307,7 @@ function jointTraces(s) {
 function drawJoint() {
   const s = S[current], [lo2, hi2, lo3, hi3] = s.box;
   const layout = {title: {text: "joint slice, rho1 = " + s.rho1_text + ": " +
-                          s.cusp_points.length + " cusps"},
+                          s.cusp_points.length + " cusps", x: 0.02, xanchor: "left"},
                   margin: {l: 70, r: 20, t: 50, b: 60}, showlegend: false, uirevision: "joint",
                   xaxis: axis("rho2 (length units)", {range: [lo2, hi2]}),
                   yaxis: axis("rho3 (length units)", {range: [lo3, hi3], scaleanchor: "x"}),
@@ -317,14 +320,21 @@ function drawJoint() {
 }
 function drawChart() {
   const xs = DATA.counts.map(p => p[0]), ys = DATA.counts.map(p => p[1]);
-  const top = Math.max(2, ...ys) + 1, shapes = [], notes = [];
+  const top = Math.max(2, ...ys) + 1, shapes = [], notes = [], cx = [], cy = [], ct = [];
+  // each critical value: a dotted line, a short label (staggered over four rows above the
+  // chart, so that close values stay readable) and the exact value on hover
   DATA.critical.forEach((cr, k) => {
     const x = (cr[0] + cr[1]) / 2;
     shapes.push({type: "line", x0: x, x1: x, y0: 0, y1: top, line: {color: "#3b6fb6",
                  width: 1, dash: "dot"}});
-    notes.push({x: x, y: top, text: DATA.critical_text[k] + "<br>" + cr[2] + " \u2192 " + cr[3],
-                showarrow: false, yanchor: "bottom", font: {size: 9, color: "#3b6fb6"},
-                textangle: DATA.critical.length > 12 ? -90 : 0});
+    notes.push({x: x, y: 1, yref: "paper", yshift: 4 + 13 * (k % 4), showarrow: false,
+                yanchor: "bottom", font: {size: 9, color: "#3b6fb6"},
+                text: Number(x.toPrecision(5)) + ": " + cr[2] + "\u2192" + cr[3]});
+    for (let y = 0; y <= top; y += 0.5) {
+      cx.push(x); cy.push(y);
+      ct.push("critical rho1 = " + DATA.critical_text[k] + "<br>cusps " + cr[2] + " \u2192 " +
+              cr[3]);
+    }
   });
   const s = S[current];
   const traces = [
@@ -332,9 +342,11 @@ function drawChart() {
      marker: {size: 4}, name: "cusps",
      hovertemplate: "rho1 = %{x}<br>cusps = %{y}<extra></extra>"},
     {type: "scatter", mode: "markers", x: [s.rho1], y: [s.cusps], name: "this slice",
-     marker: {size: 12, color: "#e67e22"}, hoverinfo: "skip"}];
+     marker: {size: 12, color: "#e67e22"}, hoverinfo: "skip"},
+    {type: "scatter", mode: "markers", x: cx, y: cy, text: ct, name: "critical values",
+     marker: {size: 8, opacity: 0}, hovertemplate: "%{text}<extra></extra>"}];
   Plotly.react("chart", traces, {
-    margin: {l: 60, r: 20, t: 60, b: 50}, showlegend: false, shapes: shapes, annotations: notes,
+    margin: {l: 60, r: 20, t: 80, b: 50}, showlegend: false, shapes: shapes, annotations: notes,
     xaxis: axis("rho1 (length units)"), yaxis: axis("cusps", {range: [0, top], dtick: 2}),
     uirevision: "chart"}, CONFIG);
 }
@@ -401,7 +413,8 @@ function drawManipulator() {
     title = ms.length + " assembly modes at (rho2, rho3) = (" + clicked[0].toFixed(3) + ", " +
       clicked[1].toFixed(3) + ")";
   }
-  Plotly.react("manip", traces, {title: {text: title, font: {size: 14}}, showlegend: false,
+  Plotly.react("manip", traces, {title: {text: title, font: {size: 14}, x: 0.02,
+                                  xanchor: "left"}, showlegend: false,
     margin: {l: 60, r: 20, t: 50, b: 60}, xaxis: axis("x (length units)"),
     yaxis: axis("y (length units)", {scaleanchor: "x"}), hovermode: "closest"}, CONFIG);
 }

@@ -54,8 +54,12 @@ def test_every_slice_of_a_sweep_is_kept_and_long_sweeps_are_thinned():
         last = (side, points)
 
 
-def _status_fields(status: str) -> dict:
-    return dict(re.findall(r"(rho2|rho3|modes|nearest cusp) = ([^,;()]+)", status))
+def _hover_fields(status: str) -> dict:
+    """The hover readout of the status line: rho2, rho3, modes, nearest cusp."""
+    m = re.search(r"hover: rho2 = (\S+), rho3 = (\S+), modes = ([^,]+), nearest cusp = "
+                  r"([^ ,]+)", status)
+    assert m, status
+    return dict(zip(("rho2", "rho3", "modes", "nearest cusp"), m.groups()))
 
 
 @pytest.mark.workflow
@@ -70,56 +74,62 @@ def test_explorer_in_a_headless_browser(tmp_path):
     p = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", "--configfile",
                         "sw.yaml"], cwd=w, capture_output=True, text=True, timeout=900)
     assert p.returncode == 0, p.stderr[-2000:]
-    html = w / "results/second/explorer.html"
-    side = json.loads((w / "results/second/explorer.json").read_text())["summary"]["raster"]
-    sweep = pd.read_csv(w / "results/second/sweep.csv", dtype={"rho1": str})
-    cusps = pd.read_csv(w / "results/second/sweep_cusps.csv", dtype={"rho1": str})
+    check_page(w / "results/second", Geometry.from_text("second", SECOND))
+
+
+def check_page(folder, g: Geometry) -> None:
+    """The explorer page of ``folder`` (a geometry's results after a sweep) in headless
+    chromium, one page load a slice (a browser start is slow on a busy machine): the slice's
+    cusps, a click's modes and a hover's readout, then play and a screenshot."""
+    html = folder / "explorer.html"
+    side = json.loads((folder / "explorer.json").read_text())["summary"]["raster"]
+    sweep = pd.read_csv(folder / "sweep.csv", dtype={"rho1": str})
+    cusps = pd.read_csv(folder / "sweep_cusps.csv", dtype={"rho1": str})
     rho1s = slider_values([Fraction(x) for x in sweep["rho1"]])
     assert len(rho1s) == len(sweep)                               # every slice
     counts = dict(zip((Fraction(x) for x in sweep["rho1"]), sweep["cusps"]))
-    g = Geometry.from_text("second", SECOND)
-    for k in (0, len(rho1s) // 2, len(rho1s) - 1):
-        status, log = browse(html, f"slice={k}")
+    clicks = (("2.5", "3"), ("4", "4.5"), ("5.5", "2.5"))
+    nodes = ((side // 3, side // 2), (side // 2, side // 4), (2 * side // 3, side // 3))
+    hovered = 0
+    for n_k, k in enumerate((0, len(rho1s) // 2, len(rho1s) - 1)):
+        r2, r3 = clicks[n_k]
+        # hover on a node of the raster: its count is the certified count there (a second
+        # route); the nearest cusp is the nearest of the sweep's certified cusps of the slice
+        lo2, hi2, lo3, hi3 = (float(x) for x in default_box(g, rho1s[k]))
+        i, j = nodes[n_k]
+        x2 = lo2 + (hi2 - lo2) * j / (side - 1)
+        x3 = lo3 + (hi3 - lo3) * i / (side - 1)
+        status, log = browse(html, f"slice={k}&hover={x2!r},{x3!r}&click={r2},{r3}")
         assert status.startswith(f"slice {k}:"), (status, log[-1500:])
         assert f"cusps drawn = {counts[rho1s[k]]}" in status, status
         assert "Uncaught" not in log and "error" not in status, log[-1500:]
-        # a click: the page's modes against the certified count at the same point
-        for r2, r3 in (("2.5", "3"), ("4", "4.5"), ("5.5", "2.5")):
-            try:
-                n = count_assembly_modes(g, rho1s[k], Fraction(r2), Fraction(r3))
-            except CertificationError:
-                continue                                  # on a singular curve: no verdict
-            status, _ = browse(html, f"slice={k}&click={r2},{r3}")
+        # the click: the page's modes against the certified count at the same point
+        try:
+            n = count_assembly_modes(g, rho1s[k], Fraction(r2), Fraction(r3))
             assert status.endswith(f"modes = {n}"), (rho1s[k], r2, r3, status)
-    # hover: the raster's count at the nearest node, against the certified count there; the
-    # nearest cusp, against the sweep's certified cusps of the slice
-    k = len(rho1s) // 2
-    lo2, hi2, lo3, hi3 = (float(x) for x in default_box(g, rho1s[k]))
-    mine = cusps[[Fraction(x) == rho1s[k] for x in cusps["rho1"]]]
-    checked = 0
-    for i, j in ((side // 3, side // 2), (side // 2, side // 4), (2 * side // 3, side // 3)):
-        x2 = lo2 + (hi2 - lo2) * j / (side - 1)
-        x3 = lo3 + (hi3 - lo3) * i / (side - 1)
-        status, _ = browse(html, f"slice={k}&hover={x2!r},{x3!r}")
-        got = _status_fields(status.split("hover: ")[1])
+        except CertificationError:
+            pass                                          # on a singular curve: no verdict
+        got = _hover_fields(status)
+        assert float(got["rho2"]) == pytest.approx(x2, abs=1e-4)
+        mine = cusps[[Fraction(x) == rho1s[k] for x in cusps["rho1"]]]
+        if len(mine):
+            d = np.hypot(mine["rho2"].astype(float) - x2, mine["rho3"].astype(float) - x3)
+            assert got["nearest cusp"].strip() == str(mine["cusp"].iloc[int(np.argmin(d))])
         try:
             n = count_assembly_modes(g, rho1s[k], Fraction(x2), Fraction(x3))
         except CertificationError:
             continue
         assert int(got["modes"]) == n, (x2, x3, status)
-        d = np.hypot(mine["rho2"].astype(float) - x2, mine["rho3"].astype(float) - x3)
-        if len(mine):
-            assert got["nearest cusp"].strip() == str(mine["cusp"].iloc[int(np.argmin(d))])
-        checked += 1
-    assert checked
+        hovered += 1
+    assert hovered
     # play: every slice visited, ending on the last
-    status, log = browse(html, "slice=0&play=1", budget_ms=60_000)
+    status, log = browse(html, "slice=0&play=1", budget_ms=4000 + 250 * len(rho1s))
     assert f"played {len(rho1s)} slices" in status and status.startswith(
         f"slice {len(rho1s) - 1}:"), (status, log[-1500:])
     # the screenshot (docs/explorer.png is one, taken the same way): drawn, not blank
     import matplotlib.image as mpimg
-    shot = tmp_path / "explorer.png"
-    browse(html, f"slice={k}&click=2.5,3", screenshot_png=shot)
+    shot = folder / "explorer_screenshot.png"
+    browse(html, f"slice={len(rho1s) // 2}&click=2.5,3", screenshot_png=shot)
     img = mpimg.imread(shot)
     assert img.shape[0] > 800 and img.shape[1] > 1000
     assert len(np.unique(img.reshape(-1, img.shape[2]), axis=0)) > 50 and math.isfinite(

@@ -226,7 +226,8 @@ def run(modes: str, config_regions: str, config_modes: str, curves: str, cusps: 
     cspace_regions = pd.read_csv(config_path)
     cspace_modes = pd.read_csv(config_modes_path)
     DKpoly = read_poly(dk_path, DK_RING)
-    paths = joint_figure(g, rho1, modes, curves, cusps, DKpoly, stem_of(joint_png, joint_svg, joint_pdf))
+    paths = joint_figure(g, rho1, modes, curves, cusps, DKpoly,
+                         stem_of(joint_png, joint_svg, joint_pdf))
     paths += cspace_figure(rho1, curves, cspace_modes, cspace_regions, cusps,
                            stem_of(config_png, config_svg, config_pdf),
                            None if "rho2_offset" in modes.columns else g, DKpoly)

@@ -40,7 +40,8 @@ def test_figures_written_and_deterministic(tmp_path, paper, paper_derived, analy
     files = lambda: {p.name: p.read_bytes() for ext in ("png", "svg", "pdf")  # noqa: E731
                      for p in d.glob(f"*.{ext}")}
     first = files()
-    assert set(first) == {f"{k}.{ext}" for k in ("joint", "config") for ext in ("png", "svg", "pdf")}
+    assert set(first) == {f"{k}.{ext}" for k in ("joint", "config")
+                          for ext in ("png", "svg", "pdf")}
     assert mpimg.imread(d / "joint.png").shape[0] > 500
     # text as text (the zoom's title is searchable), regions as vectors: no embedded raster
     assert b"<svg" in first["config.svg"] and "cusp A (zoom)" in first["joint.svg"].decode()

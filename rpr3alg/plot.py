@@ -114,7 +114,8 @@ def show_modes(ax, modes: np.ndarray, extent, nodes: bool = False, alpha: float 
     polygons (``contourf``: vectors in SVG and PDF, no image), specks of fewer than ``speck``
     pixels (and of less than a thousandth of the raster) removed (:func:`despeckle`); returns
     the colour map. ``extent`` is ``(x0, x1, y0, y1)``: the outer edges of the pixels, or with
-    ``nodes`` the first and last sample points. ``alpha`` lightens the greys towards white (opaque: no seams where polygons meet)."""
+    ``nodes`` the first and last sample points. ``alpha`` lightens the greys towards white
+    (opaque: no seams where polygons meet)."""
     from matplotlib.colors import ListedColormap
     modes = np.asarray(modes)
     # a speck is small beside the raster: a raster of a few pixels has none

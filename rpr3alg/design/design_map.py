@@ -487,9 +487,9 @@ def run_design_map_boundaries(design_map: dict, grid: list[str], batch: int, bat
 
 
 def run(design_map: dict, grid: list[str], boundaries: list[str], table: str,
-        boundaries_table: str, png: str, svg: str, sidecar: str) -> dict:
+        boundaries_table: str, png: str, svg: str, pdf: str, sidecar: str) -> dict:
     """The stage ``design_map``: ``map.csv`` (every design, in the grid's order),
-    ``boundaries.csv``, the figure, and the verdict in the summary of ``map.json``."""
+    ``boundaries.csv``, the figure (PNG, SVG, PDF), and the verdict in the summary of ``map.json``."""
     from ..plot import stem_of
     m = read_design_map(design_map)
     check_same_map(m, [*grid, *boundaries])
@@ -500,7 +500,7 @@ def run(design_map: dict, grid: list[str], boundaries: list[str], table: str,
                     key=lambda r: (tuple(int(r[c]) for c in index), r["parameter"]))
     write_table(table, rows, map_columns(m))
     write_table(boundaries_table, bounds, BOUNDARY_COLUMNS)
-    drawn = draw(m, rows, bounds, stem_of(png, svg))
+    drawn = draw(m, rows, bounds, stem_of(png, svg, pdf))
     summary = verdict(m, rows, bounds)
     write_sidecar(sidecar, "design_map", {"design_map": m.as_json()},
                   inputs=[*grid, *boundaries], outputs=[table, boundaries_table, *drawn],

@@ -24,7 +24,6 @@ import random
 import sys
 import time
 from fractions import Fraction
-from pathlib import Path
 
 import flint
 import pandas as pd
@@ -36,6 +35,7 @@ from ..core.exact import canonical_decimal, parse_decimal
 from ..core.geometry import Geometry
 from ..steps.pipeline import analyse_slice
 from ..steps.roots import split_in_h
+from ..plot import stem_of
 from .max_cusps import failure_text, geometry_maximum, maximum_figure, prove_maximum
 from .sampling import batch_pairs, random_geometry
 
@@ -265,7 +265,7 @@ def best_row(frame: pd.DataFrame) -> pd.Series:
 
 
 def run(batches: list[str], rho1_range: tuple[Fraction, ...], digits: int, table: str,
-        cusps: str, verdict: str, png: str, svg: str, sidecar: str) -> str:
+        cusps: str, verdict: str, png: str, svg: str, pdf: str, sidecar: str) -> str:
     """The stage ``record``: the designs tried, the best slice proved and drawn, the verdict."""
     frame = pd.concat([pd.read_csv(p, dtype=str, keep_default_na=False) for p in batches])
     frame = frame.reset_index(drop=True)
@@ -290,10 +290,7 @@ def run(batches: list[str], rho1_range: tuple[Fraction, ...], digits: int, table
     write_table(cusps, pd.DataFrame(rows, columns=["design", "rho1", "cusp", "alpha_deg",
                                                    "theta1_deg", "rho2", "rho3", "multiplicity",
                                                    "rho2_ball", "rho3_ball"]))
-    stem = Path(png).with_suffix("")
-    drawn = maximum_figure(g, at, proving, stem)
-    if [str(p) for p in drawn] != [str(Path(png)), str(Path(svg))]:
-        raise CertificationError(f"record: the figure went to {drawn}, not {png}, {svg}")
+    drawn = maximum_figure(g, at, proving, stem_of(png, svg, pdf))
     tried = len(frame)
     starts = int((frame["phase"] == "start").sum())
     agree = len(proving) == max(gm["max_cusps"], int(b["cusps"])) and \
@@ -313,7 +310,7 @@ def run(batches: list[str], rho1_range: tuple[Fraction, ...], digits: int, table
         line += " (WARNING: the exact pipeline disagrees with the search's count)"
     write_atomic(verdict, line + "\n")
     write_sidecar(sidecar, "record", {"digits": digits, "from": str(start), "to": str(stop)},
-                  inputs=batches, outputs=[table, cusps, verdict, png, svg],
+                  inputs=batches, outputs=[table, cusps, verdict, *drawn],
                   summary={"designs": tried, "best": g.name, "rho1": canonical_decimal(at),
                            "cusps": len(proving), "design_maximum": gm["max_cusps"],
                            "upper_bound": Q_DEGREE, "agree": agree})

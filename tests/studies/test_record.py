@@ -91,7 +91,8 @@ def test_the_merge_proves_and_draws_the_best_slice(batch, tmp_path):
     line = run(batches=[str(batch)], rho1_range=(LO, HI), digits=30,
                table=str(tmp_path / "designs.csv"), cusps=str(tmp_path / "cusps.csv"),
                verdict=str(tmp_path / "verdict.txt"), png=str(tmp_path / "best_slice.png"),
-               svg=str(tmp_path / "best_slice.svg"), sidecar=str(tmp_path / "record.json"))
+               svg=str(tmp_path / "best_slice.svg"), pdf=str(tmp_path / "best_slice.pdf"),
+               sidecar=str(tmp_path / "record.json"))
     assert "WARNING" not in line and f"at most {Q_DEGREE} cusps in a slice" in line
     assert "2 designs tried" in line
     cusps = pd.read_csv(tmp_path / "cusps.csv")

@@ -5,9 +5,11 @@ channels:
   - conda-forge
 dependencies:
   - python >=3.11
-  - sympy >=1.14
+  - sympy >=1.12
   - python-flint >=0.9
-  - pandas >=3.1
-  - matplotlib >=3.11
-  - pyyaml >=6.0
-  - numpy >=2.0
+  - pandas >=2.2
+  - matplotlib >=3.8
+  - pyyaml >=6.0.1
+  - numpy >=1.26
+  - tqdm >=4.66
+  - plotly >=7.2

@@ -323,6 +323,7 @@ class Table(pd.DataFrame):
 
     @classmethod
     def of(cls, frame: pd.DataFrame, shown: list[str]) -> "Table":
+        """``frame`` as a Table showing the columns ``shown`` (those it has), its attrs kept."""
         t = cls(frame)
         t.attrs.update(frame.attrs)
         t.shown = [c for c in shown if c in frame.columns]

@@ -64,7 +64,7 @@ def thinning(slices: int) -> tuple[int, int]:
     within the page's budgets, never below 16 pixels and 60 points.
 
     >>> thinning(10), thinning(40), thinning(1000)
-    ((64, 600), (64, 600), (16, 96))
+    ((64, 600), (64, 600), (16, 60))
     """
     n = max(1, slices)
     side = int(min(RASTER, max(16, math.isqrt(PIXEL_BUDGET // n))))
@@ -88,7 +88,9 @@ def slice_data(g: Geometry, F1, DKpoly, rho1: Fraction, cusps: pd.DataFrame, cou
     box = default_box(g, rho1)
     size = max(box[1] - box[0], box[3] - box[2])
     curves = []
-    for b in trace_singular_curve(F1, g, rho1, size / 200):
+    # the tracing's tolerance follows the points a branch keeps (a long sweep: coarser curves,
+    # about half the time a slice)
+    for b in trace_singular_curve(F1, g, rho1, size / max(20, min(200, points // 3))):
         r2, r3 = joint_coordinates(g, float(rho1), b.alpha, b.theta)
         step = max(1, -(-len(r2) // points))
         pts = np.column_stack([r2[::step], r3[::step]])

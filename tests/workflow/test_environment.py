@@ -31,5 +31,6 @@ def test_conda_environment_agrees_with_pyproject():
 
 def test_min_version_is_the_pyproject_bound():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
-    bound = _bounds(project["dependencies"])["snakemake"].removeprefix(">=")
+    # Snakemake is the workflow extra's (the library imports none)
+    bound = _bounds(project["optional-dependencies"]["workflow"])["snakemake"].removeprefix(">=")
     assert f'min_version("{bound}")' in (ROOT / "Snakefile").read_text()

@@ -29,6 +29,9 @@ README = ROOT / "README.md"
 SKIPPED = {
     'python3 -m venv .venv && .venv/bin/pip install -q -e ".[test]" && .venv/bin/python -m pytest -n 2':
         "runs the whole test suite, of which this test is a part (it is what .ci/run runs)",
+    ".venv/bin/snakemake --cores 2 --configfile config/design/d2d3_coarse.yaml":
+        "a design map of 121 designs (about 20 minutes of CPU); tests/workflow/test_workflow.py "
+        "runs a design map through the workflow, tests/design/test_design_map.py its designs",
 }
 
 # what each command run must leave behind, beyond its exit status 0

@@ -285,7 +285,9 @@ def test_sweep_counts_agree_with_section_5(tmp_path):
     w = _workdir(tmp_path)
     cfg = _write(w, "sweep.yaml", "slices: []\nsweep_batches: 3\nsweeps:\n"
                  "  - {geometry: paper, rho1: {from: 0.05, to: 31, step: 0.05}}\n")
-    p = _run(w, "--cores", "2", "--configfile", cfg)
+    # the sweep and its counts (the explorer and the surface of 620 slices are tested apart)
+    p = _run(w, "--cores", "2", "--configfile", cfg, "results/paper/sweep.csv",
+             "results/paper/sweep_counts.png")
     assert p.returncode == 0, p.stderr[-3000:]
     sweep = pd.read_csv(w / "results/paper/sweep.csv", dtype=str)
     assert len(sweep) == 620
@@ -474,7 +476,7 @@ def test_connect_entries_run_aspects_and_planner_byte_identically(tmp_path):
     motions = sorted(p for p in (d / "connect").iterdir() if not p.name.startswith("."))
     assert motions and len(motions) == (pairs.connected == "yes").sum()
     q = rpr3alg("inspect", "results/second/rho1_5/connect.json")
-    assert q.returncode == 0 and f"outputs: {len(motions) + 6} listed; all match" in q.stdout
+    assert q.returncode == 0 and f"outputs: {len(motions) + 7} listed; all match" in q.stdout
     q = rpr3alg("verify", "results")
     assert q.returncode == 0 and q.stdout.startswith("verified: "), q.stdout + q.stderr
     motion = f"results/second/rho1_5/connect/{motions[0].name}"

@@ -286,8 +286,8 @@ def test_sweep_counts_agree_with_section_5(tmp_path):
     cfg = _write(w, "sweep.yaml", "slices: []\nsweep_batches: 3\nsweeps:\n"
                  "  - {geometry: paper, rho1: {from: 0.05, to: 31, step: 0.05}}\n")
     # the sweep and its counts (the explorer and the surface of 620 slices are tested apart)
-    p = _run(w, "--cores", "2", "--configfile", cfg, "results/paper/sweep.csv",
-             "results/paper/sweep_counts.png")
+    p = _run(w, "results/paper/sweep.csv", "results/paper/sweep_counts.png", "--cores", "2",
+             "--configfile", cfg)
     assert p.returncode == 0, p.stderr[-3000:]
     sweep = pd.read_csv(w / "results/paper/sweep.csv", dtype=str)
     assert len(sweep) == 620

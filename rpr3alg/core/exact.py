@@ -164,3 +164,15 @@ def canonical_decimal(x: Fraction) -> str:
 def fraction_text(x: Fraction) -> str:
     """Exact text ``p/q`` (or ``p``) of a rational, as written in artifacts."""
     return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+
+
+def exact_text(x: Fraction) -> str:
+    """A rational as the decimal a user writes, or ``p/q`` when it has no finite decimal.
+
+    >>> exact_text(Fraction(749, 50)), exact_text(Fraction(1, 3))
+    ('14.98', '1/3')
+    """
+    try:
+        return canonical_decimal(x)
+    except ValueError:
+        return fraction_text(x)

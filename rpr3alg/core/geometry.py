@@ -20,17 +20,12 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from .errors import GeometryError
-from .exact import canonical_decimal, fraction_text, parse_decimal
+from .exact import exact_text, fraction_text, parse_decimal
 
 PARAMETERS = ("A2x", "A3x", "A3y", "d1", "d2", "d3")
 
 
-def _text(x: Fraction) -> str:
-    """A rational as the decimal a user wrote (or p/q if it has none)."""
-    try:
-        return canonical_decimal(x)
-    except ValueError:
-        return fraction_text(x)
+_text = exact_text      # a rational as the decimal a user wrote (or p/q if it has none)
 
 
 @dataclass(frozen=True)

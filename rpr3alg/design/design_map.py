@@ -38,11 +38,12 @@ from pathlib import Path
 from ..core.artifacts import read_table, write_sidecar, write_table
 from ..core.checks import DesignAxis, DesignMap, whole_number
 from ..core.errors import ArtifactError, GeometryError, Rpr3algError
-from ..core.exact import canonical_decimal, fraction_text, parse_decimal
+from ..core.exact import canonical_decimal, exact_text, fraction_text
 from ..core.geometry import PARAMETERS, Geometry
 from ..core.verdicts import RangeCompleteness
 from ..studies.max_cusps import failure_text, geometry_maximum
 from ..studies.sampling import batch_pairs
+from ..workflow.stages import decimal
 
 ANALYSED, HOLE, FAILED = "analysed", "hole", "failed"     # a design's status on the map
 STATUSES = (ANALYSED, HOLE, FAILED)
@@ -53,16 +54,12 @@ MAX_BISECTIONS = 200        # a relative tolerance of 1e-12 needs about 40 halvi
 def read_design_map(entry: dict) -> DesignMap:
     """The map of a stage's JSON (:meth:`DesignMap.as_json`)."""
     g = entry["geometry"]
-    base = Geometry.from_text(g["name"], {k: _exact(g[k]) for k in PARAMETERS})
-    axes = tuple(DesignAxis(n, _exact(lo), _exact(hi), int(c)) for n, lo, hi, c in entry["vary"])
-    return DesignMap(entry["name"], base, axes, _exact(entry["rho1"][0]),
-                     _exact(entry["rho1"][1]), _exact(entry["tolerance"]),
+    base = Geometry.from_text(g["name"], {k: decimal(g[k]) for k in PARAMETERS})
+    axes = tuple(DesignAxis(n, decimal(lo), decimal(hi), int(c))
+                 for n, lo, hi, c in entry["vary"])
+    return DesignMap(entry["name"], base, axes, decimal(entry["rho1"][0]),
+                     decimal(entry["rho1"][1]), decimal(entry["tolerance"]),
                      bool(entry["boundaries"]), int(entry["digits"]))
-
-
-def _exact(text: str) -> Fraction:
-    """An exact number of a stage's JSON: ``p/q`` or decimal text."""
-    return Fraction(text) if "/" in str(text) else parse_decimal(str(text), "value")
 
 
 # --- one design ------------------------------------------------------------------------------
@@ -141,20 +138,12 @@ def design_map_rows(m: DesignMap, batch: int = 0, batches: int = 1) -> list[dict
         rows.append(_cell_row(m, index, values))
         r = rows[-1]
         print(f"design map {m.name} batch {batch}: design {k}/{len(cells)} "
-              + ", ".join(f"{a.name} = {canonical_decimal_or_text(values[a.name])}"
+              + ", ".join(f"{a.name} = {exact_text(values[a.name])}"
                           for a in m.axes)
               + f": {r['status']}" + (f", {r['max_cusps']} cusps at most"
                                       if r["status"] == ANALYSED else f" ({r['note']})"),
               file=sys.stderr, flush=True)
     return rows
-
-
-def canonical_decimal_or_text(x: Fraction) -> str:
-    """``x`` as a decimal, or ``p/q`` when it has no finite decimal expansion."""
-    try:
-        return canonical_decimal(x)
-    except ValueError:
-        return fraction_text(x)
 
 
 # --- boundaries --------------------------------------------------------------------------------
@@ -297,10 +286,10 @@ def verdict(m: DesignMap, rows: list[dict], bounds: list[dict]) -> dict:
     top = max(counts) if counts else None
     best = [r for r in analysed if int(r["max_cusps"]) == top]
     base = {a.name: getattr(m.base, a.name) for a in m.axes}
-    on_grid = [r for r in rows if all(_exact(r[a.name]) == base[a.name] for a in m.axes)]
+    on_grid = [r for r in rows if all(decimal(r[a.name]) == base[a.name] for a in m.axes)]
     text = (f"design map {m.name}: {len(rows)} designs of {m.base.name} varying "
-            + " and ".join(f"{a.name} in [{canonical_decimal_or_text(a.lo)}, "
-                           f"{canonical_decimal_or_text(a.hi)}] ({a.count})" for a in m.axes)
+            + " and ".join(f"{a.name} in [{exact_text(a.lo)}, "
+                           f"{exact_text(a.hi)}] ({a.count})" for a in m.axes)
             + f", rho1 in [{canonical_decimal(m.start)}, {canonical_decimal(m.stop)}]: "
             f"{len(analysed)} analysed, {len(rows) - len(analysed) - _n(rows, FAILED)} holes, "
             f"{_n(rows, FAILED)} failed; "
